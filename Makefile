@@ -1,0 +1,91 @@
+# SAR-Optical Stereo: set-up, tests, demo, packaging.  `make help` lists the targets.
+SHELL := /bin/bash
+.DEFAULT_GOAL := help
+
+VENV        := .venv
+PY          := $(VENV)/bin/python
+SYS_PYTHON  := /usr/bin/python3
+APT_PACKAGES := qgis python3-qgis qgis-providers xvfb xauth qttools5-dev-tools pyqt5-dev-tools python3-matplotlib
+SUDO        := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
+VERSION     := $(shell sed -n 's/^version=//p' metadata.txt)
+DEMO_DIR    ?= demo-output
+PYTEST_ARGS ?=
+
+export QT_QPA_PLATFORM := offscreen
+export PROJ_DATA := /usr/share/proj
+export XDG_RUNTIME_DIR ?= /tmp/runtime-$(shell id -u)
+export SARSTEREO_NUMBA_CACHE_DIR ?= $(CURDIR)/build/numba-cache
+
+# Files that hold translatable strings (pylupdate5 reads this explicit list).
+TR_SOURCES := $(sort $(wildcard plugin/*.py plugin/*/*.py processing_provider/*.py processing_provider/*/*.py))
+TS_FILES   := i18n/sar_optical_stereo_de.ts
+QM_FILES   := $(TS_FILES:.ts=.qm)
+
+.PHONY: help setup system-packages venv demo test test-core lint translations \
+        translations-update package install-plugin bench clean
+
+help:
+	@echo "make demo            set everything up and run the main job on the sample scene"
+	@echo "make test            set everything up and run the whole test suite (lint included)"
+	@echo "make test-core       the core tests alone, without QGIS"
+	@echo "make lint            ruff"
+	@echo "make translations    update i18n/*.ts from the sources and compile the .qm files"
+	@echo "make package         build dist/sar_optical_stereo-$(VERSION).zip for 'Install from ZIP'"
+	@echo "make install-plugin  link this checkout into your QGIS profile as sar_optical_stereo"
+	@echo "make bench           run the benchmarks"
+
+# --- set-up -------------------------------------------------------------------
+system-packages:
+	@missing=$$(for p in $(APT_PACKAGES); do dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q 'install ok installed' || echo $$p; done); \
+	if [ -n "$$missing" ]; then \
+	  echo "Installing Debian packages:" $$missing; \
+	  $(SUDO) apt-get update -qq && DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y --no-install-recommends $$missing; \
+	fi
+
+$(VENV)/.stamp: requirements.txt requirements-dev.txt constraints.txt | system-packages
+	@[ -x $(PY) ] || $(SYS_PYTHON) -m venv --system-site-packages $(VENV)
+	$(PY) -m pip install --disable-pip-version-check -q -c constraints.txt -r requirements-dev.txt
+	$(PY) -c "import numpy, numba, cv2, laspy, qgis.core; assert numpy.__version__ == '1.24.2', numpy.__version__"
+	@touch $@
+
+venv: system-packages $(VENV)/.stamp
+
+setup: venv $(QM_FILES)
+
+# --- translations ---------------------------------------------------------------
+i18n/%.qm: i18n/%.ts
+	lrelease -silent $< -qm $@
+
+translations-update: system-packages
+	pylupdate5 -noobsolete $(TR_SOURCES) -ts $(TS_FILES)
+
+translations: translations-update $(QM_FILES)
+	@for f in $(QM_FILES); do lrelease $${f%.qm}.ts -qm $$f; done
+
+# --- checks -------------------------------------------------------------------------
+lint: venv
+	$(VENV)/bin/ruff check .
+
+test: setup lint
+	$(PY) -m pytest $(PYTEST_ARGS)
+
+test-core: venv
+	$(PY) -m pytest -p no:pytest_qgis tests/core $(PYTEST_ARGS)
+
+bench: setup
+	@for b in benchmarks/bench_*.py; do echo "== $$b"; $(PY) $$b || exit 1; done
+
+# --- the main job -----------------------------------------------------------------
+demo: setup
+	$(PY) tools/demo.py --output $(DEMO_DIR)
+
+# --- distribution ---------------------------------------------------------------
+package: setup
+	$(PY) tools/package.py --output dist
+
+install-plugin: setup
+	$(PY) tools/qgis_env.py install
+
+clean:
+	rm -rf build dist $(DEMO_DIR) .pytest_cache .ruff_cache .qgis-settings $(QM_FILES)
+	find . -name __pycache__ -not -path './$(VENV)/*' -prune -exec rm -rf {} +

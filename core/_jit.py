@@ -1,0 +1,84 @@
+"""The one decorator for numba kernels, with a plain-Python fallback.
+
+Environment switches (read at import):
+
+- ``SARSTEREO_NUMBA_CACHE``: ``0`` disables numba's on-disk cache (default on).
+- ``SARSTEREO_NUMBA_CACHE_DIR``: where compiled kernels are cached (default
+  ``~/.cache/sar_optical_stereo/numba``, or the platform's cache folder); the
+  plugin folder itself may be read-only.
+- ``SARSTEREO_NUMBA_PARALLEL``: ``0`` compiles kernels without ``parallel``.
+- ``NUMBA_DISABLE_JIT=1`` (numba's own) runs the kernels as Python, for coverage.
+
+Without numba the decorated functions run as plain Python (slow but correct);
+``prange`` then is ``range``.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+__all__ = ["HAVE_NUMBA", "cache_dir", "jit", "prange"]
+
+
+def _flag(name: str, default: bool) -> bool:
+    value = os.environ.get(name)
+    if value is None:
+        return default
+    return value.strip().lower() not in ("0", "false", "no", "off", "")
+
+
+def cache_dir() -> Path:
+    """The folder numba caches compiled kernels in."""
+    env = os.environ.get("SARSTEREO_NUMBA_CACHE_DIR")
+    if env:
+        return Path(env)
+    base = os.environ.get("XDG_CACHE_HOME") or os.environ.get("LOCALAPPDATA")
+    root = Path(base) if base else Path.home() / ".cache"
+    return root / "sar_optical_stereo" / "numba"
+
+
+CACHE = _flag("SARSTEREO_NUMBA_CACHE", True)
+PARALLEL = _flag("SARSTEREO_NUMBA_PARALLEL", True)
+
+try:
+    import numba as _numba
+except ImportError:  # pragma: no cover - exercised by the no-numba test in a subprocess
+    _numba = None
+
+HAVE_NUMBA = _numba is not None
+
+if HAVE_NUMBA and CACHE and not os.environ.get("NUMBA_CACHE_DIR"):
+    try:
+        cache_dir().mkdir(parents=True, exist_ok=True)
+        _numba.config.CACHE_DIR = str(cache_dir())
+    except OSError:  # an unwritable cache only costs compile time
+        CACHE = False
+
+
+def jit(*, parallel: bool = False, cache: bool = True, fastmath: bool = False):
+    """Compile a kernel with ``numba.njit`` (or leave it as Python without numba).
+
+    Args:
+        parallel: allow ``prange`` loops (switched off by SARSTEREO_NUMBA_PARALLEL=0).
+        cache: cache the compiled kernel on disk (off with SARSTEREO_NUMBA_CACHE=0).
+        fastmath: allow numba's fastmath (never for geometry).
+    """
+
+    def decorate(func):
+        if not HAVE_NUMBA:
+            return func
+        return _numba.njit(
+            parallel=parallel and PARALLEL,
+            cache=cache and CACHE,
+            fastmath=fastmath,
+            nogil=True,
+        )(func)
+
+    return decorate
+
+
+if HAVE_NUMBA:
+    prange = _numba.prange
+else:  # pragma: no cover
+    prange = range

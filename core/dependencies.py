@@ -1,0 +1,85 @@
+"""Which optional Python packages are importable, and how to install the rest.
+
+numpy, scipy, GDAL and pyproj come with every QGIS.  numba, OpenCV and laspy
+often do not; the plugin loads without them and the algorithms that need them
+say so (``canExecute``) instead of failing with a traceback.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import os
+import sys
+from dataclasses import dataclass
+
+__all__ = ["DEPENDENCIES", "Dependency", "find_missing", "is_available", "pip_command"]
+
+
+@dataclass(frozen=True)
+class Dependency:
+    """An optional package: its import name, its pip requirement, what it is for."""
+
+    module: str
+    requirement: str
+    purpose: str
+
+
+DEPENDENCIES: dict[str, Dependency] = {
+    "numba": Dependency("numba", "numba", "fast compiled kernels (rendering, matching)"),
+    "cv2": Dependency(
+        "cv2", "opencv-python-headless", "image filtering and resampling"
+    ),
+    "laspy": Dependency("laspy", "laspy[lazrs]", "LAS/LAZ point clouds"),
+}
+
+
+def is_available(module: str) -> bool:
+    """True when ``module`` can be imported (without importing it).
+
+    A module set to ``None`` in ``sys.modules`` counts as missing, as it does
+    for ``import``.
+    """
+    if module in sys.modules:
+        return sys.modules[module] is not None
+    try:
+        return importlib.util.find_spec(module) is not None
+    except (ImportError, ValueError):
+        return False
+
+
+def find_missing(modules: list[str] | tuple[str, ...] | None = None) -> list[Dependency]:
+    """The dependencies among ``modules`` (default: all optional ones) not importable."""
+    names = list(DEPENDENCIES) if modules is None else list(modules)
+    unknown = [m for m in names if m not in DEPENDENCIES]
+    if unknown:
+        raise KeyError(f"unknown optional dependencies: {unknown}")
+    return [DEPENDENCIES[m] for m in names if not is_available(m)]
+
+
+def _python_of_this_process() -> str:
+    """The interpreter that serves this Python (QGIS's own, when run inside QGIS)."""
+    exe = os.path.basename(sys.executable or "").lower()
+    if exe.startswith("python"):
+        return sys.executable
+    # Inside QGIS sys.executable is the QGIS program; find the interpreter beside the library.
+    version = f"{sys.version_info.major}.{sys.version_info.minor}"
+    candidate = os.path.join(sys.exec_prefix, "bin", f"python{version}")
+    return candidate if os.path.exists(candidate) else "python3"
+
+
+def pip_command(missing: list[Dependency], platform: str | None = None) -> str:
+    """The command that installs ``missing`` into QGIS's Python.
+
+    numpy is pinned to the installed version: an unpinned install pulls numpy 2,
+    which breaks GDAL's and QGIS's own numpy-based modules.
+    """
+    if not missing:
+        return ""
+    import numpy
+
+    platform = platform or sys.platform
+    reqs = " ".join(f'"{d.requirement}"' for d in missing)
+    pin = f'"numpy=={numpy.__version__}"'
+    if platform.startswith("win"):
+        return f"python -m pip install {reqs} {pin}   (in the OSGeo4W Shell)"
+    return f'"{_python_of_this_process()}" -m pip install --user {reqs} {pin}'

@@ -1,0 +1,1 @@
+"""Input and output: the only part of ``core`` that touches files and GDAL."""

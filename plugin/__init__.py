@@ -1,0 +1,1 @@
+"""The QGIS desktop side: plugin class, docks, map tools (no numerics here)."""

@@ -1,0 +1,1 @@
+"""The Processing provider ``sarstereo`` and its algorithms (parameter mapping only)."""

@@ -1,0 +1,100 @@
+"""What every ``sarstereo`` algorithm shares: translation, icon, help, errors.
+
+Subclasses set ``NAME``, ``GROUP_ID`` and (optionally) ``REQUIRES``, implement
+``displayName``, ``shortHelpString``, ``initAlgorithm`` and ``compute`` and call
+core functions from ``compute`` only.  ``processAlgorithm`` turns core errors into
+``QgsProcessingException`` with the core's message, and a cancel into a clear
+"nothing was written" message.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from qgis.core import QgsProcessingAlgorithm, QgsProcessingException
+from qgis.PyQt.QtCore import QCoreApplication
+from qgis.PyQt.QtGui import QIcon
+
+from ...core import about
+from ...core.dependencies import find_missing, pip_command
+from ...core.errors import Cancelled, SarStereoError
+from ..feedback import FeedbackProgress
+
+ICON_DIR = Path(__file__).resolve().parents[2] / "resources" / "icons"
+
+def group_name(group_id: str) -> str:
+    """The translated display name of a group."""
+    translate = QCoreApplication.translate
+    names = {
+        "sensormodels": translate("SarStereoAlgorithm", "Sensor models"),
+        "simulation": translate("SarStereoAlgorithm", "Simulation"),
+        "stereo": translate("SarStereoAlgorithm", "Stereo geometry"),
+        "utilities": translate("SarStereoAlgorithm", "Utilities"),
+    }
+    return names[group_id]
+
+
+class SarStereoAlgorithm(QgsProcessingAlgorithm):
+    """Base class of the provider's algorithms (not itself registered)."""
+
+    NAME = ""
+    GROUP_ID = "utilities"
+    ICON = "sarstereo.svg"
+    #: import names of optional packages this algorithm needs (see core.dependencies)
+    REQUIRES: tuple[str, ...] = ()
+
+    # -- identity -------------------------------------------------------------------
+    def name(self):
+        return self.NAME
+
+    def group(self):
+        return group_name(self.GROUP_ID)
+
+    def groupId(self):  # noqa: N802
+        return self.GROUP_ID
+
+    def icon(self):
+        return QIcon(str(ICON_DIR / self.ICON))
+
+    def createInstance(self):  # noqa: N802
+        return type(self)()
+
+    def tr(self, text: str) -> str:
+        return QCoreApplication.translate(type(self).__name__, text)
+
+    def helpUrl(self):  # noqa: N802
+        return f"{about.homepage()}#{self.NAME}"
+
+    # -- dependencies ---------------------------------------------------------------
+    def missing_dependencies(self):
+        return find_missing(self.REQUIRES) if self.REQUIRES else []
+
+    def canExecute(self):  # noqa: N802
+        missing = self.missing_dependencies()
+        if not missing:
+            return True, ""
+        names = ", ".join(d.requirement for d in missing)
+        return False, QCoreApplication.translate(
+            "SarStereoAlgorithm",
+            "This algorithm needs the Python package(s) {names}, which QGIS's Python "
+            "does not have. Install them with: {command} and restart QGIS."
+        ).format(names=names, command=pip_command(missing))
+
+    # -- running ---------------------------------------------------------------------
+    def processAlgorithm(self, parameters, context, feedback):  # noqa: N802
+        ok, message = self.canExecute()
+        if not ok:
+            raise QgsProcessingException(message)
+        progress = FeedbackProgress(feedback)
+        try:
+            return self.compute(parameters, context, feedback, progress)
+        except Cancelled as err:
+            raise QgsProcessingException(
+                QCoreApplication.translate("SarStereoAlgorithm", "Cancelled: no output was written.")
+            ) from err
+        except SarStereoError as err:
+            raise QgsProcessingException(str(err)) from err
+
+    def compute(self, parameters, context, feedback, progress):
+        """Map parameters to a core call and its results to outputs (subclasses)."""
+        raise NotImplementedError

@@ -1,0 +1,61 @@
+"""The Processing provider ``sarstereo``: our algorithms plus the shipped models."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from qgis.core import Qgis, QgsMessageLog, QgsProcessingModelAlgorithm, QgsProcessingProvider
+from qgis.PyQt.QtCore import QCoreApplication
+from qgis.PyQt.QtGui import QIcon
+
+from ..core import about
+from .algorithms import algorithm_classes
+from .algorithms.base import ICON_DIR
+
+MODELS_DIR = Path(__file__).resolve().parent / "models"
+
+
+class SarStereoProvider(QgsProcessingProvider):
+    """Provider ``sarstereo``.
+
+    Args:
+        models_dir: folder of ``*.model3`` graphical models to offer as algorithms
+            (default: ``processing_provider/models``).
+    """
+
+    def __init__(self, models_dir: str | Path | None = None):
+        super().__init__()
+        self._models_dir = Path(models_dir) if models_dir else MODELS_DIR
+        self.model_errors: list[str] = []
+
+    def id(self):
+        return "sarstereo"
+
+    def name(self):
+        return QCoreApplication.translate("SarStereoProvider", "SAR-Optical Stereo")
+
+    def longName(self):  # noqa: N802
+        return QCoreApplication.translate(
+            "SarStereoProvider", "SAR-Optical Stereo {version}"
+        ).format(version=about.version())
+
+    def icon(self):
+        return QIcon(str(ICON_DIR / "sarstereo.svg"))
+
+    def svgIconPath(self):  # noqa: N802
+        return str(ICON_DIR / "sarstereo.svg")
+
+    def loadAlgorithms(self):  # noqa: N802
+        for cls in algorithm_classes():
+            self.addAlgorithm(cls())
+        self.model_errors = []
+        for path in sorted(self._models_dir.glob("*.model3")):
+            model = QgsProcessingModelAlgorithm()
+            if not model.fromFile(str(path)):
+                message = QCoreApplication.translate(
+                    "SarStereoProvider", "Could not load the model {path}"
+                ).format(path=path)
+                self.model_errors.append(message)
+                QgsMessageLog.logMessage(message, "SAR-Optical Stereo", Qgis.Warning)
+                continue
+            self.addAlgorithm(model)

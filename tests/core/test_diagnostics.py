@@ -1,0 +1,21 @@
+from sar_optical_stereo.core import diagnostics
+
+
+def test_every_check_passes_here():
+    result = diagnostics.check_installation()
+    names = [c.name for c in result.checks]
+    assert names == ["numpy", "scipy", "GDAL", "pyproj / PROJ", "numba", "OpenCV (cv2)", "laspy"]
+    assert result.failed == [], [(c.name, c.detail) for c in result.failed]
+    assert result.pip == ""
+
+
+def test_a_failing_check_is_reported_not_raised(monkeypatch):
+    def broken():
+        raise RuntimeError("simulated breakage")
+
+    monkeypatch.setattr(diagnostics, "_CHECKS", [("numpy", diagnostics._check_numpy), ("GDAL", broken)])
+    result = diagnostics.check_installation()
+    assert [c.ok for c in result.checks] == [True, False]
+    assert "simulated breakage" in result.checks[1].detail
+    html = diagnostics.installation_report(result).to_html()
+    assert "FAILED" in html

@@ -1,0 +1,49 @@
+"""The real QGIS desktop under xvfb-run: the plugin loads, its toolbar and menu exist."""
+
+import json
+import shutil
+
+import pytest
+import qgis_env
+
+pytestmark = [pytest.mark.slow, pytest.mark.desktop]
+
+
+@pytest.fixture(scope="module")
+def desktop_state(tmp_path_factory, artifacts):
+    if shutil.which("xvfb-run") is None:
+        pytest.skip("xvfb-run is not installed; make test installs it")
+    config = tmp_path_factory.mktemp("desktop-config")
+    out = tmp_path_factory.mktemp("desktop-out")
+    qgis_env.make_profile(config)
+    script = qgis_env.REPO / "tests" / "desktop" / "desktop_plugin_check.py"
+    proc = qgis_env.run_desktop(script, config, env={"SARSTEREO_DESKTOP_OUT": str(out)})
+    state_file = out / "plugin.json"
+    assert state_file.exists(), f"QGIS did not run the check script:\n{proc.stdout}\n{proc.stderr}"
+    state = json.loads(state_file.read_text())
+    if (out / "plugin.png").exists():
+        shutil.copy(out / "plugin.png", artifacts / "desktop_plugin.png")
+    state["_png"] = out / "plugin.png"
+    return state
+
+
+def test_plugin_is_active_with_toolbar_and_menu(desktop_state):
+    assert "error" not in desktop_state, desktop_state["error"]
+    assert "sar_optical_stereo" in desktop_state["active_plugins"]
+    assert desktop_state["toolbar"] is True
+    assert desktop_state["toolbar_actions"] == ["Processing algorithms", "Check installation…"]
+    assert desktop_state["menu_in_raster_menu"] is True
+    assert desktop_state["menu_actions"] == ["Processing algorithms", "Check installation…", "Help"]
+    assert desktop_state["provider"] == "SAR-Optical Stereo"
+    assert "sarstereo:checkinstallation" in desktop_state["algorithms"]
+
+
+def test_screenshot_is_a_real_picture_of_the_window(desktop_state):
+    from qgis.PyQt.QtGui import QImage
+
+    assert desktop_state["screenshot"] is True
+    image = QImage(str(desktop_state["_png"]))
+    assert image.width() == 1600 and image.height() == 1000
+    # not blank: a QGIS window has many distinct colours
+    colours = {image.pixel(x, y) for x in range(0, 1600, 40) for y in range(0, 1000, 40)}
+    assert len(colours) > 20

@@ -1,0 +1,116 @@
+"""The provider as QGIS sees it: registration, identity, models, running an algorithm."""
+
+from pathlib import Path
+
+import processing
+import pytest
+from qgis.core import (
+    QgsApplication,
+    QgsProcessingContext,
+    QgsProcessingException,
+    QgsProcessingFeedback,
+    QgsProcessingModelAlgorithm,
+    QgsProcessingModelChildAlgorithm,
+    QgsProcessingModelOutput,
+)
+
+from sar_optical_stereo.processing_provider.algorithms import algorithm_classes
+from sar_optical_stereo.processing_provider.algorithms.check_installation import (
+    CheckInstallationAlgorithm,
+)
+from sar_optical_stereo.processing_provider.provider import SarStereoProvider
+
+
+def test_provider_identity(sarstereo_provider):
+    assert sarstereo_provider.id() == "sarstereo"
+    assert sarstereo_provider.name() == "SAR-Optical Stereo"
+    assert not sarstereo_provider.icon().isNull()
+    assert Path(sarstereo_provider.svgIconPath()).is_file()
+    ids = {a.id() for a in sarstereo_provider.algorithms()}
+    assert "sarstereo:checkinstallation" in ids
+    assert len(ids) >= len(algorithm_classes())
+
+
+def test_every_algorithm_is_complete(sarstereo_provider):
+    for alg in sarstereo_provider.algorithms():
+        if isinstance(alg, QgsProcessingModelAlgorithm):
+            continue
+        assert alg.name() == alg.name().lower() and " " not in alg.name()
+        assert alg.displayName() and alg.group() and alg.groupId()
+        assert len(alg.shortHelpString()) > 80, alg.id()
+        assert not alg.icon().isNull(), alg.id()
+        assert alg.helpUrl().startswith("https://")
+        for param in alg.parameterDefinitions():
+            assert param.description(), (alg.id(), param.name())
+            assert param.name() == param.name().upper(), (alg.id(), param.name())
+        assert alg.createInstance().name() == alg.name()
+
+
+def test_run_check_installation(sarstereo_provider, tmp_path):
+    report = tmp_path / "check.html"
+    result = processing.run("sarstereo:checkinstallation", {"OUTPUT_REPORT": str(report)})
+    assert result["N_FAILED"] == 0
+    assert result["N_CHECKS"] == 7
+    html = report.read_text(encoding="utf-8")
+    assert "GDAL" in html and "RPC transformer verified" in html
+    assert [p.name for p in tmp_path.iterdir()] == ["check.html"]
+
+
+class _NeedsNumba(CheckInstallationAlgorithm):
+    REQUIRES = ("numba", "laspy")
+
+    def name(self):
+        return "needsnumba"
+
+
+def test_missing_dependency_disables_algorithm_with_pip_hint(monkeypatch, tmp_path):
+    alg = _NeedsNumba()
+    alg.initAlgorithm()
+    assert alg.canExecute() == (True, "")
+    import sys
+
+    monkeypatch.setitem(sys.modules, "numba", None)
+    ok, message = alg.canExecute()
+    assert not ok
+    assert "numba" in message and "pip install" in message and "numpy==" in message
+    context, feedback = QgsProcessingContext(), QgsProcessingFeedback()
+    with pytest.raises(QgsProcessingException, match="numba"):
+        alg.processAlgorithm({"OUTPUT_REPORT": str(tmp_path / "r.html")}, context, feedback)
+    assert list(tmp_path.iterdir()) == []
+
+
+class _TestProvider(SarStereoProvider):
+    def id(self):
+        return "sarstereotest"
+
+
+def _write_model(path: Path):
+    model = QgsProcessingModelAlgorithm("shipped_check", "sarstereotest")
+    child = QgsProcessingModelChildAlgorithm("sarstereo:checkinstallation")
+    child.setChildId("check")
+    out = QgsProcessingModelOutput("report", "report")
+    out.setChildId("check")
+    out.setChildOutputName("OUTPUT_REPORT")
+    child.setModelOutputs({"report": out})
+    model.addChildAlgorithm(child)
+    assert model.toFile(str(path))
+
+
+def test_provider_loads_shipped_models(sarstereo_provider, tmp_path):
+    models = tmp_path / "models"
+    models.mkdir()
+    _write_model(models / "shipped_check.model3")
+    (models / "broken.model3").write_text("<not a model")
+    provider = _TestProvider(models_dir=models)
+    registry = QgsApplication.processingRegistry()
+    assert registry.addProvider(provider)
+    try:
+        ids = {a.id() for a in provider.algorithms()}
+        assert "sarstereotest:shipped_check" in ids
+        assert "sarstereotest:checkinstallation" in ids
+        assert len(provider.model_errors) == 1 and "broken.model3" in provider.model_errors[0]
+        report = tmp_path / "model_report.html"
+        result = processing.run("sarstereotest:shipped_check", {"check:report": str(report)})
+        assert Path(result["check:report"]).is_file()
+    finally:
+        registry.removeProvider(provider)
