@@ -1,0 +1,67 @@
+"""One entry point for SAR metadata: :func:`read_sar_metadata` dispatches on what the path is."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+from ..errors import MetadataError
+from ..io.xmlsafe import parse_xml
+from .generic import FORMAT_ID, is_generic_json, read_generic_json
+from .geometry import SarGeometry
+from .sentinel1 import is_sentinel1, read_sentinel1
+from .terrasarx import find_terrasarx_xml, read_terrasarx
+
+__all__ = ["KNOWN_FORMATS", "read_sar_metadata"]
+
+#: what :func:`read_sar_metadata` can read, for messages and documentation
+KNOWN_FORMATS = (
+    "Sentinel-1 SAFE (folder, manifest.safe or annotation/s1?-*.xml; SM SLC and SM/IW/EW GRD)",
+    "TerraSAR-X / TanDEM-X / PAZ level-1b main XML (level1Product; SSC and MGD) or its folder",
+    f"generic SAR geometry JSON (format {FORMAT_ID!r}, docs/generic_sar_json.md)",
+)
+
+
+def _unknown(path: Path, what: str) -> MetadataError:
+    known = "; ".join(KNOWN_FORMATS)
+    return MetadataError(f"{path}: {what}, so it is not SAR metadata this plugin knows. Known formats: {known}.",
+                         "Give the product's metadata file or folder.")
+
+
+def read_sar_metadata(path, polarisation: str | None = None) -> SarGeometry:
+    """Read the rigorous SAR geometry of a product, whatever its supported format.
+
+    Args:
+        path: a Sentinel-1 SAFE folder / manifest.safe / annotation XML, a TerraSAR-X
+            level1Product XML or folder, or a generic SAR geometry JSON file.
+        polarisation: the polarisation to use where the product has several (Sentinel-1
+            annotations differ per polarisation; TerraSAR-X layers share one geometry).
+
+    Raises:
+        MetadataError: the path is missing, of an unknown format (the message lists the
+            known ones), or its metadata is unreadable or incomplete.
+    """
+    path = Path(os.fspath(path))
+    if not path.exists():
+        raise MetadataError(f"{path} does not exist.", "Check the path of the SAR metadata.")
+    if path.is_dir():
+        if is_sentinel1(path):
+            return read_sentinel1(path, polarisation)
+        if find_terrasarx_xml(path) is not None:
+            return read_terrasarx(path, polarisation)
+        raise _unknown(path, "the folder holds neither a SAFE manifest/annotation nor a level1Product XML")
+    name = path.name.lower()
+    if name == "manifest.safe":
+        return read_sentinel1(path, polarisation)
+    if name.endswith(".json"):
+        if is_generic_json(path):
+            return read_generic_json(path)
+        raise _unknown(path, f"the JSON file does not declare the format {FORMAT_ID!r}")
+    if name.endswith(".xml"):
+        root = parse_xml(path)
+        if root.tag == "product" and root.find("adsHeader") is not None:
+            return read_sentinel1(path, polarisation)
+        if root.tag == "level1Product":
+            return read_terrasarx(path, polarisation)
+        raise _unknown(path, f"the XML root element is {root.tag!r}")
+    raise _unknown(path, "the file is neither XML, JSON nor manifest.safe")
