@@ -33,6 +33,7 @@ h2{font-size:1.25em;border-bottom:2px solid #10375c;padding-bottom:.15em;margin-
 .subtitle{color:#555;margin-top:0}
 table{border-collapse:collapse;margin:.6em 0 1.2em 0;font-size:.92em}
 th,td{border:1px solid #bbb;padding:.25em .6em;text-align:right}
+td.num{white-space:nowrap}
 th{background:#e8eef5}
 td.text,th.text{text-align:left}
 caption{caption-side:top;text-align:left;font-weight:600;padding-bottom:.3em}

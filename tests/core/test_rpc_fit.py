@@ -1,0 +1,113 @@
+"""RPC fitting against known truths: an RPC refitted to itself, noisy GCPs, windows, bad input."""
+
+import numpy as np
+import pytest
+
+from sar_optical_stereo.core.errors import InputError, InsufficientDataError
+from sar_optical_stereo.core.rpc.fit import fit_rpc_to_model, fit_rpc_to_points, min_points
+from sar_optical_stereo.core.rpc.model import Rpc
+
+
+@pytest.fixture(scope="module")
+def truth(shared_data):
+    from osgeo import gdal
+
+    ds = gdal.Open(str(shared_data / "s2p_pleiades_pair" / "img_01.tif"))
+    return Rpc.from_gdal_metadata(ds.GetMetadata("RPC"), source="img_01.tif")
+
+
+class _AsModel:
+    """An RPC posing as the rigorous model of a 1024 x 1024 image."""
+
+    image_size = (1024, 1024)
+
+    def __init__(self, rpc):
+        self.project = rpc.project
+        self.localise = rpc.localise
+
+
+def _random_ground(rpc, n, h_range, rng, size=(1024, 1024)):
+    col = rng.uniform(0, size[0], n)
+    row = rng.uniform(0, size[1], n)
+    h = rng.uniform(*h_range, n)
+    lon, lat = rpc.localise(col, row, h)
+    return lon, lat, h, col, row
+
+
+@pytest.mark.parametrize("method", ["gcv", "lcurve", "none"])
+def test_refit_of_an_rpc_reproduces_it(truth, method):
+    rpc, rep = fit_rpc_to_model(_AsModel(truth), 2200.0, 2400.0, regularisation=method)
+    stats = rep.check.stats()
+    assert stats["max_px"] < 1e-6  # px: an RPC is exactly representable by an RPC
+    assert rep.fit.n == 20 * 20 * 10 and rep.check.n == 19 * 19 * 9
+    lon, lat, h, col, row = _random_ground(truth, 3000, (2200.0, 2400.0), np.random.default_rng(3))
+    pc, pr = rpc.project(lon, lat, h)
+    assert np.max(np.abs(pc - col)) < 1e-6 and np.max(np.abs(pr - row)) < 1e-6  # px, independent points
+    assert 0 < stats["rms_col_m"] < 1e-6  # metres follow from ~0.5 m pixels
+    lo, hi = rpc.height_range
+    assert lo == pytest.approx(2200.0) and hi == pytest.approx(2400.0)
+
+
+def test_window_keeps_full_image_pixel_coordinates(truth):
+    window = (100, 200, 300, 400)
+    rpc, rep = fit_rpc_to_model(_AsModel(truth), 2250.0, 2350.0, window=window, grid_size=10, height_layers=5)
+    assert rep.window == (100.0, 200.0, 300.0, 400.0)
+    rng = np.random.default_rng(5)
+    col = rng.uniform(100, 400, 500)
+    row = rng.uniform(200, 600, 500)
+    h = rng.uniform(2250, 2350, 500)
+    lon, lat = truth.localise(col, row, h)
+    pc, pr = rpc.project(lon, lat, h)
+    assert np.max(np.hypot(pc - col, pr - row)) < 1e-6  # px, in the full image's frame
+    assert 100 < rpc.samp_off < 400 and 200 < rpc.line_off < 600
+
+
+def test_strong_regularisation_costs_accuracy(truth):
+    _, free = fit_rpc_to_model(_AsModel(truth), 2200.0, 2400.0, grid_size=8, height_layers=4, regularisation="none")
+    _, heavy = fit_rpc_to_model(_AsModel(truth), 2200.0, 2400.0, grid_size=8, height_layers=4, regularisation=1e-2)
+    assert heavy.check.stats()["max_px"] > 100 * max(free.check.stats()["max_px"], 1e-9)
+    assert heavy.weight_col == 1e-2
+
+
+def test_gcp_fit_with_noise_reaches_the_noise_level(truth):
+    rng = np.random.default_rng(11)
+    lon, lat, h, col, row = _random_ground(truth, 200, (2250.0, 2380.0), rng)
+    sigma = 0.3  # px
+    noisy_col = col + rng.normal(0, sigma, col.size)
+    noisy_row = row + rng.normal(0, sigma, row.size)
+    chk = _random_ground(truth, 300, (2260.0, 2370.0), rng)
+    rpc, rep = fit_rpc_to_points(lon, lat, h, noisy_col, noisy_row, degree=1, check=chk)
+    fit_rms = rep.fit.stats()["rms_col_px"]
+    assert 0.2 < fit_rms < 0.4  # px: the residual is the noise (sigma 0.3 px), a few dof less
+    # against the noise-free truth the 1st order model is far better than the noise
+    assert rep.check.stats()["rms_col_px"] < 0.1
+    assert rep.check.stats()["rms_row_px"] < 0.1
+
+
+def test_gcp_fit_order_3_is_exact_on_noise_free_points(truth):
+    rng = np.random.default_rng(2)
+    pts = _random_ground(truth, 120, (2230.0, 2390.0), rng)
+    chk = _random_ground(truth, 200, (2240.0, 2380.0), rng)
+    rpc, rep = fit_rpc_to_points(*pts, degree=3, regularisation="gcv", check=chk)
+    assert rep.check.stats()["max_px"] < 1e-3  # px on independent points
+
+
+def test_too_few_gcps_is_a_clear_error(truth):
+    pts = _random_ground(truth, 30, (2250.0, 2350.0), np.random.default_rng(0))
+    assert min_points(3) == 39 and min_points(2) == 19 and min_points(1) == 7
+    with pytest.raises(InsufficientDataError, match="30 GCPs cannot determine an RPC of order 3: it needs at least 39"):
+        fit_rpc_to_points(*pts, degree=3)
+    rpc, rep = fit_rpc_to_points(*pts, degree=2)
+    assert rep.fit.n == 30
+
+
+def test_bad_requests(truth):
+    model = _AsModel(truth)
+    with pytest.raises(InputError, match="empty"):
+        fit_rpc_to_model(model, 2400.0, 2200.0)
+    with pytest.raises(InputError, match="leaves the image"):
+        fit_rpc_to_model(model, 2200.0, 2400.0, window=(900, 0, 300, 100))
+    with pytest.raises(InputError, match="order must be 1, 2 or 3"):
+        fit_rpc_to_model(model, 2200.0, 2400.0, degree=4)
+    with pytest.raises(InputError, match="Unknown regularisation"):
+        fit_rpc_to_model(model, 2200.0, 2400.0, grid_size=5, height_layers=3, regularisation="magic")
