@@ -2,6 +2,44 @@
 <!DOCTYPE TS>
 <TS version="2.1">
 <context>
+    <name>AttachRpcAlgorithm</name>
+    <message>
+        <location filename="../processing_provider/algorithms/attach_rpc.py" line="21" />
+        <source>Attach RPC to raster</source>
+        <translation>RPC an Raster anhängen</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/attach_rpc.py" line="24" />
+        <source>Writes a VRT that wraps the raster (unchanged) and carries the RPC read from RPC_FILE in GDAL's RPC metadata domain, so that GDAL, gdalwarp -rpc, QGIS and this plugin's algorithms use it. Known RPC formats: {formats}. With a .tif output name a GeoTIFF copy with the RPC tag is written instead of a VRT.</source>
+        <translation>Schreibt ein VRT, das das Raster (unverändert) umhüllt und das aus RPC_FILE gelesene RPC in der RPC-Metadatendomäne von GDAL trägt, sodass GDAL, gdalwarp -rpc, QGIS und die Algorithmen dieses Plugins es verwenden. Bekannte RPC-Formate: {formats}. Bei einem Ausgabenamen mit .tif wird statt eines VRT eine GeoTIFF-Kopie mit RPC-Tag geschrieben.</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/attach_rpc.py" line="32" />
+        <source>Raster</source>
+        <translation>Raster</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/attach_rpc.py" line="33" />
+        <source>RPC file (DIMAP XML, Maxar XML/RPB, _RPC.TXT, _rpc.txt, JSON, raster)</source>
+        <translation>RPC-Datei (DIMAP-XML, Maxar-XML/RPB, _RPC.TXT, _rpc.txt, JSON, Raster)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/attach_rpc.py" line="33" />
+        <source>RPC files (*.xml *.XML *.RPB *.rpb *.txt *.TXT *.json *.tif);;All files (*)</source>
+        <translation>RPC-Dateien (*.xml *.XML *.RPB *.rpb *.txt *.TXT *.json *.tif);;Alle Dateien (*)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/attach_rpc.py" line="37" />
+        <source>Raster with RPC</source>
+        <translation>Raster mit RPC</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/attach_rpc.py" line="44" />
+        <source>RPC read: {}</source>
+        <translation>RPC gelesen: {}</translation>
+    </message>
+</context>
+<context>
     <name>CheckInstallationAlgorithm</name>
     <message>
         <location filename="../processing_provider/algorithms/check_installation.py" line="25" />
@@ -42,6 +80,144 @@
         <location filename="../processing_provider/algorithms/check_installation.py" line="54" />
         <source>Install the missing packages with: {}</source>
         <translation>Installieren Sie die fehlenden Pakete mit: {}</translation>
+    </message>
+</context>
+<context>
+    <name>FitRpcGcpAlgorithm</name>
+    <message>
+        <location filename="../processing_provider/algorithms/fit_rpc_gcp.py" line="37" />
+        <source>RPC from ground control points</source>
+        <translation>RPC aus Passpunkten</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/fit_rpc_gcp.py" line="40" />
+        <source>Fits an RPC to ground control points (the terrain-dependent approach, as OTB's GenerateRPCSensorModel): GCPS is a table or layer with the fields lon, lat (degrees WGS84), h (m, ellipsoidal), col, row (pixels, GDAL convention: 0,0 is the top-left corner of the image). A 3rd-order RPC needs at least 39 points, 2nd order 19, 1st order 7; with few points choose a lower order. The coefficients are estimated by least squares with Tikhonov regularisation (weight by generalised cross-validation, the L-curve, or none). With CHECK_POINTS (same fields) the result numbers are computed on those independent points; otherwise on the GCPs. The report gives RMS, STD and maximum of row and column residuals in pixels.</source>
+        <translation>Passt ein RPC an Passpunkte an (der geländeabhängige Ansatz, wie GenerateRPCSensorModel von OTB): GCPS ist eine Tabelle oder ein Layer mit den Feldern lon, lat (Grad WGS84), h (m, ellipsoidisch), col, row (Pixel, GDAL-Konvention: 0,0 ist die linke obere Bildecke). Ein RPC 3. Ordnung braucht mindestens 39 Punkte, 2. Ordnung 19, 1. Ordnung 7; bei wenigen Punkten wählen Sie eine niedrigere Ordnung. Die Koeffizienten werden nach kleinsten Quadraten mit Tikhonov-Regularisierung geschätzt (Gewicht durch verallgemeinerte Kreuzvalidierung, die L-Kurve oder keines). Mit CHECK_POINTS (gleiche Felder) werden die Ergebniszahlen an diesen unabhängigen Punkten berechnet, sonst an den Passpunkten. Der Bericht nennt RMS, Standardabweichung und Maximum der Zeilen- und Spaltenresiduen in Pixeln.</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/fit_rpc_gcp.py" line="52" />
+        <source>Ground control points (fields lon, lat, h, col, row)</source>
+        <translation>Passpunkte (Felder lon, lat, h, col, row)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/fit_rpc_gcp.py" line="55" />
+        <source>Independent check points (same fields, optional)</source>
+        <translation>Unabhängige Kontrollpunkte (gleiche Felder, optional)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/fit_rpc_gcp.py" line="58" />
+        <source>RPC order</source>
+        <translation>Ordnung des RPC</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/fit_rpc_gcp.py" line="58" />
+        <source>1st order (7 points or more)</source>
+        <translation>1. Ordnung (ab 7 Punkten)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/fit_rpc_gcp.py" line="58" />
+        <source>2nd order (19 points or more)</source>
+        <translation>2. Ordnung (ab 19 Punkten)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/fit_rpc_gcp.py" line="58" />
+        <source>3rd order (39 points or more)</source>
+        <translation>3. Ordnung (ab 39 Punkten)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/fit_rpc_gcp.py" line="63" />
+        <source>Regularisation weight</source>
+        <translation>Regularisierungsgewicht</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/fit_rpc_gcp.py" line="63" />
+        <source>generalised cross-validation</source>
+        <translation>verallgemeinerte Kreuzvalidierung</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/fit_rpc_gcp.py" line="63" />
+        <source>L-curve</source>
+        <translation>L-Kurve</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/fit_rpc_gcp.py" line="63" />
+        <source>none</source>
+        <translation>keines</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/fit_rpc_gcp.py" line="67" />
+        <source>RPC file (GDAL _RPC.TXT)</source>
+        <translation>RPC-Datei (GDAL _RPC.TXT)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/fit_rpc_gcp.py" line="67" />
+        <source>RPC text (*.txt *.TXT)</source>
+        <translation>RPC-Text (*.txt *.TXT)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/fit_rpc_gcp.py" line="69" />
+        <source>Fit report</source>
+        <translation>Bericht der Anpassung</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/fit_rpc_gcp.py" line="69" />
+        <source>HTML files (*.html)</source>
+        <translation>HTML-Dateien (*.html)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/fit_rpc_gcp.py" line="86" />
+        <source>GCP table</source>
+        <translation>Passpunkttabelle</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/fit_rpc_gcp.py" line="91" />
+        <source>check point table</source>
+        <translation>Kontrollpunkttabelle</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/fit_rpc_gcp.py" line="102" />
+        <source>RPC fit to control points</source>
+        <translation>RPC-Anpassung an Passpunkte</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/fit_rpc_gcp.py" line="73" />
+        <source>Check points (or GCPs): RMS of row residuals (px)</source>
+        <translation>Kontrollpunkte (oder Passpunkte): RMS der Zeilenresiduen (px)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/fit_rpc_gcp.py" line="74" />
+        <source>Check points (or GCPs): RMS of column residuals (px)</source>
+        <translation>Kontrollpunkte (oder Passpunkte): RMS der Spaltenresiduen (px)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/fit_rpc_gcp.py" line="75" />
+        <source>Check points (or GCPs): largest residual (px)</source>
+        <translation>Kontrollpunkte (oder Passpunkte): größtes Residuum (px)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/fit_rpc_gcp.py" line="76" />
+        <source>GCPs: RMS of row residuals (px)</source>
+        <translation>Passpunkte: RMS der Zeilenresiduen (px)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/fit_rpc_gcp.py" line="77" />
+        <source>GCPs: RMS of column residuals (px)</source>
+        <translation>Passpunkte: RMS der Spaltenresiduen (px)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/fit_rpc_gcp.py" line="78" />
+        <source>GCPs: largest residual (px)</source>
+        <translation>Passpunkte: größtes Residuum (px)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/fit_rpc_gcp.py" line="79" />
+        <source>Number of GCPs</source>
+        <translation>Anzahl der Passpunkte</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/fit_rpc_gcp.py" line="80" />
+        <source>Number of check points</source>
+        <translation>Anzahl der Kontrollpunkte</translation>
     </message>
 </context>
 <context>
@@ -88,6 +264,224 @@
     </message>
 </context>
 <context>
+    <name>SarRpcAlgorithm</name>
+    <message>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="52" />
+        <source>SAR RPC from product metadata</source>
+        <translation>SAR-RPC aus Produktmetadaten</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="55" />
+        <source>Builds the rigorous range-Doppler model of a SAR image from its product metadata (orbit state vectors, azimuth times, range sampling) and fits a terrain-independent 3rd-order RPC to it: a grid of virtual control points (GRID_SIZE x GRID_SIZE image points at HEIGHT_LAYERS heights over the height range) is localised through the rigorous model, and the 78 RPC coefficients are estimated by least squares with Tikhonov regularisation (weight chosen by generalised cross-validation). The RPC is checked on a separate grid offset by half a cell, never used in the fit; the report gives RMS, STD and maximum of the row and column residuals in pixels and metres. Supported metadata: Sentinel-1 SAFE (folder, manifest.safe or annotation XML; stripmap SLC and GRD), TerraSAR-X/TanDEM-X/PAZ level-1b XML, and the plugin's generic SAR JSON (written by the scene simulator). Heights are ellipsoidal metres: give HEIGHT_MIN and HEIGHT_MAX, or a DEM whose heights (plus DEM_MARGIN) set the range. WINDOW (col_off,row_off,width,height in pixels) fits part of the scene only; the RPC keeps the full image's pixel coordinates. With SAR_RASTER, OUTPUT_RASTER is a VRT of the image carrying the RPC, which GDAL, gdalwarp -rpc and QGIS use directly.</source>
+        <translation>Erstellt aus den Produktmetadaten eines SAR-Bildes (Orbit-Zustandsvektoren, Azimutzeiten, Entfernungsabtastung) das strenge Range-Doppler-Modell und passt ihm ein geländeunabhängiges RPC 3. Ordnung an: Ein Gitter virtueller Passpunkte (GRID_SIZE x GRID_SIZE Bildpunkte in HEIGHT_LAYERS Höhen über den Höhenbereich) wird mit dem strengen Modell lokalisiert, und die 78 RPC-Koeffizienten werden nach kleinsten Quadraten mit Tikhonov-Regularisierung geschätzt (Gewicht durch verallgemeinerte Kreuzvalidierung). Geprüft wird das RPC an einem eigenen, um eine halbe Zelle versetzten Gitter, das nie in die Anpassung eingeht; der Bericht nennt RMS, Standardabweichung und Maximum der Zeilen- und Spaltenresiduen in Pixeln und Metern. Unterstützte Metadaten: Sentinel-1 SAFE (Ordner, manifest.safe oder Annotations-XML; Stripmap-SLC und GRD), TerraSAR-X/TanDEM-X/PAZ Level-1b-XML und das generische SAR-JSON des Plugins (vom Szenensimulator geschrieben). Höhen sind ellipsoidische Meter: Geben Sie HEIGHT_MIN und HEIGHT_MAX an oder ein DGM, dessen Höhen (plus DEM_MARGIN) den Bereich festlegen. WINDOW (col_off,row_off,width,height in Pixeln) passt nur einen Teil der Szene an; das RPC behält die Pixelkoordinaten des ganzen Bildes. Mit SAR_RASTER ist OUTPUT_RASTER ein VRT des Bildes mit dem RPC, das GDAL, gdalwarp -rpc und QGIS direkt verwenden.</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="73" />
+        <source>SAR product metadata (SAFE folder or manifest.safe, annotation XML, TerraSAR-X XML, generic JSON)</source>
+        <translation>SAR-Produktmetadaten (SAFE-Ordner oder manifest.safe, Annotations-XML, TerraSAR-X-XML, generisches JSON)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="73" />
+        <source>SAR metadata (manifest.safe *.xml *.XML *.json);;All files (*)</source>
+        <translation>SAR-Metadaten (manifest.safe *.xml *.XML *.json);;Alle Dateien (*)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="78" />
+        <source>Polarisation (Sentinel-1, e.g. VV)</source>
+        <translation>Polarisation (Sentinel-1, z. B. VV)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="82" />
+        <source>SAR image (optional, for the output VRT)</source>
+        <translation>SAR-Bild (optional, für das Ausgabe-VRT)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="84" />
+        <source>Lowest height (m, ellipsoidal)</source>
+        <translation>Niedrigste Höhe (m, ellipsoidisch)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="87" />
+        <source>Highest height (m, ellipsoidal)</source>
+        <translation>Größte Höhe (m, ellipsoidisch)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="90" />
+        <source>DEM setting the height range (optional)</source>
+        <translation>DGM, das den Höhenbereich festlegt (optional)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="92" />
+        <source>Vertical datum of the DEM</source>
+        <translation>Höhenbezug des DGM</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="92" />
+        <source>ellipsoid (WGS84)</source>
+        <translation>Ellipsoid (WGS84)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="92" />
+        <source>EGM96 geoid (SRTM)</source>
+        <translation>Geoid EGM96 (SRTM)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="92" />
+        <source>EGM2008 geoid (Copernicus DEM)</source>
+        <translation>Geoid EGM2008 (Copernicus-DGM)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="96" />
+        <source>Margin around the DEM's heights (m)</source>
+        <translation>Zuschlag zu den Höhen des DGM (m)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="99" />
+        <source>Image window col_off,row_off,width,height (px; empty: whole image)</source>
+        <translation>Bildausschnitt col_off,row_off,width,height (px; leer: ganzes Bild)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="102" />
+        <source>Fit grid size (points per image axis)</source>
+        <translation>Größe des Anpassungsgitters (Punkte je Bildachse)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="107" />
+        <source>Height layers of the fit grid</source>
+        <translation>Höhenschichten des Anpassungsgitters</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="112" />
+        <source>RPC file (GDAL _RPC.TXT)</source>
+        <translation>RPC-Datei (GDAL _RPC.TXT)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="112" />
+        <source>RPC text (*.txt *.TXT)</source>
+        <translation>RPC-Text (*.txt *.TXT)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="114" />
+        <source>SAR image with the RPC (VRT)</source>
+        <translation>SAR-Bild mit RPC (VRT)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="116" />
+        <source>Fit report</source>
+        <translation>Bericht der Anpassung</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="116" />
+        <source>HTML files (*.html)</source>
+        <translation>HTML-Dateien (*.html)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="137" />
+        <source>Give the SAR product metadata (SAR_METADATA).</source>
+        <translation>Geben Sie die SAR-Produktmetadaten an (SAR_METADATA).</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="140" />
+        <source>Rigorous model: {}</source>
+        <translation>Strenges Modell: {}</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="147" />
+        <source>The SAR image is {w} x {h} pixels but the metadata describes {mw} x {mh}: they do not belong together.</source>
+        <translation>Das SAR-Bild hat {w} x {h} Pixel, die Metadaten beschreiben aber {mw} x {mh}: Sie gehören nicht zusammen.</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="154" />
+        <source>heights given as HEIGHT_MIN/HEIGHT_MAX (ellipsoidal)</source>
+        <translation>Höhen aus HEIGHT_MIN/HEIGHT_MAX (ellipsoidisch)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="160" />
+        <source>from the DEM {dem} ({datum}, converted to ellipsoidal) ± {m:g} m; the DEM covers {pct:.0f} % of the footprint</source>
+        <translation>aus dem DGM {dem} ({datum}, in ellipsoidische Höhen umgerechnet) ± {m:g} m; das DGM deckt {pct:.0f} % der Bildfläche ab</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="164" />
+        <source>The DEM covers only {:.0f} % of the image footprint.</source>
+        <translation>Das DGM deckt nur {:.0f} % der Bildfläche ab.</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="167" />
+        <source>Give the height range: HEIGHT_MIN and HEIGHT_MAX (m, ellipsoidal), or a DEM.</source>
+        <translation>Geben Sie den Höhenbereich an: HEIGHT_MIN und HEIGHT_MAX (m, ellipsoidisch) oder ein DGM.</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="172" />
+        <source>Height range {lo:.1f} .. {hi:.1f} m ({note})</source>
+        <translation>Höhenbereich {lo:.1f} .. {hi:.1f} m ({note})</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="192" />
+        <source>OUTPUT_RASTER needs SAR_RASTER; no raster was written.</source>
+        <translation>OUTPUT_RASTER braucht SAR_RASTER; es wurde kein Raster geschrieben.</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="198" />
+        <source>SAR RPC fit</source>
+        <translation>SAR-RPC-Anpassung</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="209" />
+        <source>Check grid: RMS row {r:.3g} px, RMS column {c:.3g} px, max {m:.3g} px</source>
+        <translation>Kontrollgitter: RMS Zeile {r:.3g} px, RMS Spalte {c:.3g} px, Maximum {m:.3g} px</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="120" />
+        <source>Check grid: RMS of row residuals (px)</source>
+        <translation>Kontrollgitter: RMS der Zeilenresiduen (px)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="121" />
+        <source>Check grid: RMS of column residuals (px)</source>
+        <translation>Kontrollgitter: RMS der Spaltenresiduen (px)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="122" />
+        <source>Check grid: largest residual (px)</source>
+        <translation>Kontrollgitter: größtes Residuum (px)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="123" />
+        <source>Fit grid: RMS of row residuals (px)</source>
+        <translation>Anpassungsgitter: RMS der Zeilenresiduen (px)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="124" />
+        <source>Fit grid: RMS of column residuals (px)</source>
+        <translation>Anpassungsgitter: RMS der Spaltenresiduen (px)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="125" />
+        <source>Fit grid: largest residual (px)</source>
+        <translation>Anpassungsgitter: größtes Residuum (px)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="126" />
+        <source>Check grid: RMS of row residuals (m)</source>
+        <translation>Kontrollgitter: RMS der Zeilenresiduen (m)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="127" />
+        <source>Check grid: RMS of column residuals (m)</source>
+        <translation>Kontrollgitter: RMS der Spaltenresiduen (m)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="128" />
+        <source>Lowest height fitted (m)</source>
+        <translation>Niedrigste angepasste Höhe (m)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="129" />
+        <source>Highest height fitted (m)</source>
+        <translation>Größte angepasste Höhe (m)</translation>
+    </message>
+</context>
+<context>
     <name>SarStereoAlgorithm</name>
     <message>
         <location filename="../processing_provider/algorithms/base.py" line="77" />
@@ -118,6 +512,34 @@
         <location filename="../processing_provider/algorithms/base.py" line="32" />
         <source>Utilities</source>
         <translation>Werkzeuge</translation>
+    </message>
+</context>
+<context>
+    <name>SarStereoParameters</name>
+    <message>
+        <location filename="../processing_provider/algorithms/params.py" line="11" />
+        <source>The {what} could not be read.</source>
+        <translation>Die Eingabe „{what}“ konnte nicht gelesen werden.</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/params.py" line="12" />
+        <source>The {what} lacks the field(s) {missing}; it has {have}. Name the columns {need}.</source>
+        <translation>In „{what}“ fehlen die Felder {missing}; vorhanden sind {have}. Benennen Sie die Spalten {need}.</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/params.py" line="14" />
+        <source>Row {row} of the {what}: {field} = {value!r} is not a number.</source>
+        <translation>Zeile {row} von „{what}“: {field} = {value!r} ist keine Zahl.</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/params.py" line="15" />
+        <source>The {what} is empty.</source>
+        <translation>„{what}“ ist leer.</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/params.py" line="16" />
+        <source>Row {row} of the {what} has no value in field {field}.</source>
+        <translation>Zeile {row} von „{what}“ hat keinen Wert im Feld {field}.</translation>
     </message>
 </context>
 <context>

@@ -1,8 +1,11 @@
 """Processing algorithms of the ``sarstereo`` provider, one class per module."""
 
+from .attach_rpc import AttachRpcAlgorithm
 from .check_installation import CheckInstallationAlgorithm
+from .fit_rpc_gcp import FitRpcGcpAlgorithm
+from .sar_rpc import SarRpcAlgorithm
 
 
 def algorithm_classes():
     """Every algorithm class the provider offers, in toolbox order."""
-    return [CheckInstallationAlgorithm]
+    return [SarRpcAlgorithm, FitRpcGcpAlgorithm, AttachRpcAlgorithm, CheckInstallationAlgorithm]

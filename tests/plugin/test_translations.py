@@ -9,7 +9,7 @@ from qgis.PyQt.QtCore import QCoreApplication
 
 TS = "i18n/sar_optical_stereo_de.ts"
 #: German words that are spelled as in English
-SAME_IN_GERMAN = {"Simulation"}
+SAME_IN_GERMAN = {"Simulation", "Raster"}
 
 
 def _messages(ts_path):

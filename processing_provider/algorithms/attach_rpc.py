@@ -1,0 +1,47 @@
+"""``sarstereo:attachrpc``: make a vendor RPC usable by GDAL and QGIS (VRT carrying the RPC)."""
+
+from __future__ import annotations
+
+from qgis.core import QgsProcessingException, QgsProcessingParameterFile, QgsProcessingParameterRasterLayer
+
+from ...core.rpc.io import KNOWN_FORMATS, read_rpc, write_rpc_raster
+from .base import SarStereoAlgorithm
+from .params import VrtDestination
+
+
+class AttachRpcAlgorithm(SarStereoAlgorithm):
+    NAME = "attachrpc"
+    GROUP_ID = "sensormodels"
+
+    RASTER = "RASTER"
+    RPC_FILE = "RPC_FILE"
+    OUTPUT_RASTER = "OUTPUT_RASTER"
+
+    def displayName(self):  # noqa: N802
+        return self.tr("Attach RPC to raster")
+
+    def shortHelpString(self):  # noqa: N802
+        return self.tr(
+            "Writes a VRT that wraps the raster (unchanged) and carries the RPC read from RPC_FILE in GDAL's "
+            "RPC metadata domain, so that GDAL, gdalwarp -rpc, QGIS and this plugin's algorithms use it. "
+            "Known RPC formats: {formats}. With a .tif output name a GeoTIFF copy with the RPC tag is "
+            "written instead of a VRT."
+        ).format(formats=", ".join(KNOWN_FORMATS))
+
+    def initAlgorithm(self, config=None):  # noqa: N802
+        self.addParameter(QgsProcessingParameterRasterLayer(self.RASTER, self.tr("Raster")))
+        self.addParameter(QgsProcessingParameterFile(
+            self.RPC_FILE, self.tr("RPC file (DIMAP XML, Maxar XML/RPB, _RPC.TXT, _rpc.txt, JSON, raster)"),
+            behavior=QgsProcessingParameterFile.File,
+            fileFilter=self.tr("RPC files (*.xml *.XML *.RPB *.rpb *.txt *.TXT *.json *.tif);;All files (*)")))
+        self.addParameter(VrtDestination(self.OUTPUT_RASTER, self.tr("Raster with RPC")))
+
+    def compute(self, parameters, context, feedback, progress):
+        raster = self.parameterAsRasterLayer(parameters, self.RASTER, context)
+        if raster is None:
+            raise QgsProcessingException(self.invalidRasterError(parameters, self.RASTER))
+        rpc = read_rpc(self.parameterAsFile(parameters, self.RPC_FILE, context))
+        feedback.pushInfo(self.tr("RPC read: {}").format(rpc.source))
+        out = self.parameterAsOutputLayer(parameters, self.OUTPUT_RASTER, context)
+        write_rpc_raster(raster.source(), rpc, out)
+        return {self.OUTPUT_RASTER: out}

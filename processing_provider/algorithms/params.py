@@ -1,0 +1,84 @@
+"""Parameter helpers shared by the algorithms (mapping only, no numerics)."""
+
+from __future__ import annotations
+
+import numpy as np
+from qgis.core import QgsProcessingException, QgsProcessingParameterDefinition, QgsProcessingParameterRasterDestination
+from qgis.PyQt.QtCore import QT_TRANSLATE_NOOP, QCoreApplication
+
+_CTX = "SarStereoParameters"
+_MSG = {
+    "unreadable": QT_TRANSLATE_NOOP("SarStereoParameters", "The {what} could not be read."),
+    "fields": QT_TRANSLATE_NOOP("SarStereoParameters",
+                                "The {what} lacks the field(s) {missing}; it has {have}. Name the columns {need}."),
+    "number": QT_TRANSLATE_NOOP("SarStereoParameters", "Row {row} of the {what}: {field} = {value!r} is not a number."),
+    "empty": QT_TRANSLATE_NOOP("SarStereoParameters", "The {what} is empty."),
+    "missing": QT_TRANSLATE_NOOP("SarStereoParameters", "Row {row} of the {what} has no value in field {field}."),
+}
+
+
+def _message(key: str) -> str:
+    return QCoreApplication.translate(_CTX, _MSG[key])
+
+
+class VrtDestination(QgsProcessingParameterRasterDestination):
+    """A raster output that defaults to a VRT (a light wrapper that references its source).
+
+    Any other extension (e.g. .tif) gets a full GeoTIFF copy instead.
+    """
+
+    def defaultFileExtension(self):  # noqa: N802
+        return "vrt"
+
+    def clone(self):
+        copy = VrtDestination(self.name(), self.description(), self.defaultValue(),
+                              bool(self.flags() & QgsProcessingParameterDefinition.FlagOptional),
+                              self.createByDefault())
+        copy.setFlags(self.flags())
+        copy.setHelp(self.help())
+        return copy
+
+
+def table_columns(source, required: list[str], optional: list[str] = (), what: str = "table"):
+    """Read numeric columns of a feature source (table, CSV, layer) into numpy arrays.
+
+    Field names match case-insensitively.  Missing required fields, non-numeric
+    cells and empty tables raise QgsProcessingException naming the problem.
+
+    Returns:
+        dict name -> float64 array (optional fields only when present), plus
+        ``"_fid"``: the feature ids (for messages).
+    """
+    if source is None:
+        raise QgsProcessingException(_message("unreadable").format(what=what))
+    fields = {f.name().lower(): f.name() for f in source.fields()}
+    missing = [name for name in required if name.lower() not in fields]
+    if missing:
+        message = _message("fields")
+        raise QgsProcessingException(message.format(
+            what=what, missing=", ".join(missing), have=", ".join(fields.values()) or "none",
+            need=", ".join(required)))
+    names = list(required) + [n for n in optional if n.lower() in fields]
+    values = {n: [] for n in names}
+    fids = []
+    for feature in source.getFeatures():
+        fids.append(feature.id())
+        for name in names:
+            raw = feature[fields[name.lower()]]
+            try:
+                value = float(raw) if raw not in (None, "") else np.nan
+            except (TypeError, ValueError) as err:
+                message = _message("number")
+                raise QgsProcessingException(message.format(row=len(fids), what=what, field=name, value=raw)) \
+                    from err
+            values[name].append(value)
+    if not fids:
+        raise QgsProcessingException(_message("empty").format(what=what))
+    out = {n: np.asarray(v, np.float64) for n, v in values.items()}
+    for name in required:
+        bad = ~np.isfinite(out[name])
+        if bad.any():
+            message = _message("missing")
+            raise QgsProcessingException(message.format(row=int(np.nonzero(bad)[0][0]) + 1, what=what, field=name))
+    out["_fid"] = np.asarray(fids)
+    return out
