@@ -1,0 +1,76 @@
+"""Write rasters (GeoTIFF) atomically, with georeferencing, RPC or neither."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import numpy as np
+from osgeo import gdal, osr
+
+from ..errors import OutputError
+from .outputs import atomic_output
+
+__all__ = ["read_raster", "write_geotiff"]
+
+_GDAL_TYPES = {
+    np.dtype(np.uint8): gdal.GDT_Byte,
+    np.dtype(np.uint16): gdal.GDT_UInt16,
+    np.dtype(np.int16): gdal.GDT_Int16,
+    np.dtype(np.int32): gdal.GDT_Int32,
+    np.dtype(np.float32): gdal.GDT_Float32,
+    np.dtype(np.float64): gdal.GDT_Float64,
+}
+
+
+def write_geotiff(path: str | os.PathLike, array: np.ndarray, geotransform=None, crs=None, nodata=None,
+                  metadata: dict[str, str] | None = None, rpc=None, description: str = "",
+                  compress: str = "DEFLATE") -> Path:
+    """Write a single- or multi-band GeoTIFF (bands first for 3-D arrays).
+
+    Args:
+        geotransform: GDAL geotransform, or None for an image in pixel space.
+        crs: anything ``osr.SpatialReference.SetFromUserInput`` takes (e.g. "EPSG:32632"), or None.
+        nodata: the no-data value, or None.
+        rpc: an :class:`core.rpc.model.Rpc` to store in the GeoTIFF RPC tag, or None.
+    """
+    arr = np.asarray(array)
+    if arr.dtype not in _GDAL_TYPES:
+        raise OutputError(f"Cannot write a raster of type {arr.dtype}.")
+    bands = arr[None] if arr.ndim == 2 else arr
+    predictor = "3" if arr.dtype.kind == "f" else "2"
+    options = [f"COMPRESS={compress}", f"PREDICTOR={predictor}", "TILED=YES", "BIGTIFF=IF_SAFER"]
+    with atomic_output(path) as tmp:
+        ds = gdal.GetDriverByName("GTiff").Create(str(tmp), bands.shape[2], bands.shape[1], bands.shape[0],
+                                                  _GDAL_TYPES[arr.dtype], options)
+        if ds is None:
+            raise OutputError(f"GDAL could not create {path}.")
+        if geotransform is not None:
+            ds.SetGeoTransform(tuple(float(v) for v in geotransform))
+        if crs is not None:
+            srs = osr.SpatialReference()
+            srs.SetFromUserInput(str(crs))
+            ds.SetSpatialRef(srs)
+        if metadata:
+            ds.SetMetadata({str(k): str(v) for k, v in metadata.items()})
+        if description:
+            ds.SetDescription(description)
+        if rpc is not None:
+            ds.SetMetadata(rpc.to_gdal_metadata(), "RPC")
+        for i in range(bands.shape[0]):
+            band = ds.GetRasterBand(i + 1)
+            if nodata is not None:
+                band.SetNoDataValue(float(nodata))
+            band.WriteArray(bands[i])
+        ds.FlushCache()
+        ds = None
+    return Path(path)
+
+
+def read_raster(path: str | os.PathLike, band: int = 1):
+    """(array, geotransform or None, WKT or "") of one band of a raster."""
+    ds = gdal.Open(str(path))
+    if ds is None:
+        raise OutputError(f"GDAL cannot open {path}.")
+    gt = ds.GetGeoTransform(can_return_null=True)
+    return ds.GetRasterBand(band).ReadAsArray(), gt, ds.GetProjection()
