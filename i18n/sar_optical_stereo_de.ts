@@ -560,4 +560,222 @@
         <translation>Das Modell {path} konnte nicht geladen werden</translation>
     </message>
 </context>
+<context>
+    <name>SimulateSceneAlgorithm</name>
+    <message>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="64" />
+        <source>Simulate SAR-optical scene</source>
+        <translation>SAR-Optik-Szene simulieren</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="67" />
+        <source>Renders a SAR image and an optical image of one digital surface model through rigorous sensor models, with every truth known: a city DSM (terrain, streets, flat and gable-roofed buildings of 5-60 m, trees; deterministic for SEED) or your own DSM (a projected raster in metres); a SAR image in slant-range geometry from a ~514 km sun-synchronous orbit (pass, look side, incidence angle and pixel spacing as chosen; layover, foreshortening, shadow, double bounce, speckle with SAR_LOOKS looks) with its metadata in the plugin's generic SAR JSON; an optical pushbroom image (off-nadir angle, azimuth of the satellite seen from the scene, GSD as chosen; hidden surfaces removed, sun shading and cast shadows) with a vendor-like RPC fitted to the rigorous camera, into which a bias of BIAS_COL_PX, BIAS_ROW_PX pixels is injected (optical_true.vrt carries the unbiased RPC). Truth outputs: the DSM, tie points on roof corners (TIE_POINT_NOISE_PX noise on the optical coordinates, N_BLUNDERS gross errors flagged only in truth.json), a LiDAR-like LAS cloud (~6 points per m²), an SRTM-like 30 m DEM (EGM96 heights), and a geometry report: intersection angle, parallax per metre of height, expected height precision, fraction of the scene both sensors see. The 'small' preset (about 200 x 250 pixels) runs in seconds; 'default' (about 1000 x 1500 pixels) in well under a minute. Planning a real acquisition? Set the angles of the offered images and read the report.</source>
+        <translation>Rendert ein SAR-Bild und ein optisches Bild desselben digitalen Oberflächenmodells mit strengen Sensormodellen, bei voll bekannter Wahrheit: ein Stadt-DOM (Gelände, Straßen, Gebäude mit Flach- und Satteldächern von 5-60 m, Bäume; deterministisch für SEED) oder Ihr eigenes DOM (ein projiziertes Raster in Metern); ein SAR-Bild in Schrägentfernungsgeometrie aus einem sonnensynchronen Orbit in ~514 km Höhe (Überflugrichtung, Blickseite, Einfallswinkel und Pixelabstand wählbar; Layover, Verkürzung, Schatten, Doppelreflexion, Speckle mit SAR_LOOKS Looks) mit seinen Metadaten im generischen SAR-JSON des Plugins; ein optisches Pushbroom-Bild (Off-Nadir-Winkel, Azimut des Satelliten von der Szene aus, GSD wählbar; verdeckte Flächen entfernt, Sonnenschattierung und Schlagschatten) mit einem herstellerähnlichen, an die strenge Kamera angepassten RPC, in das ein Bias von BIAS_COL_PX, BIAS_ROW_PX Pixeln eingebracht wird (optical_true.vrt trägt das unverfälschte RPC). Wahrheitsausgaben: das DOM, Verknüpfungspunkte an Dachecken (TIE_POINT_NOISE_PX Rauschen auf den optischen Koordinaten, N_BLUNDERS grobe Fehler, nur in truth.json gekennzeichnet), eine LiDAR-ähnliche LAS-Punktwolke (~6 Punkte je m²), ein SRTM-ähnliches 30-m-DGM (EGM96-Höhen) und ein Geometriebericht: Schnittwinkel, Parallaxe je Höhenmeter, zu erwartende Höhengenauigkeit, Anteil der Szene, den beide Sensoren sehen. Die Voreinstellung ‚small‘ (etwa 200 x 250 Pixel) läuft in Sekunden, ‚default‘ (etwa 1000 x 1500 Pixel) in deutlich unter einer Minute. Sie planen eine echte Aufnahme? Stellen Sie die Winkel der angebotenen Bilder ein und lesen Sie den Bericht.</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="87" />
+        <source>Scene size</source>
+        <translation>Szenengröße</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="87" />
+        <source>default (1000 m x 1500 m)</source>
+        <translation>Standard (1000 m x 1500 m)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="87" />
+        <source>small (200 m x 200 m)</source>
+        <translation>klein (200 m x 200 m)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="90" />
+        <source>Random seed</source>
+        <translation>Startwert des Zufallsgenerators</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="92" />
+        <source>Your own DSM instead (projected CRS, metres; optional)</source>
+        <translation>Stattdessen eigenes DOM (projiziertes KBS, Meter; optional)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="94" />
+        <source>SAR orbit pass</source>
+        <translation>SAR-Überflugrichtung</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="94" />
+        <source>descending</source>
+        <translation>absteigend</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="94" />
+        <source>ascending</source>
+        <translation>aufsteigend</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="97" />
+        <source>SAR look side</source>
+        <translation>SAR-Blickseite</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="97" />
+        <source>right</source>
+        <translation>rechts</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="97" />
+        <source>left</source>
+        <translation>links</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="99" />
+        <source>SAR incidence angle at the scene centre (degrees)</source>
+        <translation>SAR-Einfallswinkel in der Szenenmitte (Grad)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="102" />
+        <source>SAR pixel spacing, slant range and azimuth (m)</source>
+        <translation>SAR-Pixelabstand, Schrägentfernung und Azimut (m)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="105" />
+        <source>SAR equivalent number of looks (0: no speckle)</source>
+        <translation>Äquivalente Anzahl der SAR-Looks (0: kein Speckle)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="108" />
+        <source>Despeckle the SAR image (non-local means)</source>
+        <translation>SAR-Bild entspeckeln (Non-Local-Means)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="112" />
+        <source>Optical off-nadir angle (degrees)</source>
+        <translation>Optischer Off-Nadir-Winkel (Grad)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="115" />
+        <source>Azimuth of the optical satellite seen from the scene (degrees from north)</source>
+        <translation>Azimut des optischen Satelliten von der Szene aus (Grad ab Nord)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="119" />
+        <source>Optical ground sample distance (m)</source>
+        <translation>Optische Bodenauflösung (m)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="122" />
+        <source>Bias injected into the optical RPC, columns (px)</source>
+        <translation>Bias im optischen RPC, Spalten (px)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="125" />
+        <source>Bias injected into the optical RPC, rows (px)</source>
+        <translation>Bias im optischen RPC, Zeilen (px)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="128" />
+        <source>Tie point noise, standard deviation (optical px)</source>
+        <translation>Rauschen der Verknüpfungspunkte, Standardabweichung (optische px)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="131" />
+        <source>Tie point blunders</source>
+        <translation>Grobe Fehler unter den Verknüpfungspunkten</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="134" />
+        <source>Output folder</source>
+        <translation>Ausgabeordner</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="136" />
+        <source>SAR image (amplitude, slant range geometry)</source>
+        <translation>SAR-Bild (Amplitude, Schrägentfernungsgeometrie)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="137" />
+        <source>SAR metadata (generic JSON)</source>
+        <translation>SAR-Metadaten (generisches JSON)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="138" />
+        <source>Optical image with the delivered (biased) RPC</source>
+        <translation>Optisches Bild mit dem gelieferten (verfälschten) RPC</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="139" />
+        <source>Optical image with the true RPC (VRT)</source>
+        <translation>Optisches Bild mit dem wahren RPC (VRT)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="140" />
+        <source>Truth DSM</source>
+        <translation>Wahres DOM</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="140" />
+        <source>SRTM-like DEM (EGM96 heights)</source>
+        <translation>SRTM-ähnliches DGM (EGM96-Höhen)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="141" />
+        <source>LiDAR-like reference cloud (LAS)</source>
+        <translation>LiDAR-ähnliche Referenzpunktwolke (LAS)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="142" />
+        <source>Tie points (CSV)</source>
+        <translation>Verknüpfungspunkte (CSV)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="142" />
+        <source>Truth (JSON)</source>
+        <translation>Wahrheit (JSON)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="143" />
+        <source>Geometry report (HTML)</source>
+        <translation>Geometriebericht (HTML)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="151" />
+        <source>Intersection angle of the lines of sight (degrees)</source>
+        <translation>Schnittwinkel der Sichtstrahlen (Grad)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="152" />
+        <source>SAR parallax (px per m of height)</source>
+        <translation>SAR-Parallaxe (px je Höhenmeter)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="153" />
+        <source>Optical parallax (px per m of height)</source>
+        <translation>Optische Parallaxe (px je Höhenmeter)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="154" />
+        <source>Optical px per m along a SAR pixel's epipolar curve</source>
+        <translation>Optische px je Meter entlang der Epipolarkurve eines SAR-Pixels</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="155" />
+        <source>Height precision for 0.5 px matching error (m)</source>
+        <translation>Höhengenauigkeit bei 0,5 px Zuordnungsfehler (m)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="156" />
+        <source>Fraction of the scene both sensors see</source>
+        <translation>Anteil der Szene, den beide Sensoren sehen</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="157" />
+        <source>Number of tie points</source>
+        <translation>Anzahl der Verknüpfungspunkte</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="186" />
+        <source>SAR {sw} x {sh} px, optical {ow} x {oh} px; intersection angle {ang:.1f} deg; parallax {sp:.3f} SAR px/m, {op:.3f} optical px/m; height precision {hp:.2f} m for 0.5 px; both sensors see {jv:.0f} % of the scene; {n} tie points; {t:.1f} s</source>
+        <translation>SAR {sw} x {sh} px, optisch {ow} x {oh} px; Schnittwinkel {ang:.1f} Grad; Parallaxe {sp:.3f} SAR-px/m, {op:.3f} optische px/m; Höhengenauigkeit {hp:.2f} m bei 0,5 px; beide Sensoren sehen {jv:.0f} % der Szene; {n} Verknüpfungspunkte; {t:.1f} s</translation>
+    </message>
+</context>
 </TS>

@@ -8,6 +8,7 @@ what each step produced and how long it took.
 from __future__ import annotations
 
 import argparse
+import json
 import sys
 import time
 from pathlib import Path
@@ -48,13 +49,39 @@ def main(argv=None) -> int:
     res = step("installation check", "sarstereo:checkinstallation",
                {"OUTPUT_REPORT": out / "installation.html"}, config, timings)
     print(f"   {res['N_CHECKS']} checks, {res['N_FAILED']} failed; report {res['OUTPUT_REPORT']}")
+    if res["N_FAILED"]:
+        return 1
+
+    scene = out / "sample_scene"
+    sim = step("sample scene", "sarstereo:simulatescene", {"PRESET": 0, "OUTPUT_FOLDER": scene}, config, timings)
+    truth = json.loads((scene / "truth.json").read_text())
+    g = truth["geometry"]
+    print(f"   SAR {g['sar_image_size'][0]} x {g['sar_image_size'][1]} px "
+          f"(incidence {g['sar_incidence_deg']:.1f} deg), "
+          f"optical {g['optical_image_size'][0]} x {g['optical_image_size'][1]} px "
+          f"(off-nadir {g['optical_off_nadir_deg']:.0f} deg)")
+    print(f"   intersection angle {sim['INTERSECTION_ANGLE_DEG']:.1f} deg; parallax "
+          f"{sim['SAR_PARALLAX_PX_PER_M']:.3f} SAR px/m, {sim['OPTICAL_PARALLAX_PX_PER_M']:.3f} optical px/m; "
+          f"height precision {sim['HEIGHT_PRECISION_M']:.2f} m for 0.5 px; both sensors see "
+          f"{100 * sim['JOINT_VISIBILITY']:.0f} % of the scene; {sim['N_TIE_POINTS']} tie points")
+    print(f"   injected optical RPC bias: {truth['bias']['col_px']:+.2f} px (columns), "
+          f"{truth['bias']['row_px']:+.2f} px (rows); report {scene / 'report.html'}")
+
+    heights = [p["h"] for p in truth["tie_points"]]
+    rpc = step("SAR RPC", "sarstereo:sarrpc", {
+        "SAR_METADATA": scene / "sar.json", "SAR_RASTER": scene / "sar.tif",
+        "HEIGHT_MIN": round(min(heights) - 80.0), "HEIGHT_MAX": round(max(heights) + 40.0),
+        "OUTPUT_RPC": out / "sar_RPC.TXT", "OUTPUT_RASTER": out / "sar_rpc.vrt",
+        "OUTPUT_REPORT": out / "sar_rpc.html"}, config, timings)
+    print(f"   check grid: RMS row {rpc['CHECK_RMS_ROW_PX']:.2e} px, RMS column {rpc['CHECK_RMS_COL_PX']:.2e} px, "
+          f"max {rpc['CHECK_MAX_PX']:.2e} px; fit grid max {rpc['FIT_MAX_PX']:.2e} px")
 
     print("\nSummary")
     for name, seconds in timings:
         print(f"   {name:<28s} {seconds:6.1f} s")
     print(f"   {'total':<28s} {time.perf_counter() - t0:6.1f} s")
     print(f"Outputs are in {out}")
-    return 0 if res["N_FAILED"] == 0 else 1
+    return 0
 
 
 if __name__ == "__main__":

@@ -4,8 +4,9 @@ from .attach_rpc import AttachRpcAlgorithm
 from .check_installation import CheckInstallationAlgorithm
 from .fit_rpc_gcp import FitRpcGcpAlgorithm
 from .sar_rpc import SarRpcAlgorithm
+from .simulate_scene import SimulateSceneAlgorithm
 
 
 def algorithm_classes():
     """Every algorithm class the provider offers, in toolbox order."""
-    return [SarRpcAlgorithm, FitRpcGcpAlgorithm, AttachRpcAlgorithm, CheckInstallationAlgorithm]
+    return [SarRpcAlgorithm, FitRpcGcpAlgorithm, AttachRpcAlgorithm, SimulateSceneAlgorithm, CheckInstallationAlgorithm]

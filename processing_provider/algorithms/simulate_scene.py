@@ -1,0 +1,199 @@
+"""``sarstereo:simulatescene``: a SAR-optical scene with every truth known."""
+
+from __future__ import annotations
+
+from qgis.core import (
+    QgsProcessingOutputFile,
+    QgsProcessingOutputNumber,
+    QgsProcessingOutputRasterLayer,
+    QgsProcessingParameterBoolean,
+    QgsProcessingParameterDefinition,
+    QgsProcessingParameterEnum,
+    QgsProcessingParameterFolderDestination,
+    QgsProcessingParameterNumber,
+    QgsProcessingParameterRasterLayer,
+)
+
+from ...core.progress import SubProgress
+from ...core.simulation.simulate import PRESETS, SimulationParameters, simulate, write_simulation
+from .base import SarStereoAlgorithm
+
+PASSES = ["descending", "ascending"]
+LOOKS = ["right", "left"]
+
+
+class SimulateSceneAlgorithm(SarStereoAlgorithm):
+    NAME = "simulatescene"
+    GROUP_ID = "simulation"
+    REQUIRES = ("numba", "cv2", "laspy")
+
+    PRESET = "PRESET"
+    SEED = "SEED"
+    DSM = "DSM"
+    SAR_PASS = "SAR_PASS"
+    SAR_LOOK = "SAR_LOOK"
+    SAR_INCIDENCE_DEG = "SAR_INCIDENCE_DEG"
+    SAR_PIXEL_M = "SAR_PIXEL_M"
+    SAR_LOOKS = "SAR_LOOKS"
+    SAR_DESPECKLE = "SAR_DESPECKLE"
+    OPTICAL_OFF_NADIR_DEG = "OPTICAL_OFF_NADIR_DEG"
+    OPTICAL_AZIMUTH_DEG = "OPTICAL_AZIMUTH_DEG"
+    OPTICAL_GSD_M = "OPTICAL_GSD_M"
+    BIAS_COL_PX = "BIAS_COL_PX"
+    BIAS_ROW_PX = "BIAS_ROW_PX"
+    TIE_POINT_NOISE_PX = "TIE_POINT_NOISE_PX"
+    N_BLUNDERS = "N_BLUNDERS"
+    OUTPUT_FOLDER = "OUTPUT_FOLDER"
+
+    FILES = {
+        "SAR_IMAGE": "sar.tif", "SAR_METADATA": "sar.json", "OPTICAL_IMAGE": "optical.tif",
+        "OPTICAL_TRUE": "optical_true.vrt", "TRUTH_DSM": "truth_dsm.tif", "DEM": "dem.tif",
+        "REFERENCE_CLOUD": "reference.las", "TIE_POINTS": "tiepoints.csv", "TRUTH": "truth.json",
+        "REPORT": "report.html",
+    }
+    NUMBERS = {
+        "INTERSECTION_ANGLE_DEG": "intersection_angle_deg",
+        "SAR_PARALLAX_PX_PER_M": "sar_parallax_px_per_m",
+        "OPTICAL_PARALLAX_PX_PER_M": "optical_parallax_px_per_m",
+        "EPIPOLAR_PARALLAX_OPTICAL_PX_PER_M": "epipolar_parallax_optical_px_per_m",
+        "HEIGHT_PRECISION_M": "height_precision_m_for_0.5px_optical",
+        "JOINT_VISIBILITY": "joint_visibility_fraction",
+    }
+
+    def displayName(self):  # noqa: N802
+        return self.tr("Simulate SAR-optical scene")
+
+    def shortHelpString(self):  # noqa: N802
+        return self.tr(
+            "Renders a SAR image and an optical image of one digital surface model through rigorous sensor "
+            "models, with every truth known: a city DSM (terrain, streets, flat and gable-roofed buildings "
+            "of 5-60 m, trees; deterministic for SEED) or your own DSM (a projected raster in metres); a SAR "
+            "image in slant-range geometry from a ~514 km sun-synchronous orbit (pass, look side, incidence "
+            "angle and pixel spacing as chosen; layover, foreshortening, shadow, double bounce, speckle with "
+            "SAR_LOOKS looks) with its metadata in the plugin's generic SAR JSON; an optical pushbroom image "
+            "(off-nadir angle, azimuth of the satellite seen from the scene, GSD as chosen; hidden surfaces "
+            "removed, sun shading and cast shadows) with a vendor-like RPC fitted to the rigorous camera, "
+            "into which a bias of BIAS_COL_PX, BIAS_ROW_PX pixels is injected (optical_true.vrt carries the "
+            "unbiased RPC). Truth outputs: the DSM, tie points on roof corners (TIE_POINT_NOISE_PX noise on "
+            "the optical coordinates, N_BLUNDERS gross errors flagged only in truth.json), a LiDAR-like LAS "
+            "cloud (~6 points per m²), an SRTM-like 30 m DEM (EGM96 heights), and a geometry report: "
+            "intersection angle, parallax per metre of height, expected height precision, fraction of the "
+            "scene both sensors see. The 'small' preset (about 200 x 250 pixels) runs in seconds; 'default' "
+            "(about 1000 x 1500 pixels) in well under a minute. Planning a real acquisition? Set the angles "
+            "of the offered images and read the report."
+        )
+
+    def initAlgorithm(self, config=None):  # noqa: N802
+        self.addParameter(QgsProcessingParameterEnum(
+            self.PRESET, self.tr("Scene size"),
+            options=[self.tr("default (1000 m x 1500 m)"), self.tr("small (200 m x 200 m)")], defaultValue=0))
+        self.addParameter(QgsProcessingParameterNumber(
+            self.SEED, self.tr("Random seed"), type=QgsProcessingParameterNumber.Integer, defaultValue=42, minValue=0))
+        self.addParameter(QgsProcessingParameterRasterLayer(
+            self.DSM, self.tr("Your own DSM instead (projected CRS, metres; optional)"), optional=True))
+        self.addParameter(QgsProcessingParameterEnum(
+            self.SAR_PASS, self.tr("SAR orbit pass"), options=[self.tr("descending"), self.tr("ascending")],
+            defaultValue=0))
+        self.addParameter(QgsProcessingParameterEnum(
+            self.SAR_LOOK, self.tr("SAR look side"), options=[self.tr("right"), self.tr("left")], defaultValue=0))
+        self.addParameter(QgsProcessingParameterNumber(
+            self.SAR_INCIDENCE_DEG, self.tr("SAR incidence angle at the scene centre (degrees)"),
+            type=QgsProcessingParameterNumber.Double, defaultValue=35.0, minValue=10.0, maxValue=70.0))
+        self.addParameter(QgsProcessingParameterNumber(
+            self.SAR_PIXEL_M, self.tr("SAR pixel spacing, slant range and azimuth (m)"),
+            type=QgsProcessingParameterNumber.Double, defaultValue=1.0, minValue=0.2, maxValue=20.0))
+        self.addParameter(QgsProcessingParameterNumber(
+            self.SAR_LOOKS, self.tr("SAR equivalent number of looks (0: no speckle)"),
+            type=QgsProcessingParameterNumber.Double, defaultValue=1.0, minValue=0.0, maxValue=100.0))
+        param = QgsProcessingParameterBoolean(self.SAR_DESPECKLE, self.tr("Despeckle the SAR image (non-local means)"),
+                                              defaultValue=False)
+        param.setFlags(param.flags() | QgsProcessingParameterDefinition.FlagAdvanced)
+        self.addParameter(param)
+        self.addParameter(QgsProcessingParameterNumber(
+            self.OPTICAL_OFF_NADIR_DEG, self.tr("Optical off-nadir angle (degrees)"),
+            type=QgsProcessingParameterNumber.Double, defaultValue=20.0, minValue=0.0, maxValue=45.0))
+        self.addParameter(QgsProcessingParameterNumber(
+            self.OPTICAL_AZIMUTH_DEG,
+            self.tr("Azimuth of the optical satellite seen from the scene (degrees from north)"),
+            type=QgsProcessingParameterNumber.Double, defaultValue=100.0, minValue=0.0, maxValue=360.0))
+        self.addParameter(QgsProcessingParameterNumber(
+            self.OPTICAL_GSD_M, self.tr("Optical ground sample distance (m)"),
+            type=QgsProcessingParameterNumber.Double, defaultValue=1.0, minValue=0.2, maxValue=10.0))
+        self.addParameter(QgsProcessingParameterNumber(
+            self.BIAS_COL_PX, self.tr("Bias injected into the optical RPC, columns (px)"),
+            type=QgsProcessingParameterNumber.Double, defaultValue=3.2))
+        self.addParameter(QgsProcessingParameterNumber(
+            self.BIAS_ROW_PX, self.tr("Bias injected into the optical RPC, rows (px)"),
+            type=QgsProcessingParameterNumber.Double, defaultValue=-2.1))
+        self.addParameter(QgsProcessingParameterNumber(
+            self.TIE_POINT_NOISE_PX, self.tr("Tie point noise, standard deviation (optical px)"),
+            type=QgsProcessingParameterNumber.Double, defaultValue=0.3, minValue=0.0))
+        self.addParameter(QgsProcessingParameterNumber(
+            self.N_BLUNDERS, self.tr("Tie point blunders"), type=QgsProcessingParameterNumber.Integer,
+            defaultValue=2, minValue=0))
+        self.addParameter(QgsProcessingParameterFolderDestination(self.OUTPUT_FOLDER, self.tr("Output folder")))
+        descriptions = {
+            "SAR_IMAGE": self.tr("SAR image (amplitude, slant range geometry)"),
+            "SAR_METADATA": self.tr("SAR metadata (generic JSON)"),
+            "OPTICAL_IMAGE": self.tr("Optical image with the delivered (biased) RPC"),
+            "OPTICAL_TRUE": self.tr("Optical image with the true RPC (VRT)"),
+            "TRUTH_DSM": self.tr("Truth DSM"), "DEM": self.tr("SRTM-like DEM (EGM96 heights)"),
+            "REFERENCE_CLOUD": self.tr("LiDAR-like reference cloud (LAS)"),
+            "TIE_POINTS": self.tr("Tie points (CSV)"), "TRUTH": self.tr("Truth (JSON)"),
+            "REPORT": self.tr("Geometry report (HTML)"),
+        }
+        for key in self.FILES:
+            if key in ("SAR_IMAGE", "OPTICAL_IMAGE", "OPTICAL_TRUE", "TRUTH_DSM", "DEM"):
+                self.addOutput(QgsProcessingOutputRasterLayer(key, descriptions[key]))
+            else:
+                self.addOutput(QgsProcessingOutputFile(key, descriptions[key]))
+        numbers = {
+            "INTERSECTION_ANGLE_DEG": self.tr("Intersection angle of the lines of sight (degrees)"),
+            "SAR_PARALLAX_PX_PER_M": self.tr("SAR parallax (px per m of height)"),
+            "OPTICAL_PARALLAX_PX_PER_M": self.tr("Optical parallax (px per m of height)"),
+            "EPIPOLAR_PARALLAX_OPTICAL_PX_PER_M": self.tr("Optical px per m along a SAR pixel's epipolar curve"),
+            "HEIGHT_PRECISION_M": self.tr("Height precision for 0.5 px matching error (m)"),
+            "JOINT_VISIBILITY": self.tr("Fraction of the scene both sensors see"),
+            "N_TIE_POINTS": self.tr("Number of tie points"),
+        }
+        for key, text in numbers.items():
+            self.addOutput(QgsProcessingOutputNumber(key, text))
+
+    def compute(self, parameters, context, feedback, progress):
+        dsm_layer = self.parameterAsRasterLayer(parameters, self.DSM, context)
+        params = SimulationParameters(
+            preset=list(PRESETS)[self.parameterAsEnum(parameters, self.PRESET, context)],
+            seed=self.parameterAsInt(parameters, self.SEED, context),
+            dsm_path=dsm_layer.source() if dsm_layer is not None else None,
+            sar_pass=PASSES[self.parameterAsEnum(parameters, self.SAR_PASS, context)],
+            sar_look=LOOKS[self.parameterAsEnum(parameters, self.SAR_LOOK, context)],
+            sar_incidence_deg=self.parameterAsDouble(parameters, self.SAR_INCIDENCE_DEG, context),
+            sar_pixel_m=self.parameterAsDouble(parameters, self.SAR_PIXEL_M, context),
+            sar_looks=self.parameterAsDouble(parameters, self.SAR_LOOKS, context),
+            sar_despeckle=self.parameterAsBool(parameters, self.SAR_DESPECKLE, context),
+            optical_off_nadir_deg=self.parameterAsDouble(parameters, self.OPTICAL_OFF_NADIR_DEG, context),
+            optical_azimuth_deg=self.parameterAsDouble(parameters, self.OPTICAL_AZIMUTH_DEG, context),
+            optical_gsd_m=self.parameterAsDouble(parameters, self.OPTICAL_GSD_M, context),
+            bias_col_px=self.parameterAsDouble(parameters, self.BIAS_COL_PX, context),
+            bias_row_px=self.parameterAsDouble(parameters, self.BIAS_ROW_PX, context),
+            tie_point_noise_px=self.parameterAsDouble(parameters, self.TIE_POINT_NOISE_PX, context),
+            n_blunders=self.parameterAsInt(parameters, self.N_BLUNDERS, context),
+        )
+        folder = self.parameterAsString(parameters, self.OUTPUT_FOLDER, context)
+        sim = simulate(params, SubProgress(progress, 0.0, 0.85))
+        paths = write_simulation(sim, folder, SubProgress(progress, 0.85, 1.0))
+        f = sim.figures
+        feedback.pushInfo(self.tr(
+            "SAR {sw} x {sh} px, optical {ow} x {oh} px; intersection angle {ang:.1f} deg; parallax {sp:.3f} SAR "
+            "px/m, {op:.3f} optical px/m; height precision {hp:.2f} m for 0.5 px; both sensors see {jv:.0f} % "
+            "of the scene; {n} tie points; {t:.1f} s").format(
+            sw=f["sar_image_size"][0], sh=f["sar_image_size"][1], ow=f["optical_image_size"][0],
+            oh=f["optical_image_size"][1], ang=f["intersection_angle_deg"], sp=f["sar_parallax_px_per_m"],
+            op=f["optical_parallax_px_per_m"], hp=f["height_precision_m_for_0.5px_optical"],
+            jv=100 * f["joint_visibility_fraction"], n=len(sim.tie_points), t=sim.timings["total"]))
+        results = {self.OUTPUT_FOLDER: folder, "N_TIE_POINTS": len(sim.tie_points)}
+        for key, name in self.FILES.items():
+            results[key] = str(paths[name])
+        for key, name in self.NUMBERS.items():
+            results[key] = float(f[name])
+        return results

@@ -1,0 +1,66 @@
+"""sarstereo:simulatescene through processing.run, chained with sarstereo:sarrpc."""
+
+import json
+import sys
+
+import numpy as np
+import processing
+import pytest
+import qgis_env
+from osgeo import gdal
+
+
+@pytest.fixture(scope="module")
+def scene(sarstereo_provider, tmp_path_factory):
+    out = tmp_path_factory.mktemp("sim")
+    result = processing.run("sarstereo:simulatescene", {"PRESET": 1, "SEED": 7, "OUTPUT_FOLDER": str(out),
+                                                        "BIAS_COL_PX": 2.5, "BIAS_ROW_PX": -1.5})
+    return out, result
+
+
+def test_outputs_and_figures(scene):
+    out, result = scene
+    for key in ("SAR_IMAGE", "SAR_METADATA", "OPTICAL_IMAGE", "OPTICAL_TRUE", "TRUTH_DSM", "DEM", "REFERENCE_CLOUD",
+                "TIE_POINTS", "TRUTH", "REPORT"):
+        value = result[key]
+        path = value.source() if hasattr(value, "source") else value
+        assert str(path).startswith(str(out)), key
+    assert 5.0 < result["INTERSECTION_ANGLE_DEG"] < 40.0
+    assert result["SAR_PARALLAX_PX_PER_M"] == pytest.approx(np.cos(np.radians(35.0)), rel=0.01)  # px/m, 1 m pixels
+    assert 0.3 < result["JOINT_VISIBILITY"] < 1.0
+    assert result["N_TIE_POINTS"] >= 8
+    truth = json.loads((out / "truth.json").read_text())
+    assert truth["bias"] == {"col_px": 2.5, "row_px": -1.5,
+                             "meaning": "delivered optical RPC projection minus true projection, pixels"}
+
+
+def test_sar_rpc_of_the_simulated_scene(scene, tmp_path):
+    out, _ = scene
+    truth = json.loads((out / "truth.json").read_text())
+    tps = truth["tie_points"]
+    h = [p["h"] for p in tps]
+    result = processing.run("sarstereo:sarrpc", {
+        "SAR_METADATA": str(out / "sar.json"), "SAR_RASTER": str(out / "sar.tif"),
+        "HEIGHT_MIN": min(h) - 60.0, "HEIGHT_MAX": max(h) + 30.0,
+        "OUTPUT_RPC": str(tmp_path / "sar_RPC.TXT"), "OUTPUT_RASTER": str(tmp_path / "sar_rpc.vrt")})
+    assert result["CHECK_MAX_PX"] < 1e-3  # px
+    ds = gdal.Open(str(tmp_path / "sar_rpc.vrt"))
+    pix = np.array(gdal.Transformer(ds, None, ["METHOD=RPC"]).TransformPoints(
+        1, [[p["lon"], p["lat"], p["h"]] for p in tps])[0])
+    assert np.max(np.hypot(pix[:, 0] - [p["sar_col"] for p in tps], pix[:, 1] - [p["sar_row"] for p in tps])) < 0.01
+
+
+def test_needs_laspy_numba_opencv(sarstereo_provider, monkeypatch):
+    from sar_optical_stereo.processing_provider.algorithms.simulate_scene import SimulateSceneAlgorithm
+
+    monkeypatch.setitem(sys.modules, "laspy", None)
+    ok, message = SimulateSceneAlgorithm().canExecute()
+    assert not ok and "laspy" in message
+
+
+@pytest.mark.slow
+def test_simulatescene_from_qgis_process(qgis_profile, tmp_path):
+    result = qgis_env.run_algorithm("sarstereo:simulatescene", {"PRESET": 1, "OUTPUT_FOLDER": tmp_path / "s"},
+                                    qgis_profile)
+    assert result["results"]["N_TIE_POINTS"] >= 8
+    assert (tmp_path / "s" / "optical.tif").is_file()
