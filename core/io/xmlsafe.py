@@ -15,7 +15,7 @@ from pathlib import Path
 
 from ..errors import MetadataError
 
-__all__ = ["find_text", "parse_xml", "parse_xml_bytes", "strip_namespaces"]
+__all__ = ["find_float", "find_text", "parse_xml", "parse_xml_bytes", "strip_namespaces"]
 
 _DOCTYPE = re.compile(rb"<!\s*(DOCTYPE|ENTITY)", re.IGNORECASE)
 
@@ -70,3 +70,12 @@ def find_text(element: ET.Element, path: str, source: str, required: bool = True
                                 "The metadata file is incomplete; use the product's original metadata.")
         return None
     return node.text.strip()
+
+
+def find_float(element: ET.Element, path: str, source: str) -> float:
+    """The number at ``path`` below ``element``; a clear error when it is missing or not a number."""
+    text = find_text(element, path, source)
+    try:
+        return float(text)
+    except ValueError as err:
+        raise MetadataError(f"{source}: the element {path} is not a number ({text!r}).") from err

@@ -76,7 +76,7 @@ import numpy as np
 
 from ..errors import InputError, MetadataError
 from ..geodesy import SPEED_OF_LIGHT
-from ..io.xmlsafe import find_text, parse_xml
+from ..io.xmlsafe import find_float, find_text, parse_xml
 from .geometry import GroundRangeConversion, SarGeometry
 from .orbit import Orbit, parse_utc
 
@@ -239,12 +239,7 @@ def _select(path: Path, polarisation: str | None, swath: str | None) -> Path:
     return candidates[0]["path"]
 
 
-def _float(elem: ET.Element, tag: str, source: str) -> float:
-    text = find_text(elem, tag, source)
-    try:
-        return float(text)
-    except ValueError as err:
-        raise MetadataError(f"{source}: the element {tag} is not a number ({text!r}).") from err
+_float = find_float
 
 
 def _floats(elem: ET.Element, tag: str, source: str) -> list[float]:

@@ -47,19 +47,14 @@ import numpy as np
 
 from ..errors import InputError, MetadataError
 from ..geodesy import SPEED_OF_LIGHT
-from ..io.xmlsafe import find_text, parse_xml
+from ..io.xmlsafe import find_float, find_text, parse_xml
 from .geometry import DopplerCentroid, GroundRangeConversion, SarGeometry
 from .orbit import Orbit, parse_utc, seconds_between
 
 __all__ = ["find_terrasarx_xml", "is_terrasarx", "read_terrasarx"]
 
 
-def _float(elem: ET.Element, tag: str, source: str) -> float:
-    text = find_text(elem, tag, source)
-    try:
-        return float(text)
-    except ValueError as err:
-        raise MetadataError(f"{source}: the element {tag} is not a number ({text!r}).") from err
+_float = find_float
 
 
 def _starts_like_level1(path: Path) -> bool:
