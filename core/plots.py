@@ -81,3 +81,33 @@ def rpc_residual_figure(col, row, h, dcol, drow, title: str = "") -> bytes:
     if title:
         fig.suptitle(title)
     return png_bytes(fig)
+
+
+def epipolar_straightness_figure(heights, lin_residuals, quad_residuals, title: str = "") -> bytes:
+    """Residuals (px) of linear and quadratic fits of an epipolar curve against height (the paper's figure)."""
+    fig, axes = figure(7.0, 3.8)
+    ax = axes[0, 0]
+    ax.plot(heights, lin_residuals, "o-", ms=3, label="linear fit")
+    ax.plot(heights, quad_residuals, "s-", ms=3, label="quadratic fit")
+    ax.axhline(0.0, color="0.6", lw=0.8)
+    ax.set_xlabel("height (m)")
+    ax.set_ylabel("residual (px)")
+    ax.legend()
+    ax.set_title(title or "straightness of the epipolar curve")
+    return png_bytes(fig)
+
+
+def epipolar_conjugacy_figure(along_px, col_difference_px, slope_difference, title: str = "") -> bytes:
+    """Difference of the two back-projected curves across their direction (px) and of their slopes."""
+    fig, axes = figure(11.0, 3.8, ncols=2)
+    axes[0, 0].plot(along_px, col_difference_px)
+    axes[0, 0].set_xlabel("along the curve (px)")
+    axes[0, 0].set_ylabel("difference across the curve (px)")
+    axes[0, 0].set_title("difference of the two curves")
+    axes[0, 1].plot(along_px, slope_difference)
+    axes[0, 1].set_xlabel("along the curve (px)")
+    axes[0, 1].set_ylabel("difference of slopes")
+    axes[0, 1].set_title("difference of their gradients")
+    if title:
+        fig.suptitle(title)
+    return png_bytes(fig)

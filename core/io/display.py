@@ -1,0 +1,143 @@
+"""How QGIS displays a raster, and pixel <-> display coordinate conversions that reproduce it.
+
+QGIS opens rasters through GDAL:
+
+* a raster with a geotransform shows in its CRS through that geotransform;
+* a raster with an RPC but no geotransform is opened through an auto-warped
+  VRT (QGIS's ``QgsGdalUtils::rpcAwareAutoCreateWarpedVrt``): it appears roughly
+  orthorectified in EPSG:4326, each display point (lon, lat) showing the raw
+  pixel the RPC projects it to at the RPC's HEIGHT_OFF (QGIS passes it as
+  RPC_HEIGHT; plain GDAL would use 0 m).  The warped grid has its own cells, so
+  the pixel QGIS paints at a point is the one of the cell's centre, and GDAL's
+  approximate transformer stays within 1/8 px of the exact projection;
+* a raster with neither shows in pixel space: x = col, y = -row.
+
+:class:`DisplayMapping` converts between a raster's display coordinates and its
+GDAL pixel coordinates for these three cases; :func:`write_pixel_space_vrt` makes
+a display copy of a raster that shows in pixel space (for side-by-side work in
+raw geometry), without touching the raster.
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from osgeo import gdal
+
+from ..errors import InputError, RpcError
+from .outputs import atomic_output
+
+__all__ = ["DisplayMapping", "sensor_raster", "write_pixel_space_vrt"]
+
+#: metadata item of a display copy naming the raster whose RPC is its sensor model
+SENSOR_RASTER_KEY = "SARSTEREO_SENSOR_RASTER"
+
+
+
+@dataclass
+class DisplayMapping:
+    """Pixel <-> display coordinates of one raster as QGIS shows it.
+
+    Attributes:
+        kind: ``"geotransform"``, ``"rpc"`` or ``"pixel"``.
+        crs: the display CRS as QGIS reports it ("EPSG:4326" for RPC rasters, the
+            raster's WKT for georeferenced ones, "" in pixel space).
+        width, height: raster size in pixels.
+    """
+
+    kind: str
+    crs: str
+    width: int
+    height: int
+    geotransform: tuple | None = None
+    rpc: object | None = None
+    source: str = ""
+
+    @classmethod
+    def for_raster(cls, path: str | os.PathLike) -> DisplayMapping:
+        from ..rpc.io import read_raster_rpc
+
+        try:
+            ds = gdal.OpenEx(str(path), gdal.OF_RASTER)
+        except RuntimeError:
+            ds = None
+        if ds is None:
+            raise InputError(f"GDAL cannot open {path} as a raster.", "Check the file's path and format.")
+        gt = ds.GetGeoTransform(can_return_null=True)
+        size = (ds.RasterXSize, ds.RasterYSize)
+        if gt is not None:
+            return cls("geotransform", ds.GetProjection(), *size, geotransform=tuple(gt), source=str(path))
+        if ds.GetGCPCount() > 0:
+            raise InputError(f"{path} is georeferenced by GCPs, which this plugin does not convert.",
+                             "Attach an RPC (sarstereo:attachrpc) or use a display copy in pixel space.")
+        try:
+            rpc = read_raster_rpc(path)
+        except RpcError:
+            return cls("pixel", "", *size, source=str(path))
+        return cls("rpc", "EPSG:4326", *size, rpc=rpc, source=str(path))
+
+    @property
+    def display_height(self) -> float:
+        """The height (m) at which QGIS draws an RPC raster: its HEIGHT_OFF."""
+        return float(self.rpc.height_off) if self.rpc is not None else 0.0
+
+    def to_pixel(self, x, y):
+        """Display coordinates -> GDAL pixel coordinates (col, row)."""
+        x, y = np.broadcast_arrays(np.asarray(x, np.float64), np.asarray(y, np.float64))
+        if self.kind == "pixel":
+            return x.copy(), -y
+        if self.kind == "rpc":
+            return self.rpc.project(x, y, np.full(x.shape, self.display_height))
+        g = self.geotransform
+        det = g[1] * g[5] - g[2] * g[4]
+        dx, dy = x - g[0], y - g[3]
+        return (g[5] * dx - g[2] * dy) / det, (-g[4] * dx + g[1] * dy) / det
+
+    def to_display(self, col, row):
+        """GDAL pixel coordinates -> display coordinates (x, y)."""
+        col, row = np.broadcast_arrays(np.asarray(col, np.float64), np.asarray(row, np.float64))
+        if self.kind == "pixel":
+            return col.copy(), -row
+        if self.kind == "rpc":
+            return self.rpc.localise(col, row, np.full(col.shape, self.display_height), on_failure="nan")
+        g = self.geotransform
+        return g[0] + g[1] * col + g[2] * row, g[3] + g[4] * col + g[5] * row
+
+    def describe(self) -> str:
+        return {"geotransform": "georeferenced by its geotransform",
+                "rpc": f"shown by QGIS through its RPC-warped view (EPSG:4326, height {self.display_height:g} m)",
+                "pixel": "shown in pixel space (x = column, y = -row)"}[self.kind]
+
+
+def write_pixel_space_vrt(raster_path: str | os.PathLike, vrt_path: str | os.PathLike) -> Path:
+    """A VRT of the raster that QGIS shows in pixel space (x = col, y = -row), without RPC or CRS."""
+    src = Path(raster_path).resolve()
+    ds = gdal.Open(str(src))
+    if ds is None:
+        raise InputError(f"GDAL cannot open {raster_path}.")
+    out = Path(vrt_path)
+    with atomic_output(out) as tmp:
+        vrt = gdal.Translate(str(tmp), ds, format="VRT")
+        vrt.SetGeoTransform((0.0, 1.0, 0.0, 0.0, 0.0, -1.0))
+        vrt.SetMetadata({}, "RPC")
+        vrt.SetMetadataItem("SARSTEREO_DISPLAY", "pixel space: x = column, y = -row")
+        vrt.SetMetadataItem(SENSOR_RASTER_KEY, str(src))
+        vrt = None
+    check = gdal.Open(str(out))
+    if check is None or check.GetMetadata("RPC") or check.GetGeoTransform() != (0.0, 1.0, 0.0, 0.0, 0.0, -1.0):
+        raise InputError(f"GDAL did not write a pixel-space copy of {raster_path} as asked.")
+    return out
+
+
+def sensor_raster(path: str | os.PathLike) -> str:
+    """The raster holding the sensor model (RPC) of ``path``: the original raster of a display copy
+    written by :func:`write_pixel_space_vrt`, else ``path`` itself."""
+    try:
+        ds = gdal.Open(str(path))
+    except RuntimeError:
+        return str(path)
+    value = ds.GetMetadataItem(SENSOR_RASTER_KEY) if ds is not None else None
+    return value if value and Path(value).exists() else str(path)

@@ -1,0 +1,101 @@
+"""Display <-> pixel conversions reproduce exactly what QGIS displays (three cases, index rasters).
+
+Each raster holds its own pixel index (value = row * width + col), so sampling the QGIS layer at a
+display point tells which raw pixel QGIS shows there.
+"""
+
+import numpy as np
+import pytest
+from osgeo import gdal, osr
+from qgis.core import QgsPointXY, QgsRasterLayer
+
+from sar_optical_stereo.core.errors import InputError
+from sar_optical_stereo.core.io.display import DisplayMapping, write_pixel_space_vrt
+from sar_optical_stereo.core.rpc.io import read_raster_rpc
+
+
+def _index_raster(path, width, height, rpc=None, geotransform=None, epsg=None):
+    ds = gdal.GetDriverByName("GTiff").Create(str(path), width, height, 1, gdal.GDT_Float32)
+    ds.GetRasterBand(1).WriteArray(np.arange(width * height, dtype=np.float32).reshape(height, width))
+    if rpc is not None:
+        ds.SetMetadata(rpc.to_gdal_metadata(), "RPC")
+    if geotransform is not None:
+        ds.SetGeoTransform(geotransform)
+        srs = osr.SpatialReference()
+        srs.ImportFromEPSG(epsg)
+        ds.SetSpatialRef(srs)
+    ds = None
+    return path
+
+
+def _shown(layer, x, y, width):
+    value, ok = layer.dataProvider().sample(QgsPointXY(float(x), float(y)), 1)
+    assert ok
+    return int(value) % width, int(value) // width
+
+
+def _pixel_centres(width, height, n=25, seed=0):
+    rng = np.random.default_rng(seed)
+    return rng.integers(2, width - 2, n), rng.integers(2, height - 2, n)
+
+
+def test_rpc_raster_is_shown_through_the_rpc_at_its_height_offset(shared_data, tmp_path, qgis_processing):
+    """QGIS paints, in each cell of its warped view, the raw pixel the RPC projects the cell centre to."""
+    rpc = read_raster_rpc(shared_data / "s2p_pleiades_pair" / "img_01.tif")
+    path = _index_raster(tmp_path / "rpc_index.tif", 300, 200, rpc=rpc)
+    mapping = DisplayMapping.for_raster(path)
+    layer = QgsRasterLayer(str(path), "idx")
+    assert mapping.kind == "rpc" and layer.crs().authid() == mapping.crs == "EPSG:4326"
+    assert mapping.display_height == rpc.height_off  # QGIS uses HEIGHT_OFF as RPC_HEIGHT (GDAL alone: 0 m)
+    ext, nx, ny = layer.extent(), layer.width(), layer.height()
+    dx, dy = ext.width() / nx, ext.height() / ny
+    cols, rows = _pixel_centres(300, 200, n=120)
+    x, y = mapping.to_display(cols + 0.5, rows + 0.5)
+    np.testing.assert_allclose(mapping.to_pixel(x, y), [cols + 0.5, rows + 0.5], atol=1e-6)  # px, round trip
+    matched = 0
+    for a, b in zip(x, y):
+        # the centre of the warped cell holding (a, b), and the raw pixel the exact mapping gives for it
+        xc = ext.xMinimum() + (np.floor((a - ext.xMinimum()) / dx) + 0.5) * dx
+        yc = ext.yMaximum() - (np.floor((ext.yMaximum() - b) / dy) + 0.5) * dy
+        c, r = mapping.to_pixel(xc, yc)
+        shown = _shown(layer, a, b, 300)
+        near_edge = min(abs(c - np.round(c)), abs(r - np.round(r))) < 0.13  # GDAL's 1/8 px approximation
+        if not near_edge:
+            assert shown == (int(np.floor(c)), int(np.floor(r)))
+            matched += 1
+    assert matched >= 50  # the others lie within GDAL's approximation of a pixel edge
+
+
+def test_plain_raster_and_pixel_space_copy_are_shown_in_pixel_space(tmp_path, qgis_processing):
+    path = _index_raster(tmp_path / "plain_index.tif", 120, 90)
+    for raster in (path, write_pixel_space_vrt(path, tmp_path / "copy.vrt")):
+        mapping = DisplayMapping.for_raster(raster)
+        layer = QgsRasterLayer(str(raster), "idx")
+        ext = layer.extent()
+        assert (ext.xMinimum(), ext.xMaximum(), ext.yMinimum(), ext.yMaximum()) == (0.0, 120.0, -90.0, 0.0)
+        cols, rows = _pixel_centres(120, 90)
+        x, y = mapping.to_display(cols + 0.5, rows + 0.5)
+        assert [_shown(layer, a, b, 120) for a, b in zip(x, y)] == list(zip(cols.tolist(), rows.tolist()))
+        np.testing.assert_allclose(mapping.to_pixel(x, y), [cols + 0.5, rows + 0.5], atol=1e-12)
+
+
+def test_georeferenced_raster_is_shown_through_its_geotransform(tmp_path, qgis_processing):
+    gt = (690000.0, 0.5, 0.0, 5336000.0, 0.0, -0.5)
+    path = _index_raster(tmp_path / "geo_index.tif", 80, 60, geotransform=gt, epsg=32632)
+    mapping = DisplayMapping.for_raster(path)
+    layer = QgsRasterLayer(str(path), "idx")
+    assert mapping.kind == "geotransform" and layer.crs().authid() == "EPSG:32632"
+    cols, rows = _pixel_centres(80, 60)
+    x, y = mapping.to_display(cols + 0.5, rows + 0.5)
+    assert [_shown(layer, a, b, 80) for a, b in zip(x, y)] == list(zip(cols.tolist(), rows.tolist()))
+
+
+def test_a_pixel_space_copy_keeps_the_raster_untouched(shared_data, tmp_path):
+    src = shared_data / "s2p_pleiades_pair" / "img_01.tif"
+    before = src.stat().st_mtime_ns
+    out = write_pixel_space_vrt(src, tmp_path / "img_01_pixels.vrt")
+    ds = gdal.Open(str(out))
+    assert ds.GetMetadata("RPC") == {} and ds.GetGeoTransform() == (0.0, 1.0, 0.0, 0.0, 0.0, -1.0)
+    assert src.stat().st_mtime_ns == before
+    with pytest.raises(InputError, match="cannot open"):
+        DisplayMapping.for_raster(tmp_path / "missing.tif")
