@@ -2,6 +2,7 @@
 
 from .attach_rpc import AttachRpcAlgorithm
 from .check_installation import CheckInstallationAlgorithm
+from .epipolar_curves import EpipolarCurvesAlgorithm
 from .fit_rpc_gcp import FitRpcGcpAlgorithm
 from .sar_rpc import SarRpcAlgorithm
 from .simulate_scene import SimulateSceneAlgorithm
@@ -9,4 +10,5 @@ from .simulate_scene import SimulateSceneAlgorithm
 
 def algorithm_classes():
     """Every algorithm class the provider offers, in toolbox order."""
-    return [SarRpcAlgorithm, FitRpcGcpAlgorithm, AttachRpcAlgorithm, SimulateSceneAlgorithm, CheckInstallationAlgorithm]
+    return [SarRpcAlgorithm, FitRpcGcpAlgorithm, AttachRpcAlgorithm, SimulateSceneAlgorithm, EpipolarCurvesAlgorithm,
+            CheckInstallationAlgorithm]
