@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from qgis.core import Qgis, QgsApplication, QgsMessageLog
-from qgis.PyQt.QtCore import QCoreApplication, QUrl
+from qgis.PyQt.QtCore import QCoreApplication, Qt, QUrl
 from qgis.PyQt.QtGui import QDesktopServices, QIcon
 from qgis.PyQt.QtWidgets import QAction, QDockWidget, QMenu
 
@@ -35,6 +35,8 @@ class SarOpticalStereoPlugin:
         self.docks: list[QDockWidget] = []
         self.map_tools: list = []
         self.missing = []
+        self.epipolar_action: QAction | None = None
+        self.epipolar_dock = None
 
     def tr(self, text: str) -> str:
         return QCoreApplication.translate("SarOpticalStereoPlugin", text)
@@ -77,6 +79,11 @@ class SarOpticalStereoPlugin:
             "check.svg", self.tr("Check installation…"), self.run_check_installation,
             self.tr("Check that numpy, GDAL, PROJ, numba, OpenCV and laspy work in QGIS's Python"),
         )
+        self.epipolar_action = self.add_action(
+            "epipolar.svg", self.tr("Epipolar curves"), self.toggle_epipolar,
+            self.tr("Show the epipolar curve of the point under the mouse in the other image"),
+            checkable=True,
+        )
         self.menu.addSeparator()
         self.add_action(
             "help.svg", self.tr("Help"), self.show_help, self.tr("Open the user guide"), toolbar=False
@@ -114,6 +121,32 @@ class SarOpticalStereoPlugin:
     def show_help(self):
         QDesktopServices.openUrl(QUrl(about.homepage()))
 
+    # -- epipolar curves -----------------------------------------------------------------
+    def toggle_epipolar(self, checked: bool) -> None:
+        """The action's click: show the dock and use its map tool, or put both away."""
+        if checked:
+            self._epipolar_dock().bring_up()
+        elif self.epipolar_dock is not None:
+            self.epipolar_dock.put_away()
+
+    def _epipolar_dock(self):
+        """The dock, made on first use (it holds a second map canvas)."""
+        if self.epipolar_dock is None:
+            from .epipolar.dock import EpipolarDock
+
+            dock = EpipolarDock(self.iface, self.iface.mainWindow())
+            dock.source_tool.setAction(self.epipolar_action)
+            dock.closed.connect(self._epipolar_closed)
+            self.iface.addDockWidget(Qt.RightDockWidgetArea, dock)
+            self.docks.append(dock)
+            self.map_tools.append(dock.source_tool)
+            self.epipolar_dock = dock
+        return self.epipolar_dock
+
+    def _epipolar_closed(self) -> None:
+        if self.epipolar_action is not None:
+            self.epipolar_action.setChecked(False)
+
     # -- teardown ----------------------------------------------------------------------
     def unload(self):
         canvas = self.iface.mapCanvas() if self.iface is not None else None
@@ -124,9 +157,13 @@ class SarOpticalStereoPlugin:
                 tool.cleanup()
         self.map_tools.clear()
         for dock in self.docks:
+            if hasattr(dock, "cleanup"):
+                dock.cleanup()
             self.iface.removeDockWidget(dock)
             dock.deleteLater()
         self.docks.clear()
+        self.epipolar_dock = None
+        self.epipolar_action = None
         for action in self.actions:
             if self.toolbar is not None:
                 self.toolbar.removeAction(action)

@@ -21,9 +21,10 @@ def test_load_registers_provider_menu_and_toolbar(qgis_iface, without_sarstereo_
         assert registry.providerById("sarstereo") is plugin.provider
         toolbar = qgis_iface.mainWindow().findChild(QToolBar, "SarOpticalStereoToolbar")
         assert toolbar is plugin.toolbar
-        assert [a.text() for a in toolbar.actions()] == ["Processing algorithms", "Check installation…"]
+        assert [a.text() for a in toolbar.actions()] == ["Processing algorithms", "Check installation…",
+                                                         "Epipolar curves"]
         menu_texts = [a.text() for a in plugin.menu.actions() if not a.isSeparator()]
-        assert menu_texts == ["Processing algorithms", "Check installation…", "Help"]
+        assert menu_texts == ["Processing algorithms", "Check installation…", "Epipolar curves", "Help"]
         assert all(not a.icon().isNull() for a in plugin.actions)
     finally:
         plugin.unload()

@@ -1,0 +1,91 @@
+"""The epipolar tool in the real QGIS desktop (xvfb-run): hover and click at a tie point, screenshot.
+
+The in-QGIS script is desktop_epipolar_check.py; the picture goes to the artifacts
+folder as epipolar_tool.png.
+"""
+
+import json
+import shutil
+
+import pytest
+import qgis_env
+
+pytestmark = [pytest.mark.slow, pytest.mark.desktop]
+
+KEPT_RGB = (235, 40, 110)  # plugin/epipolar/canvas_items.py KEPT_COLOUR
+LIVE_RGB = (255, 196, 0)  # LIVE_COLOUR
+
+
+@pytest.fixture(scope="module")
+def scene(tmp_path_factory):
+    from sar_optical_stereo.core.rpc.fit import fit_rpc_to_model
+    from sar_optical_stereo.core.rpc.io import write_rpc_vrt
+    from sar_optical_stereo.core.sar import read_sar_metadata
+    from sar_optical_stereo.core.simulation.simulate import SimulationParameters, simulate, write_simulation
+
+    folder = tmp_path_factory.mktemp("epipolar-desktop") / "scene"
+    sim = simulate(SimulationParameters(preset="small"))
+    write_simulation(sim, folder)
+    sar = read_sar_metadata(folder / "sar.json")
+    rpc, _ = fit_rpc_to_model(sar, float(sim.scene.dsm.min()) - 20, float(sim.scene.dsm.max()) + 20)
+    write_rpc_vrt(folder / "sar.tif", rpc, folder / "sar_rpc.vrt")
+    return folder
+
+
+@pytest.fixture(scope="module")
+def desktop_state(scene, tmp_path_factory, artifacts):
+    if shutil.which("xvfb-run") is None:
+        pytest.skip("xvfb-run is not installed; make test installs it")
+    config = tmp_path_factory.mktemp("epipolar-config")
+    out = tmp_path_factory.mktemp("epipolar-out")
+    qgis_env.make_profile(config)
+    script = qgis_env.REPO / "tests" / "desktop" / "desktop_epipolar_check.py"
+    proc = qgis_env.run_desktop(script, config, env={"SARSTEREO_DESKTOP_OUT": str(out),
+                                                     "SARSTEREO_EPIPOLAR_SCENE": str(scene)})
+    state_file = out / "epipolar.json"
+    assert state_file.exists(), f"QGIS did not run the check script:\n{proc.stdout}\n{proc.stderr}"
+    state = json.loads(state_file.read_text())
+    png = out / "epipolar.png"
+    if png.exists():
+        shutil.copy(png, artifacts / "epipolar_tool.png")
+    state["_png"] = png
+    return state
+
+
+def test_tool_state_in_the_desktop(desktop_state):
+    s = desktop_state
+    assert "error" not in s, s["error"]
+    assert s["dock_visible"] is True and s["dock_width"] > 500
+    assert s["tool_active"] is True and s["action_checked"] is True
+    assert s["source_layer"] == "SAR (RPC) (pixel space)" and s["target_layer"] == "optical (true RPC) (pixel space)"
+    h_min, h_max, h_step = s["heights"]
+    assert 500 < h_min < h_max < 700 and h_step == 1.0
+    assert s["live_vertices_after_hover"] == s["heights_per_curve"] > 50  # the hover drew the whole curve
+    assert s["kept_curves"] == 1 and s["kept_vertices"] == s["heights_per_curve"]
+    assert s["live_vertices"] == s["heights_per_curve"]  # the live curve followed the mouse
+    assert s["ticks"] >= 5 and len(s["labels"]) >= 3 and all(t.endswith(" m") for t in s["labels"])
+    assert s["marker_canvas_is_main"] is True
+    assert s["status_error"] is False and s["status"].startswith("source pixel (")  # the last hover
+
+
+def test_screenshot_shows_both_images_and_the_curves(desktop_state):
+    from qgis.PyQt.QtGui import QColor, QImage
+
+    assert desktop_state["screenshot"] is True
+    image = QImage(str(desktop_state["_png"]))
+    assert image.width() == 1600 and image.height() == 1000
+    colours = {image.pixel(x, y) for x in range(0, 1600, 40) for y in range(0, 1000, 40)}
+    assert len(colours) > 20  # a real picture, not a blank window
+
+    def count(rgb, x0, x1):
+        hits = 0
+        for x in range(x0, x1, 2):
+            for y in range(0, 1000, 2):
+                c = QColor(image.pixel(x, y))
+                hits += abs(c.red() - rgb[0]) + abs(c.green() - rgb[1]) + abs(c.blue() - rgb[2]) < 60
+        return hits
+
+    right = 1600 - desktop_state["dock_width"]
+    assert count(KEPT_RGB, right, 1600) > 40  # the kept curve in the dock's target view
+    assert count(LIVE_RGB, right, 1600) > 20  # the live curve next to it
+    assert count(KEPT_RGB, 0, right) > 5  # the marker of the clicked point on the main map
