@@ -26,6 +26,29 @@ def step(name: str, alg: str, params: dict, config: Path, log: list) -> dict:
     return result["results"]
 
 
+def epipolar_summary(curves_path: Path, vertices_path: Path, tie_points: list[dict]):
+    """Largest linear-fit residual of the curves, and their mean miss of the truth conjugate points."""
+    import numpy as np
+    from osgeo import ogr
+
+    curves_ds = ogr.Open(str(curves_path))  # keep the datasets alive while their layers are read
+    lin = max(f.GetField("lin_max_px") for f in curves_ds.GetLayer())
+    by_id = {str(p["id"]): p for p in tie_points}
+    misses = []
+    vertices = {}
+    vertices_ds = ogr.Open(str(vertices_path))
+    for f in vertices_ds.GetLayer():
+        vertices.setdefault(f.GetField("src_id"), []).append((f.GetField("h"), f.GetField("col"), f.GetField("row")))
+    for ident, verts in vertices.items():
+        p = by_id[ident]
+        verts.sort()
+        h = [v[0] for v in verts]
+        col = float(np.interp(p["h"], h, [v[1] for v in verts]))
+        row = float(np.interp(p["h"], h, [v[2] for v in verts]))
+        misses.append((col - p["opt_col"], row - p["opt_row"]))
+    return lin, tuple(np.mean(misses, axis=0))
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--output", type=Path, default=Path("demo-output"))
@@ -75,6 +98,19 @@ def main(argv=None) -> int:
         "OUTPUT_REPORT": out / "sar_rpc.html"}, config, timings)
     print(f"   check grid: RMS row {rpc['CHECK_RMS_ROW_PX']:.2e} px, RMS column {rpc['CHECK_RMS_COL_PX']:.2e} px, "
           f"max {rpc['CHECK_MAX_PX']:.2e} px; fit grid max {rpc['FIT_MAX_PX']:.2e} px")
+
+    tps = truth["tie_points"]
+    points = out / "tie_points_sar.csv"
+    points.write_text("id,col,row\n" + "".join(f"{p['id']},{p['sar_col']},{p['sar_row']}\n" for p in tps))
+    epi = step("epipolar curves", "sarstereo:epipolarcurves", {
+        "SOURCE_RASTER": out / "sar_rpc.vrt", "TARGET_RASTER": scene / "optical.tif", "POINTS": points,
+        "HEIGHT_STEP": 1.0, "OUTPUT": out / "epipolar_curves.gpkg", "OUTPUT_POINTS": out / "epipolar_vertices.gpkg",
+        "OUTPUT_REPORT": out / "epipolar.html"}, config, timings)
+    lin, miss = epipolar_summary(out / "epipolar_curves.gpkg", out / "epipolar_vertices.gpkg", tps)
+    print(f"   {epi['N_CURVES']} curves from the SAR tie points into the delivered optical image; largest "
+          f"departure from a straight line {lin:.2e} px")
+    print(f"   at the truth heights they miss the truth optical points by {miss[0]:+.2f}, {miss[1]:+.2f} px "
+          f"(columns, rows): the injected RPC bias, which the block adjustment removes")
 
     print("\nSummary")
     for name, seconds in timings:
