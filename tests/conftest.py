@@ -133,3 +133,21 @@ def qgis_profile(tmp_path_factory):
     config = tmp_path_factory.mktemp("qgis-config")
     qgis_env.make_profile(config)
     return config
+
+
+@pytest.fixture(scope="session")
+def small_scene_folder(tmp_path_factory):
+    """The small simulated scene written to a folder, with its SAR RPC (fitted to the rigorous model) in
+    ``sar_rpc.vrt``; built once per session and shared by the GUI tests (read-only)."""
+    from sar_optical_stereo.core.rpc.fit import fit_rpc_to_model
+    from sar_optical_stereo.core.rpc.io import write_rpc_vrt
+    from sar_optical_stereo.core.sar import read_sar_metadata
+    from sar_optical_stereo.core.simulation.simulate import SimulationParameters, simulate, write_simulation
+
+    folder = tmp_path_factory.mktemp("small-scene") / "scene"
+    sim = simulate(SimulationParameters(preset="small"))
+    write_simulation(sim, folder)
+    sar = read_sar_metadata(folder / "sar.json")
+    rpc, _ = fit_rpc_to_model(sar, float(sim.scene.dsm.min()) - 20, float(sim.scene.dsm.max()) + 20)
+    write_rpc_vrt(folder / "sar.tif", rpc, folder / "sar_rpc.vrt")
+    return folder

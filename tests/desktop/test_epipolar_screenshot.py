@@ -17,18 +17,10 @@ LIVE_RGB = (255, 196, 0)  # LIVE_COLOUR
 
 
 @pytest.fixture(scope="module")
-def scene(tmp_path_factory):
-    from sar_optical_stereo.core.rpc.fit import fit_rpc_to_model
-    from sar_optical_stereo.core.rpc.io import write_rpc_vrt
-    from sar_optical_stereo.core.sar import read_sar_metadata
-    from sar_optical_stereo.core.simulation.simulate import SimulationParameters, simulate, write_simulation
-
+def scene(small_scene_folder, tmp_path_factory):
+    """A private copy of the shared small scene (the QGIS session writes display copies next to it)."""
     folder = tmp_path_factory.mktemp("epipolar-desktop") / "scene"
-    sim = simulate(SimulationParameters(preset="small"))
-    write_simulation(sim, folder)
-    sar = read_sar_metadata(folder / "sar.json")
-    rpc, _ = fit_rpc_to_model(sar, float(sim.scene.dsm.min()) - 20, float(sim.scene.dsm.max()) + 20)
-    write_rpc_vrt(folder / "sar.tif", rpc, folder / "sar_rpc.vrt")
+    shutil.copytree(small_scene_folder, folder)
     return folder
 
 

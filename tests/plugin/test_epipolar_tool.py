@@ -21,10 +21,7 @@ from qgis.PyQt.QtGui import QKeyEvent
 from sar_optical_stereo.core.epipolar import compute_epipolar_curves, straightness
 from sar_optical_stereo.core.io.display import DisplayMapping
 from sar_optical_stereo.core.io.raster import read_raster, write_geotiff
-from sar_optical_stereo.core.rpc.fit import fit_rpc_to_model
 from sar_optical_stereo.core.rpc.io import read_raster_rpc, write_rpc_vrt
-from sar_optical_stereo.core.sar import read_sar_metadata
-from sar_optical_stereo.core.simulation.simulate import SimulationParameters, simulate, write_simulation
 from sar_optical_stereo.plugin.epipolar.controller import CURVE_FIELDS, SENSOR_PROPERTY
 from sar_optical_stereo.plugin.epipolar.dock import EpipolarDock
 from sar_optical_stereo.plugin.epipolar.map_tool import Role
@@ -37,14 +34,12 @@ WGS84 = "EPSG:4326"
 
 # --- the scene ---------------------------------------------------------------------------
 @pytest.fixture(scope="module")
-def scene(tmp_path_factory):
-    """The small simulated scene, with the SAR RPC fitted to its rigorous model in sar_rpc.vrt."""
+def scene(small_scene_folder, tmp_path_factory):
+    """A private copy of the small simulated scene (with sar_rpc.vrt) and a georeferenced optical copy."""
+    import shutil
+
     folder = tmp_path_factory.mktemp("epipolar") / "scene"
-    sim = simulate(SimulationParameters(preset="small"))
-    write_simulation(sim, folder)
-    sar = read_sar_metadata(folder / "sar.json")
-    rpc, _ = fit_rpc_to_model(sar, float(sim.scene.dsm.min()) - 20, float(sim.scene.dsm.max()) + 20)
-    write_rpc_vrt(folder / "sar.tif", rpc, folder / "sar_rpc.vrt")
+    shutil.copytree(small_scene_folder, folder)
     truth = json.loads((folder / "truth.json").read_text())
     # a georeferenced (geotransform, UTM 32N) copy of the optical image that carries the true RPC
     image, _, _ = read_raster(folder / "optical.tif")
