@@ -9,6 +9,7 @@ core functions from ``compute`` only.  ``processAlgorithm`` turns core errors in
 
 from __future__ import annotations
 
+import traceback
 from pathlib import Path
 
 from qgis.core import QgsProcessingAlgorithm, QgsProcessingException
@@ -94,6 +95,14 @@ class SarStereoAlgorithm(QgsProcessingAlgorithm):
             ) from err
         except SarStereoError as err:
             raise QgsProcessingException(str(err)) from err
+        except QgsProcessingException:
+            raise
+        except Exception as err:  # a bug: say so plainly, keep the traceback in the log for the report
+            feedback.pushDebugInfo(traceback.format_exc())
+            raise QgsProcessingException(QCoreApplication.translate(
+                "SarStereoAlgorithm",
+                "Unexpected error ({kind}: {message}). This is a bug; please report it with the algorithm's log."
+            ).format(kind=type(err).__name__, message=err)) from err
 
     def compute(self, parameters, context, feedback, progress):
         """Map parameters to a core call and its results to outputs (subclasses)."""

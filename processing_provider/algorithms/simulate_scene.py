@@ -179,7 +179,7 @@ class SimulateSceneAlgorithm(SarStereoAlgorithm):
             tie_point_noise_px=self.parameterAsDouble(parameters, self.TIE_POINT_NOISE_PX, context),
             n_blunders=self.parameterAsInt(parameters, self.N_BLUNDERS, context),
         )
-        folder = self.parameterAsString(parameters, self.OUTPUT_FOLDER, context)
+        folder = self.parameterAsFileOutput(parameters, self.OUTPUT_FOLDER, context)  # resolves TEMPORARY_OUTPUT
         sim = simulate(params, SubProgress(progress, 0.0, 0.85))
         paths = write_simulation(sim, folder, SubProgress(progress, 0.85, 1.0))
         f = sim.figures

@@ -114,3 +114,18 @@ def test_provider_loads_shipped_models(sarstereo_provider, tmp_path):
         assert Path(result["check:report"]).is_file()
     finally:
         registry.removeProvider(provider)
+
+
+class _Buggy(CheckInstallationAlgorithm):
+    def name(self):
+        return "buggy"
+
+    def compute(self, parameters, context, feedback, progress):
+        raise ZeroDivisionError("division by zero")
+
+
+def test_an_unexpected_error_becomes_a_clear_processing_error(tmp_path):
+    alg = _Buggy()
+    alg.initAlgorithm()
+    with pytest.raises(QgsProcessingException, match=r"Unexpected error \(ZeroDivisionError: division by zero\)"):
+        alg.processAlgorithm({}, QgsProcessingContext(), QgsProcessingFeedback())

@@ -2,6 +2,7 @@
 
 import json
 import sys
+from pathlib import Path
 
 import numpy as np
 import processing
@@ -64,3 +65,11 @@ def test_simulatescene_from_qgis_process(qgis_profile, tmp_path):
                                     qgis_profile)
     assert result["results"]["N_TIE_POINTS"] >= 8
     assert (tmp_path / "s" / "optical.tif").is_file()
+
+
+def test_temporary_output_folder(sarstereo_provider, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)  # a wrongly resolved TEMPORARY_OUTPUT would land here
+    result = processing.run("sarstereo:simulatescene", {"PRESET": 1, "OUTPUT_FOLDER": "TEMPORARY_OUTPUT"})
+    assert "TEMPORARY_OUTPUT" not in result["OUTPUT_FOLDER"]
+    assert (Path(result["OUTPUT_FOLDER"]) / "truth.json").is_file()
+    assert list(tmp_path.iterdir()) == []
