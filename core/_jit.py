@@ -16,9 +16,15 @@ Without numba the decorated functions run as plain Python (slow but correct);
 from __future__ import annotations
 
 import os
+import threading
 from pathlib import Path
 
-__all__ = ["HAVE_NUMBA", "cache_dir", "jit", "prange"]
+__all__ = ["HAVE_NUMBA", "PARALLEL_LOCK", "cache_dir", "jit", "prange"]
+
+#: held by wrappers while a ``parallel=True`` kernel runs: Processing runs algorithms in worker
+#: threads, and numba's fallback threading layer (workqueue, where neither OpenMP nor TBB is
+#: available, e.g. some Windows and macOS builds) aborts the process on concurrent parallel calls
+PARALLEL_LOCK = threading.RLock()
 
 
 def _flag(name: str, default: bool) -> bool:

@@ -73,6 +73,7 @@ class LocalPolynomial:
 
     def __call__(self, e, n, h):
         """The approximated outputs, an array (k, ...) of the inputs' shape."""
+        from .._jit import PARALLEL_LOCK
         from ._kernels import eval_poly3d
 
         e, n, h = np.broadcast_arrays(*(np.asarray(v, np.float64) for v in (e, n, h)))
@@ -80,7 +81,8 @@ class LocalPolynomial:
         y = np.ascontiguousarray((n.ravel() - self.centre[1]) / self.half[1])
         z = np.ascontiguousarray((h.ravel() - self.centre[2]) / self.half[2])
         out = np.empty((self.coeffs.shape[1], x.size))
-        eval_poly3d(x, y, z, self.exps, np.ascontiguousarray(self.coeffs), out)
+        with PARALLEL_LOCK:
+            eval_poly3d(x, y, z, self.exps, np.ascontiguousarray(self.coeffs), out)
         return out.reshape((self.coeffs.shape[1],) + e.shape)
 
     def evaluate_numpy(self, e, n, h):

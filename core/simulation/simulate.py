@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import json
 import math
+import threading
 import time
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
@@ -104,16 +105,19 @@ class Simulation:
         return _transformers(self.scene.epsg)[1].transform(lon, lat)
 
 
-_TRANSFORMERS: dict[int, tuple] = {}
+_LOCAL = threading.local()  # pyproj transformers are not to be shared between threads
 
 
 def _transformers(epsg: int):
-    if epsg not in _TRANSFORMERS:
+    cache = getattr(_LOCAL, "transformers", None)
+    if cache is None:
+        cache = _LOCAL.transformers = {}
+    if epsg not in cache:
         import pyproj
 
-        _TRANSFORMERS[epsg] = (pyproj.Transformer.from_crs(f"EPSG:{epsg}", "EPSG:4326", always_xy=True),
-                               pyproj.Transformer.from_crs("EPSG:4326", f"EPSG:{epsg}", always_xy=True))
-    return _TRANSFORMERS[epsg]
+        cache[epsg] = (pyproj.Transformer.from_crs(f"EPSG:{epsg}", "EPSG:4326", always_xy=True),
+                       pyproj.Transformer.from_crs("EPSG:4326", f"EPSG:{epsg}", always_xy=True))
+    return cache[epsg]
 
 
 def _load_user_dsm(path: str, seed: int) -> Scene:

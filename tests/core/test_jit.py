@@ -42,3 +42,30 @@ def test_without_numba_kernels_run_as_python(run_python):
 def test_cache_dir_follows_environment(monkeypatch, tmp_path):
     monkeypatch.setenv("SARSTEREO_NUMBA_CACHE_DIR", str(tmp_path / "c"))
     assert _jit.cache_dir() == tmp_path / "c"
+
+
+def test_parallel_kernels_can_be_called_from_several_threads():
+    """Processing runs algorithms in worker threads; the wrappers serialise parallel kernels."""
+    import threading
+
+    from sar_optical_stereo.core.simulation.localpoly import LocalPolynomial
+
+    poly = LocalPolynomial(lambda e, n, h: [e + 2 * n - h], (0, 10, 0, 10, 0, 10), degree=3)
+    rng = np.random.default_rng(0)
+    e = rng.uniform(0, 10, 200_000)
+    results, errors = [], []
+
+    def work():
+        try:
+            results.append(poly(e, e, e)[0])
+        except Exception as err:  # pragma: no cover - the failure case
+            errors.append(err)
+
+    threads = [threading.Thread(target=work) for _ in range(4)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert not errors and len(results) == 4
+    for r in results:
+        np.testing.assert_allclose(r, 2 * e, atol=1e-9)
