@@ -253,8 +253,6 @@ def render_sar(scene: Scene, samples: Samples, geometry, to_lonlat, looks: float
         fc, fr = poly(fe, fn, fh)
         strength = double_bounce * 0.35 * (look @ samples.normal[:, facing]) * samples.area[facing]
         _kernels.splat_bilinear(fc, fr, strength, intensity)
-    # pixel size normalisation: power per unit slant-range pixel
-    intensity /= 1.0
     progress(0.75)
     hmin = np.full((n_rows, n_cols), np.inf)
     hmax = np.full((n_rows, n_cols), -np.inf)

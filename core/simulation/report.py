@@ -136,7 +136,7 @@ def geometry_report(sim) -> Report:
                                                  "blunders in red"),
                           ("optical_quicklook.png", "Optical image; measured tie points"),
                           ("dsm_quicklook.png", "Truth DSM; white: imaged area, magenta: LiDAR reference area")):
-        path = getattr(sim, "quicklooks", {}).get(name)
+        path = sim.quicklooks.get(name)
         if path is not None and Path(path).exists():
             rep.add_png(Path(path), caption=caption)
     rep.add_table(["step", "time (s)"], [[k, round(v, 2)] for k, v in sim.timings.items()], caption="Timings")

@@ -97,6 +97,7 @@ class Simulation:
     dem: dict = field(default_factory=dict)
     figures: dict = field(default_factory=dict)
     timings: dict = field(default_factory=dict)
+    quicklooks: dict = field(default_factory=dict)  # name -> path of the quicklook PNGs once written
 
     def to_lonlat(self, e, n):
         return _transformers(self.scene.epsg)[0].transform(e, n)
