@@ -178,6 +178,16 @@ def geometry_from_dict(data: dict, source: str = "<dict>") -> SarGeometry:
         raise MetadataError(f"{source}: {err.message}", err.hint) from err
 
 
+def _value_or_alternative(doc: _Doc, source: str, key: str, alternative: str, convert) -> float:
+    """The positive number under ``key``, else ``convert`` of the one under ``alternative``."""
+    if doc.has(key):
+        return doc.number(key, positive=True)
+    if doc.has(alternative):
+        return convert(doc.number(alternative, positive=True))
+    raise MetadataError(f"{source}: the key {key} (or {alternative}) is missing.",
+                        "See docs/generic_sar_json.md for the format.")
+
+
 def _geometry_from_dict(data: dict, source: str) -> SarGeometry:
     doc = _Doc(data, source)
     fmt = doc.get("format")
@@ -200,27 +210,12 @@ def _geometry_from_dict(data: dict, source: str) -> SarGeometry:
     epoch = od.time("reference_time") if od.has("reference_time") else None
     orbit = Orbit(times, pos, vel, epoch=epoch, method=method, n_points=n_points,
                   margin_s=1.0 if margin is None else margin)
-    if doc.has("near_range_time"):
-        tau0 = doc.number("near_range_time", positive=True)
-    elif doc.has("near_slant_range"):
-        tau0 = 2.0 * doc.number("near_slant_range", positive=True) / SPEED_OF_LIGHT
-    else:
-        raise MetadataError(f"{source}: the key near_range_time (or near_slant_range) is missing.",
-                            "See docs/generic_sar_json.md for the format.")
-    if doc.has("range_sampling_rate"):
-        fs = doc.number("range_sampling_rate", positive=True)
-    elif doc.has("slant_range_spacing"):
-        fs = SPEED_OF_LIGHT / (2.0 * doc.number("slant_range_spacing", positive=True))
-    else:
-        raise MetadataError(f"{source}: the key range_sampling_rate (or slant_range_spacing) is missing.",
-                            "See docs/generic_sar_json.md for the format.")
-    if doc.has("wavelength"):
-        wavelength = doc.number("wavelength", positive=True)
-    elif doc.has("radar_frequency"):
-        wavelength = SPEED_OF_LIGHT / doc.number("radar_frequency", positive=True)
-    else:
-        raise MetadataError(f"{source}: the key wavelength (or radar_frequency) is missing.",
-                            "See docs/generic_sar_json.md for the format.")
+    tau0 = _value_or_alternative(doc, source, "near_range_time", "near_slant_range",
+                                 lambda r: 2.0 * r / SPEED_OF_LIGHT)
+    fs = _value_or_alternative(doc, source, "range_sampling_rate", "slant_range_spacing",
+                               lambda dr: SPEED_OF_LIGHT / (2.0 * dr))
+    wavelength = _value_or_alternative(doc, source, "wavelength", "radar_frequency",
+                                       lambda f: SPEED_OF_LIGHT / f)
     kind = doc.get("product_kind")
     spacing, convs = None, ()
     if kind == "ground":

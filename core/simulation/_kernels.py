@@ -14,25 +14,30 @@ __all__ = ["eval_poly3d", "minmax_per_pixel", "splat_bilinear", "splat_visible",
 
 
 @jit(cache=True)
+def _splat_one(out, col, row, w):
+    """Add ``w`` to the four pixels around (col, row), bilinearly (pixel centres at +0.5)."""
+    n_rows, n_cols = out.shape
+    x = col - 0.5
+    y = row - 0.5
+    j = int(np.floor(x))
+    i = int(np.floor(y))
+    fx = x - j
+    fy = y - i
+    if i >= 0 and i < n_rows and j >= 0 and j < n_cols:
+        out[i, j] += w * (1.0 - fx) * (1.0 - fy)
+    if i >= 0 and i < n_rows and j + 1 >= 0 and j + 1 < n_cols:
+        out[i, j + 1] += w * fx * (1.0 - fy)
+    if i + 1 >= 0 and i + 1 < n_rows and j >= 0 and j < n_cols:
+        out[i + 1, j] += w * (1.0 - fx) * fy
+    if i + 1 >= 0 and i + 1 < n_rows and j + 1 >= 0 and j + 1 < n_cols:
+        out[i + 1, j + 1] += w * fx * fy
+
+
+@jit(cache=True)
 def splat_bilinear(cols, rows, weights, out):
     """Add each weight to the four pixels around (col, row), bilinearly (pixel centres at +0.5)."""
-    n_rows, n_cols = out.shape
     for k in range(cols.shape[0]):
-        x = cols[k] - 0.5
-        y = rows[k] - 0.5
-        j = int(np.floor(x))
-        i = int(np.floor(y))
-        fx = x - j
-        fy = y - i
-        w = weights[k]
-        if i >= 0 and i < n_rows and j >= 0 and j < n_cols:
-            out[i, j] += w * (1.0 - fx) * (1.0 - fy)
-        if i >= 0 and i < n_rows and j + 1 >= 0 and j + 1 < n_cols:
-            out[i, j + 1] += w * fx * (1.0 - fy)
-        if i + 1 >= 0 and i + 1 < n_rows and j >= 0 and j < n_cols:
-            out[i + 1, j] += w * (1.0 - fx) * fy
-        if i + 1 >= 0 and i + 1 < n_rows and j + 1 >= 0 and j + 1 < n_cols:
-            out[i + 1, j + 1] += w * fx * fy
+        _splat_one(out, cols[k], rows[k], weights[k])
 
 
 @jit(cache=True)
@@ -61,20 +66,8 @@ def splat_visible(cols, rows, depth, values, zbuf, tol, out_sum, out_w, visible)
         if depth[k] > zbuf[i0, j0] + tol:
             continue
         visible[k] = 1
-        x = cols[k] - 0.5
-        y = rows[k] - 0.5
-        j = int(np.floor(x))
-        i = int(np.floor(y))
-        fx = x - j
-        fy = y - i
-        for di in range(2):
-            for dj in range(2):
-                ii = i + di
-                jj = j + dj
-                if ii >= 0 and ii < n_rows and jj >= 0 and jj < n_cols:
-                    w = (fx if dj == 1 else 1.0 - fx) * (fy if di == 1 else 1.0 - fy)
-                    out_sum[ii, jj] += w * values[k]
-                    out_w[ii, jj] += w
+        _splat_one(out_sum, cols[k], rows[k], values[k])
+        _splat_one(out_w, cols[k], rows[k], 1.0)
 
 
 @jit(cache=True)
