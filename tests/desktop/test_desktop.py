@@ -1,30 +1,13 @@
 """The real QGIS desktop under xvfb-run: the plugin loads, its toolbar and menu exist."""
 
-import json
-import shutil
-
 import pytest
-import qgis_env
 
 pytestmark = [pytest.mark.slow, pytest.mark.desktop]
 
 
 @pytest.fixture(scope="module")
-def desktop_state(tmp_path_factory, artifacts):
-    if shutil.which("xvfb-run") is None:
-        pytest.skip("xvfb-run is not installed; make test installs it")
-    config = tmp_path_factory.mktemp("desktop-config")
-    out = tmp_path_factory.mktemp("desktop-out")
-    qgis_env.make_profile(config)
-    script = qgis_env.REPO / "tests" / "desktop" / "desktop_plugin_check.py"
-    proc = qgis_env.run_desktop(script, config, env={"SARSTEREO_DESKTOP_OUT": str(out)})
-    state_file = out / "plugin.json"
-    assert state_file.exists(), f"QGIS did not run the check script:\n{proc.stdout}\n{proc.stderr}"
-    state = json.loads(state_file.read_text())
-    if (out / "plugin.png").exists():
-        shutil.copy(out / "plugin.png", artifacts / "desktop_plugin.png")
-    state["_png"] = out / "plugin.png"
-    return state
+def desktop_state(run_desktop_check):
+    return run_desktop_check("plugin", "desktop_plugin_check.py", "desktop_plugin.png")
 
 
 def test_plugin_is_active_with_toolbar_and_menu(desktop_state):

@@ -4,11 +4,9 @@ The in-QGIS script is desktop_epipolar_check.py; the picture goes to the artifac
 folder as epipolar_tool.png.
 """
 
-import json
 import shutil
 
 import pytest
-import qgis_env
 
 pytestmark = [pytest.mark.slow, pytest.mark.desktop]
 
@@ -25,23 +23,9 @@ def scene(small_scene_folder, tmp_path_factory):
 
 
 @pytest.fixture(scope="module")
-def desktop_state(scene, tmp_path_factory, artifacts):
-    if shutil.which("xvfb-run") is None:
-        pytest.skip("xvfb-run is not installed; make test installs it")
-    config = tmp_path_factory.mktemp("epipolar-config")
-    out = tmp_path_factory.mktemp("epipolar-out")
-    qgis_env.make_profile(config)
-    script = qgis_env.REPO / "tests" / "desktop" / "desktop_epipolar_check.py"
-    proc = qgis_env.run_desktop(script, config, env={"SARSTEREO_DESKTOP_OUT": str(out),
-                                                     "SARSTEREO_EPIPOLAR_SCENE": str(scene)})
-    state_file = out / "epipolar.json"
-    assert state_file.exists(), f"QGIS did not run the check script:\n{proc.stdout}\n{proc.stderr}"
-    state = json.loads(state_file.read_text())
-    png = out / "epipolar.png"
-    if png.exists():
-        shutil.copy(png, artifacts / "epipolar_tool.png")
-    state["_png"] = png
-    return state
+def desktop_state(scene, run_desktop_check):
+    return run_desktop_check("epipolar", "desktop_epipolar_check.py", "epipolar_tool.png",
+                             env={"SARSTEREO_EPIPOLAR_SCENE": str(scene)})
 
 
 def test_tool_state_in_the_desktop(desktop_state):
