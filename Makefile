@@ -42,10 +42,12 @@ system-packages:
 	  $(SUDO) apt-get update -qq && DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y --no-install-recommends $$missing; \
 	fi
 
-$(VENV)/.stamp: requirements.txt requirements-dev.txt constraints.txt | system-packages
+$(VENV)/.stamp: requirements.txt requirements-dev.txt requirements-optional.txt constraints.txt | system-packages
 	@[ -x $(PY) ] || $(SYS_PYTHON) -m venv --system-site-packages $(VENV)
-	$(PY) -m pip install --disable-pip-version-check -q -c constraints.txt -r requirements-dev.txt
-	$(PY) -c "import numpy, numba, cv2, laspy, qgis.core; assert numpy.__version__ == '1.24.2', numpy.__version__"
+	$(PY) -m pip install --disable-pip-version-check -q -c constraints.txt -r requirements-dev.txt \
+	  -r requirements-optional.txt
+	$(PY) -c "import numpy, osgeo.gdal_array, scipy.ndimage, numba, cv2, laspy, dask, distributed, qgis.core; \
+	  assert numpy.__version__ == '1.24.2', numpy.__version__"
 	@touch $@
 
 venv: system-packages $(VENV)/.stamp

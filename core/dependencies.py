@@ -3,6 +3,13 @@
 numpy, scipy, GDAL and pyproj come with every QGIS.  numba, OpenCV and laspy
 often do not; the plugin loads without them and the algorithms that need them
 say so (``canExecute``) instead of failing with a traceback.
+
+dask and distributed are optional for one feature only (running tiles on a Dask
+cluster, ``DASK_SCHEDULER``): their entries carry ``only_for``, and
+:func:`find_missing` leaves them out unless they are asked for by name, so the
+plugin does not warn about them at load.  :mod:`.parallel` raises a
+:class:`~.errors.DependencyError` with the pip command when a scheduler is
+given without them.
 """
 
 from __future__ import annotations
@@ -17,11 +24,16 @@ __all__ = ["DEPENDENCIES", "Dependency", "find_missing", "is_available", "pip_co
 
 @dataclass(frozen=True)
 class Dependency:
-    """An optional package: its import name, its pip requirement, what it is for."""
+    """An optional package: its import name, its pip requirement, what it is for.
+
+    ``only_for`` names the one feature that needs it (empty: the plugin's algorithms
+    in general); such a package is reported as optional, never as missing.
+    """
 
     module: str
     requirement: str
     purpose: str
+    only_for: str = ""
 
 
 DEPENDENCIES: dict[str, Dependency] = {
@@ -30,6 +42,10 @@ DEPENDENCIES: dict[str, Dependency] = {
         "cv2", "opencv-python-headless", "image filtering and resampling"
     ),
     "laspy": Dependency("laspy", "laspy[lazrs]", "LAS/LAZ point clouds"),
+    "dask": Dependency("dask", "dask", "running tiles on a Dask cluster", only_for="DASK_SCHEDULER"),
+    "distributed": Dependency(
+        "distributed", "distributed", "running tiles on a Dask cluster", only_for="DASK_SCHEDULER"
+    ),
 }
 
 
@@ -48,8 +64,12 @@ def is_available(module: str) -> bool:
 
 
 def find_missing(modules: list[str] | tuple[str, ...] | None = None) -> list[Dependency]:
-    """The dependencies among ``modules`` (default: all optional ones) not importable."""
-    names = list(DEPENDENCIES) if modules is None else list(modules)
+    """The dependencies among ``modules`` not importable.
+
+    The default is every dependency the algorithms need in general, i.e. all but those
+    with ``only_for`` (dask, distributed), which are checked where their feature is used.
+    """
+    names = [m for m, d in DEPENDENCIES.items() if not d.only_for] if modules is None else list(modules)
     unknown = [m for m in names if m not in DEPENDENCIES]
     if unknown:
         raise KeyError(f"unknown optional dependencies: {unknown}")

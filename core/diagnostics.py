@@ -37,7 +37,10 @@ class Check:
 @dataclass
 class InstallationReport:
     checks: list[Check] = field(default_factory=list)
+    #: the command that installs the missing packages the algorithms need ("" when none is missing)
     pip: str = ""
+    #: the command that installs the missing packages of optional features (dask, distributed)
+    optional_pip: str = ""
 
     @property
     def failed(self) -> list[Check]:
@@ -187,7 +190,13 @@ def check_installation(progress: Progress | None = None) -> InstallationReport:
         progress.log(f"{name}: {'ok' if check.ok else 'FAILED'} {check.version} {check.detail}".strip())
         progress((i + 1) / len(_CHECKS))
     result.pip = pip_command(find_missing())
+    result.optional_pip = pip_command(_missing_optional())
     return result
+
+
+def _missing_optional():
+    """The missing packages that only one feature needs (``Dependency.only_for``: dask, distributed)."""
+    return find_missing([m for m, d in DEPENDENCIES.items() if d.only_for])
 
 
 def installation_report(result: InstallationReport, extra: dict[str, str] | None = None) -> Report:
@@ -210,9 +219,18 @@ def installation_report(result: InstallationReport, extra: dict[str, str] | None
             + ". Algorithms that need them are disabled. Install them with: " + result.pip,
             kind="error",
         )
+    optional = _missing_optional()
+    if optional:
+        features = ", ".join(sorted({d.only_for for d in optional}))
+        rep.add_paragraph(
+            "Not installed, optional: " + ", ".join(d.requirement for d in optional)
+            + f", needed only for {features}. Install them with: " + pip_command(optional),
+            kind="note",
+        )
     rep.add_table(
-        ["package", "used for", "installed"],
-        [[d.requirement, d.purpose, d not in missing] for d in DEPENDENCIES.values()],
+        ["package", "used for", "needed", "installed"],
+        [[d.requirement, d.purpose, f"optional, only for {d.only_for}" if d.only_for else "by its algorithms",
+          d not in missing and d not in optional] for d in DEPENDENCIES.values()],
         caption="Optional packages",
     )
     return rep

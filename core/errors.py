@@ -67,6 +67,10 @@ class OutputError(SarStereoError):
     """An output cannot be written where it was asked for."""
 
 
+class ClusterError(SarStereoError):
+    """A Dask cluster cannot be reached, has no workers, or its workers cannot run the plugin's jobs."""
+
+
 class Cancelled(Exception):  # noqa: N818  (a state, not an error)
     """The user cancelled the operation; nothing was written."""
 

@@ -1,3 +1,5 @@
+import sys
+
 from sar_optical_stereo.core import diagnostics
 
 
@@ -19,3 +21,19 @@ def test_a_failing_check_is_reported_not_raised(monkeypatch):
     assert "simulated breakage" in result.checks[1].detail
     html = diagnostics.installation_report(result).to_html()
     assert "FAILED" in html
+
+
+def test_dask_is_reported_as_optional_not_as_missing(monkeypatch):
+    monkeypatch.setattr(diagnostics, "_CHECKS", [("numpy", diagnostics._check_numpy)])
+    html = diagnostics.installation_report(diagnostics.check_installation()).to_html()
+    assert html.count("optional, only for DASK_SCHEDULER") == 2  # dask and distributed, installed here
+    assert "Not installed, optional" not in html
+
+    monkeypatch.setitem(sys.modules, "dask", None)  # what `import dask` sees where it is not installed
+    monkeypatch.setitem(sys.modules, "distributed", None)
+    result = diagnostics.check_installation()
+    assert result.failed == [] and result.pip == ""  # no algorithm is disabled for want of dask
+    assert '"dask" "distributed"' in result.optional_pip
+    html = diagnostics.installation_report(result).to_html()
+    assert "Missing packages" not in html
+    assert "Not installed, optional: dask, distributed, needed only for DASK_SCHEDULER" in html

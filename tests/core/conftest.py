@@ -1,0 +1,36 @@
+"""Fixtures shared by the core tests."""
+
+from __future__ import annotations
+
+import logging
+import os
+import time
+from pathlib import Path
+
+import pytest
+
+
+@pytest.fixture(scope="session")
+def local_cluster():
+    """A ``distributed.LocalCluster`` of two worker processes, one thread each, made once per session.
+
+    Its workers import the plugin as ``sar_optical_stereo`` (the folder holding the symlink is put on
+    their PYTHONPATH, which the spawned processes inherit), as real workers must.  Pass the cluster or
+    ``local_cluster.scheduler_address`` to ``core.parallel.run_jobs(..., scheduler=...)``.  Yields the
+    cluster; ``local_cluster.sarstereo_startup_s`` is how long it took to start.
+    """
+    import distributed  # an optional dependency of the plugin, but the test environment has it
+
+    import sar_optical_stereo
+
+    link_root = str(Path(sar_optical_stereo.__file__).parent.parent)  # not resolved: the symlink's folder
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setenv("PYTHONPATH", os.pathsep.join(p for p in (link_root, os.environ.get("PYTHONPATH")) if p))
+        start = time.perf_counter()
+        cluster = distributed.LocalCluster(n_workers=2, processes=True, threads_per_worker=1,
+                                           dashboard_address=None, silence_logs=logging.ERROR)
+        cluster.sarstereo_startup_s = time.perf_counter() - start
+        try:
+            yield cluster
+        finally:
+            cluster.close()
