@@ -270,6 +270,137 @@ Ausgaben: Zielbild mit korrigiertem RPC (OUTPUT_RASTER, ein VRT), der korrigiert
     </message>
 </context>
 <context>
+    <name>DespeckleAlgorithm</name>
+    <message>
+        <location filename="../processing_provider/algorithms/despeckle.py" line="56"/>
+        <source>Despeckle SAR image</source>
+        <translation>SAR-Bild entspeckeln</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/despeckle.py" line="59"/>
+        <source>Filters the speckle of a SAR amplitude image (INPUT: linear amplitude, e.g. the VRT of sarstereo:sarrpc, a GRD measurement or the modulus of an SLC; not dB, not complex pixels) and writes the filtered amplitude as a float32 GeoTIFF (OUTPUT) of the same size and geometry: its RPC (in the GeoTIFF&apos;s .tif.aux.xml sidecar, exact to the last digit: keep the two files together), GCPs or geotransform and metadata, so that every algorithm takes it like the input.
+
+Band (BAND, default 1). Filter (METHOD): refined_lee (default; Lee 1981: the window is split into 3 x 3 sub-windows, their gradients give the edge direction and the filter averages only in the half-window on the centre&apos;s side, so edges and lines stay sharp), lee (Lee 1980: the local-statistics MMSE filter in the square window; smooths more, blurs edges) or nlmeans (non-local means on the log amplitude, needs OpenCV). Window (WINDOW, px, odd, &gt;= 3, default 7): the side of the Lee filters&apos; window; for nlmeans the patch size (the search window is 3 times as large). Equivalent number of looks (LOOKS, default 1): of the input intensity (1 for single-look data, about 4.4 for Sentinel-1 IW GRD); it sets the speckle level the Lee filters remove (coefficient of variation 1 / sqrt(LOOKS)) and the log-mean correction of nlmeans. Strength (STRENGTH, nlmeans only, default 1): the filter&apos;s strength in units of the speckle level of LOOKS looks; larger smooths more.
+
+Results: the equivalent number of looks (ENL = mean^2 / variance of the intensity) before and after (ENL_BEFORE, ENL_AFTER) on the most homogeneous {block} x {block} px block of the input (the one of the lowest coefficient of variation); NaN where no block is fully valid. No-data pixels are left out of the filters and stay no-data.</source>
+        <translation>Filtert den Speckle eines SAR-Amplitudenbildes (INPUT: lineare Amplitude, z. B. das VRT aus sarstereo:sarrpc, eine GRD-Messung oder der Betrag eines SLC; keine dB-Werte, keine komplexen Pixel) und schreibt die gefilterte Amplitude als float32-GeoTIFF (OUTPUT) mit derselben Größe und Geometrie: ihrem RPC (in der Begleitdatei .tif.aux.xml des GeoTIFF, bis auf die letzte Stelle genau: Halten Sie beide Dateien zusammen), GCPs oder Geotransformation und Metadaten, sodass jeder Algorithmus sie wie die Eingabe verwendet.
+
+Bandnummer (BAND, Vorgabe 1). Filterverfahren (METHOD): refined_lee (Vorgabe; Lee 1981: Das Fenster wird in 3 x 3 Teilfenster zerlegt, deren Gradienten die Kantenrichtung liefern, und der Filter mittelt nur im Halbfenster auf der Seite des Zentrums, sodass Kanten und Linien scharf bleiben), lee (Lee 1980: der MMSE-Filter mit lokaler Statistik im quadratischen Fenster; glättet stärker, verwischt Kanten) oder nlmeans (Non-Local-Means auf der logarithmierten Amplitude, benötigt OpenCV). Fenster (WINDOW, px, ungerade, &gt;= 3, Vorgabe 7): die Seitenlänge des Fensters der Lee-Filter; bei nlmeans die Patchgröße (das Suchfenster ist dreimal so groß). Äquivalente Anzahl der Looks (LOOKS, Vorgabe 1): die der Eingangsintensität (1 für Single-Look-Daten, etwa 4,4 für Sentinel-1 IW GRD); sie legt das Speckle-Niveau fest, das die Lee-Filter entfernen (Variationskoeffizient 1 / sqrt(LOOKS)), sowie die Korrektur des logarithmischen Mittels bei nlmeans. Stärke (STRENGTH, nur nlmeans, Vorgabe 1): die Filterstärke in Einheiten des Speckle-Niveaus von LOOKS Looks; größere Werte glätten stärker.
+
+Ergebnisse: die äquivalente Anzahl der Looks (ENL = Mittelwert^2 / Varianz der Intensität) vorher und nachher (ENL_BEFORE, ENL_AFTER) auf dem homogensten Block von {block} x {block} px der Eingabe (dem mit dem kleinsten Variationskoeffizienten); NaN, wenn kein Block vollständig gültig ist. NoData-Pixel gehen nicht in die Filter ein und bleiben NoData.</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/despeckle.py" line="87"/>
+        <source>SAR amplitude image (linear amplitude)</source>
+        <translation>SAR-Amplitudenbild (lineare Amplitude)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/despeckle.py" line="87"/>
+        <source>The SAR image to filter: linear amplitude (not dB, not complex), in its own geometry.</source>
+        <translation>Das zu filternde SAR-Bild: lineare Amplitude (keine dB-Werte, nicht komplex), in seiner eigenen Geometrie.</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/despeckle.py" line="92"/>
+        <source>Band number</source>
+        <translation>Bandnummer</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/despeckle.py" line="92"/>
+        <source>The band of the image to filter (1 = the first).</source>
+        <translation>Das zu filternde Band des Bildes (1 = das erste).</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/despeckle.py" line="96"/>
+        <source>Filter (refined_lee, lee, nlmeans)</source>
+        <translation>Filterverfahren (refined_lee, lee, nlmeans)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/despeckle.py" line="96"/>
+        <source>refined_lee: edge-aligned Lee (keeps edges); lee: Lee&apos;s square-window MMSE filter; nlmeans: non-local means on the log amplitude (OpenCV).</source>
+        <translation>refined_lee: kantenorientierter Lee-Filter (erhält Kanten); lee: MMSE-Filter nach Lee mit quadratischem Fenster; nlmeans: Non-Local-Means auf der logarithmierten Amplitude (OpenCV).</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/despeckle.py" line="100"/>
+        <source>Window (px, odd)</source>
+        <translation>Fenster (px, ungerade)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/despeckle.py" line="100"/>
+        <source>Side of the square filter window in pixels, odd and at least 3 (7: Lee&apos;s refined filter); for nlmeans the patch size.</source>
+        <translation>Seitenlänge des quadratischen Filterfensters in Pixeln, ungerade und mindestens 3 (7: verfeinerter Lee-Filter); bei nlmeans die Patchgröße.</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/despeckle.py" line="105"/>
+        <source>Equivalent number of looks of the input</source>
+        <translation>Äquivalente Anzahl der Looks der Eingabe</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/despeckle.py" line="105"/>
+        <source>Equivalent number of looks of the input intensity (dimensionless, &gt; 0): 1 for single-look data; sets the speckle level the filter removes.</source>
+        <translation>Äquivalente Anzahl der Looks der Eingangsintensität (dimensionslos, &gt; 0): 1 für Single-Look-Daten; legt das Speckle-Niveau fest, das der Filter entfernt.</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/despeckle.py" line="110"/>
+        <source>Strength (nlmeans; 1 = the speckle level)</source>
+        <translation>Stärke (nlmeans; 1 = das Speckle-Niveau)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/despeckle.py" line="110"/>
+        <source>nlmeans only: the filter strength in units of the speckle level of the given looks (dimensionless, &gt; 0); larger smooths more.</source>
+        <translation>Nur nlmeans: die Filterstärke in Einheiten des Speckle-Niveaus der angegebenen Looks (dimensionslos, &gt; 0); größere Werte glätten stärker.</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/despeckle.py" line="115"/>
+        <source>Despeckled amplitude (GeoTIFF)</source>
+        <translation>Entspeckelte Amplitude (GeoTIFF)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/despeckle.py" line="115"/>
+        <source>The filtered amplitude, float32 GeoTIFF with the input&apos;s size, RPC (in the .tif.aux.xml sidecar), GCPs or geotransform.</source>
+        <translation>Die gefilterte Amplitude, float32-GeoTIFF mit Größe, RPC (in der Begleitdatei .tif.aux.xml), GCPs oder Geotransformation der Eingabe.</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/despeckle.py" line="118"/>
+        <source>ENL of the input on its most homogeneous block</source>
+        <translation>ENL der Eingabe auf ihrem homogensten Block</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/despeckle.py" line="120"/>
+        <source>ENL of the output on the same block</source>
+        <translation>ENL der Ausgabe auf demselben Block</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/despeckle.py" line="136"/>
+        <source>No fully valid {block} x {block} px block: ENL not measured.</source>
+        <translation>Kein vollständig gültiger Block von {block} x {block} px: ENL nicht gemessen.</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/despeckle.py" line="140"/>
+        <source>{method}, window {window} px, {looks:g} look(s): ENL {before:.2f} -&gt; {after:.2f} on the block of columns {c0}..{c1}, rows {r0}..{r1}.</source>
+        <translation>{method}, Fenster {window} px, {looks:g} Look(s): ENL {before:.2f} -&gt; {after:.2f} auf dem Block der Spalten {c0}..{c1}, Zeilen {r0}..{r1}.</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/despeckle.py" line="146"/>
+        <source>The input has no RPC; the output keeps its {}.</source>
+        <translation>Die Eingabe hat keinen RPC; die Ausgabe behält ihre {}.</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/despeckle.py" line="146"/>
+        <source>GCPs</source>
+        <translation>Passpunkte (GCPs)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/despeckle.py" line="146"/>
+        <source>geotransform</source>
+        <translation>Geotransformation</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/despeckle.py" line="146"/>
+        <source>pixel geometry</source>
+        <translation>Pixelgeometrie</translation>
+    </message>
+</context>
+<context>
     <name>EpipolarController</name>
     <message>
         <location filename="../plugin/epipolar/controller.py" line="335"/>
@@ -1108,12 +1239,12 @@ Bildausschnitt (WINDOW, col_off,row_off,width,height in Pixeln) passt nur einen 
 <context>
     <name>SarStereoAlgorithm</name>
     <message>
-        <location filename="../processing_provider/algorithms/base.py" line="84"/>
+        <location filename="../processing_provider/algorithms/base.py" line="85"/>
         <source>This algorithm needs the Python package(s) {names}, which QGIS&apos;s Python does not have. Install them with: {command} and restart QGIS.</source>
         <translation>Dieser Algorithmus benötigt die Python-Pakete {names}, die im Python von QGIS fehlen. Installieren Sie sie mit: {command} und starten Sie QGIS neu.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/base.py" line="99"/>
+        <location filename="../processing_provider/algorithms/base.py" line="100"/>
         <source>Cancelled: no output was written.</source>
         <translation>Abgebrochen: Es wurde keine Ausgabe geschrieben.</translation>
     </message>
@@ -1123,24 +1254,29 @@ Bildausschnitt (WINDOW, col_off,row_off,width,height in Pixeln) passt nur einen 
         <translation>Sensormodelle</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/base.py" line="37"/>
+        <location filename="../processing_provider/algorithms/base.py" line="38"/>
         <source>Simulation</source>
         <translation>Simulation</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/base.py" line="38"/>
+        <location filename="../processing_provider/algorithms/base.py" line="39"/>
         <source>Stereo geometry</source>
         <translation>Stereogeometrie</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/base.py" line="39"/>
+        <location filename="../processing_provider/algorithms/base.py" line="40"/>
         <source>Utilities</source>
         <translation>Werkzeuge</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/base.py" line="108"/>
+        <location filename="../processing_provider/algorithms/base.py" line="109"/>
         <source>Unexpected error ({kind}: {message}). This is a bug; please report it with the algorithm&apos;s log.</source>
         <translation>Unerwarteter Fehler ({kind}: {message}). Das ist ein Programmfehler; bitte melden Sie ihn mit dem Protokoll des Algorithmus.</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/base.py" line="37"/>
+        <source>Dense matching</source>
+        <translation>Dichte Bildzuordnung</translation>
     </message>
 </context>
 <context>
@@ -1192,6 +1328,270 @@ Bildausschnitt (WINDOW, col_off,row_off,width,height in Pixeln) passt nur einen 
         <location filename="../processing_provider/provider.py" line="55"/>
         <source>Could not load the model {path}</source>
         <translation>Das Modell {path} konnte nicht geladen werden</translation>
+    </message>
+</context>
+<context>
+    <name>SgmPointCloudAlgorithm</name>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="94"/>
+        <source>SGM point cloud (dense matching along epipolar curves)</source>
+        <translation>SGM-Punktwolke (dichte Bildzuordnung entlang der Epipolarkurven)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="97"/>
+        <source>Dense matching of a Reference image (REFERENCE_RASTER) against a Target image (TARGET_RASTER), both with RPCs (usually the SAR RPC VRT of sarstereo:sarrpc as the reference and the corrected optical VRT of sarstereo:blockadjustment as the target), without normal images: each reference pixel is matched over height hypotheses along its epipolar curve (the target position of every pixel and height comes from the RPC chain, interpolated to &lt;= 0.02 px), one target pixel apart, by semi-global matching; the winning hypothesis is the pixel&apos;s height.
+
+Heights: Lowest and Highest height (HEIGHT_MIN, HEIGHT_MAX; m, WGS84 ellipsoidal) for every pixel, or a DEM (DEM, its Vertical datum DEM_DATUM: auto, ellipsoid, egm96 or egm2008) +- DEM margin (DEM_MARGIN, m, default 20 as in the paper) per pixel. Both must lie inside both RPCs&apos; height validity. Where: the whole reference image, a Window (WINDOW: col_off,row_off,width,height in reference pixels) or an Area of interest (AOI, an extent in any CRS, mapped into the reference through its RPC). Grid spacing (GRID_SPACING, m; 0 = the reference&apos;s own pixels) matches on a coarser grid (the paper used 1 m); heights and points stay exact in the original geometry.
+
+Matching: Cost (COST): census (Census transform, Hamming distance; Census window CENSUS_WINDOW, px, odd, default 7), mi (hierarchical mutual information: for very different radiometry) or weighted (ALPHA x MI + (1 - ALPHA) x Census; ALPHA 0..1); Paths (PATHS: 16 or 8 aggregation directions); Hierarchy levels (LEVELS, 1 = none; each level halves the grid and narrows the next one&apos;s heights); Small and large penalty (P1, P2, on the cost scale 0..63, P2 at most 192; empty = the engine&apos;s defaults: census 30 and 120, mi and weighted 20 and 80, P2 adapted to the reference&apos;s gradient); Left-right check (LR_CHECK) with its threshold (LR_THRESHOLD, in height steps): the same sweep in the target&apos;s geometry must agree; Sub-pixel refinement (SUBPIXEL: parabola, equiangular or none); Minimum region size (MIN_REGION_SIZE, px; 0 = keep all) removes small islands of heights. For SAR-optical pairs use COST=mi with LEVELS=3, P1=30, P2=192 (on the sample scene: median height error 0.87 m, against 14 m with census, which suits optical pairs).
+
+Running: tiles with an overlap, each at most Memory limit (MEMORY_LIMIT_MB, MB, default 2048) by estimate; progress per tile, cancel between and inside tiles. With a Dask scheduler address (DASK_SCHEDULER, e.g. tcp://host:8786) the tiles run on that cluster (the workers need this plugin on their PYTHONPATH and dask/distributed installed); empty: in QGIS.
+
+Outputs: Point cloud (OUTPUT_LAS, LAS 1.4 in the Output CRS, OUTPUT_CRS, default the scene&apos;s UTM zone; z the ellipsoidal height in m; intensity from the reference; extra dimensions cost and target_intensity), DSM (OUTPUT_DSM, GeoTIFF, median height per cell of DSM resolution DSM_RESOLUTION in CRS units, default the matching grid&apos;s ground spacing; no-data where no point falls; DSM_FILL_HOLES fills holes of at most that many cells, default 0), Height map (OUTPUT_HEIGHT, float32 GeoTIFF in the reference&apos;s geometry with its RPC, no-data where no height), and optionally Points (OUTPUT_POINTS, GeoPackage PointZ). The DSM is added to the map; the LAS opens as a point cloud layer where QGIS has a PDAL provider, otherwise the GeoPackage layer is added. Results: N_POINTS, VALID_FRACTION (of the reference pixels that have data).</source>
+        <translation>Dichte Bildzuordnung eines Referenzbildes (REFERENCE_RASTER) mit einem Zielbild (TARGET_RASTER), beide mit RPCs (meist das SAR-RPC-VRT aus sarstereo:sarrpc als Referenz und das korrigierte optische VRT aus sarstereo:blockadjustment als Ziel), ohne Normalbilder: Jedes Referenzpixel wird über Höhenhypothesen entlang seiner Epipolarkurve zugeordnet (die Zielposition jedes Pixels in jeder Höhe liefert die RPC-Kette, auf &lt;= 0,02 px genau interpoliert), im Abstand von einem Zielpixel, mit Semi-Global Matching; die siegreiche Hypothese ist die Höhe des Pixels.
+
+Höhen: Niedrigste und Größte Höhe (HEIGHT_MIN, HEIGHT_MAX; m, ellipsoidisch über WGS84) für jedes Pixel oder ein DGM (DEM, sein Höhenbezug DEM_DATUM: auto, ellipsoid, egm96 oder egm2008) +- Zuschlag zum DGM (DEM_MARGIN, m, Vorgabe 20 wie im Artikel) je Pixel. Beides muss im Höhen-Gültigkeitsbereich beider RPCs liegen. Bereich: das ganze Referenzbild, ein Bildausschnitt (WINDOW: col_off,row_off,width,height in Referenzpixeln) oder ein Untersuchungsgebiet (AOI, eine Ausdehnung in einem beliebigen KBS, über seinen RPC ins Referenzbild abgebildet). Gitterweite (GRID_SPACING, m; 0 = die eigenen Pixel des Referenzbildes) ordnet auf einem gröberen Gitter zu (der Artikel verwendete 1 m); Höhen und Punkte bleiben in der Originalgeometrie exakt.
+
+Zuordnung: Zuordnungskosten (COST): census (Census-Transformation, Hamming-Distanz; Census-Fenster CENSUS_WINDOW, px, ungerade, Vorgabe 7), mi (hierarchische Transinformation: für sehr unterschiedliche Radiometrie) oder weighted (ALPHA x MI + (1 - ALPHA) x Census; ALPHA 0..1); Aggregationspfade (PATHS: 16 oder 8 Aggregationsrichtungen); Hierarchiestufen (LEVELS, 1 = keine; jede Stufe halbiert das Gitter und grenzt die Höhen der nächsten ein); Kleiner und Großer Strafterm (P1, P2, auf der Kostenskala 0..63, P2 höchstens 192; leer = die Vorgaben des Rechenkerns: census 30 und 120, mi und weighted 20 und 80, P2 an den Gradienten des Referenzbildes angepasst); Links-Rechts-Prüfung (LR_CHECK) mit ihrer Schwelle (LR_THRESHOLD, in Höhenschritten): Derselbe Durchlauf in der Geometrie des Zielbildes muss übereinstimmen; Subpixel-Verfeinerung (SUBPIXEL: parabola, equiangular oder none); Mindestgröße der Regionen (MIN_REGION_SIZE, px; 0 = alle behalten) entfernt kleine Höheninseln. Für SAR-Optik-Paare verwenden Sie COST=mi mit LEVELS=3, P1=30, P2=192 (in der Beispielszene: Median-Höhenfehler 0,87 m gegenüber 14 m mit census, das sich für optische Paare eignet).
+
+Ausführung: Kacheln mit Überlappung, jede nach Schätzung höchstens so groß wie die Speichergrenze je Kachel (MEMORY_LIMIT_MB, MB, Vorgabe 2048); Fortschritt je Kachel, Abbruch zwischen und innerhalb der Kacheln. Mit einer Adresse des Dask-Schedulers (DASK_SCHEDULER, z. B. tcp://host:8786) laufen die Kacheln auf diesem Cluster (die Worker brauchen dieses Plugin in ihrem PYTHONPATH und ein installiertes dask/distributed); leer: in QGIS.
+
+Ausgaben: Punktwolke (OUTPUT_LAS, LAS 1.4 im Ausgabe-KBS, OUTPUT_CRS, Vorgabe die UTM-Zone der Szene; z die ellipsoidische Höhe in m; Intensität aus dem Referenzbild; Zusatzdimensionen cost und target_intensity), DOM (OUTPUT_DSM, GeoTIFF, Median der Höhen je Zelle der DOM-Auflösung DSM_RESOLUTION in KBS-Einheiten, Vorgabe die Bodenweite des Zuordnungsgitters; NoData, wo kein Punkt hineinfällt; DSM_FILL_HOLES füllt Lücken von höchstens so vielen Zellen, Vorgabe 0), Höhenkarte (OUTPUT_HEIGHT, float32-GeoTIFF in der Geometrie des Referenzbildes mit dessen RPC, NoData, wo keine Höhe vorliegt) und optional Punkte (OUTPUT_POINTS, GeoPackage PointZ). Das DOM wird der Karte hinzugefügt; die LAS-Datei öffnet sich als Punktwolkenlayer, wenn QGIS einen PDAL-Provider hat, sonst wird der GeoPackage-Layer hinzugefügt. Ergebnisse: N_POINTS, VALID_FRACTION (Anteil an den Referenzpixeln, die Daten haben).</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="139"/>
+        <source>Reference image (with RPC)</source>
+        <translation>Referenzbild (mit RPC)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="141"/>
+        <source>Target image (with RPC)</source>
+        <translation>Zielbild (mit RPC)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="142"/>
+        <source>Lowest height (m, ellipsoidal)</source>
+        <translation>Niedrigste Höhe (m, ellipsoidisch)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="144"/>
+        <source>Highest height (m, ellipsoidal)</source>
+        <translation>Größte Höhe (m, ellipsoidisch)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="146"/>
+        <source>DEM (instead of the heights)</source>
+        <translation>DGM (statt der Höhen)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="148"/>
+        <source>Vertical datum of the DEM</source>
+        <translation>Höhenbezug des DGM</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="149"/>
+        <source>DEM margin (+- m)</source>
+        <translation>Zuschlag zum DGM (+- m)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="151"/>
+        <source>Window (col_off,row_off,width,height in reference pixels)</source>
+        <translation>Bildausschnitt (col_off,row_off,width,height in Referenzpixeln)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="153"/>
+        <source>Area of interest</source>
+        <translation>Untersuchungsgebiet</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="154"/>
+        <source>Grid spacing (m; 0 = the reference&apos;s pixels)</source>
+        <translation>Gitterweite (m; 0 = die Pixel des Referenzbildes)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="156"/>
+        <source>Matching cost</source>
+        <translation>Zuordnungskosten</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="157"/>
+        <source>Weight of MI in the weighted cost (0..1)</source>
+        <translation>Gewicht von MI in den gewichteten Kosten (0..1)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="159"/>
+        <source>Census window (px, odd)</source>
+        <translation>Census-Fenster (px, ungerade)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="161"/>
+        <source>Aggregation paths</source>
+        <translation>Aggregationspfade</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="162"/>
+        <source>Hierarchy levels (1 = none)</source>
+        <translation>Hierarchiestufen (1 = keine)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="164"/>
+        <source>Small penalty P1 (cost units 0..63; empty = default)</source>
+        <translation>Kleiner Strafterm P1 (Kosteneinheiten 0..63; leer = Vorgabe)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="166"/>
+        <source>Large penalty P2 (cost units; empty = adaptive)</source>
+        <translation>Großer Strafterm P2 (Kosteneinheiten; leer = adaptiv)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="168"/>
+        <source>Left-right check</source>
+        <translation>Links-Rechts-Prüfung</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="170"/>
+        <source>Left-right threshold (height steps)</source>
+        <translation>Schwelle der Links-Rechts-Prüfung (Höhenschritte)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="172"/>
+        <source>Sub-pixel refinement</source>
+        <translation>Subpixel-Verfeinerung</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="173"/>
+        <source>Minimum region size (px; 0 = keep all)</source>
+        <translation>Mindestgröße der Regionen (px; 0 = alle behalten)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="175"/>
+        <source>Output CRS (empty = UTM zone)</source>
+        <translation>Ausgabe-KBS (leer = UTM-Zone)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="177"/>
+        <source>DSM resolution (CRS units; empty = grid spacing)</source>
+        <translation>DOM-Auflösung (KBS-Einheiten; leer = Gitterweite)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="179"/>
+        <source>Fill DSM holes up to (cells; 0 = none)</source>
+        <translation>DOM-Lücken füllen bis (Zellen; 0 = keine)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="181"/>
+        <source>Memory limit per tile (MB)</source>
+        <translation>Speichergrenze je Kachel (MB)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="183"/>
+        <source>Dask scheduler address (empty = run in QGIS)</source>
+        <translation>Adresse des Dask-Schedulers (leer = in QGIS ausführen)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="185"/>
+        <source>Point cloud (LAS)</source>
+        <translation>Punktwolke (LAS)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="185"/>
+        <source>LAS files (*.las)</source>
+        <translation>LAS-Dateien (*.las)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="188"/>
+        <source>DSM</source>
+        <translation>DOM</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="190"/>
+        <source>Height map in reference geometry</source>
+        <translation>Höhenkarte in Referenzgeometrie</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="192"/>
+        <source>Points (GeoPackage PointZ)</source>
+        <translation>Punkte (GeoPackage PointZ)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="195"/>
+        <source>Number of points</source>
+        <translation>Anzahl der Punkte</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="196"/>
+        <source>Fraction of reference pixels with a height</source>
+        <translation>Anteil der Referenzpixel mit Höhe</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="206"/>
+        <source>Give either a DEM (with DEM_MARGIN) or HEIGHT_MIN and HEIGHT_MAX, not both.</source>
+        <translation>Geben Sie entweder ein DGM (mit DEM_MARGIN) oder HEIGHT_MIN und HEIGHT_MAX an, nicht beides.</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="213"/>
+        <source>No height range: give HEIGHT_MIN and HEIGHT_MAX (m, ellipsoidal), or a DEM with DEM_MARGIN.</source>
+        <translation>Kein Höhenbereich: Geben Sie HEIGHT_MIN und HEIGHT_MAX (m, ellipsoidisch) oder ein DGM mit DEM_MARGIN an.</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="224"/>
+        <source>The area of interest (AOI) is empty.</source>
+        <translation>Das Untersuchungsgebiet (AOI) ist leer.</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="235"/>
+        <source>WINDOW = {w!r} is not col_off,row_off,width,height (four numbers in reference pixels).</source>
+        <translation>WINDOW = {w!r} hat nicht die Form col_off,row_off,width,height (vier Zahlen in Referenzpixeln).</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="243"/>
+        <source>CENSUS_WINDOW = {n} is even; give an odd size (e.g. 7).</source>
+        <translation>CENSUS_WINDOW = {n} ist gerade; geben Sie eine ungerade Größe an (z. B. 7).</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="266"/>
+        <source>OUTPUT_CRS {crs} is geographic; the point cloud needs a projected CRS in metres (leave it empty for the scene&apos;s UTM zone).</source>
+        <translation>OUTPUT_CRS {crs} ist geografisch; die Punktwolke braucht ein projiziertes KBS in Metern (leer lassen für die UTM-Zone der Szene).</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="276"/>
+        <source>Give both the reference and the target image.</source>
+        <translation>Geben Sie das Referenz- und das Zielbild an.</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="290"/>
+        <source>{name} = {path}: give a {kind} file name.</source>
+        <translation>{name} = {path}: Geben Sie einen Dateinamen mit der Endung {kind} an.</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="293"/>
+        <source>No output asked for: give OUTPUT_LAS, OUTPUT_DSM, OUTPUT_HEIGHT or OUTPUT_POINTS.</source>
+        <translation>Keine Ausgabe angefordert: Geben Sie OUTPUT_LAS, OUTPUT_DSM, OUTPUT_HEIGHT oder OUTPUT_POINTS an.</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="301"/>
+        <source>This QGIS has no PDAL provider, so the LAS cannot be shown as a point cloud layer; the points are also written as a GeoPackage layer ({path}) and added to the map.</source>
+        <translation>Dieses QGIS hat keinen PDAL-Provider, daher lässt sich die LAS-Datei nicht als Punktwolkenlayer anzeigen; die Punkte werden zusätzlich als GeoPackage-Layer ({path}) geschrieben und der Karte hinzugefügt.</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="312"/>
+        <source>Grid {w} x {h} (step {s:g} reference px) from ({c0:g}, {r0:g}); {n} heights {lo:.1f}..{hi:.1f} m every {dh:.3f} m; {t} tile(s) of at most {ts} px + {ov} px overlap, about {mb:.0f} MB each.</source>
+        <translation>Gitter {w} x {h} (Schritt {s:g} Referenzpixel) ab ({c0:g}, {r0:g}); {n} Höhen {lo:.1f}..{hi:.1f} m alle {dh:.3f} m; {t} Kachel(n) von höchstens {ts} px + {ov} px Überlappung, je etwa {mb:.0f} MB.</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="319"/>
+        <source>The reference carries a SAR RPC (sarstereo:sarrpc). Census compares SAR speckle with optical texture poorly: on the sample scene it gave a median height error of 14 m, mutual information (COST=mi LEVELS=3 P1=30 P2=192) 0.87 m. Consider those settings for SAR-optical pairs.</source>
+        <translation>Das Referenzbild trägt einen SAR-RPC (sarstereo:sarrpc). Census vergleicht SAR-Speckle nur schlecht mit optischer Textur: In der Beispielszene ergab es einen Median-Höhenfehler von 14 m, Transinformation (COST=mi LEVELS=3 P1=30 P2=192) 0,87 m. Erwägen Sie diese Einstellungen für SAR-Optik-Paare.</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="342"/>
+        <source>{n} points ({v:.1f} % of the reference pixels with data) in {crs}; heights {z1:.1f}..{z99:.1f} m (1..99 %); matching {tm:.1f} s, in all {tt:.1f} s; geometry interpolation within {e:.4f} px.</source>
+        <translation>{n} Punkte ({v:.1f} % der Referenzpixel mit Daten) in {crs}; Höhen {z1:.1f}..{z99:.1f} m (1..99 %); Zuordnung {tm:.1f} s, insgesamt {tt:.1f} s; Geometrie-Interpolation auf {e:.4f} px genau.</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="348"/>
+        <source>DSM: {res:g} m cells, {f:.1f} % of them with points.</source>
+        <translation>DOM: Zellen von {res:g} m, {f:.1f} % davon mit Punkten.</translation>
     </message>
 </context>
 <context>

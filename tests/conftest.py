@@ -116,10 +116,11 @@ def run_python():
     """
     import subprocess
 
-    def run(code: str, timeout: float = 120):
-        env = {"PYTHONPATH": str(_LINK_ROOT), "PATH": "/usr/bin:/bin", "PROJ_DATA": "/usr/share/proj",
-               "HOME": os.environ.get("HOME", "/tmp"),
-               "SARSTEREO_NUMBA_CACHE_DIR": os.environ["SARSTEREO_NUMBA_CACHE_DIR"]}
+    def run(code: str, timeout: float = 120, env: dict | None = None):
+        base = {"PYTHONPATH": str(_LINK_ROOT), "PATH": "/usr/bin:/bin", "PROJ_DATA": "/usr/share/proj",
+                "HOME": os.environ.get("HOME", "/tmp"),
+                "SARSTEREO_NUMBA_CACHE_DIR": os.environ["SARSTEREO_NUMBA_CACHE_DIR"]}
+        env = {**base, **(env or {})}
         return subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                               env=env, timeout=timeout)
 

@@ -11,8 +11,9 @@ import numpy as np
 
 from .._jit import jit, prange
 
-__all__ = ["aggregate_two_sweeps", "blend_costs", "census_cost_rectified", "census_transform", "hamming_cost_stack",
-           "restrict_range", "right_disparity", "select_disparity", "table_cost_rectified", "table_cost_stack"]
+__all__ = ["aggregate_two_sweeps", "blend_costs", "census_cost_rectified", "census_transform", "hamming_cost_slice",
+           "hamming_cost_stack", "restrict_range", "right_disparity", "select_disparity", "table_cost_levels",
+           "table_cost_rectified", "table_cost_stack"]
 
 _M1 = np.uint64(0x5555555555555555)
 _M2 = np.uint64(0x3333333333333333)
@@ -100,6 +101,35 @@ def hamming_cost_stack(ref_code, ref_valid, tgt_codes, tgt_valid, scale, cost_ma
                     out[r, c, k] = min(v, cost_max)
                 else:
                     out[r, c, k] = cost_max
+
+
+@jit(parallel=True, cache=True)
+def hamming_cost_slice(ref_code, ref_valid, slice_code, slice_valid, k, scale16, cost_max, out):
+    """Hamming costs of hypothesis k against one slice of a target resampled into the reference geometry:
+    out[r, c, k] (cost_max where either code is invalid); the scaling as census_cost_rectified's."""
+    n_rows, n_cols, _ = out.shape
+    cmax = np.uint8(cost_max)
+    for r in prange(n_rows):
+        for c in range(n_cols):
+            if ref_valid[r, c] and slice_valid[r, c]:
+                bits = _popcount64(ref_code[r, c] ^ slice_code[r, c])
+                out[r, c, k] = np.uint8(min((bits * np.uint64(scale16) + np.uint64(32768)) >> np.uint64(16),
+                                            np.uint64(cmax)))
+            else:
+                out[r, c, k] = cmax
+
+
+@jit(parallel=True, cache=True)
+def table_cost_levels(ref_levels, level_stack, table, invalid, cost_max, out):
+    """Costs from a table of grey-level pairs against a stack of slice levels (n_hyp, rows, cols) of uint8,
+    ``invalid`` marking a slice pixel without target: out[r, c, k] = table[ref(r, c), stack[k, r, c]]."""
+    n_rows, n_cols, n_hyp = out.shape
+    for r in prange(n_rows):
+        for c in range(n_cols):
+            a = ref_levels[r, c]
+            for k in range(n_hyp):
+                b = level_stack[k, r, c]
+                out[r, c, k] = table[a, b] if a >= 0 and b != invalid else cost_max
 
 
 @jit(parallel=True, cache=True)

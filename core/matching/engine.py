@@ -28,7 +28,7 @@ from ..errors import InputError
 from ..progress import SubProgress, check_cancelled, ensure_progress
 from . import _kernels, sgm
 from .costs import census, combine_costs
-from .mi import Quantiser, joint_histogram, mi_cost_stack, mi_table, random_correspondences
+from .mi import Quantiser, joint_histogram, mi_table, random_correspondences
 from .sgm import COST_MAX, Workspace
 
 __all__ = ["StackMatch", "match_stack"]
@@ -43,11 +43,16 @@ class StackMatch:
     cost: np.ndarray  #: uint16 (rows, cols), the winner's aggregated cost
 
 
-class _Slices:
-    """Census codes and grey levels of every slice, computed once from a stack or a callable."""
+#: the slice level that marks "no target here" in the uint8 level stack
+NO_LEVEL = 255
 
-    def __init__(self, reference, target_slices, n_hyp, census_window, want_census, want_levels,
-                 target_quantiser):
+
+class _Slices:
+    """The target slices, read once: Census costs written into a volume as each slice arrives (no stack of
+    codes is kept), and for MI the slices' grey levels (uint8, one byte per cell)."""
+
+    def __init__(self, reference, ref_code, ref_valid, bits, target_slices, n_hyp, census_window, census_out,
+                 want_levels, target_quantiser, progress):
         if callable(target_slices):
             if n_hyp is None:
                 raise InputError("Give n_hyp with a callable of target slices.")
@@ -61,28 +66,42 @@ class _Slices:
             def get(k):
                 return stack[k]
 
-        self.n_hyp = int(n_hyp)
+        self.n_hyp = n = int(n_hyp)
         shape = reference.shape
-        self.codes = np.empty((self.n_hyp,) + shape, np.uint64) if want_census else None
-        self.bad = np.empty((self.n_hyp,) + shape, np.uint8) if want_census else None
-        self.levels = np.empty((self.n_hyp,) + shape, np.int16) if want_levels else None
+        self.levels = np.empty((n,) + shape, np.uint8) if want_levels else None
+        self.any_target = np.zeros(shape, bool)
         self.quantiser = target_quantiser
-        for k in range(self.n_hyp):
+        pending = []  # slices seen before the quantiser is known
+        scale16 = int(round(COST_MAX / bits * 65536)) if census_out is not None else 0
+        for k in range(n):
+            if k % 8 == 0:
+                check_cancelled(progress)
             sl = np.asarray(get(k), np.float32)
             if sl.shape != shape:
                 raise InputError(f"Target slice {k} is {sl.shape}, the reference {shape}.")
-            if want_census:
-                self.codes[k], ok, self.bits = census(sl, census_window)
-                self.bad[k] = np.where(ok, 0, COST_MAX)
+            finite = np.isfinite(sl)
+            self.any_target |= finite
+            if census_out is not None:
+                code, ok, _ = census(sl, census_window)
+                with PARALLEL_LOCK:
+                    _kernels.hamming_cost_slice(ref_code, ref_valid, code, ok, k, scale16, COST_MAX, census_out)
             if want_levels:
-                if self.quantiser is None:
-                    if not np.isfinite(sl).any():
-                        self.levels[k] = -1
-                        continue
+                if self.quantiser is None and finite.any():
                     self.quantiser = Quantiser.of(sl)
-                self.levels[k] = self.quantiser(sl)
+                    for kk, old in pending:
+                        self._store_levels(kk, old)
+                    pending = []
+                if self.quantiser is None:
+                    pending.append((k, sl))
+                else:
+                    self._store_levels(k, sl)
+            progress((k + 1) / n)
         if want_levels and self.quantiser is None:
             raise InputError("No target slice holds a valid pixel.")
+
+    def _store_levels(self, k, sl):
+        q = self.quantiser(sl)
+        self.levels[k] = np.where(q < 0, NO_LEVEL, q).astype(np.uint8)
 
 
 def match_stack(reference: np.ndarray, target_slices, n_hyp: int | None = None, *, valid: np.ndarray | None = None,
@@ -124,18 +143,28 @@ def match_stack(reference: np.ndarray, target_slices, n_hyp: int | None = None, 
     sgm.check_penalties(p1, p2, p2_gamma)
     want_census = cost in ("census", "weighted")
     want_mi = cost in ("mi", "weighted")
-    slices = _Slices(ref, target_slices, n_hyp, census_window, want_census, want_mi, target_quantiser)
-    n = slices.n_hyp
-    progress(0.1)
-    check_cancelled(progress)
     ws = Workspace.get()
     shape = ref.shape
+    if callable(target_slices):
+        if n_hyp is None:
+            raise InputError("Give n_hyp with a callable of target slices.")
+        n = int(n_hyp)
+    else:
+        target_slices = np.asarray(target_slices)
+        if target_slices.ndim != 3:
+            raise InputError(f"The target stack must be (hypotheses, rows, cols), not {target_slices.shape}.")
+        n = target_slices.shape[0]
+    if n < 1:
+        raise InputError("No height hypothesis to match.")
     cen = None
+    rc = rv = None
+    bits = 1
     if want_census:
         rc, rv, bits = census(ref, census_window)
-        cen = np.empty(shape + (n,), np.uint8)
-        with PARALLEL_LOCK:
-            _kernels.hamming_cost_stack(rc, rv, slices.codes, slices.bad == 0, COST_MAX / bits, COST_MAX, cen)
+        cen = ws.array("cost" if not want_mi else "cost_census", shape + (n,), np.uint8)
+    slices = _Slices(ref, rc, rv, bits, target_slices, n, census_window, cen, want_mi, target_quantiser,
+                     SubProgress(progress, 0.0, 0.4))
+    check_cancelled(progress)
     ref_levels = Quantiser.of(ref)(ref) if want_mi else None
     rounds = 1 if not want_mi or prior is not None else int(mi_iterations)
     if rounds < 1:
@@ -143,16 +172,18 @@ def match_stack(reference: np.ndarray, target_slices, n_hyp: int | None = None, 
     pairs_map = prior if prior is not None else (random_correspondences(shape, 0, n - 1, seed) if want_mi else None)
     result = None
     for it in range(rounds):
-        sub = SubProgress(progress, 0.1 + 0.9 * it / rounds, 0.1 + 0.9 * (it + 1) / rounds)
-        volume = ws.array("cost", shape + (n,), np.uint8)
+        sub = SubProgress(progress, 0.4 + 0.6 * it / rounds, 0.4 + 0.6 * (it + 1) / rounds)
         if want_mi:
+            volume = ws.array("cost", shape + (n,), np.uint8)
             table = mi_table(joint_histogram(*_stack_pairs(ref_levels, slices.levels, pairs_map),
                                              bins=slices.quantiser.bins))
-            mi_cost_stack(ref_levels, slices.levels, table, out=volume)
+            with PARALLEL_LOCK:
+                _kernels.table_cost_levels(ref_levels, slices.levels, np.ascontiguousarray(table.cost), NO_LEVEL,
+                                           COST_MAX, volume)
             if cen is not None:
                 combine_costs(volume, cen, alpha, out=volume)
         else:
-            volume[...] = cen
+            volume = cen
         if k_low is not None or k_high is not None:
             lo = np.zeros(shape, np.int32) if k_low is None else np.asarray(k_low, np.int32)
             hi = np.full(shape, n - 1, np.int32) if k_high is None else np.asarray(k_high, np.int32)
@@ -163,9 +194,7 @@ def match_stack(reference: np.ndarray, target_slices, n_hyp: int | None = None, 
         check_cancelled(progress)
         frac, best = sgm.select(total, subpixel)
         winner = np.take_along_axis(total, best[..., None].astype(np.intp), axis=2)[..., 0]
-        # a pixel whose every hypothesis lacks a target (all cost COST_MAX before aggregation) is invalid
-        no_target = _all_invalid(slices)
-        invalid = ~ok | no_target
+        invalid = ~ok | ~slices.any_target  # a pixel no hypothesis gives a target for
         hyp = frac.copy()
         hyp[invalid] = np.nan
         best = np.where(invalid, -1, best).astype(np.int32)
@@ -180,10 +209,5 @@ def _stack_pairs(ref_levels, stack_levels, hypothesis):
     """Grey-level pairs (reference, slice at the pixel's hypothesis) where the hypothesis is known."""
     rows, cols = np.nonzero(np.isfinite(hypothesis))
     k = np.clip(np.rint(hypothesis[rows, cols]).astype(np.int64), 0, stack_levels.shape[0] - 1)
-    return ref_levels[rows, cols], stack_levels[k, rows, cols]
-
-
-def _all_invalid(slices: _Slices) -> np.ndarray:
-    if slices.levels is not None:
-        return (slices.levels < 0).all(axis=0)
-    return (slices.bad > 0).all(axis=0)
+    b = stack_levels[k, rows, cols].astype(np.int16)
+    return ref_levels[rows, cols], np.where(b == NO_LEVEL, -1, b)

@@ -3,13 +3,15 @@
 from .attach_rpc import AttachRpcAlgorithm
 from .block_adjustment import BlockAdjustmentAlgorithm
 from .check_installation import CheckInstallationAlgorithm
+from .despeckle import DespeckleAlgorithm
 from .epipolar_curves import EpipolarCurvesAlgorithm
 from .fit_rpc_gcp import FitRpcGcpAlgorithm
 from .sar_rpc import SarRpcAlgorithm
+from .sgm_point_cloud import SgmPointCloudAlgorithm
 from .simulate_scene import SimulateSceneAlgorithm
 
 
 def algorithm_classes():
     """Every algorithm class the provider offers, in toolbox order."""
     return [SarRpcAlgorithm, FitRpcGcpAlgorithm, AttachRpcAlgorithm, BlockAdjustmentAlgorithm, SimulateSceneAlgorithm,
-            EpipolarCurvesAlgorithm, CheckInstallationAlgorithm]
+            EpipolarCurvesAlgorithm, DespeckleAlgorithm, SgmPointCloudAlgorithm, CheckInstallationAlgorithm]

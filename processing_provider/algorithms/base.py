@@ -34,6 +34,7 @@ def group_name(group_id: str) -> str:
     translate = QCoreApplication.translate
     names = {
         "sensormodels": translate("SarStereoAlgorithm", "Sensor models"),
+        "matching": translate("SarStereoAlgorithm", "Dense matching"),
         "simulation": translate("SarStereoAlgorithm", "Simulation"),
         "stereo": translate("SarStereoAlgorithm", "Stereo geometry"),
         "utilities": translate("SarStereoAlgorithm", "Utilities"),

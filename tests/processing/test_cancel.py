@@ -162,3 +162,39 @@ def test_blockadjustment(sarstereo_provider, small_scene_folder, tmp_path):
 
     cancelled, complete = _sweep("sarstereo:blockadjustment", params, tmp_path, inputs_folder=folder)
     assert cancelled >= 5 and complete == ["b.html", "r.gpkg", "t.vrt", "t_RPC.TXT"]
+
+
+@pytest.mark.parametrize("method", ["refined_lee", "nlmeans"])
+def test_despeckle(sarstereo_provider, small_scene_folder, tmp_path, monkeypatch, method):
+    from sar_optical_stereo.core.sar import speckle
+
+    monkeypatch.setattr(speckle, "_STRIP_PIXELS", 6000)  # 8 strips of 32 rows: a cancel between any two
+    folder = small_scene_folder
+
+    def params(out):
+        return {"INPUT": str(folder / "sar_rpc.vrt"), "METHOD": method, "OUTPUT": str(out / "d.tif")}
+
+    cancelled, complete = _sweep("sarstereo:despeckle", params, tmp_path, inputs_folder=folder)
+    assert cancelled >= 8 and complete == ["d.tif", "d.tif.aux.xml"]
+
+
+def test_sgmpointcloud(sarstereo_provider, shared_data, tmp_path):
+    """Real Pleiades pair, a small window in 9 tiles (memory cap): a cancel at a sample of the progress reports
+    (during the tiles, between them, in the point cloud and before the writes) leaves nothing."""
+    pair = shared_data / "s2p_pleiades_pair"
+
+    def params(out):
+        return {"REFERENCE_RASTER": str(pair / "img_01.tif"), "TARGET_RASTER": str(pair / "img_02.tif"),
+                "HEIGHT_MIN": 2280, "HEIGHT_MAX": 2360, "WINDOW": "300,300,120,120", "MEMORY_LIMIT_MB": 254,
+                "OUTPUT_LAS": str(out / "pc.las"), "OUTPUT_DSM": str(out / "dsm.tif"),
+                "OUTPUT_HEIGHT": str(out / "h.tif"), "OUTPUT_POINTS": str(out / "p.gpkg")}
+
+    probe = CancelAt(0)
+    probe_dir = tmp_path / "probe"
+    probe_dir.mkdir()
+    processing.run("sarstereo:sgmpointcloud", params(probe_dir), feedback=probe)
+    n = probe.reports
+    ks = sorted({1, 2, n // 4, n // 2, (3 * n) // 4, n - 2, n - 1, n})
+    cancelled, complete = _sweep("sarstereo:sgmpointcloud", params, tmp_path, inputs_folder=None, ks=ks)
+    assert cancelled >= len(ks) - 2
+    assert {"pc.las", "dsm.tif", "h.tif", "p.gpkg"} <= set(complete)

@@ -155,3 +155,30 @@ def test_an_unexpected_error_becomes_a_clear_processing_error(tmp_path):
     alg.initAlgorithm()
     with pytest.raises(QgsProcessingException, match=r"Unexpected error \(ZeroDivisionError: division by zero\)"):
         alg.processAlgorithm({}, QgsProcessingContext(), QgsProcessingFeedback())
+
+
+def test_provider_loads_every_algorithm_without_the_optional_packages(run_python):
+    """A QGIS whose Python lacks numba, OpenCV, laspy and dask still offers every algorithm (they say what to
+    install when run): nothing imports those at module level."""
+    code = """
+import sys
+class Block:
+    def find_spec(self, name, path=None, target=None):
+        if name.split('.')[0] in ('cv2', 'numba', 'laspy', 'lazrs', 'dask', 'distributed'):
+            raise ImportError('blocked ' + name)
+sys.meta_path.insert(0, Block())
+from qgis.core import QgsApplication
+app = QgsApplication([], False)
+app.initQgis()
+from sar_optical_stereo.processing_provider.provider import SarStereoProvider
+provider = SarStereoProvider()
+provider.loadAlgorithms()
+blocked = sorted(m for m in sys.modules if m.split('.')[0] in ('cv2', 'numba', 'laspy', 'dask', 'distributed'))
+print('ALGS', ' '.join(sorted(a.name() for a in provider.algorithms())), 'BLOCKED', blocked)
+"""
+    proc = run_python(code, env={"QT_QPA_PLATFORM": "offscreen"})
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    line = next(ln for ln in proc.stdout.splitlines() if ln.startswith("ALGS"))
+    for name in ("sgmpointcloud", "despeckle", "sarrpc", "blockadjustment", "epipolarcurves"):
+        assert name in line.split(), line
+    assert line.endswith("BLOCKED []"), line

@@ -1,0 +1,365 @@
+"""``sarstereo:sgmpointcloud``: dense matching along the implicit epipolar curves, point cloud and DSM."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from qgis.core import (
+    QgsCoordinateReferenceSystem,
+    QgsPointCloudLayer,
+    QgsProcessing,
+    QgsProcessingContext,
+    QgsProcessingException,
+    QgsProcessingOutputNumber,
+    QgsProcessingParameterBoolean,
+    QgsProcessingParameterCrs,
+    QgsProcessingParameterExtent,
+    QgsProcessingParameterFileDestination,
+    QgsProcessingParameterNumber,
+    QgsProcessingParameterRasterDestination,
+    QgsProcessingParameterRasterLayer,
+    QgsProcessingParameterString,
+    QgsProcessingParameterVectorDestination,
+    QgsProviderRegistry,
+)
+
+from ...core.io.dem import Dem
+from ...core.io.outputs import OutputSet, refuse_overwrite
+from ...core.matching.sweep import SweepParams
+from ...core.matching.tiles import DEFAULT_MEMORY_MB, plan_sweep
+from ...core.pointcloud.pipeline import PointCloudOutputs, sgm_point_cloud
+from ...core.progress import SubProgress, check_cancelled
+from ..layers import raster_parameter_source
+from .base import SarStereoAlgorithm
+from .params import advanced, enum_parameter, enum_value, optional_number
+
+COSTS = ["census", "mi", "weighted"]
+PATHS = ["16", "8"]
+SUBPIXEL = ["parabola", "equiangular", "none"]
+DATUMS = ["auto", "ellipsoid", "egm96", "egm2008"]
+
+
+def _is_sar_rpc(path: str) -> bool:
+    """True where the raster's RPC was made by sarstereo:sarrpc (the VRT it writes says so)."""
+    from osgeo import gdal
+
+    try:
+        return "SARSTEREO_RPC" in (gdal.Open(path).GetMetadata() or {})
+    except RuntimeError:
+        return False
+
+
+def has_pdal() -> bool:
+    """True where this QGIS has the PDAL provider (point cloud layers from LAS files)."""
+    return "pdal" in QgsProviderRegistry.instance().providerList()
+
+
+class SgmPointCloudAlgorithm(SarStereoAlgorithm):
+    NAME = "sgmpointcloud"
+    GROUP_ID = "matching"
+    REQUIRES = ("numba", "cv2", "laspy")
+
+    REFERENCE_RASTER = "REFERENCE_RASTER"
+    TARGET_RASTER = "TARGET_RASTER"
+    HEIGHT_MIN = "HEIGHT_MIN"
+    HEIGHT_MAX = "HEIGHT_MAX"
+    DEM = "DEM"
+    DEM_DATUM = "DEM_DATUM"
+    DEM_MARGIN = "DEM_MARGIN"
+    WINDOW = "WINDOW"
+    AOI = "AOI"
+    GRID_SPACING = "GRID_SPACING"
+    COST = "COST"
+    ALPHA = "ALPHA"
+    CENSUS_WINDOW = "CENSUS_WINDOW"
+    PATHS = "PATHS"
+    LEVELS = "LEVELS"
+    P1 = "P1"
+    P2 = "P2"
+    LR_CHECK = "LR_CHECK"
+    LR_THRESHOLD = "LR_THRESHOLD"
+    SUBPIXEL = "SUBPIXEL"
+    MIN_REGION_SIZE = "MIN_REGION_SIZE"
+    OUTPUT_CRS = "OUTPUT_CRS"
+    DSM_RESOLUTION = "DSM_RESOLUTION"
+    DSM_FILL_HOLES = "DSM_FILL_HOLES"
+    MEMORY_LIMIT_MB = "MEMORY_LIMIT_MB"
+    DASK_SCHEDULER = "DASK_SCHEDULER"
+    OUTPUT_LAS = "OUTPUT_LAS"
+    OUTPUT_DSM = "OUTPUT_DSM"
+    OUTPUT_HEIGHT = "OUTPUT_HEIGHT"
+    OUTPUT_POINTS = "OUTPUT_POINTS"
+
+    def displayName(self):  # noqa: N802
+        return self.tr("SGM point cloud (dense matching along epipolar curves)")
+
+    def shortHelpString(self):  # noqa: N802
+        return self.tr(
+            "Dense matching of a Reference image (REFERENCE_RASTER) against a Target image (TARGET_RASTER), both "
+            "with RPCs (usually the SAR RPC VRT of sarstereo:sarrpc as the reference and the corrected optical VRT "
+            "of sarstereo:blockadjustment as the target), without normal images: each reference pixel is matched "
+            "over height hypotheses along its epipolar curve (the target position of every pixel and height comes "
+            "from the RPC chain, interpolated to <= 0.02 px), one target pixel apart, by semi-global matching; "
+            "the winning hypothesis is the pixel's height.\n\n"
+            "Heights: Lowest and Highest height (HEIGHT_MIN, HEIGHT_MAX; m, WGS84 ellipsoidal) for every pixel, "
+            "or a DEM (DEM, its Vertical datum DEM_DATUM: auto, ellipsoid, egm96 or egm2008) +- DEM margin "
+            "(DEM_MARGIN, m, default 20 as in the paper) per pixel. Both must lie inside both RPCs' height "
+            "validity. Where: the whole reference image, a Window (WINDOW: col_off,row_off,width,height in "
+            "reference pixels) or an Area of interest (AOI, an extent in any CRS, mapped into the reference "
+            "through its RPC). Grid spacing (GRID_SPACING, m; 0 = the reference's own pixels) matches on a "
+            "coarser grid (the paper used 1 m); heights and points stay exact in the original geometry.\n\n"
+            "Matching: Cost (COST): census (Census transform, Hamming distance; Census window CENSUS_WINDOW, px, "
+            "odd, default 7), mi (hierarchical mutual information: for very different radiometry) or weighted "
+            "(ALPHA x MI + (1 - ALPHA) x Census; ALPHA 0..1); Paths (PATHS: 16 or 8 aggregation directions); "
+            "Hierarchy levels (LEVELS, 1 = none; each level halves the grid and narrows the next one's heights); "
+            "Small and large penalty (P1, P2, on the cost scale 0..63, P2 at most 192; empty = the engine's "
+            "defaults: census 30 and 120, mi and weighted 20 and 80, P2 adapted to the reference's gradient); "
+            "Left-right check (LR_CHECK) with its threshold (LR_THRESHOLD, in "
+            "height steps): the same sweep in the target's geometry must agree; Sub-pixel refinement (SUBPIXEL: "
+            "parabola, equiangular or none); Minimum region size (MIN_REGION_SIZE, px; 0 = keep all) removes "
+            "small islands of heights. For SAR-optical pairs use COST=mi with LEVELS=3, P1=30, P2=192 (on the sample "
+            "scene: median height error 0.87 m, against 14 m with census, which suits optical pairs).\n\n"
+            "Running: tiles with an overlap, each at most Memory limit (MEMORY_LIMIT_MB, MB, default 2048) "
+            "by estimate; progress per tile, cancel between and inside tiles. With a Dask scheduler address "
+            "(DASK_SCHEDULER, e.g. tcp://host:8786) the tiles run on that cluster (the workers need this plugin "
+            "on their PYTHONPATH and dask/distributed installed); empty: in QGIS.\n\n"
+            "Outputs: Point cloud (OUTPUT_LAS, LAS 1.4 in the Output CRS, OUTPUT_CRS, default the scene's UTM "
+            "zone; z the ellipsoidal height in m; intensity from the reference; extra dimensions cost and "
+            "target_intensity), DSM (OUTPUT_DSM, GeoTIFF, median height per cell of DSM resolution "
+            "DSM_RESOLUTION in CRS units, default the matching grid's ground spacing; no-data where no point "
+            "falls; DSM_FILL_HOLES fills holes of at most that many cells, default 0), Height map (OUTPUT_HEIGHT, "
+            "float32 GeoTIFF in the reference's geometry with its RPC, no-data where no height), and optionally "
+            "Points (OUTPUT_POINTS, GeoPackage PointZ). The DSM is added to the map; the LAS opens as a point "
+            "cloud layer where QGIS has a PDAL provider, otherwise the GeoPackage layer is added. Results: "
+            "N_POINTS, VALID_FRACTION (of the reference pixels that have data)."
+        )
+
+    def initAlgorithm(self, config=None):  # noqa: N802
+        num = QgsProcessingParameterNumber
+        self.addParameter(QgsProcessingParameterRasterLayer(self.REFERENCE_RASTER,
+                                                            self.tr("Reference image (with RPC)")))
+        self.addParameter(QgsProcessingParameterRasterLayer(self.TARGET_RASTER, self.tr("Target image (with RPC)")))
+        self.addParameter(num(self.HEIGHT_MIN, self.tr("Lowest height (m, ellipsoidal)"), type=num.Double,
+                              optional=True))
+        self.addParameter(num(self.HEIGHT_MAX, self.tr("Highest height (m, ellipsoidal)"), type=num.Double,
+                              optional=True))
+        self.addParameter(QgsProcessingParameterRasterLayer(self.DEM, self.tr("DEM (instead of the heights)"),
+                                                            optional=True))
+        self.addParameter(enum_parameter(self.DEM_DATUM, self.tr("Vertical datum of the DEM"), DATUMS, "auto"))
+        self.addParameter(num(self.DEM_MARGIN, self.tr("DEM margin (+- m)"), type=num.Double, defaultValue=20.0,
+                              minValue=0.0))
+        self.addParameter(QgsProcessingParameterString(
+            self.WINDOW, self.tr("Window (col_off,row_off,width,height in reference pixels)"), optional=True))
+        self.addParameter(QgsProcessingParameterExtent(self.AOI, self.tr("Area of interest"), optional=True))
+        self.addParameter(num(self.GRID_SPACING, self.tr("Grid spacing (m; 0 = the reference's pixels)"),
+                              type=num.Double, defaultValue=0.0, minValue=0.0))
+        self.addParameter(enum_parameter(self.COST, self.tr("Matching cost"), COSTS, "census"))
+        self.addParameter(num(self.ALPHA, self.tr("Weight of MI in the weighted cost (0..1)"), type=num.Double,
+                              defaultValue=0.5, minValue=0.0, maxValue=1.0))
+        self.addParameter(num(self.CENSUS_WINDOW, self.tr("Census window (px, odd)"), type=num.Integer,
+                              defaultValue=7, minValue=3, maxValue=65))
+        self.addParameter(enum_parameter(self.PATHS, self.tr("Aggregation paths"), PATHS, "16"))
+        self.addParameter(num(self.LEVELS, self.tr("Hierarchy levels (1 = none)"), type=num.Integer,
+                              defaultValue=1, minValue=1, maxValue=6))
+        self.addParameter(advanced(num(self.P1, self.tr("Small penalty P1 (cost units 0..63; empty = default)"),
+                                       type=num.Integer, optional=True, minValue=0, maxValue=192)))
+        self.addParameter(advanced(num(self.P2, self.tr("Large penalty P2 (cost units; empty = adaptive)"),
+                                       type=num.Integer, optional=True, minValue=0, maxValue=192)))
+        self.addParameter(QgsProcessingParameterBoolean(self.LR_CHECK, self.tr("Left-right check"),
+                                                        defaultValue=True))
+        self.addParameter(num(self.LR_THRESHOLD, self.tr("Left-right threshold (height steps)"), type=num.Double,
+                              defaultValue=1.0, minValue=0.0))
+        self.addParameter(enum_parameter(self.SUBPIXEL, self.tr("Sub-pixel refinement"), SUBPIXEL, "parabola"))
+        self.addParameter(num(self.MIN_REGION_SIZE, self.tr("Minimum region size (px; 0 = keep all)"),
+                              type=num.Integer, defaultValue=0, minValue=0))
+        self.addParameter(QgsProcessingParameterCrs(self.OUTPUT_CRS, self.tr("Output CRS (empty = UTM zone)"),
+                                                    optional=True))
+        self.addParameter(num(self.DSM_RESOLUTION, self.tr("DSM resolution (CRS units; empty = grid spacing)"),
+                              type=num.Double, optional=True, minValue=0.0))
+        self.addParameter(advanced(num(self.DSM_FILL_HOLES, self.tr("Fill DSM holes up to (cells; 0 = none)"),
+                                       type=num.Integer, defaultValue=0, minValue=0)))
+        self.addParameter(advanced(num(self.MEMORY_LIMIT_MB, self.tr("Memory limit per tile (MB)"),
+                                       type=num.Double, defaultValue=float(DEFAULT_MEMORY_MB), minValue=1.0)))
+        self.addParameter(advanced(QgsProcessingParameterString(
+            self.DASK_SCHEDULER, self.tr("Dask scheduler address (empty = run in QGIS)"), optional=True)))
+        self.addParameter(QgsProcessingParameterFileDestination(
+            self.OUTPUT_LAS, self.tr("Point cloud (LAS)"), self.tr("LAS files (*.las)"), optional=True,
+            createByDefault=True))
+        self.addParameter(QgsProcessingParameterRasterDestination(self.OUTPUT_DSM, self.tr("DSM"), optional=True,
+                                                                  createByDefault=True))
+        self.addParameter(QgsProcessingParameterRasterDestination(
+            self.OUTPUT_HEIGHT, self.tr("Height map in reference geometry"), optional=True, createByDefault=True))
+        self.addParameter(QgsProcessingParameterVectorDestination(
+            self.OUTPUT_POINTS, self.tr("Points (GeoPackage PointZ)"), QgsProcessing.TypeVectorPoint,
+            optional=True, createByDefault=False))
+        self.addOutput(QgsProcessingOutputNumber("N_POINTS", self.tr("Number of points")))
+        self.addOutput(QgsProcessingOutputNumber("VALID_FRACTION",
+                                                 self.tr("Fraction of reference pixels with a height")))
+
+    # -- mapping -----------------------------------------------------------------------------------------------
+    def _heights(self, parameters, context, feedback):
+        h_min = optional_number(self, parameters, self.HEIGHT_MIN, context)
+        h_max = optional_number(self, parameters, self.HEIGHT_MAX, context)
+        dem_path = raster_parameter_source(self, parameters, self.DEM, context)
+        if dem_path is not None:
+            if h_min is not None or h_max is not None:
+                raise QgsProcessingException(self.tr(
+                    "Give either a DEM (with DEM_MARGIN) or HEIGHT_MIN and HEIGHT_MAX, not both."))
+            dem = Dem.open(dem_path, vertical_datum=enum_value(self, parameters, self.DEM_DATUM, context))
+            if dem.datum_note:
+                feedback.pushInfo(dem.datum_note)
+            return None, None, dem
+        if h_min is None or h_max is None:
+            raise QgsProcessingException(self.tr(
+                "No height range: give HEIGHT_MIN and HEIGHT_MAX (m, ellipsoidal), or a DEM with DEM_MARGIN."))
+        return h_min, h_max, None
+
+    def _area(self, parameters, context):
+        window = self.parameterAsString(parameters, self.WINDOW, context).strip()
+        box = None
+        if parameters.get(self.AOI) not in (None, ""):
+            wgs84 = QgsCoordinateReferenceSystem("EPSG:4326")
+            extent = self.parameterAsExtent(parameters, self.AOI, context, wgs84)
+            if extent.isNull() or extent.isEmpty():
+                raise QgsProcessingException(self.tr("The area of interest (AOI) is empty."))
+            box = (extent.xMinimum(), extent.yMinimum(), extent.xMaximum(), extent.yMaximum())
+        if window:
+            parts = [p for p in window.replace(";", ",").replace(" ", ",").split(",") if p]
+            if len(parts) != 4:
+                raise QgsProcessingException(self.tr(
+                    "WINDOW = {w!r} is not col_off,row_off,width,height (four numbers in reference pixels).")
+                    .format(w=window))
+            try:
+                window = tuple(float(p) for p in parts)
+            except ValueError:
+                raise QgsProcessingException(self.tr(
+                    "WINDOW = {w!r} is not col_off,row_off,width,height (four numbers in reference pixels).")
+                    .format(w=window)) from None
+        return (window or None), box
+
+    def _params(self, parameters, context) -> SweepParams:
+        n = self.parameterAsInt(parameters, self.CENSUS_WINDOW, context)
+        if n % 2 == 0:
+            raise QgsProcessingException(self.tr("CENSUS_WINDOW = {n} is even; give an odd size (e.g. 7).")
+                                         .format(n=n))
+        p1 = optional_number(self, parameters, self.P1, context)
+        p2 = optional_number(self, parameters, self.P2, context)
+        sub = enum_value(self, parameters, self.SUBPIXEL, context)
+        return SweepParams(
+            cost=enum_value(self, parameters, self.COST, context), census_window=(n, n),
+            alpha=self.parameterAsDouble(parameters, self.ALPHA, context),
+            paths=int(enum_value(self, parameters, self.PATHS, context)),
+            p1=None if p1 is None else int(p1), p2=None if p2 is None else int(p2),
+            lr_check=self.parameterAsBool(parameters, self.LR_CHECK, context),
+            lr_threshold=self.parameterAsDouble(parameters, self.LR_THRESHOLD, context),
+            subpixel={"parabola": True, "none": False}.get(sub, sub),
+            levels=self.parameterAsInt(parameters, self.LEVELS, context),
+            min_region_size=self.parameterAsInt(parameters, self.MIN_REGION_SIZE, context))
+
+    def _crs(self, parameters, context):
+        if parameters.get(self.OUTPUT_CRS) in (None, ""):
+            return None
+        crs = self.parameterAsCrs(parameters, self.OUTPUT_CRS, context)
+        if not crs.isValid():
+            return None
+        if crs.isGeographic():
+            raise QgsProcessingException(self.tr(
+                "OUTPUT_CRS {crs} is geographic; the point cloud needs a projected CRS in metres (leave it empty "
+                "for the scene's UTM zone).").format(crs=crs.authid()))
+        return crs.authid() or crs.toWkt(QgsCoordinateReferenceSystem.WKT_PREFERRED)
+
+    # -- running -----------------------------------------------------------------------------------------------
+    def compute(self, parameters, context, feedback, progress):
+        ref_path = raster_parameter_source(self, parameters, self.REFERENCE_RASTER, context)
+        tgt_path = raster_parameter_source(self, parameters, self.TARGET_RASTER, context)
+        if ref_path is None or tgt_path is None:
+            raise QgsProcessingException(self.tr("Give both the reference and the target image."))
+        h_min, h_max, dem = self._heights(parameters, context, feedback)
+        window, box = self._area(parameters, context)
+        params = self._params(parameters, context)
+        crs = self._crs(parameters, context)
+        las_out = self.parameterAsFileOutput(parameters, self.OUTPUT_LAS, context)
+        dsm_out = self.parameterAsOutputLayer(parameters, self.OUTPUT_DSM, context)
+        height_out = self.parameterAsOutputLayer(parameters, self.OUTPUT_HEIGHT, context)
+        points_out = self.parameterAsOutputLayer(parameters, self.OUTPUT_POINTS, context)
+        for name, path, suffixes in ((self.OUTPUT_LAS, las_out, (".las",)),
+                                     (self.OUTPUT_DSM, dsm_out, (".tif", ".tiff")),
+                                     (self.OUTPUT_HEIGHT, height_out, (".tif", ".tiff")),
+                                     (self.OUTPUT_POINTS, points_out, (".gpkg",))):
+            if path and Path(path).suffix.lower() not in suffixes:
+                raise QgsProcessingException(self.tr("{name} = {path}: give a {kind} file name.").format(
+                    name=name, path=path, kind=" or ".join(suffixes)))
+        if not any((las_out, dsm_out, height_out, points_out)):
+            raise QgsProcessingException(self.tr("No output asked for: give OUTPUT_LAS, OUTPUT_DSM, OUTPUT_HEIGHT or "
+                                                 "OUTPUT_POINTS."))
+        pdal = has_pdal()
+        auto_points = None
+        # in the desktop (outputs are loaded on completion) a LAS that QGIS cannot show gets a GeoPackage twin
+        loading = bool(context.layersToLoadOnCompletion())
+        if las_out and not points_out and not pdal and loading:
+            auto_points = str(Path(las_out).with_name(Path(las_out).stem + "_points.gpkg"))
+            feedback.pushInfo(self.tr(
+                "This QGIS has no PDAL provider, so the LAS cannot be shown as a point cloud layer; the points are "
+                "also written as a GeoPackage layer ({path}) and added to the map.").format(path=auto_points))
+        refuse_overwrite([ref_path, tgt_path], [las_out, dsm_out, height_out, points_out, auto_points])
+        spacing = self.parameterAsDouble(parameters, self.GRID_SPACING, context)
+        plan = plan_sweep(ref_path, tgt_path, h_min=h_min, h_max=h_max, dem=dem,
+                          dem_margin=self.parameterAsDouble(parameters, self.DEM_MARGIN, context),
+                          window=window, lonlat_box=box, grid_spacing_m=spacing or None, params=params,
+                          memory_limit_mb=self.parameterAsDouble(parameters, self.MEMORY_LIMIT_MB, context))
+        for note in plan.notes:
+            feedback.pushInfo(note)
+        feedback.pushInfo(self.tr(
+            "Grid {w} x {h} (step {s:g} reference px) from ({c0:g}, {r0:g}); {n} heights {lo:.1f}..{hi:.1f} m every "
+            "{dh:.3f} m; {t} tile(s) of at most {ts} px + {ov} px overlap, about {mb:.0f} MB each.").format(
+            w=plan.grid.width, h=plan.grid.height, s=plan.grid.step, c0=plan.grid.col0, r0=plan.grid.row0,
+            n=plan.heights.n, lo=plan.height_range.h_min, hi=plan.height_range.h_max, dh=plan.heights.step,
+            t=plan.n_tiles, ts=plan.tile_size, ov=plan.overlap, mb=plan.memory_mb))
+        if params.cost == "census" and _is_sar_rpc(ref_path):
+            feedback.pushWarning(self.tr(
+                "The reference carries a SAR RPC (sarstereo:sarrpc). Census compares SAR speckle with optical texture "
+                "poorly: on the sample scene it gave a median height error of 14 m, mutual information (COST=mi "
+                "LEVELS=3 P1=30 P2=192) 0.87 m. Consider those settings for SAR-optical pairs."))
+        scheduler = self.parameterAsString(parameters, self.DASK_SCHEDULER, context).strip() or None
+        dsm_res = optional_number(self, parameters, self.DSM_RESOLUTION, context)
+        outputs = {}
+        with OutputSet() as outs:
+            targets = PointCloudOutputs(
+                las=str(outs.add(las_out)) if las_out else None, dsm=str(outs.add(dsm_out)) if dsm_out else None,
+                height=str(outs.add(height_out)) if height_out else None,
+                points=str(outs.add(points_out or auto_points)) if (points_out or auto_points) else None)
+            run = sgm_point_cloud(plan, targets, crs=crs, dsm_resolution=dsm_res or None,
+                                  fill_holes=self.parameterAsInt(parameters, self.DSM_FILL_HOLES, context),
+                                  scheduler=scheduler, progress=SubProgress(progress, 0.0, 1.0))
+            check_cancelled(progress)  # the last moment a cancel is honoured
+        for key, path in ((self.OUTPUT_LAS, las_out), (self.OUTPUT_DSM, dsm_out), (self.OUTPUT_HEIGHT, height_out),
+                          (self.OUTPUT_POINTS, points_out)):
+            if path:
+                outputs[key] = path
+        s = run.summary
+        outputs["N_POINTS"] = int(s["count"])
+        outputs["VALID_FRACTION"] = float(s["valid_fraction"])
+        feedback.pushInfo(self.tr(
+            "{n} points ({v:.1f} % of the reference pixels with data) in {crs}; heights {z1:.1f}..{z99:.1f} m "
+            "(1..99 %); matching {tm:.1f} s, in all {tt:.1f} s; geometry interpolation within {e:.4f} px.").format(
+            n=s["count"], v=100 * s["valid_fraction"], crs=s["crs"], z1=s["z_quantiles"]["p1"],
+            z99=s["z_quantiles"]["p99"], tm=s["match_seconds"], tt=s["total_seconds"], e=s["interpolation_error_px"]))
+        if dsm_out:
+            feedback.pushInfo(self.tr("DSM: {res:g} m cells, {f:.1f} % of them with points.").format(
+                res=s["dsm_resolution"], f=100 * s["dsm_filled_fraction"]))
+        self._load_point_layers(context, las_out, auto_points, pdal)
+        return outputs
+
+    def _load_point_layers(self, context, las_out, auto_points, pdal):
+        """The LAS as a point cloud layer (PDAL), else the GeoPackage written for it, loaded on completion."""
+        if context.project() is None:
+            return
+        if las_out and pdal:
+            layer = QgsPointCloudLayer(las_out, Path(las_out).stem, "pdal")
+            if layer.isValid():
+                context.temporaryLayerStore().addMapLayer(layer)
+                context.addLayerToLoadOnCompletion(layer.id(), QgsProcessingContext.LayerDetails(
+                    Path(las_out).stem, context.project(), self.OUTPUT_LAS))
+        elif auto_points:
+            context.addLayerToLoadOnCompletion(auto_points, QgsProcessingContext.LayerDetails(
+                Path(auto_points).stem, context.project(), self.OUTPUT_LAS))

@@ -1,0 +1,334 @@
+"""The height sweep along implicit epipolar curves (core.matching.sweep, .tiles, .draped) and the point
+cloud run (core.pointcloud.pipeline).
+
+Truths: GDAL's RPC transformer for the geometry; for the heights, a target rendered from the real Pleiades
+reference's texture draped on a known smooth surface through the real target RPC (``core.matching.draped``,
+itself checked against the exact line-of-sight chain), so that every reference pixel's true height is where
+its line of sight meets that surface.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from osgeo import gdal
+
+from sar_optical_stereo.core.errors import InputError, NoOverlapError, ValidityError
+from sar_optical_stereo.core.io.dem import Dem
+from sar_optical_stereo.core.matching.draped import drape_target
+from sar_optical_stereo.core.matching.sweep import Grid, Heights, SweepGeometry, SweepParams, height_step
+from sar_optical_stereo.core.matching.tiles import (
+    plan_sweep,
+    run_sweep,
+    tile_memory_mb,
+    window_from_lonlat,
+)
+from sar_optical_stereo.core.progress import CallbackProgress
+from sar_optical_stereo.core.rpc.model import Rpc
+
+WINDOW = (300, 300, 256, 256)  # reference pixels of img_01 (inside s2p's ROI)
+H_MIN, H_MAX = 2280.0, 2360.0
+
+
+def _models(pair):
+    d1, d2 = gdal.Open(str(pair / "img_01.tif")), gdal.Open(str(pair / "img_02.tif"))
+    ref = Rpc.from_gdal_metadata(d1.GetMetadata("RPC")).copy(image_size=(d1.RasterXSize, d1.RasterYSize))
+    tgt = Rpc.from_gdal_metadata(d2.GetMetadata("RPC")).copy(image_size=(d2.RasterXSize, d2.RasterYSize))
+    return d1, d2, ref, tgt
+
+
+def _surface(ref) -> Dem:
+    """A smooth known surface over the scene: 2320 m +- 12 m of waves (180 m x 140 m) and a 5 % slope."""
+    lon, lat = ref.localise(np.array([0.0, 1024, 0, 1024]), np.array([0.0, 0, 1024, 1024]), np.full(4, 2320.0))
+    lo0, lo1 = lon.min() - 0.002, lon.max() + 0.002
+    la0, la1 = lat.min() - 0.002, lat.max() + 0.002
+    n = 400
+    xx, yy = np.meshgrid(np.arange(n) + 0.5, np.arange(n) + 0.5)
+    mx = xx * (lo1 - lo0) / n * 103_000.0
+    my = yy * (la1 - la0) / n * 111_000.0
+    z = 2320 + 12 * np.sin(2 * np.pi * mx / 180) * np.cos(2 * np.pi * my / 140) + 0.05 * (mx - mx.mean())
+    return Dem.from_array(z, (lo0, (lo1 - lo0) / n, 0, la1, 0, -(la1 - la0) / n), "EPSG:4326", "ellipsoid")
+
+
+@pytest.fixture(scope="module")
+def draped(shared_data, tmp_path_factory):
+    """(reference path, draped target, surface, reference RPC) for WINDOW."""
+    pair = shared_data / "s2p_pleiades_pair"
+    _, d2, ref, _ = _models(pair)
+    dem = _surface(ref)
+    out = tmp_path_factory.mktemp("draped") / "target.tif"
+    target = drape_target(str(pair / "img_01.tif"), d2.GetMetadata("RPC"), (d2.RasterXSize, d2.RasterYSize), dem,
+                          WINDOW, str(out))
+    return str(pair / "img_01.tif"), target, dem, ref
+
+
+def _errors(result, dem, ref, n=3000):
+    """|matched - true| (m) at n random grid pixels with a height, and the fraction of them valid."""
+    cols, rows = result.pixel_positions()
+    idx = np.random.default_rng(0).choice(cols.size, n, replace=False)
+    _, _, truth = ref.localise_on_dem(cols.ravel()[idx], rows.ravel()[idx], dem)
+    h = result.height.ravel()[idx]
+    ok = np.isfinite(h)
+    return np.abs(h[ok] - truth[ok]), float(ok.mean())
+
+
+# --- geometry ---------------------------------------------------------------------------------------------
+
+
+def test_sweep_positions_agree_with_gdal_rpc_chain(shared_data):
+    d1, d2, ref, tgt = _models(shared_data / "s2p_pleiades_pair")
+    grid = Grid(300.0, 300.0, 1.0, 200, 200)
+    heights = Heights.spanning(H_MIN, H_MAX, 1.9)
+    geom = SweepGeometry(ref, tgt, grid, heights)
+    assert geom.error_px <= 0.02  # the sweep's own check against the exact chain (measured 1.9e-5 px)
+    rng = np.random.default_rng(1)
+    worst = 0.0
+    for k in (0, 7, 20, 33, 42):
+        h = heights.at(k)
+        opts = ["METHOD=RPC", f"RPC_HEIGHT={h}", "RPC_PIXEL_ERROR_THRESHOLD=1e-8", "RPC_MAX_ITERATIONS=50"]
+        t1, t2 = gdal.Transformer(d1, None, opts), gdal.Transformer(d2, None, opts)
+        tc, tr = geom.positions(k)
+        for i, j in rng.integers(0, 200, (40, 2)):
+            ok, (lon, lat, _) = t1.TransformPoint(0, float(grid.cols(j)), float(grid.rows(i)))
+            ok2, (c, r, _) = t2.TransformPoint(1, lon, lat)
+            assert ok and ok2
+            worst = max(worst, math.hypot(c - tc[i, j], r - tr[i, j]))
+    assert worst < 4e-4  # px; measured 4.7e-5 (float32 positions + interpolation)
+
+
+def test_numba_interpolation_equals_numpy_reference(shared_data):
+    _, _, ref, tgt = _models(shared_data / "s2p_pleiades_pair")
+    grid = Grid(300.0, 300.0, 1.0, 150, 130)
+    geom = SweepGeometry(ref, tgt, grid, Heights.spanning(H_MIN, H_MAX, 1.9), node_px=16)
+    ii, jj = np.meshgrid(np.arange(130.0), np.arange(150.0), indexing="ij")
+    for k in (0.0, 7.0, 12.5):
+        a, b = geom._interpolate_points(ii.ravel(), jj.ravel(), np.full(ii.size, k))
+        tc, tr = geom.positions(k)
+        # float32 output of coordinates ~ 500 px: rounding 3e-5 px
+        assert np.max(np.abs(tc.ravel() - a)) < 1e-4
+        assert np.max(np.abs(tr.ravel() - b)) < 1e-4
+
+
+def test_height_step_moves_the_target_position_by_one_pixel(shared_data):
+    _, _, ref, tgt = _models(shared_data / "s2p_pleiades_pair")
+    step = height_step(ref, tgt, 400.0, 400.0, 2320.0)
+    lon, lat = ref.localise(np.full(2, 400.0), np.full(2, 400.0), np.array([2320.0, 2320.0 + step]))
+    c, r = tgt.project(lon, lat, np.array([2320.0, 2320.0 + step]))
+    assert abs(math.hypot(c[1] - c[0], r[1] - r[0]) - 1.0) < 3e-6  # px; measured 2.5e-7
+    assert 1.8 < step < 2.0  # m per target pixel for this pair (measured 1.909)
+
+
+def test_draped_target_matches_the_exact_chain(draped):
+    _, target, _, _ = draped
+    assert target.interpolation_error_px < 0.05  # reference px; measured 0.0099 (4 px lattice)
+
+
+# --- heights against the draped truth ------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("cost, levels, median_m, q90_m, over_1m, valid", [
+    # measured: census 0.174 / 0.459 / 1.4 % / 99.96 %; mi (3 levels) 0.264 / 0.683 / 1.8 % / 99.75 %;
+    # weighted 0.182 / 0.482 / 0.4 % / 99.98 %.  Height step 1.909 m: a median of 0.09-0.14 step.
+    ("census", 1, 0.35, 0.9, 0.03, 0.995),
+    ("mi", 3, 0.5, 1.3, 0.04, 0.99),
+    ("weighted", 3, 0.35, 0.95, 0.015, 0.995),
+])
+def test_sweep_recovers_the_draped_surface(draped, cost, levels, median_m, q90_m, over_1m, valid):
+    ref_path, target, dem, ref = draped
+    plan = plan_sweep(ref_path, str(target.path), h_min=H_MIN, h_max=H_MAX, window=WINDOW,
+                      params=SweepParams(cost=cost, levels=levels))
+    result = run_sweep(plan)
+    err, ok = _errors(result, dem, ref)
+    assert result.valid_fraction >= valid
+    assert ok >= valid
+    assert np.median(err) <= median_m
+    assert np.percentile(err, 90) <= q90_m
+    assert np.mean(err > 1.0) <= over_1m
+
+
+def test_dem_range_narrows_each_pixel_and_keeps_the_truth(draped):
+    ref_path, target, dem, ref = draped
+    plan = plan_sweep(ref_path, str(target.path), dem=dem, dem_margin=6.0, window=WINDOW)
+    # the hypotheses span the DEM over the window +- 6 m, not 2280..2360
+    assert plan.height_range.h_min > 2280 and plan.height_range.h_max < 2360
+    job = plan.jobs[0]
+    cols = np.broadcast_to(job.grid.cols()[None, :], job.grid.shape)
+    rows = np.broadcast_to(job.grid.rows()[:, None], job.grid.shape)
+    _, _, truth = ref.localise_on_dem(cols[::16, ::16].ravel(), rows[::16, ::16].ravel(), dem)
+    lo, hi = job.h_low[::16, ::16].ravel(), job.h_high[::16, ::16].ravel()
+    assert np.all(lo <= truth) and np.all(truth <= hi)
+    # m: twice the margin plus the relief between lattice nodes 16 px (8 m) apart (measured median 15.2 m)
+    assert np.median(hi - lo) < 2 * 6.0 + 5.0
+    err, _ = _errors(run_sweep(plan), dem, ref)
+    assert np.median(err) <= 0.35  # m, as with the full range
+
+
+def test_tiles_agree_with_one_tile(draped):
+    ref_path, target, dem, ref = draped
+    one = run_sweep(plan_sweep(ref_path, str(target.path), h_min=H_MIN, h_max=H_MAX, window=WINDOW))
+    plan = plan_sweep(ref_path, str(target.path), h_min=H_MIN, h_max=H_MAX, window=WINDOW, tile_size=100)
+    assert plan.n_tiles == 9
+    fractions = []
+    tiled = run_sweep(plan, CallbackProgress(on_progress=fractions.append))
+    assert fractions[-1] == pytest.approx(1.0) and np.all(np.diff(fractions) >= -1e-12)
+    both = np.isfinite(one.height) & np.isfinite(tiled.height)
+    assert both.mean() > 0.995
+    diff = np.abs(one.height - tiled.height)[both]
+    assert np.mean(diff <= plan.heights.step) > 0.99  # measured 99.8 % within one step on the s2p ROI
+    err, _ = _errors(tiled, dem, ref)
+    assert np.median(err) <= 0.35
+
+
+def test_grid_spacing_gives_exact_points_on_a_coarser_grid(draped):
+    ref_path, target, dem, ref = draped
+    plan = plan_sweep(ref_path, str(target.path), h_min=H_MIN, h_max=H_MAX, window=WINDOW, grid_spacing_m=1.0)
+    assert plan.grid.step == pytest.approx(1.0 / 0.5, rel=0.15)  # Pleiades: about 0.5 m pixels
+    assert plan.grid.width == pytest.approx(WINDOW[2] / plan.grid.step, abs=1)
+    err, valid = _errors(run_sweep(plan), dem, ref, n=1500)
+    # measured: 99.2 % valid, median 0.32 m (the same 1.9 m height step, on 2 x 2 averaged pixels)
+    assert valid > 0.97
+    assert np.median(err) <= 0.6
+
+
+def test_tiles_on_a_local_dask_cluster_are_bit_identical(draped, local_cluster):
+    ref_path, target, _, _ = draped
+    plan = plan_sweep(ref_path, str(target.path), h_min=H_MIN, h_max=H_MAX, window=(300, 300, 160, 120),
+                      tile_size=64)
+    assert plan.n_tiles == 6
+    here = run_sweep(plan)
+    there = run_sweep(plan, scheduler=local_cluster)
+    for name in ("height", "cost", "reference", "target"):
+        a, b = getattr(here, name), getattr(there, name)
+        assert a.tobytes() == b.tobytes(), name
+
+
+# --- checks before any work -----------------------------------------------------------------------------
+
+
+def test_plan_refuses_bad_requests_before_matching(shared_data, tmp_path):
+    pair = shared_data / "s2p_pleiades_pair"
+    ref, tgt = str(pair / "img_01.tif"), str(pair / "img_02.tif")
+    with pytest.raises(ValidityError, match="validity"):
+        plan_sweep(ref, tgt, h_min=-5000, h_max=9000)
+    with pytest.raises(InputError, match="No height range"):
+        plan_sweep(ref, tgt)
+    with pytest.raises(InputError, match="empty"):
+        plan_sweep(ref, tgt, h_min=2300, h_max=2300)
+    with pytest.raises(NoOverlapError, match="outside the reference image"):
+        plan_sweep(ref, tgt, h_min=H_MIN, h_max=H_MAX, window=(5000, 5000, 100, 100))
+    with pytest.raises(InputError, match="empty"):
+        plan_sweep(ref, tgt, h_min=H_MIN, h_max=H_MAX, window=(10, 10, 0, 100))
+    with pytest.raises(InputError, match="memory limit of 100 MB"):
+        plan_sweep(ref, tgt, h_min=H_MIN, h_max=H_MAX, memory_limit_mb=100)
+    # an RPC one degree away: the images do not overlap
+    d2 = gdal.Open(tgt)
+    md = dict(d2.GetMetadata("RPC"))
+    md["LONG_OFF"] = str(float(md["LONG_OFF"]) + 1.0)
+    far = tmp_path / "far.tif"
+    out = gdal.GetDriverByName("GTiff").Create(str(far), d2.RasterXSize, d2.RasterYSize, 1, gdal.GDT_Byte)
+    out.SetMetadata(md, "RPC")
+    out = None
+    with pytest.raises(NoOverlapError, match="do not overlap"):
+        plan_sweep(ref, str(far), h_min=H_MIN, h_max=H_MAX)
+    plain = tmp_path / "plain.tif"
+    gdal.GetDriverByName("GTiff").Create(str(plain), 10, 10, 1, gdal.GDT_Byte)
+    with pytest.raises(InputError, match="carries no RPC"):
+        plan_sweep(ref, str(plain), h_min=H_MIN, h_max=H_MAX)
+    with pytest.raises(InputError, match="finer than"):
+        plan_sweep(ref, tgt, h_min=H_MIN, h_max=H_MAX, grid_spacing_m=0.1)
+
+
+def test_memory_cap_bounds_every_tile(shared_data):
+    pair = shared_data / "s2p_pleiades_pair"
+    plan = plan_sweep(str(pair / "img_01.tif"), str(pair / "img_02.tif"), h_min=H_MIN, h_max=H_MAX,
+                      memory_limit_mb=300)
+    assert plan.n_tiles > 1
+    for job in plan.jobs:
+        assert tile_memory_mb(job.grid.width, job.grid.height, plan.heights.n) <= 300
+    covered = sum(job.inner[2] * job.inner[3] for job in plan.jobs)
+    assert covered == plan.grid.width * plan.grid.height  # every grid pixel in exactly one tile's own part
+
+
+def test_area_of_interest_maps_to_the_window_it_came_from(shared_data):
+    _, _, ref, _ = _models(shared_data / "s2p_pleiades_pair")
+    c0, r0, w, h = WINDOW
+    lon, lat = ref.localise(np.array([c0, c0 + w, c0, c0 + w], float), np.array([r0, r0, r0 + h, r0 + h], float),
+                            np.full(4, 2320.0))
+    win = window_from_lonlat(ref, lon.min(), lat.min(), lon.max(), lat.max(), 2320.0, 2320.0)
+    # the lon/lat box of a window's corners covers that window (and a little more: the box is axis-aligned)
+    assert win[0] <= c0 + 1 and win[1] <= r0 + 1
+    assert win[0] + win[2] >= c0 + w - 1 and win[1] + win[3] >= r0 + h - 1
+    assert win[2] < 1.5 * w and win[3] < 1.5 * h
+
+
+# --- the point cloud run ---------------------------------------------------------------------------------
+
+
+def _gdal_lonlat(path, col, row, h):
+    ds = gdal.Open(str(path))
+    t = gdal.Transformer(ds, None, ["METHOD=RPC", f"RPC_HEIGHT={h}", "RPC_PIXEL_ERROR_THRESHOLD=1e-8"])
+    ok, (lon, lat, _) = t.TransformPoint(0, float(col), float(row))
+    assert ok
+    return lon, lat
+
+
+@pytest.mark.parametrize("spacing", [None, 1.0])
+def test_point_cloud_run_writes_consistent_outputs(draped, tmp_path, spacing):
+    import laspy
+    import pyproj
+
+    from sar_optical_stereo.core.pointcloud.pipeline import PointCloudOutputs, sgm_point_cloud
+
+    ref_path, target, dem, ref = draped
+    plan = plan_sweep(ref_path, str(target.path), h_min=H_MIN, h_max=H_MAX, window=WINDOW, grid_spacing_m=spacing)
+    outs = PointCloudOutputs(str(tmp_path / "pc.las"), str(tmp_path / "dsm.tif"), str(tmp_path / "height.tif"),
+                             str(tmp_path / "points.gpkg"))
+    run = sgm_point_cloud(plan, outs)
+    n = run.summary["count"]
+    assert n == int(np.isfinite(run.sweep.height).sum())
+    las = laspy.read(tmp_path / "pc.las")
+    assert (las.header.version.major, las.header.version.minor) == (1, 4)
+    assert len(las.points) == n
+    assert las.header.parse_crs().to_epsg() == 32740  # UTM 40 S (La Reunion)
+    assert {"cost", "target_intensity"} <= set(las.point_format.extra_dimension_names)
+    assert np.allclose(np.asarray(las.z), run.points.z, atol=0.0011)  # m: LAS stores 1 mm integers
+    # the DSM against the surface at its cell centres
+    ds = gdal.Open(str(tmp_path / "dsm.tif"))
+    dsm = ds.GetRasterBand(1).ReadAsArray()
+    nodata = ds.GetRasterBand(1).GetNoDataValue()
+    gt = ds.GetGeoTransform()
+    rows, cols = np.nonzero(dsm != nodata)
+    x, y = gt[0] + (cols + 0.5) * gt[1], gt[3] + (rows + 0.5) * gt[5]
+    lon, lat = pyproj.Transformer.from_crs(32740, 4326, always_xy=True).transform(x, y)
+    err = np.abs(dsm[rows, cols] - dem.height(lon, lat))
+    assert np.median(err) < 0.6  # m: the heights' error (median ~0.2-0.3 m) plus the surface's slope in a cell
+    assert (dsm != nodata).mean() > 0.8
+    # the height map is georeferenced by its RPC: GDAL puts its pixels where the points are
+    hmap = gdal.Open(str(tmp_path / "height.tif")).ReadAsArray()
+    assert hmap.shape == plan.grid.shape
+    for k in np.random.default_rng(2).choice(n, 5, replace=False):
+        j = int(round((run.points.col[k] - plan.grid.col0) / plan.grid.step - 0.5))
+        i = int(round((run.points.row[k] - plan.grid.row0) / plan.grid.step - 0.5))
+        assert hmap[i, j] == pytest.approx(run.points.h[k], abs=1e-3)
+        lon, lat = _gdal_lonlat(tmp_path / "height.tif", j + 0.5, i + 0.5, run.points.h[k])
+        assert abs(lon - run.points.lon[k]) < 1e-9 and abs(lat - run.points.lat[k]) < 1e-9  # deg (~0.1 mm)
+    from osgeo import ogr
+
+    gpkg = ogr.Open(str(tmp_path / "points.gpkg"))  # kept: a layer dies with its data source
+    assert gpkg.GetLayer(0).GetFeatureCount() == n
+
+
+def test_cancelled_point_cloud_run_leaves_no_file(draped, tmp_path):
+    from sar_optical_stereo.core.errors import Cancelled
+    from sar_optical_stereo.core.pointcloud.pipeline import PointCloudOutputs, sgm_point_cloud
+
+    ref_path, target, _, _ = draped
+    plan = plan_sweep(ref_path, str(target.path), h_min=H_MIN, h_max=H_MAX, window=WINDOW, tile_size=100)
+    calls = []
+    progress = CallbackProgress(on_progress=calls.append, is_cancelled=lambda: len(calls) > 3)
+    with pytest.raises(Cancelled):
+        sgm_point_cloud(plan, PointCloudOutputs(str(tmp_path / "pc.las"), str(tmp_path / "dsm.tif")),
+                        progress=progress)
+    assert list(tmp_path.iterdir()) == []
