@@ -123,12 +123,43 @@ def main(argv=None) -> int:
               f"{lin:.2e} px; at the truth heights they miss the truth optical points by {miss[0]:+.2f}, "
               f"{miss[1]:+.2f} px (columns, rows)")
 
+    from osgeo import gdal
+
+    truth_ds = gdal.Open(str(scene / "truth_dsm.tif"))  # kept: a band dies with its dataset
+    dsm_lo, dsm_hi = (round(v) for v in truth_ds.GetRasterBand(1).ComputeRasterMinMax(False))
+    pc = step("SGM point cloud", "sarstereo:sgmpointcloud", {
+        "REFERENCE_RASTER": out / "sar_rpc.vrt", "TARGET_RASTER": out / "optical_adjusted.vrt",
+        "HEIGHT_MIN": dsm_lo - 4, "HEIGHT_MAX": dsm_hi + 4,  # the scene's heights (its truth DSM) +- 4 m
+        "COST": "mi", "LEVELS": 3, "P1": 30, "P2": 192,  # the settings that suit SAR-optical (README)
+        "OUTPUT_LAS": out / "point_cloud.las", "OUTPUT_DSM": out / "dsm.tif",
+        "OUTPUT_HEIGHT": out / "height_map.tif"}, config, timings)
+    print(f"   {pc['N_POINTS']} points ({100 * pc['VALID_FRACTION']:.1f} % of the SAR pixels); "
+          f"{point_cloud_accuracy(out / 'point_cloud.las', scene / 'truth_dsm.tif')}")
+
     print("\nSummary")
     for name, seconds in timings:
         print(f"   {name:<28s} {seconds:6.1f} s")
     print(f"   {'total':<28s} {time.perf_counter() - t0:6.1f} s")
     print(f"Outputs are in {out}")
     return 0
+
+
+def point_cloud_accuracy(las_path: Path, truth_path: Path) -> str:
+    """One line: the points' heights against the simulator's truth DSM at their positions."""
+    import laspy
+    import numpy as np
+    from osgeo import gdal
+
+    las = laspy.read(str(las_path))
+    t = gdal.Open(str(truth_path))
+    truth = t.ReadAsArray().astype(np.float64)
+    gt = t.GetGeoTransform()
+    j = np.floor((np.asarray(las.x) - gt[0]) / gt[1]).astype(int)
+    i = np.floor((np.asarray(las.y) - gt[3]) / gt[5]).astype(int)
+    ok = (i >= 0) & (j >= 0) & (i < truth.shape[0]) & (j < truth.shape[1])
+    dz = np.abs(np.asarray(las.z)[ok] - truth[i[ok], j[ok]])
+    return (f"against the truth DSM: median |dz| {np.median(dz):.2f} m, 25 % quantile {np.percentile(dz, 25):.2f} m, "
+            f"{100 * np.mean(dz <= 1.0):.0f} % within 1 m")
 
 
 if __name__ == "__main__":
