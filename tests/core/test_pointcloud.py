@@ -439,3 +439,37 @@ def test_summary_numbers():
     assert s["z_quantiles"]["p1"] <= s["z_quantiles"]["p5"] <= s["z_quantiles"]["p99"]
     empty = point_cloud_summary(pts.select(np.zeros(1000, bool)))
     assert empty["count"] == 0 and empty["bounds"] is None
+
+
+def test_hillshade_against_lambert(tmp_path):
+    import math
+
+    from sar_optical_stereo.core.pointcloud.quicklook import hillshade
+
+    flat = np.zeros((20, 20))
+    assert np.allclose(hillshade(flat, 1.0), math.sin(math.radians(45.0)), atol=1e-12)
+    # a plane rising to the east (slope 45 deg) faces west: lit from the west (azimuth 270 deg) it is lit
+    # head-on at altitude 45 deg -> cos(0) = 1; from the east it is dark (0)
+    ramp = np.tile(np.arange(20.0), (20, 1))
+    assert np.allclose(hillshade(ramp, 1.0, azimuth_deg=270.0)[5:15, 5:15], 1.0, atol=1e-9)
+    assert np.allclose(hillshade(ramp, 1.0, azimuth_deg=90.0)[5:15, 5:15], 0.0, atol=1e-9)
+    holes = flat.copy()
+    holes[3, 4] = np.nan
+    assert np.isnan(hillshade(holes, 1.0)[3, 4])
+
+
+def test_point_cloud_figure_writes_a_png(tmp_path):
+    from osgeo import gdal
+
+    from sar_optical_stereo.core.pointcloud.export import Dsm, write_dsm
+    from sar_optical_stereo.core.pointcloud.quicklook import point_cloud_figure
+
+    z = np.add.outer(np.arange(30.0), np.arange(40.0)).astype(np.float32)
+    z[5:8, 5:8] = np.nan
+    dsm = Dsm(z, np.ones(z.shape, np.int32), (500000.0, 1.0, 0.0, 5000030.0, 0.0, -1.0), utm_crs(9.0, 45.0))
+    write_dsm(tmp_path / "dsm.tif", dsm)
+    out = point_cloud_figure(tmp_path / "dsm.tif", tmp_path / "q.png", truth_dsm=tmp_path / "dsm.tif",
+                             title="test")
+    ds = gdal.Open(str(out))
+    assert ds.RasterXSize > 500 and ds.RasterYSize > 300
+    assert not list(tmp_path.glob("*partial*"))
