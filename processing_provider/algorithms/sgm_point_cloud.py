@@ -6,10 +6,13 @@ from pathlib import Path
 
 from qgis.core import (
     QgsCoordinateReferenceSystem,
+    QgsGraduatedSymbolRenderer,
+    QgsMarkerSymbol,
     QgsPointCloudLayer,
     QgsProcessing,
     QgsProcessingContext,
     QgsProcessingException,
+    QgsProcessingLayerPostProcessorInterface,
     QgsProcessingOutputNumber,
     QgsProcessingParameterBoolean,
     QgsProcessingParameterCrs,
@@ -21,6 +24,9 @@ from qgis.core import (
     QgsProcessingParameterString,
     QgsProcessingParameterVectorDestination,
     QgsProviderRegistry,
+    QgsRendererRange,
+    QgsStyle,
+    QgsVectorLayer,
 )
 
 from ...core.io.dem import Dem
@@ -37,6 +43,38 @@ COSTS = ["census", "mi", "weighted"]
 PATHS = ["16", "8"]
 SUBPIXEL = ["parabola", "equiangular", "none"]
 DATUMS = ["auto", "ellipsoid", "egm96", "egm2008"]
+
+
+_KEEP: list = []
+
+
+class PointStyle(QgsProcessingLayerPostProcessorInterface):
+    """Graduated colours by the points' height (their Z) between two heights, markers of 0.6 px."""
+
+    def __init__(self, z_lo: float, z_hi: float, classes: int = 10):
+        super().__init__()
+        self.z_lo, self.z_hi, self.classes = float(z_lo), float(z_hi), int(classes)
+
+    def postProcessLayer(self, layer, context, feedback):  # noqa: N802
+        if not isinstance(layer, QgsVectorLayer):
+            return
+        ramp = QgsStyle.defaultStyle().colorRamp("Spectral")
+        step = (self.z_hi - self.z_lo) / self.classes if self.z_hi > self.z_lo else 1.0
+        ranges = []
+        for i in range(self.classes):
+            lo = self.z_lo + i * step
+            hi = lo + step
+            if i == 0:
+                lo = -1e9
+            if i == self.classes - 1:
+                hi = 1e9
+            symbol = QgsMarkerSymbol.createSimple({"name": "square", "size": "0.6", "size_unit": "Pixel",
+                                                   "outline_style": "no"})
+            symbol.setColor(ramp.color(1.0 - i / max(self.classes - 1, 1)))
+            label = f"{max(lo, self.z_lo - step):.0f} - {min(hi, self.z_hi + step):.0f} m"
+            ranges.append(QgsRendererRange(lo, hi, symbol, label))
+        layer.setRenderer(QgsGraduatedSymbolRenderer("z($geometry)", ranges))
+        layer.triggerRepaint()
 
 
 def _is_sar_rpc(path: str) -> bool:
@@ -348,7 +386,18 @@ class SgmPointCloudAlgorithm(SarStereoAlgorithm):
             feedback.pushInfo(self.tr("DSM: {res:g} m cells, {f:.1f} % of them with points.").format(
                 res=s["dsm_resolution"], f=100 * s["dsm_filled_fraction"]))
         self._load_point_layers(context, las_out, auto_points, pdal)
+        z_lo, z_hi = s["z_quantiles"]["p1"], s["z_quantiles"]["p99"]
+        self._style_points(context, auto_points, z_lo, z_hi)
+        self._style_points(context, points_out, z_lo, z_hi)
         return outputs
+
+    def _style_points(self, context, path, z_lo, z_hi):
+        """Points coloured by height in 10 classes, small markers without outline (a dense cloud stays
+        readable), applied when the layer is loaded."""
+        if path and context.willLoadLayerOnCompletion(path):
+            processor = PointStyle(z_lo, z_hi)
+            _KEEP.append(processor)  # QGIS keeps no Python reference to post-processors
+            context.layerToLoadOnCompletionDetails(path).setPostProcessor(processor)
 
     def _load_point_layers(self, context, las_out, auto_points, pdal):
         """The LAS as a point cloud layer (PDAL), else the GeoPackage written for it, loaded on completion."""

@@ -37,6 +37,8 @@ def run():
         state["results"] = {k: (v if isinstance(v, (int, float, str)) else str(v)) for k, v in result.items()}
         layers = QgsProject.instance().mapLayers().values()
         state["layers"] = sorted([layer.name(), layer.type(), layer.source().split("|")[0]] for layer in layers)
+        state["renderers"] = {layer.source().split("|")[0].rsplit("/", 1)[-1]: layer.renderer().type()
+                              for layer in layers if layer.type() == 0}
         dsm = next((la for la in layers if la.source() == params["OUTPUT_DSM"]), None)
         if dsm is not None:
             iface.setActiveLayer(dsm)

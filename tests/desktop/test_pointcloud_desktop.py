@@ -23,6 +23,7 @@ def test_outputs_are_loaded_into_the_project(desktop_state):
     # Debian's QGIS 3.22 has no PDAL provider: the points come as a GeoPackage layer next to the LAS
     assert layers["pc_points.gpkg"] == QgsMapLayerType.VectorLayer
     assert (desktop_state["_out"] / "pc.las").is_file()
+    assert desktop_state["renderers"]["pc_points.gpkg"] == "graduatedSymbol"  # coloured by height
 
 
 def test_screenshot_shows_the_dsm(desktop_state):
