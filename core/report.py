@@ -46,8 +46,9 @@ footer{margin-top:3em;color:#777;font-size:.8em}
 """
 
 
-def format_value(value, digits: int = 4) -> str:
-    """Text for a table cell: numbers with sensible digits, others as given."""
+def format_value(value, digits: int = 4, decimals: int | None = None) -> str:
+    """Text for a table cell: numbers with sensible digits (or, with ``decimals``, floats with that many
+    decimals, as a paper's table has them), others as given."""
     if value is None:
         return "–"
     if isinstance(value, bool):
@@ -59,6 +60,8 @@ def format_value(value, digits: int = 4) -> str:
             return "NaN"
         if math.isinf(value):
             return "∞" if value > 0 else "-∞"
+        if decimals is not None:
+            return f"{value:.{decimals}f}"
         if value == 0.0:
             return "0"
         magnitude = abs(value)
@@ -106,8 +109,10 @@ class Report:
         rows: Sequence[Sequence[object]],
         caption: str | None = None,
         digits: int = 4,
+        decimals: int | None = None,
     ) -> None:
-        """A table; numbers are right-aligned and formatted with ``digits`` digits."""
+        """A table; numbers are right-aligned and formatted with ``digits`` digits (floats with ``decimals``
+        decimals where given)."""
         parts = ["<table>"]
         if caption:
             parts.append(f"<caption>{html.escape(caption)}</caption>")
@@ -121,7 +126,7 @@ class Report:
         for row in rows:
             cells = "".join(
                 f'<td class="{"text" if _is_text(v) else "num"}">'
-                f"{html.escape(format_value(v, digits))}</td>"
+                f"{html.escape(format_value(v, digits, decimals))}</td>"
                 for v in row
             )
             parts.append(f"<tr>{cells}</tr>")

@@ -270,6 +270,113 @@ Ausgaben: Zielbild mit korrigiertem RPC (OUTPUT_RASTER, ein VRT), der korrigiert
     </message>
 </context>
 <context>
+    <name>DemOutlierFilterAlgorithm</name>
+    <message>
+        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="40"/>
+        <source>DEM outlier filter (point cloud)</source>
+        <translation>DGM-Ausreißerfilter (Punktwolke)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="43"/>
+        <source>Removes the points of a Point cloud (POINT_CLOUD: LAS/LAZ, PLY, CSV or XYZ/TXT with x, y, z columns, or a GeoPackage point layer) whose height differs from a DEM (DEM, e.g. SRTM; its Vertical datum DEM_DATUM: auto, ellipsoid, egm96 or egm2008) by more than the Threshold (THRESHOLD, m, default 5 as in the paper). The cloud&apos;s heights are taken as ellipsoidal (what sarstereo:sgmpointcloud writes); the DEM&apos;s are converted to ellipsoidal heights, bilinear at each point. Points where the DEM has no height (outside it, no-data) are kept and counted in the log. A cloud without a CRS (CSV, XYZ, PLY) takes the CRS given (CRS).
+
+Output: the cleaned cloud (OUTPUT) in the input&apos;s CRS with its attributes, in the format of its extension: .las (default; LAS 1.4, the input&apos;s coordinate scales where it is a LAS), .laz, .ply, .csv, .xyz, .txt or .gpkg. Results: N_IN (points read), N_REMOVED (points removed).</source>
+        <translation>Entfernt die Punkte einer Punktwolke (POINT_CLOUD: LAS/LAZ, PLY, CSV oder XYZ/TXT mit Spalten x, y, z oder ein GeoPackage-Punktlayer), deren Höhe um mehr als die Schwelle (THRESHOLD, m, Vorgabe 5 wie im Artikel) von einem DGM abweicht (DEM, z. B. SRTM; sein Höhenbezug DEM_DATUM: auto, ellipsoid, egm96 oder egm2008). Die Höhen der Punktwolke gelten als ellipsoidisch (so schreibt sie sarstereo:sgmpointcloud); die des DGM werden in ellipsoidische Höhen umgerechnet, bilinear an jedem Punkt. Punkte, an denen das DGM keine Höhe hat (außerhalb, NoData), bleiben erhalten und werden im Protokoll gezählt. Eine Punktwolke ohne KBS (CSV, XYZ, PLY) erhält das angegebene KBS (CRS).
+
+Ausgabe: die bereinigte Punktwolke (OUTPUT) im KBS der Eingabe mit ihren Attributen, im Format ihrer Dateiendung: .las (Vorgabe; LAS 1.4, bei einer LAS-Eingabe mit deren Koordinatenskalen), .laz, .ply, .csv, .xyz, .txt oder .gpkg. Ergebnisse: N_IN (gelesene Punkte), N_REMOVED (entfernte Punkte).</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="61"/>
+        <source>Point cloud</source>
+        <translation>Punktwolke</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="61"/>
+        <source>The cloud to clean: LAS/LAZ, PLY, CSV or XYZ (x, y, z; m) or a GeoPackage point layer; heights ellipsoidal.</source>
+        <translation>Die zu bereinigende Punktwolke: LAS/LAZ, PLY, CSV oder XYZ (x, y, z; m) oder ein GeoPackage-Punktlayer; Höhen ellipsoidisch.</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="65"/>
+        <source>DEM (e.g. SRTM)</source>
+        <translation>DGM (z. B. SRTM)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="65"/>
+        <source>The DEM the points are compared with (heights in m).</source>
+        <translation>Das DGM, mit dem die Punkte verglichen werden (Höhen in m).</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="67"/>
+        <source>Vertical datum of the DEM</source>
+        <translation>Höhenbezug des DGM</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="67"/>
+        <source>auto: as the DEM declares (EGM96 where it declares none); ellipsoid, egm96 or egm2008: the DEM&apos;s heights are of that datum.</source>
+        <translation>auto: wie im DGM angegeben (EGM96, wenn es keinen angibt); ellipsoid, egm96 oder egm2008: Die Höhen des DGM beziehen sich auf diesen Höhenbezug.</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="71"/>
+        <source>Threshold (m)</source>
+        <translation>Schwelle (m)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="71"/>
+        <source>Points whose height differs from the DEM by more than this (m) are removed (the paper: 5 m from SRTM).</source>
+        <translation>Punkte, deren Höhe um mehr als diesen Wert (m) vom DGM abweicht, werden entfernt (im Artikel: 5 m gegenüber SRTM).</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="76"/>
+        <source>CRS of a cloud that has none</source>
+        <translation>KBS einer Punktwolke ohne KBS</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="76"/>
+        <source>The CRS of a cloud whose file declares none (CSV, XYZ, PLY).</source>
+        <translation>Das KBS einer Punktwolke, deren Datei keines angibt (CSV, XYZ, PLY).</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="79"/>
+        <source>Cleaned point cloud</source>
+        <translation>Bereinigte Punktwolke</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="79"/>
+        <source>LAS files (*.las);;LAZ files (*.laz);;PLY files (*.ply);;CSV files (*.csv);;XYZ files (*.xyz *.txt);;GeoPackage (*.gpkg)</source>
+        <translation>LAS-Dateien (*.las);;LAZ-Dateien (*.laz);;PLY-Dateien (*.ply);;CSV-Dateien (*.csv);;XYZ-Dateien (*.xyz *.txt);;GeoPackage (*.gpkg)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="79"/>
+        <source>The points within the threshold, with their attributes, in the input&apos;s CRS; the format from the extension.</source>
+        <translation>Die Punkte innerhalb der Schwelle mit ihren Attributen im KBS der Eingabe; das Format ergibt sich aus der Dateiendung.</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="85"/>
+        <source>Points read</source>
+        <translation>Gelesene Punkte</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="86"/>
+        <source>Points removed</source>
+        <translation>Entfernte Punkte</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="94"/>
+        <source>Give the point cloud.</source>
+        <translation>Geben Sie die Punktwolke an.</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="97"/>
+        <source>OUTPUT {path}: give a file ending in {extensions}.</source>
+        <translation>OUTPUT {path}: Geben Sie eine Datei mit einer dieser Endungen an: {extensions}.</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="101"/>
+        <source>Give the DEM.</source>
+        <translation>Geben Sie das DGM an.</translation>
+    </message>
+</context>
+<context>
     <name>DespeckleAlgorithm</name>
     <message>
         <location filename="../processing_provider/algorithms/despeckle.py" line="56"/>
@@ -964,6 +1071,267 @@ Epipolarkurven (OUTPUT) enthält eine Linie je Punkt in den Anzeigekoordinaten d
     </message>
 </context>
 <context>
+    <name>PointCloudAccuracyAlgorithm</name>
+    <message>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="117"/>
+        <source>Point cloud accuracy (against a reference cloud)</source>
+        <translation>Genauigkeit einer Punktwolke (gegenüber einer Referenzpunktwolke)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="158"/>
+        <source>Point cloud to assess</source>
+        <translation>Zu bewertende Punktwolke</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="158"/>
+        <source>The reconstructed cloud: LAS/LAZ, PLY, CSV or XYZ (x, y, z; m) or a GeoPackage point layer.</source>
+        <translation>Die rekonstruierte Punktwolke: LAS/LAZ, PLY, CSV oder XYZ (x, y, z; m) oder ein GeoPackage-Punktlayer.</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="161"/>
+        <source>Reference point cloud (e.g. LiDAR)</source>
+        <translation>Referenzpunktwolke (z. B. LiDAR)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="161"/>
+        <source>The reference, e.g. airborne LiDAR (LAS/LAZ, PLY, CSV, XYZ or GeoPackage); its CRS is the CRS of the comparison.</source>
+        <translation>Die Referenz, z. B. luftgestütztes LiDAR (LAS/LAZ, PLY, CSV, XYZ oder GeoPackage); ihr KBS ist das KBS des Vergleichs.</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="165"/>
+        <source>Reference points per plane (k)</source>
+        <translation>Referenzpunkte je Ebene (k)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="165"/>
+        <source>How many nearest reference points the plane of each point is fitted to (at least 3; the paper used 6).</source>
+        <translation>An wie viele nächste Referenzpunkte die Ebene jedes Punktes angepasst wird (mindestens 3; der Artikel verwendete 6).</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="170"/>
+        <source>Largest neighbour distance (m)</source>
+        <translation>Größter Nachbarabstand (m)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="175"/>
+        <source>DEM for the outlier filter (e.g. SRTM)</source>
+        <translation>DGM für den Ausreißerfilter (z. B. SRTM)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="175"/>
+        <source>A DEM: points farther than the DEM threshold from it (in height) are removed for the second set of statistics.</source>
+        <translation>Ein DGM: Punkte, die (in der Höhe) weiter als die DGM-Schwelle davon entfernt sind, werden für die zweite Statistik entfernt.</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="179"/>
+        <source>Vertical datum of the DEM</source>
+        <translation>Höhenbezug des DGM</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="179"/>
+        <source>auto: as the DEM declares (EGM96 where it declares none); ellipsoid, egm96 or egm2008: the DEM&apos;s heights are of that datum.</source>
+        <translation>auto: wie im DGM angegeben (EGM96, wenn es keinen angibt); ellipsoid, egm96 oder egm2008: Die Höhen des DGM beziehen sich auf diesen Höhenbezug.</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="183"/>
+        <source>DEM threshold (m)</source>
+        <translation>DGM-Schwelle (m)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="183"/>
+        <source>Points whose height differs from the DEM (ellipsoidal) by more than this (m) are outliers (the paper: 5 m from SRTM).</source>
+        <translation>Punkte, deren Höhe um mehr als diesen Wert (m) vom DGM (ellipsoidisch) abweicht, sind Ausreißer (im Artikel: 5 m gegenüber SRTM).</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="187"/>
+        <source>CRS of clouds that have none</source>
+        <translation>KBS von Punktwolken ohne KBS</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="187"/>
+        <source>The CRS of a cloud whose file declares none (CSV, XYZ, PLY); a projected CRS in metres.</source>
+        <translation>Das KBS einer Punktwolke, deren Datei keines angibt (CSV, XYZ, PLY); ein projiziertes KBS in Metern.</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="190"/>
+        <source>Accuracy report</source>
+        <translation>Genauigkeitsbericht</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="190"/>
+        <source>HTML files (*.html)</source>
+        <translation>HTML-Dateien (*.html)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="190"/>
+        <source>HTML report with the paper&apos;s tables, histograms and a map of the distances.</source>
+        <translation>HTML-Bericht mit den Tabellen des Artikels, Histogrammen und einer Karte der Abstände.</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="194"/>
+        <source>Accuracy statistics (CSV)</source>
+        <translation>Genauigkeitsstatistik (CSV)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="194"/>
+        <source>CSV files (*.csv)</source>
+        <translation>CSV-Dateien (*.csv)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="194"/>
+        <source>One row per set (all, dem_filtered), the columns named as the results (m; counts).</source>
+        <translation>Eine Zeile je Menge (all, dem_filtered), die Spalten benannt wie die Ergebnisse (m; Anzahlen).</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="198"/>
+        <source>Points with their distance</source>
+        <translation>Punkte mit ihrem Abstand</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="198"/>
+        <source>GeoPackage (*.gpkg);;CSV files (*.csv);;LAS files (*.las)</source>
+        <translation>GeoPackage (*.gpkg);;CSV-Dateien (*.csv);;LAS-Dateien (*.las)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="198"/>
+        <source>Every point of the cloud (in the reference&apos;s CRS) with distance, dx, dy, dz (m) and reason; GeoPackage PointZ, CSV or LAS by the extension.</source>
+        <translation>Jeder Punkt der Punktwolke (im KBS der Referenz) mit distance, dx, dy, dz (m) und reason; GeoPackage PointZ, CSV oder LAS je nach Endung.</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="205"/>
+        <source>Mean of the X components (m)</source>
+        <translation>Mittelwert der X-Komponenten (m)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="205"/>
+        <source>Mean of the Y components (m)</source>
+        <translation>Mittelwert der Y-Komponenten (m)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="206"/>
+        <source>Mean of the Z components (m)</source>
+        <translation>Mittelwert der Z-Komponenten (m)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="206"/>
+        <source>STD of the X components (m)</source>
+        <translation>Standardabweichung der X-Komponenten (m)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="207"/>
+        <source>STD of the Y components (m)</source>
+        <translation>Standardabweichung der Y-Komponenten (m)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="207"/>
+        <source>STD of the Z components (m)</source>
+        <translation>Standardabweichung der Z-Komponenten (m)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="208"/>
+        <source>RMSE of the X components (m)</source>
+        <translation>RMSE der X-Komponenten (m)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="208"/>
+        <source>RMSE of the Y components (m)</source>
+        <translation>RMSE der Y-Komponenten (m)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="209"/>
+        <source>RMSE of the Z components (m)</source>
+        <translation>RMSE der Z-Komponenten (m)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="210"/>
+        <source>25 % quantile of the absolute distance (m)</source>
+        <translation>25-%-Quantil des absoluten Abstands (m)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="211"/>
+        <source>Median of the absolute distance (m)</source>
+        <translation>Median des absoluten Abstands (m)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="212"/>
+        <source>75 % quantile of the absolute distance (m)</source>
+        <translation>75-%-Quantil des absoluten Abstands (m)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="213"/>
+        <source>Mean of the absolute distance (m)</source>
+        <translation>Mittelwert des absoluten Abstands (m)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="214"/>
+        <source>Points evaluated</source>
+        <translation>Bewertete Punkte</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="214"/>
+        <source>Points excluded</source>
+        <translation>Ausgeschlossene Punkte</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="219"/>
+        <source>{what}, after the DEM filter</source>
+        <translation>{what}, nach dem DGM-Filter</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="221"/>
+        <source>Points removed by the DEM filter</source>
+        <translation>Vom DGM-Filter entfernte Punkte</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="230"/>
+        <source>Give both the point cloud and the reference point cloud.</source>
+        <translation>Geben Sie sowohl die Punktwolke als auch die Referenzpunktwolke an.</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="236"/>
+        <source>OUTPUT_POINTS {path}: give a .gpkg, .csv or .las file.</source>
+        <translation>OUTPUT_POINTS {path}: Geben Sie eine .gpkg-, .csv- oder .las-Datei an.</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="263"/>
+        <source>Point cloud accuracy</source>
+        <translation>Genauigkeit der Punktwolke</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="285"/>
+        <source>all points</source>
+        <translation>alle Punkte</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="287"/>
+        <source>after the DEM filter ({n} removed, |z - DEM| &gt; {t:g} m)</source>
+        <translation>nach dem DGM-Filter ({n} entfernt, |z - DGM| &gt; {t:g} m)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="292"/>
+        <source>{which}: {n} points evaluated, {x} excluded; mean X, Y, Z {mx:+.3f}, {my:+.3f}, {mz:+.3f} m; STD {sx:.3f}, {sy:.3f}, {sz:.3f} m; RMSE {rx:.3f}, {ry:.3f}, {rz:.3f} m; absolute distance: quantiles 25/50/75 % {q25:.3f}, {q50:.3f}, {q75:.3f} m, mean {md:.3f} m.</source>
+        <translation>{which}: {n} Punkte bewertet, {x} ausgeschlossen; Mittelwert X, Y, Z {mx:+.3f}, {my:+.3f}, {mz:+.3f} m; Standardabweichung {sx:.3f}, {sy:.3f}, {sz:.3f} m; RMSE {rx:.3f}, {ry:.3f}, {rz:.3f} m; absoluter Abstand: Quantile 25/50/75 % {q25:.3f}, {q50:.3f}, {q75:.3f} m, Mittelwert {md:.3f} m.</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="170"/>
+        <source>Points whose k nearest reference points are not all within this 3-D distance (m) are excluded (also points far above or below the reference); empty: no limit.</source>
+        <translation>Punkte, deren k nächste Referenzpunkte nicht alle innerhalb dieses 3-D-Abstands (m) liegen, werden ausgeschlossen (auch Punkte weit über oder unter der Referenz); leer: keine Grenze.</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="120"/>
+        <source>Step 5 of the paper: the accuracy of a reconstructed Point cloud (POINT_CLOUD, e.g. the LAS of sarstereo:sgmpointcloud) against a Reference point cloud (REFERENCE, e.g. airborne LiDAR such as the simulator&apos;s reference.las). Both are files: LAS/LAZ, PLY, CSV or XYZ/TXT (x, y, z columns) or a GeoPackage point layer (file.gpkg|layername=... picks a layer). For every point a plane is fitted to its K nearest reference points (K_NEIGHBOURS, at least 3, default 6 as in the paper); its perpendicular distance to that plane (m) is the error, split into X, Y and Z components. Points whose nearest reference points lie farther than the Largest neighbour distance (MAX_NEIGHBOUR_DISTANCE, m; empty = no limit; a 3-D distance, so it also drops points far above or below the reference, the worst errors) or whose neighbours are degenerate (collinear, coincident) are excluded and counted. Points outside the reference&apos;s area (no reference point within 5 times the reference&apos;s typical point spacing in plan view) are left out and counted. The cloud is taken into the reference&apos;s CRS; a cloud without a CRS (CSV, XYZ, PLY) takes the CRS given (CRS); projected CRSs in metres suit best.
+
+DEM outlier removal as in the paper (SRTM, 5 m): with a DEM (DEM, its Vertical datum DEM_DATUM: auto, ellipsoid, egm96 or egm2008; the clouds&apos; heights are taken as ellipsoidal, as sarstereo:sgmpointcloud writes them), the statistics are also given for the points within the DEM threshold (DEM_THRESHOLD, m, default 5) of the DEM.
+
+Outputs: an HTML report (OUTPUT_REPORT) with the paper&apos;s two tables (mean, STD and RMSE of the X, Y, Z components; 25/50/75 % quantiles and mean of the absolute distance) next to the paper&apos;s Munich and Berlin figures, the exclusions, histograms of the distances before and after the DEM filter and a map of the points by distance (those closer than 1 m in green); the statistics as a CSV table (OUTPUT_TABLE, one row per set: all, dem_filtered); optionally the points with their distance (OUTPUT_POINTS: GeoPackage PointZ, CSV or LAS by its extension; fields distance, dx, dy, dz, reason: 0 used, 1 too few reference points in reach, 2 degenerate neighbourhood, 3 not finite, 4 removed by the DEM filter, 5 outside the reference&apos;s area). Results: MEAN_X, MEAN_Y, MEAN_Z, STD_X, STD_Y, STD_Z, RMSE_X, RMSE_Y, RMSE_Z (m), Q25, Q50, Q75, MEAN_DIST (m, of the absolute distance), N_EVALUATED, N_EXCLUDED for all points; the same with _FILTERED after the DEM filter (NaN without a DEM), and N_REMOVED (points the DEM filter removed).</source>
+        <translation>Schritt 5 des Artikels: die Genauigkeit einer rekonstruierten Punktwolke (POINT_CLOUD, z. B. die LAS-Datei aus sarstereo:sgmpointcloud) gegenüber einer Referenzpunktwolke (REFERENCE, z. B. luftgestütztes LiDAR wie die reference.las des Simulators). Beide sind Dateien: LAS/LAZ, PLY, CSV oder XYZ/TXT (Spalten x, y, z) oder ein GeoPackage-Punktlayer (file.gpkg|layername=... wählt einen Layer). Für jeden Punkt wird eine Ebene an seine K nächsten Referenzpunkte angepasst (K_NEIGHBOURS, mindestens 3, Vorgabe 6 wie im Artikel); sein senkrechter Abstand zu dieser Ebene (m) ist der Fehler, zerlegt in X-, Y- und Z-Komponenten. Punkte, deren nächste Referenzpunkte weiter entfernt liegen als der größte Nachbarabstand (MAX_NEIGHBOUR_DISTANCE, m; leer = keine Grenze; ein 3-D-Abstand, er verwirft also auch Punkte weit über oder unter der Referenz, die größten Fehler) oder deren Nachbarn entartet sind (kollinear, zusammenfallend), werden ausgeschlossen und gezählt. Punkte außerhalb des Gebiets der Referenz (kein Referenzpunkt innerhalb des Fünffachen des typischen Punktabstands der Referenz im Grundriss) werden ausgelassen und gezählt. Die Punktwolke wird in das KBS der Referenz überführt; eine Punktwolke ohne KBS (CSV, XYZ, PLY) erhält das angegebene KBS (CRS); am besten eignen sich projizierte KBS in Metern.
+
+Ausreißerentfernung mit einem DGM wie im Artikel (SRTM, 5 m): Mit einem DGM (DEM, sein Höhenbezug DEM_DATUM: auto, ellipsoid, egm96 oder egm2008; die Höhen der Punktwolken gelten als ellipsoidisch, so wie sarstereo:sgmpointcloud sie schreibt) werden die Statistiken zusätzlich für die Punkte innerhalb der DGM-Schwelle (DEM_THRESHOLD, m, Vorgabe 5) um das DGM angegeben.
+
+Ausgaben: ein HTML-Bericht (OUTPUT_REPORT) mit den beiden Tabellen des Artikels (Mittelwert, Standardabweichung und RMSE der X-, Y-, Z-Komponenten; 25-/50-/75-%-Quantile und Mittelwert des absoluten Abstands) neben den Werten des Artikels für München und Berlin, den Ausschlüssen, Histogrammen der Abstände vor und nach dem DGM-Filter und einer Karte der Punkte nach Abstand (die näher als 1 m in Grün); die Statistiken als CSV-Tabelle (OUTPUT_TABLE, eine Zeile je Menge: all, dem_filtered); optional die Punkte mit ihrem Abstand (OUTPUT_POINTS: GeoPackage PointZ, CSV oder LAS je nach Endung; Felder distance, dx, dy, dz, reason: 0 verwendet, 1 zu wenige Referenzpunkte in Reichweite, 2 entartete Nachbarschaft, 3 nicht endlich, 4 vom DGM-Filter entfernt, 5 außerhalb des Gebiets der Referenz). Ergebnisse: MEAN_X, MEAN_Y, MEAN_Z, STD_X, STD_Y, STD_Z, RMSE_X, RMSE_Y, RMSE_Z (m), Q25, Q50, Q75, MEAN_DIST (m, des absoluten Abstands), N_EVALUATED, N_EXCLUDED für alle Punkte; dieselben mit _FILTERED nach dem DGM-Filter (NaN ohne DGM) sowie N_REMOVED (vom DGM-Filter entfernte Punkte).</translation>
+    </message>
+</context>
+<context>
     <name>SarOpticalStereoPlugin</name>
     <message>
         <location filename="../plugin/main.py" line="61"/>
@@ -1239,12 +1607,12 @@ Bildausschnitt (WINDOW, col_off,row_off,width,height in Pixeln) passt nur einen 
 <context>
     <name>SarStereoAlgorithm</name>
     <message>
-        <location filename="../processing_provider/algorithms/base.py" line="85"/>
+        <location filename="../processing_provider/algorithms/base.py" line="86"/>
         <source>This algorithm needs the Python package(s) {names}, which QGIS&apos;s Python does not have. Install them with: {command} and restart QGIS.</source>
         <translation>Dieser Algorithmus benötigt die Python-Pakete {names}, die im Python von QGIS fehlen. Installieren Sie sie mit: {command} und starten Sie QGIS neu.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/base.py" line="100"/>
+        <location filename="../processing_provider/algorithms/base.py" line="101"/>
         <source>Cancelled: no output was written.</source>
         <translation>Abgebrochen: Es wurde keine Ausgabe geschrieben.</translation>
     </message>
@@ -1254,22 +1622,22 @@ Bildausschnitt (WINDOW, col_off,row_off,width,height in Pixeln) passt nur einen 
         <translation>Sensormodelle</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/base.py" line="38"/>
+        <location filename="../processing_provider/algorithms/base.py" line="39"/>
         <source>Simulation</source>
         <translation>Simulation</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/base.py" line="39"/>
+        <location filename="../processing_provider/algorithms/base.py" line="40"/>
         <source>Stereo geometry</source>
         <translation>Stereogeometrie</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/base.py" line="40"/>
+        <location filename="../processing_provider/algorithms/base.py" line="41"/>
         <source>Utilities</source>
         <translation>Werkzeuge</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/base.py" line="109"/>
+        <location filename="../processing_provider/algorithms/base.py" line="110"/>
         <source>Unexpected error ({kind}: {message}). This is a bug; please report it with the algorithm&apos;s log.</source>
         <translation>Unerwarteter Fehler ({kind}: {message}). Das ist ein Programmfehler; bitte melden Sie ihn mit dem Protokoll des Algorithmus.</translation>
     </message>
@@ -1277,6 +1645,11 @@ Bildausschnitt (WINDOW, col_off,row_off,width,height in Pixeln) passt nur einen 
         <location filename="../processing_provider/algorithms/base.py" line="37"/>
         <source>Dense matching</source>
         <translation>Dichte Bildzuordnung</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/base.py" line="38"/>
+        <source>Accuracy assessment</source>
+        <translation>Genauigkeitsbewertung</translation>
     </message>
 </context>
 <context>
@@ -1313,6 +1686,14 @@ Bildausschnitt (WINDOW, col_off,row_off,width,height in Pixeln) passt nur einen 
     </message>
 </context>
 <context>
+    <name>SarStereoPointClouds</name>
+    <message>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="36"/>
+        <source>Point clouds ({patterns});;All files (*.*)</source>
+        <translation>Punktwolken ({patterns});;Alle Dateien (*.*)</translation>
+    </message>
+</context>
+<context>
     <name>SarStereoProvider</name>
     <message>
         <location filename="../processing_provider/provider.py" line="35"/>
@@ -1333,12 +1714,12 @@ Bildausschnitt (WINDOW, col_off,row_off,width,height in Pixeln) passt nur einen 
 <context>
     <name>SgmPointCloudAlgorithm</name>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="94"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="132"/>
         <source>SGM point cloud (dense matching along epipolar curves)</source>
         <translation>SGM-Punktwolke (dichte Bildzuordnung entlang der Epipolarkurven)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="97"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="135"/>
         <source>Dense matching of a Reference image (REFERENCE_RASTER) against a Target image (TARGET_RASTER), both with RPCs (usually the SAR RPC VRT of sarstereo:sarrpc as the reference and the corrected optical VRT of sarstereo:blockadjustment as the target), without normal images: each reference pixel is matched over height hypotheses along its epipolar curve (the target position of every pixel and height comes from the RPC chain, interpolated to &lt;= 0.02 px), one target pixel apart, by semi-global matching; the winning hypothesis is the pixel&apos;s height.
 
 Heights: Lowest and Highest height (HEIGHT_MIN, HEIGHT_MAX; m, WGS84 ellipsoidal) for every pixel, or a DEM (DEM, its Vertical datum DEM_DATUM: auto, ellipsoid, egm96 or egm2008) +- DEM margin (DEM_MARGIN, m, default 20 as in the paper) per pixel. Both must lie inside both RPCs&apos; height validity. Where: the whole reference image, a Window (WINDOW: col_off,row_off,width,height in reference pixels) or an Area of interest (AOI, an extent in any CRS, mapped into the reference through its RPC). Grid spacing (GRID_SPACING, m; 0 = the reference&apos;s own pixels) matches on a coarser grid (the paper used 1 m); heights and points stay exact in the original geometry.
@@ -1359,237 +1740,237 @@ Ausführung: Kacheln mit Überlappung, jede nach Schätzung höchstens so groß 
 Ausgaben: Punktwolke (OUTPUT_LAS, LAS 1.4 im Ausgabe-KBS, OUTPUT_CRS, Vorgabe die UTM-Zone der Szene; z die ellipsoidische Höhe in m; Intensität aus dem Referenzbild; Zusatzdimensionen cost und target_intensity), DOM (OUTPUT_DSM, GeoTIFF, Median der Höhen je Zelle der DOM-Auflösung DSM_RESOLUTION in KBS-Einheiten, Vorgabe die Bodenweite des Zuordnungsgitters; NoData, wo kein Punkt hineinfällt; DSM_FILL_HOLES füllt Lücken von höchstens so vielen Zellen, Vorgabe 0), Höhenkarte (OUTPUT_HEIGHT, float32-GeoTIFF in der Geometrie des Referenzbildes mit dessen RPC, NoData, wo keine Höhe vorliegt) und optional Punkte (OUTPUT_POINTS, GeoPackage PointZ). Das DOM wird der Karte hinzugefügt; die LAS-Datei öffnet sich als Punktwolkenlayer, wenn QGIS einen PDAL-Provider hat, sonst wird der GeoPackage-Layer hinzugefügt. Ergebnisse: N_POINTS, VALID_FRACTION (Anteil an den Referenzpixeln, die Daten haben).</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="139"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="177"/>
         <source>Reference image (with RPC)</source>
         <translation>Referenzbild (mit RPC)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="141"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="179"/>
         <source>Target image (with RPC)</source>
         <translation>Zielbild (mit RPC)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="142"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="180"/>
         <source>Lowest height (m, ellipsoidal)</source>
         <translation>Niedrigste Höhe (m, ellipsoidisch)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="144"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="182"/>
         <source>Highest height (m, ellipsoidal)</source>
         <translation>Größte Höhe (m, ellipsoidisch)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="146"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="184"/>
         <source>DEM (instead of the heights)</source>
         <translation>DGM (statt der Höhen)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="148"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="186"/>
         <source>Vertical datum of the DEM</source>
         <translation>Höhenbezug des DGM</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="149"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="187"/>
         <source>DEM margin (+- m)</source>
         <translation>Zuschlag zum DGM (+- m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="151"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="189"/>
         <source>Window (col_off,row_off,width,height in reference pixels)</source>
         <translation>Bildausschnitt (col_off,row_off,width,height in Referenzpixeln)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="153"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="191"/>
         <source>Area of interest</source>
         <translation>Untersuchungsgebiet</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="154"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="192"/>
         <source>Grid spacing (m; 0 = the reference&apos;s pixels)</source>
         <translation>Gitterweite (m; 0 = die Pixel des Referenzbildes)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="156"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="194"/>
         <source>Matching cost</source>
         <translation>Zuordnungskosten</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="157"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="195"/>
         <source>Weight of MI in the weighted cost (0..1)</source>
         <translation>Gewicht von MI in den gewichteten Kosten (0..1)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="159"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="197"/>
         <source>Census window (px, odd)</source>
         <translation>Census-Fenster (px, ungerade)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="161"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="199"/>
         <source>Aggregation paths</source>
         <translation>Aggregationspfade</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="162"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="200"/>
         <source>Hierarchy levels (1 = none)</source>
         <translation>Hierarchiestufen (1 = keine)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="164"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="202"/>
         <source>Small penalty P1 (cost units 0..63; empty = default)</source>
         <translation>Kleiner Strafterm P1 (Kosteneinheiten 0..63; leer = Vorgabe)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="166"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="204"/>
         <source>Large penalty P2 (cost units; empty = adaptive)</source>
         <translation>Großer Strafterm P2 (Kosteneinheiten; leer = adaptiv)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="168"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="206"/>
         <source>Left-right check</source>
         <translation>Links-Rechts-Prüfung</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="170"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="208"/>
         <source>Left-right threshold (height steps)</source>
         <translation>Schwelle der Links-Rechts-Prüfung (Höhenschritte)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="172"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="210"/>
         <source>Sub-pixel refinement</source>
         <translation>Subpixel-Verfeinerung</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="173"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="211"/>
         <source>Minimum region size (px; 0 = keep all)</source>
         <translation>Mindestgröße der Regionen (px; 0 = alle behalten)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="175"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="213"/>
         <source>Output CRS (empty = UTM zone)</source>
         <translation>Ausgabe-KBS (leer = UTM-Zone)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="177"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="215"/>
         <source>DSM resolution (CRS units; empty = grid spacing)</source>
         <translation>DOM-Auflösung (KBS-Einheiten; leer = Gitterweite)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="179"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="217"/>
         <source>Fill DSM holes up to (cells; 0 = none)</source>
         <translation>DOM-Lücken füllen bis (Zellen; 0 = keine)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="181"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="219"/>
         <source>Memory limit per tile (MB)</source>
         <translation>Speichergrenze je Kachel (MB)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="183"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="221"/>
         <source>Dask scheduler address (empty = run in QGIS)</source>
         <translation>Adresse des Dask-Schedulers (leer = in QGIS ausführen)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="185"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="223"/>
         <source>Point cloud (LAS)</source>
         <translation>Punktwolke (LAS)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="185"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="223"/>
         <source>LAS files (*.las)</source>
         <translation>LAS-Dateien (*.las)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="188"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="226"/>
         <source>DSM</source>
         <translation>DOM</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="190"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="228"/>
         <source>Height map in reference geometry</source>
         <translation>Höhenkarte in Referenzgeometrie</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="192"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="230"/>
         <source>Points (GeoPackage PointZ)</source>
         <translation>Punkte (GeoPackage PointZ)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="195"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="233"/>
         <source>Number of points</source>
         <translation>Anzahl der Punkte</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="196"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="234"/>
         <source>Fraction of reference pixels with a height</source>
         <translation>Anteil der Referenzpixel mit Höhe</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="206"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="244"/>
         <source>Give either a DEM (with DEM_MARGIN) or HEIGHT_MIN and HEIGHT_MAX, not both.</source>
         <translation>Geben Sie entweder ein DGM (mit DEM_MARGIN) oder HEIGHT_MIN und HEIGHT_MAX an, nicht beides.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="213"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="251"/>
         <source>No height range: give HEIGHT_MIN and HEIGHT_MAX (m, ellipsoidal), or a DEM with DEM_MARGIN.</source>
         <translation>Kein Höhenbereich: Geben Sie HEIGHT_MIN und HEIGHT_MAX (m, ellipsoidisch) oder ein DGM mit DEM_MARGIN an.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="224"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="262"/>
         <source>The area of interest (AOI) is empty.</source>
         <translation>Das Untersuchungsgebiet (AOI) ist leer.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="235"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="273"/>
         <source>WINDOW = {w!r} is not col_off,row_off,width,height (four numbers in reference pixels).</source>
         <translation>WINDOW = {w!r} hat nicht die Form col_off,row_off,width,height (vier Zahlen in Referenzpixeln).</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="243"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="281"/>
         <source>CENSUS_WINDOW = {n} is even; give an odd size (e.g. 7).</source>
         <translation>CENSUS_WINDOW = {n} ist gerade; geben Sie eine ungerade Größe an (z. B. 7).</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="266"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="304"/>
         <source>OUTPUT_CRS {crs} is geographic; the point cloud needs a projected CRS in metres (leave it empty for the scene&apos;s UTM zone).</source>
         <translation>OUTPUT_CRS {crs} ist geografisch; die Punktwolke braucht ein projiziertes KBS in Metern (leer lassen für die UTM-Zone der Szene).</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="276"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="314"/>
         <source>Give both the reference and the target image.</source>
         <translation>Geben Sie das Referenz- und das Zielbild an.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="290"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="328"/>
         <source>{name} = {path}: give a {kind} file name.</source>
         <translation>{name} = {path}: Geben Sie einen Dateinamen mit der Endung {kind} an.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="293"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="331"/>
         <source>No output asked for: give OUTPUT_LAS, OUTPUT_DSM, OUTPUT_HEIGHT or OUTPUT_POINTS.</source>
         <translation>Keine Ausgabe angefordert: Geben Sie OUTPUT_LAS, OUTPUT_DSM, OUTPUT_HEIGHT oder OUTPUT_POINTS an.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="301"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="339"/>
         <source>This QGIS has no PDAL provider, so the LAS cannot be shown as a point cloud layer; the points are also written as a GeoPackage layer ({path}) and added to the map.</source>
         <translation>Dieses QGIS hat keinen PDAL-Provider, daher lässt sich die LAS-Datei nicht als Punktwolkenlayer anzeigen; die Punkte werden zusätzlich als GeoPackage-Layer ({path}) geschrieben und der Karte hinzugefügt.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="312"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="350"/>
         <source>Grid {w} x {h} (step {s:g} reference px) from ({c0:g}, {r0:g}); {n} heights {lo:.1f}..{hi:.1f} m every {dh:.3f} m; {t} tile(s) of at most {ts} px + {ov} px overlap, about {mb:.0f} MB each.</source>
         <translation>Gitter {w} x {h} (Schritt {s:g} Referenzpixel) ab ({c0:g}, {r0:g}); {n} Höhen {lo:.1f}..{hi:.1f} m alle {dh:.3f} m; {t} Kachel(n) von höchstens {ts} px + {ov} px Überlappung, je etwa {mb:.0f} MB.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="319"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="357"/>
         <source>The reference carries a SAR RPC (sarstereo:sarrpc). Census compares SAR speckle with optical texture poorly: on the sample scene it gave a median height error of 14 m, mutual information (COST=mi LEVELS=3 P1=30 P2=192) 0.87 m. Consider those settings for SAR-optical pairs.</source>
         <translation>Das Referenzbild trägt einen SAR-RPC (sarstereo:sarrpc). Census vergleicht SAR-Speckle nur schlecht mit optischer Textur: In der Beispielszene ergab es einen Median-Höhenfehler von 14 m, Transinformation (COST=mi LEVELS=3 P1=30 P2=192) 0,87 m. Erwägen Sie diese Einstellungen für SAR-Optik-Paare.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="342"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="380"/>
         <source>{n} points ({v:.1f} % of the reference pixels with data) in {crs}; heights {z1:.1f}..{z99:.1f} m (1..99 %); matching {tm:.1f} s, in all {tt:.1f} s; geometry interpolation within {e:.4f} px.</source>
         <translation>{n} Punkte ({v:.1f} % der Referenzpixel mit Daten) in {crs}; Höhen {z1:.1f}..{z99:.1f} m (1..99 %); Zuordnung {tm:.1f} s, insgesamt {tt:.1f} s; Geometrie-Interpolation auf {e:.4f} px genau.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="348"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="386"/>
         <source>DSM: {res:g} m cells, {f:.1f} % of them with points.</source>
         <translation>DOM: Zellen von {res:g} m, {f:.1f} % davon mit Punkten.</translation>
     </message>

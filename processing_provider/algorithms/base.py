@@ -35,6 +35,7 @@ def group_name(group_id: str) -> str:
     names = {
         "sensormodels": translate("SarStereoAlgorithm", "Sensor models"),
         "matching": translate("SarStereoAlgorithm", "Dense matching"),
+        "accuracy": translate("SarStereoAlgorithm", "Accuracy assessment"),
         "simulation": translate("SarStereoAlgorithm", "Simulation"),
         "stereo": translate("SarStereoAlgorithm", "Stereo geometry"),
         "utilities": translate("SarStereoAlgorithm", "Utilities"),

@@ -198,3 +198,63 @@ def test_sgmpointcloud(sarstereo_provider, shared_data, tmp_path):
     cancelled, complete = _sweep("sarstereo:sgmpointcloud", params, tmp_path, inputs_folder=None, ks=ks)
     assert cancelled >= len(ks) - 2
     assert {"pc.las", "dsm.tif", "h.tif", "p.gpkg"} <= set(complete)
+
+
+def _accuracy_inputs(folder):
+    """A reference on a tilted plane (1 m grid), a cloud 0.5 m above it with 20 points 8 m above, the plane as an
+    ellipsoidal DEM (UTM 32N)."""
+    import laspy
+    from osgeo import gdal, osr
+    from pyproj import CRS
+
+    def plane(x, y):
+        return 500.0 + 0.1 * (x - 690000.0) + 0.05 * (y - 5335000.0)
+
+    def las(path, x, y, z):
+        header = laspy.LasHeader(point_format=6, version="1.4")
+        header.scales, header.offsets = np.array([1e-4] * 3), np.array([690000.0, 5335000.0, 500.0])
+        header.add_crs(CRS.from_epsg(32632))
+        data = laspy.LasData(header)
+        data.x, data.y, data.z = x, y, z
+        data.write(str(path))
+
+    folder.mkdir()
+    gx, gy = np.meshgrid(690000.0 + np.arange(81.0), 5335000.0 + np.arange(81.0))
+    las(folder / "ref.las", gx.ravel(), gy.ravel(), plane(gx.ravel(), gy.ravel()))
+    rng = np.random.default_rng(1)
+    x, y = 690000.0 + rng.uniform(10, 70, 1000), 5335000.0 + rng.uniform(10, 70, 1000)
+    z = plane(x, y) + 0.5 + np.where(np.arange(1000) < 20, 8.0, 0.0)
+    las(folder / "cloud.las", x, y, z)
+    cx = 690000.0 - 5.0 + np.arange(91) + 0.5
+    cy = 5335000.0 + 85.0 - np.arange(91) - 0.5
+    ds = gdal.GetDriverByName("GTiff").Create(str(folder / "dem.tif"), 91, 91, 1, gdal.GDT_Float64)
+    ds.SetGeoTransform((690000.0 - 5.0, 1.0, 0.0, 5335000.0 + 85.0, 0.0, -1.0))
+    srs = osr.SpatialReference()
+    srs.ImportFromEPSG(32632)
+    ds.SetProjection(srs.ExportToWkt())
+    ds.GetRasterBand(1).WriteArray(plane(cx[None, :], cy[:, None]))
+    ds = None
+    return folder
+
+
+def test_pointcloudaccuracy(sarstereo_provider, tmp_path):
+    inputs = _accuracy_inputs(tmp_path / "inputs")
+
+    def params(out):
+        return {"POINT_CLOUD": str(inputs / "cloud.las"), "REFERENCE": str(inputs / "ref.las"),
+                "DEM": str(inputs / "dem.tif"), "DEM_DATUM": "ellipsoid", "OUTPUT_REPORT": str(out / "a.html"),
+                "OUTPUT_TABLE": str(out / "a.csv"), "OUTPUT_POINTS": str(out / "p.gpkg")}
+
+    cancelled, complete = _sweep("sarstereo:pointcloudaccuracy", params, tmp_path, inputs_folder=inputs)
+    assert cancelled >= 4 and complete == ["a.csv", "a.html", "p.gpkg"]
+
+
+def test_demoutlierfilter(sarstereo_provider, tmp_path):
+    inputs = _accuracy_inputs(tmp_path / "inputs")
+
+    def params(out):
+        return {"POINT_CLOUD": str(inputs / "cloud.las"), "DEM": str(inputs / "dem.tif"), "DEM_DATUM": "ellipsoid",
+                "OUTPUT": str(out / "clean.las")}
+
+    cancelled, complete = _sweep("sarstereo:demoutlierfilter", params, tmp_path, inputs_folder=inputs)
+    assert cancelled >= 2 and complete == ["clean.las"]

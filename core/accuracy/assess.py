@@ -1,0 +1,158 @@
+"""The whole assessment: an evaluated cloud against a reference cloud, optionally DEM-filtered."""
+
+from __future__ import annotations
+
+import os
+
+import numpy as np
+
+from ..errors import InputError, NoOverlapError
+from ..progress import SubProgress, check_cancelled, ensure_progress
+from .cloud import _crs_label, _same_crs, is_projected_metres, reproject
+from .dem_filter import dem_outlier_filter
+from .distance import plane_distances
+from .stats import accuracy_statistics
+from .types import AccuracyResult, Cloud
+
+__all__ = ["assess"]
+
+
+def _bounds(c: Cloud) -> tuple[float, float, float, float] | None:
+    ok = np.isfinite(c.x) & np.isfinite(c.y)
+    if not ok.any():
+        return None
+    return float(c.x[ok].min()), float(c.x[ok].max()), float(c.y[ok].min()), float(c.y[ok].max())
+
+
+#: the footprint radius is this many times the reference's typical horizontal point spacing
+FOOTPRINT_SPACINGS = 5.0
+
+
+def reference_spacing(reference: Cloud, sample: int = 20_000, seed: int = 0) -> float:
+    """The reference's typical horizontal point spacing (m): the median distance from a sample of its points to
+    their nearest other point in plan view."""
+    from scipy.spatial import cKDTree
+
+    ok = np.flatnonzero(np.isfinite(reference.x) & np.isfinite(reference.y))
+    xy = np.column_stack([reference.x[ok], reference.y[ok]])
+    tree = cKDTree(xy)
+    pick = np.random.default_rng(seed).choice(xy.shape[0], min(sample, xy.shape[0]), replace=False)
+    d, _ = tree.query(xy[pick], k=2, workers=-1)
+    spacing = float(np.median(d[:, 1]))
+    return spacing if spacing > 0 else 0.0
+
+
+def _outside_footprint(cloud: Cloud, reference: Cloud, radius: float) -> np.ndarray:
+    """True where no reference point lies within ``radius`` of the point in plan view."""
+    from scipy.spatial import cKDTree
+
+    ok = np.isfinite(reference.x) & np.isfinite(reference.y)
+    tree = cKDTree(np.column_stack([reference.x[ok], reference.y[ok]]))
+    outside = np.zeros(len(cloud), bool)
+    fin = np.flatnonzero(np.isfinite(cloud.x) & np.isfinite(cloud.y))
+    for s in range(0, fin.size, 500_000):
+        part = fin[s:s + 500_000]
+        d, _ = tree.query(np.column_stack([cloud.x[part], cloud.y[part]]), k=1, workers=-1,
+                          distance_upper_bound=radius)
+        outside[part] = ~np.isfinite(d)
+    return outside
+
+
+def assess(cloud: Cloud, reference: Cloud, k: int = 6, max_distance: float | None = None, dem=None,
+           dem_threshold: float = 5.0, progress=None, cloud_vertical: str = "ellipsoid",
+           footprint_radius: float | str | None = "auto") -> AccuracyResult:
+    """Assess ``cloud`` against ``reference`` (the paper's step 5).
+
+    The cloud is reprojected to the reference's CRS where they differ (noted); the reference must be in a
+    projected CRS in metres.  Statistics ``before`` cover every evaluated point; with a ``dem`` (a
+    :class:`~..io.dem.Dem`, or a path opened with its vertical datum read from the file, else EGM96),
+    points more than ``dem_threshold`` m off it are removed (``keep``), ``after`` covers those kept, and the
+    removed points that were used before get reason 4 in ``distances.reason`` (their distances stay).
+
+    Points outside the reference's area are left out (reason 5): those with no reference point within
+    ``footprint_radius`` m in plan view ("auto": :data:`FOOTPRINT_SPACINGS` times the reference's typical
+    spacing; None: keep every point, measured against the reference's edge where outside).
+
+    Raises:
+        InputError: a geographic (or non-metre) reference CRS.
+        NoOverlapError: the clouds' extents do not overlap, or no point has k reference neighbours
+            within ``max_distance``.
+        InsufficientDataError: too few reference points, or no point left for the statistics.
+    """
+    progress = ensure_progress(progress)
+    notes: list[str] = []
+    if not is_projected_metres(reference.crs):
+        raise InputError(f"The accuracy assessment needs a projected CRS in metres; the reference cloud is in "
+                         f"{_crs_label(reference.crs)}.",
+                         "Reproject the reference cloud to a projected CRS such as UTM (e.g. EPSG:32632).")
+    if not _same_crs(cloud.crs, reference.crs):
+        notes.append(f"The evaluated cloud was reprojected from {_crs_label(cloud.crs)} to the reference's CRS "
+                     f"{_crs_label(reference.crs)} (horizontal only; heights unchanged).")
+        cloud = reproject(cloud, reference.crs)
+    cb, rb = _bounds(cloud), _bounds(reference)
+    if cb is None or rb is None:
+        which = "evaluated" if cb is None else "reference"
+        raise InputError(f"The {which} cloud has no point with finite coordinates.")
+    margin = 0.0 if max_distance is None else float(max_distance)
+    if cb[0] > rb[1] + margin or cb[1] < rb[0] - margin or cb[2] > rb[3] + margin or cb[3] < rb[2] - margin:
+        raise NoOverlapError(
+            f"The clouds do not overlap: the evaluated cloud spans x {cb[0]:.1f}..{cb[1]:.1f}, y {cb[2]:.1f}.."
+            f"{cb[3]:.1f}, the reference x {rb[0]:.1f}..{rb[1]:.1f}, y {rb[2]:.1f}..{rb[3]:.1f} "
+            f"({_crs_label(reference.crs)}).", "Check that both clouds cover the same area and their CRSs.")
+    outside = None
+    if footprint_radius is not None:
+        if isinstance(footprint_radius, str):
+            if footprint_radius != "auto":
+                raise InputError(f"footprint_radius={footprint_radius!r}: give a radius in metres, 'auto' or None.")
+            spacing = reference_spacing(reference)
+            radius = max(FOOTPRINT_SPACINGS * spacing, 0.01)
+            how = f"{FOOTPRINT_SPACINGS:g} x the reference's typical point spacing of {spacing:.2f} m"
+        else:
+            radius = float(footprint_radius)
+            if not radius > 0:
+                raise InputError(f"The footprint radius {footprint_radius} m is not positive.")
+            how = "as given"
+        outside = _outside_footprint(cloud, reference, radius)
+        if outside.all():
+            raise NoOverlapError(f"The clouds do not overlap: no evaluated point has a reference point within "
+                                 f"{radius:.2f} m in plan view.",
+                                 "Check that both clouds cover the same area and their CRSs.")
+        if outside.any():
+            notes.append(f"{int(outside.sum()):,} of {len(cloud):,} evaluated points lie outside the reference's "
+                         f"area (no reference point within {radius:.2f} m in plan view, {how}) and are left out.")
+    else:
+        out_box = int((~((cloud.x >= rb[0]) & (cloud.x <= rb[1]) & (cloud.y >= rb[2]) & (cloud.y <= rb[3]))).sum())
+        if out_box:
+            notes.append(f"{out_box:,} evaluated point(s) lie outside the reference cloud's extent and are "
+                         "measured against its edge.")
+    check_cancelled(progress)
+    distances = plane_distances(cloud.xyz, reference.xyz, k=k, max_distance=max_distance,
+                                progress=SubProgress(progress, 0.0, 0.9))
+    if outside is not None:
+        hit = outside & (distances.reason != 3)
+        distances.reason[hit] = 5
+        for a in (distances.distance, distances.dx, distances.dy, distances.dz):
+            a[hit] = np.nan
+        distances.normal[hit] = np.nan
+    usable = ~np.isin(distances.reason, (3, 5))
+    if not usable.any() or np.all(distances.reason[usable] == 1):
+        raise NoOverlapError(f"The clouds do not overlap: no evaluated point inside the reference's area has {k} "
+                             f"reference points within {max_distance} m.",
+                             "Check that both clouds cover the same area, or raise the maximum neighbour distance.")
+    before = accuracy_statistics(distances)
+    result = AccuracyResult(cloud=cloud, distances=distances, before=before, notes=notes)
+    if dem is not None:
+        if isinstance(dem, (str, os.PathLike)):
+            from ..io.dem import Dem
+
+            dem = Dem.open(dem)
+        if getattr(dem, "datum_note", ""):
+            notes.append(dem.datum_note)
+        keep, info = dem_outlier_filter(cloud, dem, dem_threshold, cloud_vertical)
+        notes.append(info["note"])
+        result.keep = keep
+        result.dem_threshold = float(dem_threshold)
+        result.after = accuracy_statistics(distances, keep)
+        distances.reason[(distances.reason == 0) & ~keep] = 4  # used before the filter, removed by it
+    progress(1.0)
+    return result

@@ -1,0 +1,513 @@
+"""Read, reproject and write the point clouds of the accuracy assessment.
+
+Formats (chosen by the file's extension):
+
+- LAS / LAZ (laspy; LAZ through lazrs): the CRS from the header (WKT or GeoTIFF keys); intensity,
+  classification and the other standard per-point values become :attr:`Cloud.attributes`.
+- PLY (ASCII, binary little and big endian; a small parser of our own): the ``vertex`` element's ``x y z``
+  (any scalar type), its other scalar properties as attributes.  PLY has no CRS; a header line
+  ``comment crs <EPSG:nnnn or WKT>`` (which :func:`write_cloud` writes) is read as one.
+- CSV / XYZ / TXT: x, y, z columns separated by commas, semicolons or white space, an optional header row
+  naming them (``x,y,z``, ``X,Y,Z``, ``e,n,h``, ``easting,northing,height`` ...; without a header the first
+  three columns); ``#`` starts a comment.  Text has no CRS: give it.
+- GeoPackage and the other vector formats OGR reads: a point layer with Z; the CRS from the layer.
+
+A cloud whose file declares no CRS needs ``crs``; a ``crs`` given for a file that declares another overrides
+it (that is what an override is for); :func:`read_cloud_with_notes` returns a note saying so, for the log.
+
+Heights are left as the file holds them; the assessment assumes ellipsoidal heights (what the plugin's
+point clouds hold) unless told otherwise (:mod:`.dem_filter`).
+"""
+
+from __future__ import annotations
+
+import os
+import re
+from pathlib import Path
+
+import numpy as np
+import pyproj
+from pyproj.exceptions import CRSError
+
+from ..errors import DependencyError, InputError, OutputError
+from ..io.outputs import atomic_output
+from .types import Cloud
+
+__all__ = ["CLOUD_EXTENSIONS", "is_projected_metres", "read_cloud", "read_cloud_with_notes", "reproject",
+           "write_cloud"]
+
+LAS_EXTENSIONS = (".las", ".laz")
+PLY_EXTENSIONS = (".ply",)
+TEXT_EXTENSIONS = (".csv", ".xyz", ".txt")
+#: extensions read_cloud knows without asking OGR (other OGR vector formats work too)
+CLOUD_EXTENSIONS = LAS_EXTENSIONS + PLY_EXTENSIONS + TEXT_EXTENSIONS + (".gpkg", ".shp", ".geojson")
+
+_LAS_ATTRIBUTES = ("intensity", "classification", "return_number", "number_of_returns", "gps_time",
+                   "point_source_id", "user_data", "scan_angle", "red", "green", "blue")
+_X_NAMES = ("x", "e", "east", "easting", "lon", "longitude")
+_Y_NAMES = ("y", "n", "north", "northing", "lat", "latitude")
+_Z_NAMES = ("z", "h", "height", "elevation", "elev", "alt", "altitude")
+
+
+# -- CRS helpers ------------------------------------------------------------------------------------------
+def _parse_crs(value, what: str) -> pyproj.CRS:
+    try:
+        return pyproj.CRS.from_user_input(value)
+    except (CRSError, TypeError, ValueError) as err:
+        raise InputError(f"The CRS {value!r} of {what} is not understood: {err}.",
+                         "Give it as EPSG:nnnn, a WKT string or a PROJ string.") from err
+
+
+def _crs_label(crs: pyproj.CRS) -> str:
+    auth = crs.to_authority(min_confidence=90)
+    return f"{auth[0]}:{auth[1]}" if auth else crs.name
+
+
+def _horizontal(crs: pyproj.CRS) -> pyproj.CRS:
+    return crs.sub_crs_list[0] if crs.is_compound else crs
+
+
+def is_projected_metres(crs: pyproj.CRS) -> bool:
+    """True for a projected CRS whose horizontal axes are in metres (distances can be measured in it)."""
+    h = _horizontal(pyproj.CRS.from_user_input(crs))
+    if not h.is_projected:
+        return False
+    units = {(a.unit_name or "").lower() for a in h.axis_info[:2]}
+    return units <= {"metre", "meter", "m"}
+
+
+def _same_crs(a: pyproj.CRS, b: pyproj.CRS) -> bool:
+    try:
+        return a == b or a.equals(b, ignore_axis_order=True)
+    except TypeError:  # old pyproj without ignore_axis_order
+        return a == b
+
+
+# -- reading ----------------------------------------------------------------------------------------------
+def read_cloud(path: str | os.PathLike, crs=None, layer: str | None = None) -> Cloud:
+    """Read a point cloud (LAS/LAZ, PLY, CSV/XYZ text, GeoPackage/OGR point layer with Z).
+
+    Args:
+        path: the file.
+        crs: its CRS (anything pyproj takes: "EPSG:32632", WKT); needed where the file declares none
+            (text, most PLY); where the file declares one, ``crs`` overrides it (noted in ``cloud.source``).
+        layer: the layer of a multi-layer vector file (default: the first).
+
+    Raises:
+        InputError: unreadable file, no x/y/z, no CRS known.
+        DependencyError: LAZ without the lazrs/laszip backend, LAS without laspy.
+    """
+    return read_cloud_with_notes(path, crs, layer)[0]
+
+
+def read_cloud_with_notes(path: str | os.PathLike, crs=None, layer: str | None = None) -> tuple[Cloud, list[str]]:
+    """:func:`read_cloud`, also returning notes for the log (a CRS override, points dropped)."""
+    p = Path(path)
+    if not p.exists():
+        raise InputError(f"The point cloud {p} does not exist.", "Check the path.")
+    ext = p.suffix.lower()
+    notes: list[str] = []
+    if ext in LAS_EXTENSIONS:
+        x, y, z, attrs, file_crs = _read_las(p)
+    elif ext in PLY_EXTENSIONS:
+        x, y, z, attrs, file_crs = _read_ply(p)
+    elif ext in TEXT_EXTENSIONS:
+        x, y, z, attrs, file_crs = _read_text(p)
+    else:
+        x, y, z, attrs, file_crs = _read_ogr(p, layer)
+    user_crs = _parse_crs(crs, str(p)) if crs not in (None, "") else None
+    if user_crs is None and file_crs is None:
+        raise InputError(f"The point cloud {p.name} does not say which CRS its coordinates are in.",
+                         "State its CRS (the CRS parameter, e.g. EPSG:32632).")
+    if user_crs is not None and file_crs is not None and not _same_crs(user_crs, file_crs):
+        notes.append(f"{p.name} declares the CRS {_crs_label(file_crs)}; the CRS given, {_crs_label(user_crs)}, "
+                     "overrides it.")
+    use = user_crs if user_crs is not None else file_crs
+    cloud = Cloud(x, y, z, use, attrs, str(p))
+    return cloud, notes
+
+
+def _read_las(p: Path):
+    try:
+        import laspy
+    except ImportError as err:  # pragma: no cover - laspy is a requirement of the accuracy tools
+        raise DependencyError("Reading LAS/LAZ files needs the Python package laspy.",
+                              'Install it with pip install "laspy[lazrs]".') from err
+    try:
+        las = laspy.read(str(p))
+    except laspy.errors.LaspyException as err:
+        msg = str(err)
+        if "laz" in msg.lower() and "backend" in msg.lower():
+            raise DependencyError(f"Reading the LAZ file {p.name} needs a LAZ backend: {msg}.",
+                                  'Install it with pip install "laspy[lazrs]".') from err
+        raise InputError(f"laspy cannot read {p.name}: {msg}.", "Give a valid LAS 1.0-1.4 or LAZ file.") from err
+    except (OSError, ValueError) as err:
+        raise InputError(f"laspy cannot read {p.name}: {err}.", "Give a valid LAS 1.0-1.4 or LAZ file.") from err
+    file_crs = None
+    try:
+        file_crs = las.header.parse_crs()
+    except Exception:  # a broken CRS record is the same as none: the user states the CRS
+        file_crs = None
+    names = set(las.point_format.dimension_names)
+    attrs = {name: np.asarray(las[name]) for name in _LAS_ATTRIBUTES if name in names}
+    for name in las.point_format.extra_dimension_names:
+        attrs[name] = np.asarray(las[name])
+    return np.asarray(las.x), np.asarray(las.y), np.asarray(las.z), attrs, file_crs
+
+
+_PLY_TYPES = {
+    "char": "i1", "int8": "i1", "uchar": "u1", "uint8": "u1", "short": "i2", "int16": "i2",
+    "ushort": "u2", "uint16": "u2", "int": "i4", "int32": "i4", "uint": "u4", "uint32": "u4",
+    "float": "f4", "float32": "f4", "double": "f8", "float64": "f8",
+}
+
+
+def _read_ply(p: Path):
+    with open(p, "rb") as fh:
+        if fh.readline().strip() != b"ply":
+            raise InputError(f"{p.name} is not a PLY file (it does not start with 'ply').")
+        fmt = None
+        elements: list[dict] = []
+        comments: list[str] = []
+        while True:
+            raw = fh.readline()
+            if not raw:
+                raise InputError(f"The PLY header of {p.name} has no end_header line.")
+            line = raw.decode("ascii", "replace").strip()
+            if not line:
+                continue
+            words = line.split()
+            if words[0] == "end_header":
+                break
+            if words[0] == "format":
+                fmt = words[1] if len(words) > 1 else ""
+            elif words[0] in ("comment", "obj_info"):
+                comments.append(line.split(None, 1)[1] if len(words) > 1 else "")
+            elif words[0] == "element" and len(words) == 3:
+                elements.append({"name": words[1], "count": int(words[2]), "props": [], "list": False})
+            elif words[0] == "property" and elements:
+                if words[1] == "list":
+                    elements[-1]["list"] = True
+                    elements[-1]["props"].append((words[-1], None))
+                else:
+                    if words[1] not in _PLY_TYPES:
+                        raise InputError(f"The PLY file {p.name} has a property of unknown type {words[1]!r}.")
+                    elements[-1]["props"].append((words[2], _PLY_TYPES[words[1]]))
+        data_start = fh.tell()
+    if fmt not in ("ascii", "binary_little_endian", "binary_big_endian"):
+        raise InputError(f"The PLY file {p.name} has the unknown format {fmt!r}.",
+                         "Give an ASCII or binary (little or big endian) PLY file.")
+    file_crs = None
+    for c in comments:
+        m = re.match(r"crs\s+(.+)$", c, re.IGNORECASE)
+        if m:
+            file_crs = _parse_crs(m.group(1).strip(), p.name)
+    vertex_index = next((i for i, e in enumerate(elements) if e["name"] == "vertex"), None)
+    if vertex_index is None:
+        raise InputError(f"The PLY file {p.name} has no vertex element.", "Give a PLY point cloud.")
+    vertex = elements[vertex_index]
+    names = [n for n, _ in vertex["props"]]
+    if not {"x", "y", "z"} <= set(names):
+        raise InputError(f"The vertices of the PLY file {p.name} have no x, y, z properties (they have "
+                         f"{', '.join(names) or 'none'}).")
+    before = elements[:vertex_index]
+    n = vertex["count"]
+    if fmt == "ascii":
+        skip = sum(e["count"] for e in before)
+        if vertex["list"]:
+            raise InputError(f"The PLY vertices of {p.name} carry list properties, which are not supported.")
+        with open(p, "rb") as fh:
+            fh.seek(data_start)
+            try:
+                table = np.loadtxt(fh, dtype=np.float64, skiprows=skip, max_rows=n, ndmin=2,
+                                   usecols=range(len(names)))
+            except ValueError as err:
+                raise InputError(f"The ASCII vertex data of the PLY file {p.name} are unreadable: {err}.") from err
+        if table.shape[0] != n:
+            raise InputError(f"The PLY file {p.name} announces {n} vertices but holds {table.shape[0]}.")
+        cols = {name: table[:, i] for i, name in enumerate(names)}
+    else:
+        if vertex["list"] or any(e["list"] for e in before):
+            raise InputError(f"The binary PLY file {p.name} has list properties before or in its vertices, "
+                             "which are not supported.", "Export the points alone (x, y, z and scalars).")
+        order = "<" if fmt == "binary_little_endian" else ">"
+        offset = data_start
+        for e in before:
+            offset += e["count"] * np.dtype([(nm, order + t) for nm, t in e["props"]]).itemsize
+        dtype = np.dtype([(nm, order + t) for nm, t in vertex["props"]])
+        need = offset + n * dtype.itemsize
+        if p.stat().st_size < need:
+            raise InputError(f"The PLY file {p.name} is truncated: {n} vertices need {need} bytes, it has "
+                             f"{p.stat().st_size}.")
+        rec = np.fromfile(p, dtype=dtype, count=n, offset=offset)
+        cols = {name: rec[name].astype(rec[name].dtype.newbyteorder("=")) for name in names}
+    attrs = {k: v for k, v in cols.items() if k not in ("x", "y", "z")}
+    return cols["x"], cols["y"], cols["z"], attrs, file_crs
+
+
+def _is_number(token: str) -> bool:
+    try:
+        float(token)
+        return True
+    except ValueError:
+        return False
+
+
+def _read_text(p: Path):
+    first = None
+    header_rows = 0
+    with open(p, encoding="utf-8-sig", errors="replace") as fh:
+        for line in fh:
+            header_rows += 1
+            s = line.strip()
+            if s and not s.startswith("#"):
+                first = s
+                break
+    if first is None:
+        raise InputError(f"The text point cloud {p.name} is empty.")
+    delimiter = "," if "," in first else ";" if ";" in first else None
+    tokens = [t.strip().strip('"').strip("'") for t in (first.split(delimiter) if delimiter else first.split())]
+    has_header = not all(_is_number(t) for t in tokens if t)
+    if has_header:
+        lower = [t.lower() for t in tokens]
+
+        def find(names, what):
+            for name in names:
+                if name in lower:
+                    return lower.index(name)
+            raise InputError(f"The header of {p.name} ({', '.join(tokens)}) names no {what} column.",
+                             "Name the columns x, y, z (or X, Y, Z, or e, n, h).")
+
+        usecols = [find(_X_NAMES, "x"), find(_Y_NAMES, "y"), find(_Z_NAMES, "z")]
+        skip = header_rows
+    else:
+        if len(tokens) < 3:
+            raise InputError(f"The text point cloud {p.name} has {len(tokens)} column(s); x, y, z need three.")
+        usecols = [0, 1, 2]
+        skip = header_rows - 1
+    try:
+        table = np.loadtxt(p, dtype=np.float64, delimiter=delimiter, skiprows=skip, usecols=usecols, ndmin=2,
+                           comments="#", encoding="utf-8-sig")
+    except ValueError as err:
+        raise InputError(f"The text point cloud {p.name} is unreadable: {err}.",
+                         "Give numbers in x, y, z columns separated by commas, semicolons or spaces.") from err
+    return table[:, 0], table[:, 1], table[:, 2], {}, None
+
+
+def _read_ogr(p: Path, layer_name: str | None):
+    from osgeo import gdal, ogr
+
+    gdal.PushErrorHandler("CPLQuietErrorHandler")
+    try:
+        ds = ogr.Open(str(p))
+    except RuntimeError:
+        ds = None
+    finally:
+        gdal.PopErrorHandler()
+    if ds is None:
+        raise InputError(f"{p.name} is not a point cloud the plugin reads (LAS/LAZ, PLY, CSV/XYZ) nor a vector "
+                         "file OGR opens.", "Give a LAS, LAZ, PLY, CSV or GeoPackage point file.")
+    lyr = ds.GetLayerByName(layer_name) if layer_name else ds.GetLayer(0)
+    if lyr is None:
+        names = [ds.GetLayer(i).GetName() for i in range(ds.GetLayerCount())]
+        raise InputError(f"{p.name} has no layer {layer_name!r}" if layer_name else f"{p.name} has no layer",
+                         f"Its layers: {', '.join(names) or 'none'}.")
+    gtype = lyr.GetGeomType()
+    flat = ogr.GT_Flatten(gtype)
+    if flat not in (ogr.wkbPoint, ogr.wkbMultiPoint) or not ogr.GT_HasZ(gtype):
+        raise InputError(f"The layer {lyr.GetName()} of {p.name} is not a point layer with Z "
+                         f"({ogr.GeometryTypeToName(gtype)}).", "Give a PointZ layer (3-D points).")
+    srs = lyr.GetSpatialRef()
+    file_crs = None
+    if srs is not None:
+        file_crs = pyproj.CRS.from_wkt(srs.ExportToWkt(["FORMAT=WKT2_2018"]))
+    defn = lyr.GetLayerDefn()
+    numeric = {}
+    for i in range(defn.GetFieldCount()):
+        fd = defn.GetFieldDefn(i)
+        if fd.GetType() in (ogr.OFTInteger, ogr.OFTInteger64, ogr.OFTReal):
+            numeric[fd.GetName()] = fd.GetType()
+    xs, ys, zs = [], [], []
+    fields: dict[str, list] = {name: [] for name in numeric}
+    lyr.ResetReading()
+    for feat in lyr:
+        g = feat.GetGeometryRef()
+        if g is None:
+            continue
+        parts = [g.GetGeometryRef(i) for i in range(g.GetGeometryCount())] if g.GetGeometryCount() else [g]
+        for part in parts:
+            xs.append(part.GetX())
+            ys.append(part.GetY())
+            zs.append(part.GetZ())
+            for name in numeric:
+                v = feat.GetField(name)
+                fields[name].append(np.nan if v is None else v)
+    attrs = {}
+    for name, values in fields.items():
+        arr = np.asarray(values, np.float64)
+        if numeric[name] != ogr.OFTReal and np.isfinite(arr).all():
+            arr = arr.astype(np.int64)
+        attrs[name] = arr
+    return np.asarray(xs, np.float64), np.asarray(ys, np.float64), np.asarray(zs, np.float64), attrs, file_crs
+
+
+# -- reprojection -----------------------------------------------------------------------------------------
+def reproject(cloud: Cloud, crs) -> Cloud:
+    """The cloud in another CRS (pyproj, ``always_xy``; horizontal only: z is unchanged).
+
+    Raises:
+        InputError: ``crs`` is not a projected CRS in metres (distances are measured in it), or the
+            transformation fails for every point.
+    """
+    target = _parse_crs(crs, "the target")
+    if not is_projected_metres(target):
+        raise InputError(f"The accuracy assessment needs a projected CRS in metres; {_crs_label(target)} is "
+                         f"{'geographic (degrees)' if _horizontal(target).is_geographic else 'not in metres'}.",
+                         "Give the reference cloud in a projected CRS such as UTM (e.g. EPSG:32632).")
+    if _same_crs(cloud.crs, target):
+        return Cloud(cloud.x, cloud.y, cloud.z, target, dict(cloud.attributes), cloud.source)
+    tr = pyproj.Transformer.from_crs(_horizontal(cloud.crs), _horizontal(target), always_xy=True)
+    x, y = tr.transform(cloud.x, cloud.y)
+    x, y = np.asarray(x, np.float64), np.asarray(y, np.float64)
+    bad = ~(np.isfinite(x) & np.isfinite(y))
+    x[bad] = np.nan
+    y[bad] = np.nan
+    if len(cloud) and bad.all() and np.isfinite(cloud.x).any():
+        raise InputError(f"No point of {cloud.source or 'the cloud'} can be transformed from "
+                         f"{_crs_label(cloud.crs)} to {_crs_label(target)}.", "Check the CRS of the cloud.")
+    return Cloud(x, y, cloud.z, target, dict(cloud.attributes), cloud.source)
+
+
+# -- writing ----------------------------------------------------------------------------------------------
+def write_cloud(path: str | os.PathLike, cloud: Cloud, template: str | os.PathLike | None = None) -> Path:
+    """Write a cloud atomically; the format from the extension.
+
+    - ``.las`` / ``.laz``: LAS 1.4, point format 6 (7 with red/green/blue attributes), the CRS as WKT;
+      standard attributes (intensity, classification, ...) are written to their dimensions, other numeric
+      attributes as float64 extra bytes.  ``template``: a LAS/LAZ whose coordinate scales are kept (the
+      cloud's attributes already carry its intensity etc. when it was read with :func:`read_cloud`);
+      default 1 mm.
+    - ``.ply``: binary little endian, double x y z and the numeric attributes, ``comment crs``.
+    - ``.csv`` / ``.xyz`` / ``.txt``: a header ``x,y,z[,attributes]``, values exact (17 significant digits).
+    - ``.gpkg``: a PointZ layer with the CRS and the attributes as fields.
+    """
+    p = Path(path)
+    ext = p.suffix.lower()
+    writers = {".las": _write_las, ".laz": _write_las, ".ply": _write_ply, ".csv": _write_text,
+               ".xyz": _write_text, ".txt": _write_text, ".gpkg": _write_gpkg}
+    if ext not in writers:
+        raise OutputError(f"Cannot write a point cloud as {p.name}: unknown extension {ext or '(none)'}.",
+                          "Use .las, .laz, .ply, .csv, .xyz or .gpkg.")
+    with atomic_output(p) as tmp:
+        if ext in LAS_EXTENSIONS:
+            _write_las(tmp, cloud, template)
+        else:
+            writers[ext](tmp, cloud)
+    return p
+
+
+def _numeric_attributes(cloud: Cloud) -> dict[str, np.ndarray]:
+    out = {}
+    for name, values in cloud.attributes.items():
+        arr = np.asarray(values)
+        if arr.shape == (len(cloud),) and (np.issubdtype(arr.dtype, np.number) or arr.dtype == bool):
+            out[name] = arr
+    return out
+
+
+def _write_las(tmp: Path, cloud: Cloud, template) -> None:
+    try:
+        import laspy
+    except ImportError as err:  # pragma: no cover
+        raise DependencyError("Writing LAS/LAZ files needs the Python package laspy.",
+                              'Install it with pip install "laspy[lazrs]".') from err
+    attrs = _numeric_attributes(cloud)
+    rgb = all(c in attrs for c in ("red", "green", "blue"))
+    fmt = laspy.PointFormat(7 if rgb else 6)
+    standard = set(fmt.dimension_names)
+    scales = np.array([0.001, 0.001, 0.001])
+    if template is not None and Path(template).suffix.lower() in LAS_EXTENSIONS:
+        with laspy.open(str(template)) as reader:
+            scales = np.asarray(reader.header.scales, np.float64)
+    header = laspy.LasHeader(point_format=fmt, version="1.4")
+    header.scales = scales
+    finite = np.isfinite(cloud.x) & np.isfinite(cloud.y) & np.isfinite(cloud.z)
+    if not finite.all():
+        raise OutputError(f"{int((~finite).sum())} point(s) have non-finite coordinates; LAS cannot hold them.",
+                          "Remove them first (cloud.select).")
+    header.offsets = np.array([np.floor(v.min()) if v.size else 0.0 for v in (cloud.x, cloud.y, cloud.z)])
+    header.add_crs(cloud.crs)
+    extras = [n for n in attrs if n not in standard]
+    for name in extras:
+        header.add_extra_dim(laspy.ExtraBytesParams(name=name, type=np.float64))
+    las = laspy.LasData(header)
+    las.x, las.y, las.z = cloud.x, cloud.y, cloud.z
+    for name, values in attrs.items():
+        if name in standard:
+            las[name] = values.astype(las[name].dtype)
+        else:
+            las[name] = values.astype(np.float64)
+    las.write(str(tmp))
+
+
+def _ply_crs_comment(crs: pyproj.CRS) -> str:
+    auth = crs.to_authority(min_confidence=100)
+    return f"{auth[0]}:{auth[1]}" if auth else crs.to_wkt()  # single-line WKT
+
+
+def _write_ply(tmp: Path, cloud: Cloud) -> None:
+    attrs = _numeric_attributes(cloud)
+    names = ["x", "y", "z"] + [n for n in attrs if re.fullmatch(r"[A-Za-z_][A-Za-z0-9_]*", n)]
+    dtype = np.dtype([(n, "<f8") for n in names])
+    rec = np.empty(len(cloud), dtype)
+    rec["x"], rec["y"], rec["z"] = cloud.x, cloud.y, cloud.z
+    for n in names[3:]:
+        rec[n] = attrs[n]
+    header = ["ply", "format binary_little_endian 1.0", f"comment crs {_ply_crs_comment(cloud.crs)}",
+              f"element vertex {len(cloud)}"] + [f"property double {n}" for n in names] + ["end_header"]
+    with open(tmp, "wb") as fh:
+        fh.write(("\n".join(header) + "\n").encode("ascii"))
+        rec.tofile(fh)
+
+
+def _write_text(tmp: Path, cloud: Cloud) -> None:
+    attrs = _numeric_attributes(cloud)
+    names = ["x", "y", "z"] + [n for n in attrs if "," not in n]
+    table = np.column_stack([cloud.x, cloud.y, cloud.z] + [attrs[n].astype(np.float64) for n in names[3:]])
+    np.savetxt(tmp, table, fmt="%.17g", delimiter=",", header=",".join(names), comments="")
+
+
+def _write_gpkg(tmp: Path, cloud: Cloud) -> None:
+    from osgeo import ogr, osr
+
+    drv = ogr.GetDriverByName("GPKG")
+    ds = drv.CreateDataSource(str(tmp))
+    if ds is None:
+        raise OutputError(f"GDAL cannot create the GeoPackage {tmp.name}.", "Choose a folder you can write to.")
+    srs = osr.SpatialReference()
+    srs.ImportFromWkt(cloud.crs.to_wkt())
+    srs.SetAxisMappingStrategy(osr.OAMS_TRADITIONAL_GIS_ORDER)
+    lyr = ds.CreateLayer("points", srs, ogr.wkbPoint25D, ["SPATIAL_INDEX=YES"])
+    attrs = _numeric_attributes(cloud)
+    kinds = {}
+    for name, values in attrs.items():
+        integer = np.issubdtype(values.dtype, np.integer) or values.dtype == bool
+        kinds[name] = integer
+        lyr.CreateField(ogr.FieldDefn(name, ogr.OFTInteger64 if integer else ogr.OFTReal))
+    defn = lyr.GetLayerDefn()
+    index = {name: defn.GetFieldIndex(name) for name in attrs}
+    lyr.StartTransaction()
+    for i in range(len(cloud)):
+        feat = ogr.Feature(defn)
+        g = ogr.Geometry(ogr.wkbPoint25D)
+        g.AddPoint(float(cloud.x[i]), float(cloud.y[i]), float(cloud.z[i]))
+        feat.SetGeometryDirectly(g)
+        for name, values in attrs.items():
+            v = values[i]
+            if kinds[name]:
+                feat.SetField(index[name], int(v))
+            elif np.isfinite(v):
+                feat.SetField(index[name], float(v))
+        lyr.CreateFeature(feat)
+    lyr.CommitTransaction()
+    ds = None  # closes the file

@@ -1,0 +1,79 @@
+"""DEM-based outlier removal (the paper: points more than 5 m off the SRTM DEM are removed).
+
+Each point's x, y is transformed to WGS84 lon/lat (pyproj, ``always_xy``), the DEM's ellipsoidal height
+there is taken (:meth:`~..io.dem.Dem.height`: bilinear, geoid heights of SRTM/Copernicus converted), and a
+point whose ``|z - h_DEM|`` exceeds the threshold is removed.
+
+Vertical datum: the cloud's z is taken as WGS84 *ellipsoidal* height (what the plugin's point clouds hold)
+unless ``cloud_vertical`` says it is EGM96 or EGM2008 geoid height, which is then converted alike.
+
+Points where the DEM has no height (outside it, or nodata) cannot be judged: they are *kept* and counted
+(``n_outside_dem``) -- silently removing them would shrink the assessment to the DEM's extent unnoticed.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pyproj
+
+from ..errors import InputError
+from ..io.dem import VERTICAL_DATUMS, Dem, _geoid_transformer
+from .types import Cloud
+
+__all__ = ["dem_outlier_filter", "dem_outlier_mask"]
+
+
+def dem_outlier_filter(cloud: Cloud, dem: Dem, threshold: float = 5.0,
+                       cloud_vertical: str = "ellipsoid") -> tuple[np.ndarray, dict]:
+    """Which points lie within ``threshold`` metres (vertically) of the DEM.
+
+    Args:
+        cloud: the points (any CRS pyproj transforms to WGS84).
+        dem: the DEM (:class:`~..io.dem.Dem`, e.g. ``Dem.open("srtm.tif")``).
+        threshold: the largest accepted ``|z - h_DEM|`` (m; the paper: 5).
+        cloud_vertical: the datum of the cloud's z: ``"ellipsoid"`` (default), ``"egm96"``, ``"egm2008"``.
+
+    Returns:
+        ``(keep, info)``: keep is (n,) bool (True: kept); info holds ``n_in`` (points with a DEM height),
+        ``n_removed``, ``n_outside_dem`` (kept, not judged), ``threshold``, ``dem`` (its description),
+        ``cloud_vertical`` and ``note`` (one line for the log).
+    """
+    threshold = float(threshold)
+    if not threshold > 0:
+        raise InputError(f"The DEM outlier threshold must be positive; got {threshold} m.",
+                         "Give a height difference in metres (the paper: 5).")
+    datum = str(cloud_vertical).strip().lower()
+    if datum not in VERTICAL_DATUMS:
+        raise InputError(f"Unknown vertical datum {cloud_vertical!r} of the point cloud.",
+                         f"Use one of {', '.join(VERTICAL_DATUMS)}.")
+    n = len(cloud)
+    keep = np.ones(n, bool)
+    if n:
+        to_ll = pyproj.Transformer.from_crs(cloud.crs.sub_crs_list[0] if cloud.crs.is_compound else cloud.crs,
+                                            "EPSG:4326", always_xy=True)
+        lon, lat = (np.asarray(v, np.float64) for v in to_ll.transform(cloud.x, cloud.y))
+        h_dem = dem.height(lon, lat)
+        z = cloud.z
+        geoid = _geoid_transformer(datum)
+        if geoid is not None:
+            _, _, z = geoid.transform(lon, lat, cloud.z)
+            z = np.asarray(z, np.float64)
+        judged = np.isfinite(h_dem) & np.isfinite(z)
+        removed = np.zeros(n, bool)
+        removed[judged] = np.abs(z[judged] - h_dem[judged]) > threshold
+        keep = ~removed
+    else:
+        judged = np.zeros(0, bool)
+        removed = np.zeros(0, bool)
+    info = {"n_in": int(judged.sum()), "n_removed": int(removed.sum()), "n_outside_dem": int(n - judged.sum()),
+            "threshold": threshold, "dem": dem.description, "cloud_vertical": datum}
+    outside = (f"; {info['n_outside_dem']:,} point(s) without a DEM height were kept unjudged"
+               if info["n_outside_dem"] else "")
+    info["note"] = (f"DEM filter ({dem.description}): {info['n_removed']:,} of {info['n_in']:,} point(s) more "
+                    f"than {threshold:g} m off the DEM removed{outside}.")
+    return keep, info
+
+
+def dem_outlier_mask(cloud: Cloud, dem: Dem, threshold: float = 5.0, cloud_vertical: str = "ellipsoid") -> np.ndarray:
+    """The keep mask of :func:`dem_outlier_filter` alone."""
+    return dem_outlier_filter(cloud, dem, threshold, cloud_vertical)[0]
