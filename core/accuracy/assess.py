@@ -28,31 +28,66 @@ def _bounds(c: Cloud) -> tuple[float, float, float, float] | None:
 FOOTPRINT_SPACINGS = 5.0
 
 
-def reference_spacing(reference: Cloud, sample: int = 20_000, seed: int = 0) -> float:
-    """The reference's typical horizontal point spacing (m): the median distance from a sample of its points to
-    their nearest other point in plan view."""
+def _plan_tree(reference: Cloud):
+    """A k-d tree of the reference's finite points in plan view, and their centre (the tree's origin)."""
     from scipy.spatial import cKDTree
 
-    ok = np.flatnonzero(np.isfinite(reference.x) & np.isfinite(reference.y))
+    ok = np.isfinite(reference.x) & np.isfinite(reference.y)
     xy = np.column_stack([reference.x[ok], reference.y[ok]])
-    tree = cKDTree(xy)
-    pick = np.random.default_rng(seed).choice(xy.shape[0], min(sample, xy.shape[0]), replace=False)
-    d, _ = tree.query(xy[pick], k=2, workers=-1)
+    centre = xy.mean(axis=0)
+    # unbalanced, uncompacted: 3x faster to build for millions of points, the queries as fast
+    return cKDTree(xy - centre, balanced_tree=False, compact_nodes=False), centre
+
+
+def reference_spacing(reference: Cloud, sample: int = 20_000, seed: int = 0, tree=None) -> float:
+    """The reference's typical horizontal point spacing (m): the median distance from a sample of its points to
+    their nearest other point in plan view."""
+    tree, centre = tree or _plan_tree(reference)
+    data = tree.data
+    pick = np.random.default_rng(seed).choice(data.shape[0], min(sample, data.shape[0]), replace=False)
+    d, _ = tree.query(data[pick], k=2, workers=-1)
     spacing = float(np.median(d[:, 1]))
     return spacing if spacing > 0 else 0.0
 
 
-def _outside_footprint(cloud: Cloud, reference: Cloud, radius: float) -> np.ndarray:
-    """True where no reference point lies within ``radius`` of the point in plan view."""
-    from scipy.spatial import cKDTree
+#: the occupancy grid of the footprint test holds at most this many cells (else the k-d tree answers)
+_MAX_GRID_CELLS = 100_000_000
+
+
+def _outside_footprint(cloud: Cloud, reference: Cloud, radius: float, tree=None) -> np.ndarray:
+    """True where no reference point lies within ``radius`` of the point in plan view.
+
+    An occupancy grid of cells ``radius / 2`` wide, dilated by two cells: a reference point within ``radius`` always
+    lies in the 5 x 5 cells around the point's cell, so no point with a reference point that near is called
+    outside; points whose nearest reference point is between 1 and 2.13 (3 cells in both axes) ``radius`` away may
+    count as inside.
+    (An exact k-d tree query of millions of points against millions costs ~10x more; it is the fallback for
+    grids beyond :data:`_MAX_GRID_CELLS`.)"""
+    from scipy.ndimage import binary_dilation
 
     ok = np.isfinite(reference.x) & np.isfinite(reference.y)
-    tree = cKDTree(np.column_stack([reference.x[ok], reference.y[ok]]))
+    rx, ry = reference.x[ok], reference.y[ok]
+    cell = radius / 2.0
+    x0, y0 = rx.min() - 3 * cell, ry.min() - 3 * cell
+    nx = int((rx.max() - x0) // cell) + 4
+    ny = int((ry.max() - y0) // cell) + 4
+    fin = np.isfinite(cloud.x) & np.isfinite(cloud.y)
+    if nx * ny <= _MAX_GRID_CELLS:
+        occupied = np.zeros((ny, nx), bool)
+        occupied[((ry - y0) // cell).astype(np.int64), ((rx - x0) // cell).astype(np.int64)] = True
+        occupied = binary_dilation(occupied, np.ones((5, 5), bool))
+        cx = np.floor((cloud.x - x0) / cell)
+        cy = np.floor((cloud.y - y0) / cell)
+        within = fin & (cx >= 0) & (cx < nx) & (cy >= 0) & (cy < ny)
+        inside = np.zeros(len(cloud), bool)
+        inside[within] = occupied[cy[within].astype(np.int64), cx[within].astype(np.int64)]
+        return ~inside & fin
+    tree, centre = tree or _plan_tree(reference)
     outside = np.zeros(len(cloud), bool)
     fin = np.flatnonzero(np.isfinite(cloud.x) & np.isfinite(cloud.y))
     for s in range(0, fin.size, 500_000):
         part = fin[s:s + 500_000]
-        d, _ = tree.query(np.column_stack([cloud.x[part], cloud.y[part]]), k=1, workers=-1,
+        d, _ = tree.query(np.column_stack([cloud.x[part], cloud.y[part]]) - centre, k=1, workers=-1,
                           distance_upper_bound=radius)
         outside[part] = ~np.isfinite(d)
     return outside
@@ -71,7 +106,8 @@ def assess(cloud: Cloud, reference: Cloud, k: int = 6, max_distance: float | Non
 
     Points outside the reference's area are left out (reason 5): those with no reference point within
     ``footprint_radius`` m in plan view ("auto": :data:`FOOTPRINT_SPACINGS` times the reference's typical
-    spacing; None: keep every point, measured against the reference's edge where outside).
+    spacing; None: keep every point, measured against the reference's edge where outside); points between 1 and
+    2.13 radii from the nearest reference point may be kept (:func:`_outside_footprint`).
 
     Raises:
         InputError: a geographic (or non-metre) reference CRS.
@@ -101,10 +137,11 @@ def assess(cloud: Cloud, reference: Cloud, k: int = 6, max_distance: float | Non
             f"({_crs_label(reference.crs)}).", "Check that both clouds cover the same area and their CRSs.")
     outside = None
     if footprint_radius is not None:
+        plan = _plan_tree(reference)
         if isinstance(footprint_radius, str):
             if footprint_radius != "auto":
                 raise InputError(f"footprint_radius={footprint_radius!r}: give a radius in metres, 'auto' or None.")
-            spacing = reference_spacing(reference)
+            spacing = reference_spacing(reference, tree=plan)
             radius = max(FOOTPRINT_SPACINGS * spacing, 0.01)
             how = f"{FOOTPRINT_SPACINGS:g} x the reference's typical point spacing of {spacing:.2f} m"
         else:
@@ -112,7 +149,7 @@ def assess(cloud: Cloud, reference: Cloud, k: int = 6, max_distance: float | Non
             if not radius > 0:
                 raise InputError(f"The footprint radius {footprint_radius} m is not positive.")
             how = "as given"
-        outside = _outside_footprint(cloud, reference, radius)
+        outside = _outside_footprint(cloud, reference, radius, tree=plan)
         if outside.all():
             raise NoOverlapError(f"The clouds do not overlap: no evaluated point has a reference point within "
                                  f"{radius:.2f} m in plan view.",

@@ -386,10 +386,17 @@ def test_points_outside_the_reference_area_are_left_out():
     cloud = Cloud(cx, cy, 0.1 * cx + 0.3, "EPSG:32632")
     result = assess(cloud, ref)
     radius = 5 * spacing
-    inside = (cx > -radius) & (cx < 100 + radius) & (cy > -radius) & (cy < 100 + radius)
+    # the occupancy-grid test may keep points up to 1.5 sqrt(2) = 2.13 radii from the nearest reference point
+    inside = (cx > -2.2 * radius) & (cx < 100 + 2.2 * radius) & (cy > -2.2 * radius) & (cy < 100 + 2.2 * radius)
     core = (cx > radius) & (cx < 100 - radius) & (cy > radius) & (cy < 100 - radius)
     out = result.distances.reason == 5
-    assert not (out & core).any() and out[~inside].all()  # only the band within one radius of the edge is uncertain
+    assert not (out & core).any() and out[~inside].all()  # only a band along the edge is uncertain
+    from scipy.spatial import cKDTree
+
+    nearest, _ = cKDTree(np.column_stack([rx, ry])).query(np.column_stack([cx, cy]))
+    assert np.all(nearest[out] > radius)  # never left out with a reference point within the radius
+    assert np.all(~out[nearest < radius])
+    assert np.all(out[nearest > 2.13 * radius])  # and always beyond 2.13 radii (the grid's bound)
     used = result.distances.reason == 0
     # the offset 0.3 m along z on the plane z = 0.1 x: perpendicular distance 0.3 / sqrt(1.01)
     assert np.allclose(result.distances.distance[used], 0.3 / np.sqrt(1.01), atol=1e-9)
