@@ -1,14 +1,20 @@
-"""The main job (``make demo``): run the plugin's algorithms through qgis_process.
+"""The main job (``make demo``): run the shipped model on the sample scene through qgis_process.
 
 Each step is one ``qgis_process run`` on a throw-away profile with the plugin
-enabled, exactly as a user's batch script would call it; the summary prints
-what each step produced and how long it took.
+enabled, exactly as a user's batch script would call it: the installation
+check, the sample scene, the shipped model ``sarstereo:sar_optical_stereo``
+(SAR RPC -> block adjustment -> SGM point cloud -> accuracy against the
+reference cloud -> DEM outlier filter) and the epipolar curves before and
+after the adjustment; the summary prints what each step produced and how long
+it (and each of the model's steps) took.
 """
 
 from __future__ import annotations
 
 import argparse
+import csv
 import json
+import re
 import sys
 import time
 from pathlib import Path
@@ -24,6 +30,31 @@ def step(name: str, alg: str, params: dict, config: Path, log: list) -> dict:
     seconds = time.perf_counter() - start
     log.append((name, seconds))
     return result["results"]
+
+
+MODEL = "sarstereo:sar_optical_stereo"
+
+
+def model_step(timings: list, config: Path, params: dict) -> dict:
+    """One qgis_process run of the shipped model; its log's per-child times go into ``timings``."""
+    print(f"-> the shipped model: qgis_process run {MODEL}", flush=True)
+    start = time.perf_counter()
+    proc = qgis_env.qgis_process(["--json", "run", MODEL, "--"] + [f"{k}={v}" for k, v in params.items()], config)
+    seconds = time.perf_counter() - start
+    if proc.returncode != 0:
+        raise RuntimeError(f"qgis_process {MODEL} failed ({proc.returncode}):\n{proc.stdout[-4000:]}\n"
+                           f"{proc.stderr[-4000:]}")
+    current = None
+    for line in (proc.stderr + "\n" + proc.stdout).splitlines():
+        running = re.match(r"\s*Running (.+?) \[\d+/\d+\]", line)
+        took = re.search(r"Execution took ([0-9.]+) seconds?", line)
+        if running:
+            current = running.group(1)
+        elif took and current:
+            timings.append((f"  model: {current}", float(took.group(1))))
+            current = None
+    timings.append(("model (whole qgis_process run)", seconds))
+    return json.loads(proc.stdout[proc.stdout.find("{"):])["results"]
 
 
 def epipolar_summary(curves_path: Path, vertices_path: Path, tie_points: list[dict]):
@@ -91,25 +122,62 @@ def main(argv=None) -> int:
     print(f"   injected optical RPC bias: {truth['bias']['col_px']:+.2f} px (columns), "
           f"{truth['bias']['row_px']:+.2f} px (rows); report {scene / 'report.html'}")
 
-    heights = [p["h"] for p in truth["tie_points"]]
-    rpc = step("SAR RPC", "sarstereo:sarrpc", {
-        "SAR_METADATA": scene / "sar.json", "SAR_RASTER": scene / "sar.tif",
-        "HEIGHT_MIN": round(min(heights) - 80.0), "HEIGHT_MAX": round(max(heights) + 40.0),
-        "OUTPUT_RPC": out / "sar_RPC.TXT", "OUTPUT_RASTER": out / "sar_rpc.vrt",
-        "OUTPUT_REPORT": out / "sar_rpc.html"}, config, timings)
-    print(f"   check grid: RMS row {rpc['CHECK_RMS_ROW_PX']:.2e} px, RMS column {rpc['CHECK_RMS_COL_PX']:.2e} px, "
-          f"max {rpc['CHECK_MAX_PX']:.2e} px; fit grid max {rpc['FIT_MAX_PX']:.2e} px")
+    from osgeo import gdal
 
+    truth_ds = gdal.Open(str(scene / "truth_dsm.tif"))  # kept: a band dies with its dataset
+    dsm_lo, dsm_hi = (round(v) for v in truth_ds.GetRasterBand(1).ComputeRasterMinMax(False))
+    outputs = {"sarrpc:sar_rpc": out / "sar_RPC.TXT", "sarrpc:sar_with_rpc": out / "sar_rpc.vrt",
+               "sarrpc:rpc_report": out / "sar_rpc.html",
+               "blockadjustment:corrected_optical": out / "optical_adjusted.vrt",
+               "blockadjustment:corrected_rpc": out / "optical_adjusted_RPC.TXT",
+               "blockadjustment:adjustment_report": out / "block_adjustment.html",
+               "sgm:point_cloud": out / "point_cloud.las", "sgm:dsm": out / "dsm.tif",
+               "sgm:height_map": out / "height_map.tif", "accuracy:accuracy_report": out / "accuracy.html",
+               "accuracy:accuracy_table": out / "accuracy.csv",
+               "demfilter:filtered_cloud": out / "point_cloud_filtered.las"}
+    res = model_step(timings, config, {
+        "SAR_METADATA": scene / "sar.json", "SAR_RASTER": scene / "sar.tif", "OPTICAL_RASTER": scene / "optical.tif",
+        "TIE_POINTS": scene / "tiepoints.csv",  # the simulator's file as it is
+        "HEIGHT_MIN": dsm_lo - 4, "HEIGHT_MAX": dsm_hi + 4,  # the scene's heights (its truth DSM) +- 4 m
+        "DEM": scene / "dem.tif", "REFERENCE_CLOUD": scene / "reference.las",
+        # COST mi, LEVELS 3, P1 30, P2 192: the model's defaults, the settings that suit SAR-optical (README)
+        **outputs})
+    child = res.get("CHILD_RESULTS", {})
+    rpc = child.get("sarrpc", {})
+    if "CHECK_MAX_PX" in rpc:
+        print(f"   SAR RPC check grid: RMS row {rpc['CHECK_RMS_ROW_PX']:.2e} px, RMS column "
+              f"{rpc['CHECK_RMS_COL_PX']:.2e} px, max {rpc['CHECK_MAX_PX']:.2e} px; fit grid max "
+              f"{rpc['FIT_MAX_PX']:.2e} px")
+    else:  # qgis_process reports no child results: read them from the report the model wrote
+        check = rpc_check_from_report(outputs["sarrpc:rpc_report"])
+        print(f"   SAR RPC check grid ({check['n']} points): RMS row {check['RMS row (px)']} px, RMS column "
+              f"{check['RMS col (px)']} px, max row {check['max row (px)']} px, max column {check['max col (px)']} px "
+              f"(from {outputs['sarrpc:rpc_report'].name})")
     tps = truth["tie_points"]
     blunders = sorted(str(p["id"]) for p in tps if p["blunder"])
-    ba = step("block adjustment", "sarstereo:blockadjustment", {
-        "REFERENCE_RASTER": out / "sar_rpc.vrt", "TARGET_RASTER": scene / "optical.tif",
-        "TIE_POINTS": scene / "tiepoints.csv", "MODEL": "shift", "OUTPUT_RASTER": out / "optical_adjusted.vrt",
-        "OUTPUT_RPC": out / "optical_adjusted_RPC.TXT", "OUTPUT_RESIDUALS": out / "tiepoint_residuals.gpkg",
-        "OUTPUT_REPORT": out / "block_adjustment.html"}, config, timings)
-    print(f"   bias found {ba['BIAS_COL_PX']:+.3f}, {ba['BIAS_ROW_PX']:+.3f} px (columns, rows) vs injected "
-          f"{truth['bias']['col_px']:+.2f}, {truth['bias']['row_px']:+.2f} px; {ba['N_USED']} tie points used, "
-          f"{ba['N_REJECTED']} rejected (the simulator's blunders: {', '.join(blunders)}); RMS {ba['RMS_PX']:.3f} px")
+    ba = child.get("blockadjustment", {})
+    if "BIAS_COL_PX" in ba:
+        print(f"   block adjustment: bias found {ba['BIAS_COL_PX']:+.3f}, {ba['BIAS_ROW_PX']:+.3f} px (columns, rows) "
+              f"vs injected {truth['bias']['col_px']:+.2f}, {truth['bias']['row_px']:+.2f} px; {ba['N_USED']} tie "
+              f"points used, {ba['N_REJECTED']} rejected (the simulator's blunders: {', '.join(blunders)}); "
+              f"RMS {ba['RMS_PX']:.3f} px")
+    else:  # the bias the corrected RPC removes, at the optical image's centre (GDAL's RPC transformers)
+        bc, br = bias_at_centre(scene / "optical.tif", outputs["blockadjustment:corrected_optical"],
+                                0.5 * (dsm_lo + dsm_hi))
+        print(f"   block adjustment: bias found {bc:+.3f}, {br:+.3f} px (columns, rows) vs injected "
+              f"{truth['bias']['col_px']:+.2f}, {truth['bias']['row_px']:+.2f} px (the simulator's blunders: "
+              f"{', '.join(blunders)}; which were rejected: {outputs['blockadjustment:adjustment_report'].name})")
+    import laspy
+
+    n_points = laspy.read(str(outputs["sgm:point_cloud"])).header.point_count
+    n_kept = laspy.read(str(outputs["demfilter:filtered_cloud"])).header.point_count
+    print(f"   point cloud: {n_points} points; {n_points - n_kept} removed by the DEM outlier filter "
+          f"({n_kept} kept); {point_cloud_accuracy(outputs['sgm:point_cloud'], scene / 'truth_dsm.tif')}")
+    print(f"   accuracy against the reference cloud ({outputs['accuracy:accuracy_table'].name}):")
+    with open(outputs["accuracy:accuracy_table"], newline="") as fh:
+        for row in csv.reader(fh):
+            print("     " + "  ".join(f"{cell:>12s}" for cell in row))
+
     for name, target in (("delivered", scene / "optical.tif"), ("adjusted", out / "optical_adjusted.vrt")):
         epi = step(f"epipolar curves ({name})", "sarstereo:epipolarcurves", {
             "SOURCE_RASTER": out / "sar_rpc.vrt", "TARGET_RASTER": target,
@@ -123,25 +191,42 @@ def main(argv=None) -> int:
               f"{lin:.2e} px; at the truth heights they miss the truth optical points by {miss[0]:+.2f}, "
               f"{miss[1]:+.2f} px (columns, rows)")
 
-    from osgeo import gdal
-
-    truth_ds = gdal.Open(str(scene / "truth_dsm.tif"))  # kept: a band dies with its dataset
-    dsm_lo, dsm_hi = (round(v) for v in truth_ds.GetRasterBand(1).ComputeRasterMinMax(False))
-    pc = step("SGM point cloud", "sarstereo:sgmpointcloud", {
-        "REFERENCE_RASTER": out / "sar_rpc.vrt", "TARGET_RASTER": out / "optical_adjusted.vrt",
-        "HEIGHT_MIN": dsm_lo - 4, "HEIGHT_MAX": dsm_hi + 4,  # the scene's heights (its truth DSM) +- 4 m
-        "COST": "mi", "LEVELS": 3, "P1": 30, "P2": 192,  # the settings that suit SAR-optical (README)
-        "OUTPUT_LAS": out / "point_cloud.las", "OUTPUT_DSM": out / "dsm.tif",
-        "OUTPUT_HEIGHT": out / "height_map.tif"}, config, timings)
-    print(f"   {pc['N_POINTS']} points ({100 * pc['VALID_FRACTION']:.1f} % of the SAR pixels); "
-          f"{point_cloud_accuracy(out / 'point_cloud.las', scene / 'truth_dsm.tif')}")
-
     print("\nSummary")
     for name, seconds in timings:
         print(f"   {name:<28s} {seconds:6.1f} s")
     print(f"   {'total':<28s} {time.perf_counter() - t0:6.1f} s")
     print(f"Outputs are in {out}")
     return 0
+
+
+def rpc_check_from_report(report: Path) -> dict[str, str]:
+    """The check-point row of the sarrpc report's residual table, by column name."""
+    import html
+    import re
+
+    text = report.read_text(encoding="utf-8")
+    for table in re.findall(r"<table>(.*?)</table>", text, re.S):
+        if "check points" not in table:
+            continue
+        header = [html.unescape(re.sub("<.*?>", "", c)) for c in re.findall(r"<th[^>]*>(.*?)</th>", table, re.S)]
+        for row in re.findall(r"<tr>(.*?)</tr>", table, re.S):
+            cells = [html.unescape(re.sub("<.*?>", "", c)) for c in re.findall(r"<td[^>]*>(.*?)</td>", row, re.S)]
+            if cells and cells[0].startswith("check points"):
+                return dict(zip(header, cells))
+    return {k: "?" for k in ("n", "RMS row (px)", "RMS col (px)", "max row (px)", "max col (px)")}
+
+
+def bias_at_centre(original: Path, corrected: Path, height: float) -> tuple[float, float]:
+    """(columns, rows) px: where the original RPC puts the ground point the corrected RPC sees at the image's
+    centre, minus the centre (the bias the block adjustment found, in its sign convention)."""
+    from osgeo import gdal
+
+    opts = ["METHOD=RPC", f"RPC_HEIGHT={height}", "RPC_PIXEL_ERROR_THRESHOLD=1e-8"]
+    ds_c, ds_o = gdal.Open(str(corrected)), gdal.Open(str(original))  # kept open while the transformers live
+    col, row = ds_c.RasterXSize / 2.0, ds_c.RasterYSize / 2.0
+    ok, (lon, lat, _) = gdal.Transformer(ds_c, None, opts).TransformPoint(0, col, row)
+    ok2, (c, r, _) = gdal.Transformer(ds_o, None, opts).TransformPoint(1, lon, lat)
+    return (c - col, r - row) if ok and ok2 else (float("nan"), float("nan"))
 
 
 def point_cloud_accuracy(las_path: Path, truth_path: Path) -> str:

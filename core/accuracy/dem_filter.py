@@ -16,7 +16,7 @@ from __future__ import annotations
 import numpy as np
 import pyproj
 
-from ..errors import InputError
+from ..errors import InputError, NoOverlapError
 from ..io.dem import VERTICAL_DATUMS, Dem, _geoid_transformer
 from .types import Cloud
 
@@ -59,6 +59,10 @@ def dem_outlier_filter(cloud: Cloud, dem: Dem, threshold: float = 5.0,
             _, _, z = geoid.transform(lon, lat, cloud.z)
             z = np.asarray(z, np.float64)
         judged = np.isfinite(h_dem) & np.isfinite(z)
+        if not judged.any():  # the wrong DEM (or CRS): filtering nothing would pass the cloud on unchecked
+            raise NoOverlapError(f"The {dem.description} covers none of the cloud's {n:,} point(s): the cloud and "
+                                 "the DEM do not overlap.",
+                                 "Give a DEM that covers the cloud's area, or check the cloud's CRS (CRS parameter).")
         removed = np.zeros(n, bool)
         removed[judged] = np.abs(z[judged] - h_dem[judged]) > threshold
         keep = ~removed

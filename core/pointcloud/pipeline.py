@@ -88,6 +88,12 @@ def sgm_point_cloud(plan, outputs: PointCloudOutputs, *, crs=None, dsm_resolutio
     check_cancelled(progress)
     ref = Rpc.from_gdal_metadata(plan.jobs[0].reference_rpc, source=plan.jobs[0].reference_path)
     if not np.isfinite(sweep.height).any():
+        for name, values in (("reference", sweep.reference), ("target", sweep.target)):
+            if values is not None and not np.isfinite(np.asarray(values, np.float64)).any():
+                raise InputError(f"The {name} image has no valid pixel over the window: every pixel there is no-data "
+                                 "or NaN, so nothing could be matched.",
+                                 "Give an image with data there (check its no-data value), or choose a window or "
+                                 "area that the image covers.")
         raise InputError("The matching found no valid height in the window.",
                          "Check that the two images show the same area over the height range; try another cost "
                          "(COST=mi for very different radiometry), LR_THRESHOLD or a larger window.")

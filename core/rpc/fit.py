@@ -422,6 +422,13 @@ def fit_rpc_to_points(
     for name, v in (("longitude", lon), ("latitude", lat), ("column", col), ("row", row)):
         if np.ptp(v) == 0:
             raise InsufficientDataError(f"All GCPs have the same {name}; they do not span the image.")
+    for where, (a, b) in (("image", (col, row)), ("ground", (lon, lat))):
+        centred = np.stack([(a - a.mean()) / np.ptp(a), (b - b.mean()) / np.ptp(b)])
+        singular = np.linalg.svd(centred, compute_uv=False)
+        if singular[1] <= 1e-9 * singular[0]:
+            raise InsufficientDataError(
+                f"The {n} GCPs lie on a line in the {where}: an RPC is not determined by them.",
+                "Add control points off that line, spread over the whole image.")
     check_cancelled(progress)
     h_range = (float(np.min(h)), float(np.max(h))) if np.ptp(h) > 0 else (float(h[0]) - 1.0, float(h[0]) + 1.0)
     rpc, lam_c, lam_r, iters = _solve_rpc(lon, lat, h, col, row, degree, regularisation, h_range=h_range,

@@ -1,0 +1,151 @@
+"""The shipped graphical model sarstereo:sar_optical_stereo: loaded, valid, reproducible, run end to end."""
+
+from __future__ import annotations
+
+import csv
+import json
+
+import laspy
+import processing
+import pytest
+from qgis.core import QgsApplication, QgsProcessingModelAlgorithm
+
+MODEL_ID = "sarstereo:sar_optical_stereo"
+OUTPUTS = {"sarrpc:sar_rpc": "sar_RPC.TXT", "sarrpc:sar_with_rpc": "sar_rpc.vrt", "sarrpc:rpc_report": "sar_rpc.html",
+           "blockadjustment:corrected_optical": "optical_adjusted.vrt",
+           "blockadjustment:corrected_rpc": "optical_adjusted_RPC.TXT",
+           "blockadjustment:adjustment_report": "block_adjustment.html",
+           "sgm:point_cloud": "point_cloud.las", "sgm:dsm": "dsm.tif", "sgm:height_map": "height_map.tif",
+           "accuracy:accuracy_report": "accuracy.html", "accuracy:accuracy_table": "accuracy.csv",
+           "demfilter:filtered_cloud": "point_cloud_filtered.las"}
+
+
+def _inputs(scene, **extra):
+    return {"SAR_METADATA": str(scene / "sar.json"), "SAR_RASTER": str(scene / "sar.tif"),
+            "OPTICAL_RASTER": str(scene / "optical.tif"), "TIE_POINTS": str(scene / "tiepoints.csv"),
+            "HEIGHT_MIN": 530, "HEIGHT_MAX": 640, **extra}
+
+
+def _height_range(scene):
+    from osgeo import gdal
+
+    ds = gdal.Open(str(scene / "truth_dsm.tif"))
+    lo, hi = ds.GetRasterBand(1).ComputeRasterMinMax(False)
+    return round(lo) - 4, round(hi) + 4
+
+
+def _check_outputs(folder, results):
+    for key, name in OUTPUTS.items():
+        assert (folder / name).is_file(), key
+        assert str(results[key]) == str(folder / name)
+    n_points = laspy.read(str(folder / "point_cloud.las")).header.point_count
+    with open(folder / "accuracy.csv", newline="") as fh:
+        rows = list(csv.reader(fh))
+    assert len(rows) >= 2 and all(len(r) == len(rows[0]) for r in rows)
+    n_filtered = laspy.read(str(folder / "point_cloud_filtered.las")).header.point_count
+    assert 0 < n_filtered <= n_points
+    return n_points, rows
+
+
+def test_the_model_is_shipped_loaded_and_valid(sarstereo_provider):
+    alg = QgsApplication.processingRegistry().algorithmById(MODEL_ID)
+    assert isinstance(alg, QgsProcessingModelAlgorithm)
+    assert alg.provider().id() == "sarstereo"
+    # the provider loads its models before the registry knows the provider, so the registered instance's
+    # children are attached when an instance is made: as for a run, or the Graphical Modeler opening the file
+    alg = alg.create()
+    ok, issues = alg.validate()  # what the Graphical Modeler's "Validate model" reports
+    assert ok and issues == [], issues
+    for child_id in alg.childAlgorithms():
+        ok, issues = alg.validateChildAlgorithm(child_id)
+        assert ok and issues == [], child_id
+    names = {p.name() for p in alg.parameterDefinitions()}
+    assert {"SAR_METADATA", "SAR_RASTER", "OPTICAL_RASTER", "TIE_POINTS", "HEIGHT_MIN", "HEIGHT_MAX", "DEM",
+            "DEM_DATUM", "REFERENCE_CLOUD", "WINDOW", "COST", "LEVELS", "P1", "P2"} <= names
+    assert set(OUTPUTS) <= names
+    defaults = {p.name(): p.defaultValue() for p in alg.parameterDefinitions()}
+    assert (defaults["COST"], defaults["LEVELS"], defaults["P1"], defaults["P2"]) == ("mi", 3, 30, 192)
+
+
+def test_the_shipped_file_is_what_the_generator_writes(sarstereo_provider, repo, tmp_path):
+    from xml.etree.ElementTree import canonicalize
+
+    import make_model
+
+    fresh = tmp_path / "fresh.model3"
+    assert make_model.build_model().toFile(str(fresh))
+    # compared canonicalised: Qt writes an element's XML attributes in a different order each process
+    shipped = repo / "processing_provider/models/sar_optical_stereo.model3"
+    assert canonicalize(from_file=str(fresh)) == canonicalize(from_file=str(shipped)), \
+        "run python tools/make_model.py"
+
+
+@pytest.mark.slow
+def test_the_optional_steps_are_skipped_without_their_inputs(sarstereo_provider, small_scene_folder, tmp_path):
+    """No reference cloud, no DEM: the accuracy and filter children do not run, and the model succeeds."""
+    lo, hi = _height_range(small_scene_folder)
+    results = processing.run(MODEL_ID, {**_inputs(small_scene_folder, HEIGHT_MIN=lo, HEIGHT_MAX=hi),
+                                        "WINDOW": "40,40,60,60",
+                                        **{key: str(tmp_path / name) for key, name in OUTPUTS.items()}})
+    assert (tmp_path / "point_cloud.las").is_file()
+    assert laspy.read(str(tmp_path / "point_cloud.las")).header.point_count > 300  # measured 747 of 3600 px
+    assert not (tmp_path / "accuracy.csv").exists() and not (tmp_path / "point_cloud_filtered.las").exists()
+    assert "accuracy:accuracy_table" not in results or not results["accuracy:accuracy_table"]
+
+
+@pytest.mark.slow
+def test_the_model_through_processing_run(sarstereo_provider, default_scene_folder, tmp_path):
+    scene = default_scene_folder
+    lo, hi = _height_range(scene)
+    params = _inputs(scene, HEIGHT_MIN=lo, HEIGHT_MAX=hi, DEM=str(scene / "dem.tif"),
+                     REFERENCE_CLOUD=str(scene / "reference.las"))
+    params.update({key: str(tmp_path / name) for key, name in OUTPUTS.items()})
+    results = processing.run(MODEL_ID, params)
+    n_points, rows = _check_outputs(tmp_path, results)
+    assert n_points > 100_000
+    truth = json.loads((scene / "truth.json").read_text())["bias"]
+    ba = results["CHILD_RESULTS"]["blockadjustment"]
+    assert ba["BIAS_COL_PX"] == pytest.approx(truth["col_px"], abs=0.3)
+    assert ba["BIAS_ROW_PX"] == pytest.approx(truth["row_px"], abs=0.3)
+
+
+@pytest.mark.slow
+def test_the_model_through_qgis_process(qgis_profile, default_scene_folder, tmp_path):
+    """As a user types it, on a window of the scene over its LiDAR area (SAR columns ~300..550, rows ~670..1020;
+    the full scene runs in processing.run above)."""
+    import qgis_env
+
+    scene = default_scene_folder
+    lo, hi = _height_range(scene)
+    args = [f"{k}={v}" for k, v in _inputs(scene, HEIGHT_MIN=lo, HEIGHT_MAX=hi, DEM=scene / "dem.tif",
+                                            REFERENCE_CLOUD=scene / "reference.las", COST="mi",
+                                            WINDOW="330,700,200,200").items()]  # over the LiDAR area
+    args += [f"{key}={tmp_path / name}" for key, name in OUTPUTS.items()]
+    proc = qgis_env.qgis_process(["--json", "run", MODEL_ID, "--", *args], qgis_profile)
+    assert proc.returncode == 0, proc.stdout[-4000:] + proc.stderr[-4000:]
+    results = json.loads(proc.stdout[proc.stdout.find("{"):])["results"]
+    n_points, rows = _check_outputs(tmp_path, results)
+    assert n_points > 1_000  # measured 2,752 of the 40,000 px (MI keeps ground and streets: README)
+
+
+@pytest.mark.slow
+def test_the_model_over_two_scenes(sarstereo_provider, small_scene_folder, tmp_path):
+    """A batch of the model over two scenes (the session's small scene, seed 42, and one simulated with seed 7),
+    row after row as QGIS's batch dialog runs a model: both complete, each with its own outputs and bias."""
+    second = tmp_path / "seed7"
+    processing.run("sarstereo:simulatescene", {"PRESET": "small", "SEED": 7, "OUTPUT_FOLDER": str(second)})
+    found = []
+    for k, scene in enumerate((small_scene_folder, second)):
+        out = tmp_path / f"row{k}"
+        out.mkdir()
+        lo, hi = _height_range(scene)
+        results = processing.run(MODEL_ID, {**_inputs(scene, HEIGHT_MIN=lo, HEIGHT_MAX=hi, DEM=str(scene / "dem.tif"),
+                                                      REFERENCE_CLOUD=str(scene / "reference.las")),
+                                            **{key: str(out / name) for key, name in OUTPUTS.items()}})
+        n_points, _ = _check_outputs(out, results)
+        truth = json.loads((scene / "truth.json").read_text())["bias"]
+        ba = results["CHILD_RESULTS"]["blockadjustment"]
+        assert ba["BIAS_COL_PX"] == pytest.approx(truth["col_px"], abs=0.3)
+        assert ba["BIAS_ROW_PX"] == pytest.approx(truth["row_px"], abs=0.3)
+        found.append((n_points, truth["col_px"]))
+    assert found[0] != found[1]  # two different scenes, not one twice
