@@ -1,4 +1,5 @@
-"""RPC throughput against GDAL's RPC transformer (same run), and the default fit's time.
+"""RPC throughput against GDAL's RPC transformer (same run), the default fit's time, and the rigorous
+SAR model's vectorised solves against the RPC fitted to it.
 
 Prints one line per figure; the real Pleiades RPC (img_01.tif of the shared data)
 is the model.  Run: make bench, or .venv/bin/python benchmarks/bench_rpc.py
@@ -81,6 +82,20 @@ def main() -> int:
         geom = read_sar_metadata(safe)
         sar_t = best_of(lambda: fit_rpc_to_model(geom, -50, 2500), runs=3)
         print(f"fit 20x20x10 grid (Sentinel-1 SM SLC range-Doppler): median {sar_t[1]:.3f} s")
+        # the rigorous range-Doppler model's vectorised solves against the RPC fitted to it (the same points)
+        sar_rpc, _ = fit_rpc_to_model(geom, -50, 2500)
+        w, hgt = geom.image_size
+        scol, srow = rng.uniform(0, w, n), rng.uniform(0, hgt, n)
+        sh = rng.uniform(-50, 2500, n)
+        slon, slat = geom.localise(scol, srow, sh)
+        rd_l = best_of(lambda: geom.localise(scol, srow, sh), runs=3)
+        rd_p = best_of(lambda: geom.project(slon, slat, sh), runs=3)
+        rpc_l = best_of(lambda: sar_rpc.localise(scol, srow, sh), runs=3)
+        rpc_p = best_of(lambda: sar_rpc.project(slon, slat, sh))
+        print(f"range-Doppler localise {n / rd_l[1] / 1e6:7.2f} Mpts/s (median {rd_l[1]*1e3:.1f} ms); its RPC "
+              f"{n / rpc_l[1] / 1e6:7.2f} Mpts/s")
+        print(f"range-Doppler project  {n / rd_p[1] / 1e6:7.2f} Mpts/s (median {rd_p[1]*1e3:.1f} ms); its RPC "
+              f"{n / rpc_p[1] / 1e6:7.2f} Mpts/s")
     print(f"cores={os.cpu_count()}")
     return 0
 

@@ -149,7 +149,10 @@ def _tikhonov_solve(a: np.ndarray, b: np.ndarray, method, rng_log=(-16.0, 0.0)):
     """
     u, s, vt = np.linalg.svd(a, full_matrices=False)
     beta = u.T @ b
-    resid_perp = float(b @ b - beta @ beta)  # the part of b outside a's column space
+    # |b|^2 outside a's column space, from the residual vector itself: b @ b - beta @ beta cancels
+    # catastrophically on (near-)exact data (it came out as +-1 ulp of b @ b, of either sign, so GCV's
+    # choice of weight on an exactly representable model followed the processor's round-off)
+    resid_perp = float(np.sum((b - u @ beta) ** 2))
     s2 = s * s
     smax2 = float(s2[0]) if s2.size else 1.0
     n = a.shape[0]

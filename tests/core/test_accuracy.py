@@ -58,8 +58,11 @@ def test_constant_perpendicular_offset_is_recovered_exactly():
     q = _on_plane(5000, 2) + d * NORMAL
     dist = plane_distances(q, ref, k=6)
     assert dist.used.all()
-    # measured: worst error 2.8e-11 m (round-off of UTM coordinates, ulp 1e-9 m at 5.3e6 m, after the shift to
-    # the reference's centre); 3e-10 m allowed
+    # measured: worst error 2.8e-11 m.  Round-off of UTM coordinates: the reference points and the points on the
+    # plane lie on it to round-off of z (their z is computed from their rounded x, y), but adding d * NORMAL
+    # rounds the query's y by up to half an ulp of 5.3e6 m (4.7e-10 m) and x by 5.8e-11 m, which the normal
+    # (0.28, 0.19, 0.94) turns into <= 1.0e-10 m; the planes are fitted after the shift to the reference's centre
+    # (exact).  3e-10 m allowed
     np.testing.assert_allclose(dist.distance, d, rtol=0, atol=3e-10)
     for comp, n_i in zip((dist.dx, dist.dy, dist.dz), NORMAL):
         np.testing.assert_allclose(comp, d * n_i, rtol=0, atol=3e-10)
@@ -84,7 +87,8 @@ def test_gaussian_perpendicular_errors_match_sampling_theory():
     e = rng.normal(0.0, sigma, n)
     q = _on_plane(n, 8) + e[:, None] * NORMAL
     dist = plane_distances(q, _reference(), k=6)
-    np.testing.assert_allclose(dist.distance, e, rtol=0, atol=1e-9)  # each recovered (measured 1e-10 m)
+    # each recovered: the same round-off as above, <= 1.0e-10 m (measured 9.7e-11 m)
+    np.testing.assert_allclose(dist.distance, e, rtol=0, atol=1e-9)
     s = accuracy_statistics(dist)
     se_std = sigma / math.sqrt(2 * n)  # 0.0025 m: standard error of a normal sample's STD
     se_mean = sigma / math.sqrt(n)  # 0.0035 m
@@ -163,12 +167,14 @@ def test_a_cloud_in_another_crs_is_reprojected_and_gives_the_same_figures(other)
     x, y = tr.transform(cloud.x, cloud.y)
     moved = assess(Cloud(x, y, cloud.z, other), ref)
     assert any("reprojected" in n for n in moved.notes)
-    # measured: per-point distances differ by <= 7e-10 m (the round trip through the other CRS), the figures
-    # by <= 1.2e-10 m; ETRS89 and WGS84 are one datum to PROJ (no shift)
-    np.testing.assert_allclose(moved.distances.distance, direct.distances.distance, rtol=0, atol=5e-9)
+    # measured: per-point distances differ by <= 7.3e-10 m (the round trip through the other CRS, i.e. PROJ's
+    # projection formulas and the libm under them, at ulps of 5e-10 m), the figures by <= 1.2e-10 m and the
+    # median from 0.4 m by 2.1e-10 m; ETRS89 and WGS84 are one datum to PROJ (no shift).  1e-6 m is physically
+    # negligible and holds for any PROJ and libm that compute the projections correctly to a few ulps.
+    np.testing.assert_allclose(moved.distances.distance, direct.distances.distance, rtol=0, atol=1e-6)
     for a, b in ((direct.before.mean, moved.before.mean), (direct.before.rmse, moved.before.rmse)):
-        np.testing.assert_allclose(a, b, rtol=0, atol=1e-9)
-    assert moved.before.q50 == pytest.approx(0.4, abs=1e-9)
+        np.testing.assert_allclose(a, b, rtol=0, atol=1e-6)
+    assert moved.before.q50 == pytest.approx(0.4, abs=1e-6)
 
 
 def test_geographic_reference_and_target_are_refused():
@@ -263,7 +269,9 @@ def test_las_round_trip(tmp_path, ext, find_leftovers):
     path = write_cloud(tmp_path / f"c{ext}", c)
     back = read_cloud(path)
     for a, b in ((back.x, c.x), (back.y, c.y), (back.z, c.z)):
-        np.testing.assert_allclose(a, b, rtol=0, atol=0.0005 + 1e-9)  # the 1 mm LAS scale rounds to 0.5 mm
+        # the 1 mm LAS scale rounds to 0.5 mm (measured 0.4997 mm), and reading adds the offset back: half an ulp
+        # of 5.3e6 m, 4.7e-10 m
+        np.testing.assert_allclose(a, b, rtol=0, atol=0.0005 + 1e-9)
     np.testing.assert_array_equal(back.attributes["intensity"], c.attributes["intensity"])
     assert back.crs.to_epsg() == 32632
     assert not find_leftovers(tmp_path)
@@ -369,7 +377,7 @@ def test_simulated_lidar_agrees_with_the_truth_dsm(small_scene_folder):
     # mean Z 0.6 mm; noise and DSM agree in the mean)
     assert 0.012 < s.q50 < 0.03
     assert 0.02 < s.std[2] < 0.05
-    assert abs(s.mean[2]) < 0.005
+    assert abs(s.mean[2]) < 0.002  # m; measured 6.5e-4
 
 
 def test_points_outside_the_reference_area_are_left_out():

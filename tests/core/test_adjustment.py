@@ -23,12 +23,19 @@ from sar_optical_stereo.core.rpc.io import read_raster_rpc, write_rpc_vrt
 from sar_optical_stereo.core.rpc.model import Rpc
 
 EXACT = ["METHOD=RPC", "RPC_PIXEL_ERROR_THRESHOLD=1e-9", "RPC_MAX_ITERATIONS=100"]
+#: px, our RPC projection against GDAL's RPC transformer: two implementations of one formula whose round-off
+#: differs (evaluation order, GDAL version); 1e-6 px is physically negligible and holds for any correct double
+#: implementation (measured 4.5e-13 .. 2.6e-11 on these RPCs)
+GDAL_TOL_PX = 1e-6
 
 
 def test_correction_apply_and_remove_are_inverse():
     corr = BiasCorrection.from_parameters("affine", [1.5, 2e-3, -1e-3, -0.7, 5e-4, 3e-3])
     col, row = np.array([10.0, 500.0, 999.0]), np.array([20.0, 300.0, 10.0])
     c, r = corr.apply(*corr.remove(col, row))
+    # px: round-off on values < 1024 px (half an ulp: 5.7e-14): remove rounds once, apply's 2 x 2 solve (its
+    # matrix within 0.3 % of the identity) about 5 times, its determinant to 2e-16 relative (2e-13 px): <= 5e-13;
+    # measured 5.7e-14
     np.testing.assert_allclose(c, col, atol=1e-12)  # px
     np.testing.assert_allclose(r, row, atol=1e-12)
     # definition: true = projection + delta(true)
@@ -70,11 +77,19 @@ def test_known_corrections_come_back_exactly(model, params):
     truth = BiasCorrection.from_parameters(model, params)
     tp = _tie_points(ref, tgt, truth)
     result = adjust(ref, tgt, tp, model=model)
-    np.testing.assert_allclose(result.correction.parameters, params, rtol=0, atol=1e-12)  # measured 6.4e-14
-    assert result.n_rejected == 0 and result.stats()["max"] < 2e-12  # px; measured 2.4e-13
-    assert result.sigma0_px < 1e-12  # px; measured 8.7e-14
-    # the corrected model is the truth: target pixels back to the ground land on the reference pixels
-    assert np.max(np.hypot(result.ref_dcol, result.ref_drow)) < 1e-9  # px; measured 1.4e-10 (localisation)
+    # Exact up to round-off: the observations carry a few roundings of ~2000 px (1e-13 px each), and the normal
+    # equations, ill-conditioned only by the columns' scales (kappa(A) = 4.5e3, kappa(A D)^2 = 44 with the columns
+    # scaled), keep that near 1e-11 px.  1e-6 px is physically negligible (2 um on this RPC's 2 m pixels).
+    # The correction over the whole target image: measured 0, 2.5e-14, 1.2e-13 px (parameters to 6.4e-14)
+    cc, rr = np.meshgrid(np.linspace(0, 2000, 9), np.linspace(0, 1600, 9))
+    (ex, ey), (tx, ty) = result.correction.delta(cc, rr), truth.delta(cc, rr)
+    assert np.hypot(ex - tx, ey - ty).max() <= 1e-6
+    assert result.n_rejected == 0 and result.stats()["max"] < 1e-6  # px; measured 0, 2.2e-13, 2.4e-13
+    assert result.sigma0_px < 1e-6  # px; measured 0, 6.7e-14, 8.7e-14
+    # the corrected model is the truth: target pixels back to the ground land on the reference pixels, to
+    # localise's tolerance (1e-9 target px, <= 1e-9 reference px here) plus lon, lat rounded to doubles (an ulp
+    # of 11 and 48 deg at 3.3e4 and 4e4 px/deg: 6e-11 + 2.8e-10 px): <= 1.4e-9 px; measured 1.4e-10
+    assert np.max(np.hypot(result.ref_dcol, result.ref_drow)) < 2e-9
 
 
 def test_blunders_are_rejected_and_noise_is_reported():
@@ -147,8 +162,13 @@ def test_pleiades_pair_known_distortions_come_back(pleiades, model, params):
     dx_est, dy_est = result.correction.delta(cc, rr)
     dx, dy = truth.delta(cc, rr)
     err = np.hypot(dx_est - dx, dy_est - dy).max()
-    assert err <= 5e-9  # px over the whole target image; measured 5.6e-10 (GDAL's inverse to 1e-9 px); issue: 0.05
-    assert result.n_rejected == 0 and result.stats()["max"] < 1e-8  # px; measured 1.5e-9
+    # px; the issue asks for 0.05.  The tie points are GDAL's: its inverse stops at 1e-9 px, and its projection
+    # differs from ours by up to GDAL_TOL_PX at either image (our localise: <= 1e-8 px), so each observation is
+    # off by <= 2 GDAL_TOL_PX + 1e-8; the affine fit carries that into the image's corners, and into its
+    # residuals, at most 2.8 / 2.9 times (sums of |weights| of the least-squares operator for these points)
+    bound = 3 * (2 * GDAL_TOL_PX + 1e-8)
+    assert err <= bound  # px over the whole target image; measured 2.0e-10 (shift), 5.6e-10 (affine)
+    assert result.n_rejected == 0 and result.stats()["max"] < bound  # px; measured 1.4e-9, 1.5e-9
 
 
 def test_corrected_rpc_is_what_gdal_uses(pleiades, tmp_path):
@@ -165,13 +185,19 @@ def test_corrected_rpc_is_what_gdal_uses(pleiades, tmp_path):
         got_c, got_r = rpc.project(lon, lat, h)
         err = np.hypot(got_c - want_c, got_r - want_r)
         if corr.is_shift:
-            assert report is None and err.max() <= 1e-11  # px: exact (measured 1.7e-12, round-off)
+            # px: exact up to round-off: m0 is added to SAMP_OFF (half an ulp of 2e4: 1.8e-12 px) instead of to
+            # the projection (half-ulps of ~1e3 px: 5.7e-14 each), the same for the line: <= 2.6e-12 px; measured
+            # 1.7e-12
+            assert report is None and err.max() <= 1e-11
         else:
-            # px; the issue's limit is 1e-3 px; measured 2.7e-9 on the check grid and 2.2e-9 here
-            assert report.check.stats()["max_px"] <= 1e-3 and err.max() <= 2e-8
+            # px; the issue's limit is 1e-3 px; measured 2.7e-9 on the check grid and 2.2e-9 here, in both passes:
+            # the fit's own error (img_02's two denominators differ, so the corrected model is not exactly an RPC)
+            # plus its round-off (~1e-9 px, an exact refit's figure in test_rpc_fit.py); 3.1e-7 px on GDAL 3.10's
+            # machine while GCV's weight followed round-off.  Bound: the method figure and 5x that round-off
+            assert report.check.stats()["max_px"] <= 1e-3 and err.max() <= 1e-8
         vrt = write_rpc_vrt(pleiades[1], rpc, tmp_path / f"{corr.model}.vrt")
         pix, ok = gdal.Transformer(gdal.Open(str(vrt)), None, ["METHOD=RPC"]).TransformPoints(
             1, np.column_stack([lon, lat, h]).tolist())
         pix = np.asarray(pix)
         # px, GDAL agrees; measured 1.9e-11 (shift), 4.5e-13 (affine)
-        assert all(ok) and np.max(np.hypot(pix[:, 0] - got_c, pix[:, 1] - got_r)) <= 2e-10
+        assert all(ok) and np.max(np.hypot(pix[:, 0] - got_c, pix[:, 1] - got_r)) <= GDAL_TOL_PX

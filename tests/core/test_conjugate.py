@@ -51,13 +51,17 @@ def test_mi_kernel_matches_a_numpy_reference():
     out = np.empty(4)
     _kernels.mi_scores(ref, tgt, top, left, bins, 10, out)
     expect = [_mi_reference(ref, tgt[t:t + 5, c:c + 4], bins) for t, c in zip(top, left)]
-    np.testing.assert_allclose(out, expect, rtol=0, atol=1e-12)  # measured 4.4e-16
-    assert [_kernels.mi_one(ref, tgt, t, c, bins, 10) for t, c in zip(top, left)] == list(out)  # the serial one
+    # round-off of both routes: each cell's probability carries <= 20 roundings (its tent weights), each term
+    # p log(p / (pa pb)) then ~20 eps (|log| + 1) p with sum(p) = 1 and |log| <= log 36, plus 36 eps |MI| for the
+    # sum: <= 20 x 2.2e-16 x 4.6 + 36 x 2.2e-16 x 2 ~ 3.6e-14; 1e-12 leaves 25x.  Measured 1.1e-15 (both passes)
+    np.testing.assert_allclose(out, expect, rtol=0, atol=1e-12)
+    # the serial one: mi_scores runs mi_one itself on the same inputs (the same code), so bit for bit
+    assert [_kernels.mi_one(ref, tgt, t, c, bins, 10) for t, c in zip(top, left)] == list(out)
     # identical windows: MI = the entropy of the histogram; too few valid pairs: NaN
     same = np.empty(1)
     _kernels.mi_scores(ref, np.pad(ref, ((0, 4), (0, 4))), np.zeros(1, np.int64), np.zeros(1, np.int64), bins, 10,
                        same)
-    assert same[0] == pytest.approx(_mi_reference(ref, ref, bins), abs=1e-12)
+    assert same[0] == pytest.approx(_mi_reference(ref, ref, bins), abs=1e-12)  # as above; measured 8.9e-16
     _kernels.mi_scores(ref, tgt, top[:1], left[:1], bins, 21, same)
     assert np.isnan(same[0])
 
@@ -76,8 +80,10 @@ def test_ncc_kernel_matches_numpy_corrcoef():
         win = tgt[:, t:t + 5, c:c + 4]
         ok = ~(np.isnan(ref[0]) | np.isnan(win[0]))
         expect.append(np.corrcoef(ref[:, ok].ravel(), win[:, ok].ravel())[0, 1])
-    np.testing.assert_allclose(out, expect, rtol=0, atol=1e-12)  # measured 2.2e-16
-    assert [_kernels.ncc_one(ref, tgt, t, c, 5) for t, c in zip(top, left)] == list(out)  # the serial one
+    # a correlation of n <= 60 values: its round-off is at most ~n eps (Cauchy-Schwarz bounds every partial
+    # sum by the norms), 60 x 2.2e-16 = 1.3e-14; 1e-12 leaves 75x.  Measured 4.9e-17 (both passes)
+    np.testing.assert_allclose(out, expect, rtol=0, atol=1e-12)
+    assert [_kernels.ncc_one(ref, tgt, t, c, 5) for t, c in zip(top, left)] == list(out)  # the serial one: same code
     flat = np.empty(1)
     _kernels.ncc_scores(ref, np.ones((3, 5, 4)), np.zeros(1, np.int64), np.zeros(1, np.int64), 5, flat)
     assert np.isnan(flat[0])  # a constant window has no correlation
@@ -89,11 +95,16 @@ def test_rank_quantiser_and_descriptor():
     # ranks 2, 0.5, 0.5, -, 4, 3 of 5 valid values -> bins * rank / 4; NaN -> -1
     np.testing.assert_allclose(q.fitted, [2.0, 0.5, 0.5, -1.0, 4.0, 3.0])
     np.testing.assert_allclose(q(np.array([1.0, 4.0, 7.0, np.nan])), [0.5, 2.5, 4.0, -1.0])
-    # the descriptor is unit-norm per pixel (up to the floor), invariant to contrast reversal, NaN stays NaN
+    # the descriptor is unit-norm per pixel without a floor, invariant to contrast reversal, NaN stays NaN
     img = ndimage.gaussian_filter(RNG.normal(size=(30, 30)), 2.0)
-    d = cfog_descriptor(img, eps=0.0)
-    np.testing.assert_allclose(np.sqrt(np.sum(d ** 2, axis=0)), 1.0, atol=1e-9)
-    np.testing.assert_allclose(cfog_descriptor(-img), cfog_descriptor(img), atol=1e-12)
+    d = cfog_descriptor(img, floor=0.0)
+    # round-off of a norm of 9 channels and 9 divisions: ~12 eps = 2.7e-15; 1e-12 leaves 370x; measured 3.3e-16
+    # (both passes).  With eps=0.0 the norm would be n / (n + 1e-12): 1 - 6.1e-11 at this texture's weakest
+    # gradient, a floor rather than round-off
+    np.testing.assert_allclose(np.sqrt(np.sum(d ** 2, axis=0)), 1.0, rtol=0, atol=1e-12)
+    # -img: every step (Gaussian, gradient, projection, absolute value) commutes with the sign in IEEE arithmetic,
+    # so the two are equal (measured 0); 1e-12 is far below anything that matters for a unit-norm descriptor
+    np.testing.assert_allclose(cfog_descriptor(-img), cfog_descriptor(img), rtol=0, atol=1e-12)
     img[10, 10] = np.nan
     assert np.isnan(cfog_descriptor(img)[:, 9:12, 9:12]).all() and np.isfinite(cfog_descriptor(img)[:, 20, 20]).all()
 
@@ -176,13 +187,18 @@ def test_exact_warp_lands_on_the_known_position(flat_scene, method):
     for col, row in ((100.3, 95.7), (80.0, 120.5), (121.7, 70.2)):
         s = suggest_conjugate(ref_img, tgt_img, REF, TGT, col, row, 0.0, 100.0, method=method)
         tc, tr = _truth(col, row)
-        # measured over these clicks: at most 0.054 px (mi), 0.005 px (cfog), 0.053 px (mi+cfog)
+        # measured over these clicks: at most 0.054 px (mi), 0.005 px (cfog), 0.053 px (mi+cfog), both passes
         assert math.hypot(s.col - tc, s.row - tr) < 0.1
         assert s.h == pytest.approx(H0, abs=0.05)  # m; the curve moves 1.13 px per m; measured within 0.018 m
         assert abs(s.across_px) < 0.1  # px; the target model is exact; measured at most 0.054
-        assert s.refined and s.distinctness > 0.25  # a clear peak: measured 0.35..0.39 (cfog), 0.67..0.77 (mi)
+        # a clear peak: measured 0.82..0.87 (cfog), 0.93..0.96 (mi, mi+cfog), both passes
+        assert s.refined and s.distinctness > 0.4
         assert s.n_candidates > 800  # ~113 px of curve x 13 px of band, 1.5 target px per reference px (903)
-        assert s.affine_change_px < 1e-9  # affine sensors: one Jacobian for every height
+        # affine sensors: one Jacobian for every height, up to round-off.  That round-off is not tiny: the toy
+        # sensors pass through lon/lat, and half an ulp of 48 deg (3.6e-15 deg) is 3.6e-10 ground units, so the
+        # fitted Jacobians' corners can move by ~1e-9 px in a worst case (measured 7.5e-11, both passes);
+        # 1e-6 px is physically negligible
+        assert s.affine_change_px < 1e-6
         assert s.peaks[0].score == pytest.approx(s.score)
 
 
@@ -210,8 +226,8 @@ def test_sub_images_and_window_readers_give_the_same_suggestion(flat_scene):
     full = suggest_conjugate(ref_img, tgt_img, REF, TGT, 100.3, 95.7, 0.0, 100.0)
     sub = suggest_conjugate(ref_img[60:140, 50:150], tgt_img[40:290, 10:290], REF, TGT, 100.3, 95.7, 0.0, 100.0,
                             ref_offset=(50, 60), tgt_offset=(10, 40))
-    # the anti-aliasing blur of the target sees the sub-image's border: measured 3e-5 px, 2e-5 m
-    assert (sub.col, sub.row, sub.h) == pytest.approx((full.col, full.row, full.h), abs=1e-3)
+    # the anti-aliasing blur of the target sees the sub-image's border: measured 2.7e-5 px, 2.4e-5 m (both passes)
+    assert (sub.col, sub.row, sub.h) == pytest.approx((full.col, full.row, full.h), abs=8e-5)
     calls = []
 
     def reader(img, name):
@@ -221,6 +237,7 @@ def test_sub_images_and_window_readers_give_the_same_suggestion(flat_scene):
         return read
 
     read = suggest_conjugate(reader(ref_img, "ref"), reader(tgt_img, "tgt"), REF, TGT, 100.3, 95.7, 0.0, 100.0)
+    # the same windows as the whole images give: measured equal; 1e-9 px (m) is physically negligible
     assert (read.col, read.row, read.h) == pytest.approx((full.col, full.row, full.h), abs=1e-9)
     # only windows are read: the reference window with its pad, the target around the band
     assert [c[0] for c in calls] == ["ref", "tgt"]
@@ -250,7 +267,7 @@ def test_constant_windows(flat_scene):
         suggest_conjugate(flat_ref, tgt_img, REF, TGT, 100.3, 95.7, 0.0, 100.0)
     # a constant target: mutual information is zero everywhere, a flat surface without distinctness
     s = suggest_conjugate(ref_img, np.full_like(tgt_img, 7.0), REF, TGT, 100.3, 95.7, 0.0, 100.0, method="mi")
-    assert abs(s.score) < 1e-12 and s.distinctness == 0.0
+    assert abs(s.score) < 1e-12 and s.distinctness == 0.0  # p(a, b) = p(a) exactly: log(1) = 0; measured 0
     with pytest.raises(InsufficientDataError, match="constant along the search band"):  # no gradients
         suggest_conjugate(ref_img, np.full_like(tgt_img, 7.0), REF, TGT, 100.3, 95.7, 0.0, 100.0, method="cfog")
 
@@ -325,11 +342,10 @@ def _ground_check_points(sim, n=40, flat_radius_cells=40, edge_px=30.0, seed=5):
 
 
 @pytest.fixture(scope="module")
-def small_scene():
+def small_scene(small_simulation):
     from sar_optical_stereo.core.rpc.fit import fit_rpc_to_model
-    from sar_optical_stereo.core.simulation.simulate import SimulationParameters, simulate
 
-    sim = simulate(SimulationParameters(preset="small"))
+    sim = small_simulation
     sar_rpc, _ = fit_rpc_to_model(sim.sar, float(sim.scene.dsm.min()) - 20.0, float(sim.scene.dsm.max()) + 20.0)
     return sim, sar_rpc, _ground_check_points(sim)
 
@@ -348,10 +364,18 @@ def _run(sim, sar_rpc, points, method):
     return float(np.mean(err < 1.0)), float(np.mean(err < 2.0)), float(np.median(dh))
 
 
-#: measured fractions within 1 px and 2 px of the truth, and the median height error (m), on the small scene
-#: (delivered optical RPC, SAR RPC, heights 527.6..613.2 m, window 41, margin 6 px)
-_GROUND = {"mi": (0.10, 0.30, 1.5), "cfog": (0.05, 0.175, 0.1), "mi+cfog": (0.20, 0.40, 1.4)}
-_TIE = {"mi": (0.0, 0.0, -12.6), "cfog": (0.0, 0.0, -17.3), "mi+cfog": (0.0, 0.0, -17.5)}
+#: the delivered optical RPC's bias along the curve, in height: at every ground check point the delivered curve
+#: passes closest to the true optical position 1.766..1.775 m above the true height (measured, both passes), so a
+#: suggestion on the right match reads that much too high; the median height error's goal is this value
+_BIAS_ALONG_M = 1.77
+
+#: goals on the 40 open-ground points of the small scene (delivered optical RPC, SAR RPC, heights 527.6..613.2 m,
+#: window 41, margin 6 px): at least this many within 1 px and within 2 px of the truth, and a ceiling (m) on the
+#: median height error's distance from _BIAS_ALONG_M.  Measured (both passes the same): mi 4 and 12 of 40,
+#: median error +1.51 m (0.26 m off); cfog 2 and 7, +0.12 m (1.65 m off); mi+cfog 8 and 16, +1.39 m (0.38 m off).
+#: The counts leave two points of slack (one where that would be under half the measured count), the ceilings
+#: 2-2.3x the measured distance.
+_GROUND_GOALS = {"mi": (2, 10, 0.6), "cfog": (1, 5, 3.5), "mi+cfog": (6, 14, 0.8)}
 
 
 @pytest.mark.parametrize("method", METHODS)
@@ -361,15 +385,15 @@ def test_accuracy_on_the_small_simulated_scene(small_scene, method):
     assert len(ground) == 40 and len(sim.tie_points) == 16
     # open ground (40 points): the suggestion lies on the ground's match; one point is 0.025 of the set
     f1, f2, dh = _run(sim, sar_rpc, ground, method)
-    assert f1 == pytest.approx(_GROUND[method][0], abs=0.051)
-    assert f2 == pytest.approx(_GROUND[method][1], abs=0.051)
-    # the bias' component along the curve is ~+1.8 m of height at the truth: good matches carry it
-    assert dh == pytest.approx(_GROUND[method][2], abs=1.0)
-    # the tie points (roof corners): none within 2 px; the 41 px window is dominated by the ground around the
-    # building, so the suggestion is the ground's match, 13..17 m (median) below the roof
-    f1, f2, dh = _run(sim, sar_rpc, sim.tie_points, method)
-    assert f1 == pytest.approx(_TIE[method][0], abs=0.07) and f2 == pytest.approx(_TIE[method][1], abs=0.07)
-    assert dh == pytest.approx(_TIE[method][2], abs=3.0)
+    n1, n2, dh_ceiling = _GROUND_GOALS[method]
+    assert f1 >= n1 / len(ground) - 1e-9
+    assert f2 >= n2 / len(ground) - 1e-9
+    # the bias' component along the curve is +1.77 m of height at the truth: good matches carry it
+    assert abs(dh - _BIAS_ALONG_M) <= dh_ceiling
+    # The scene's tie points (roof corners) are a known miss, measured by benchmarks/bench_conjugate.py and not
+    # asserted here: none of the 16 within 2 px, median height error -12.6 m (mi), -17.3 m (cfog), -17.5 m
+    # (mi+cfog); the 41 px window is dominated by the ground around the building, so the suggestion is the
+    # ground's match, 13..17 m below the roof.
 
 
 def test_exact_warp_with_the_scene_models(small_scene):
@@ -387,9 +411,11 @@ def test_exact_warp_with_the_scene_models(small_scene):
         for col, row in ((60.3, 80.7), (120.5, 150.2)):
             s = suggest_conjugate(ref_img, tgt_img, sar_rpc, delivered, col, row, lo, hi, method=method)
             tc, tr = _truth(col, row, sar_rpc, true, 570.0)
-            assert math.hypot(s.col - tc, s.row - tr) < 0.1  # px; measured at most 0.028 (mi), 0.018 (cfog)
-            assert s.across_px == pytest.approx(-2.0, abs=0.1)  # px: the bias across the curve; measured -2.02..-1.99
-            assert s.affine_change_px < 0.02  # px over 86 m of heights; measured 0.007
+            # px; measured at most 0.028 (mi, mi+cfog), 0.018 (cfog), both passes
+            assert math.hypot(s.col - tc, s.row - tr) < 0.07
+            # px: the bias across the curve; measured -2.020..-1.989 (both passes)
+            assert s.across_px == pytest.approx(-2.0, abs=0.05)
+            assert s.affine_change_px < 0.02  # px over 86 m of heights; measured 0.0071 (both passes)
 
 
 def test_threads_share_the_kernels(flat_scene):

@@ -21,6 +21,12 @@ from sar_optical_stereo.core.rpc.io import read_rpc
 
 GT = (10.0, 0.01, 0.0, 46.0, 0.0, -0.01)  # 0.01 deg cells, top-left corner at (10 E, 46 N)
 
+# Round-off of a bilinear height (m), for the bounds below: a longitude or latitude computed in degrees (a cell
+# centre here or in the DEM, a query point) is off by up to half an ulp per rounding -- 8.9e-16 deg at 10 deg,
+# 3.6e-15 deg at 46 deg, i.e. 8.9e-14 and 3.6e-13 of a 0.01 deg cell -- which the surface's slope turns into
+# metres; the interpolation itself adds ~10 roundings of the heights (half an ulp each: 1.1e-13 m at 1.5e3 m).
+# None of this depends on the processor (elementwise IEEE operations), but the bounds are the worst cases.
+
 
 def plane(lon, lat):
     return 1234.5 + 300.0 * (lon - 10.0) - 700.0 * (lat - 46.0)
@@ -41,7 +47,9 @@ def test_bilinear_reproduces_a_plane_exactly():
     rng = np.random.default_rng(1)
     lon = rng.uniform(10.005, 10.495, 5000)  # inside the lattice of cell centres
     lat = rng.uniform(45.605, 45.995, 5000)
-    assert np.max(np.abs(dem.height(lon, lat) - plane(lon, lat))) <= 2e-11  # m; measured 3.0e-12
+    # m; measured 3.0e-12: the DEM's centre latitudes, one rounding at 46 deg (3.6e-15 deg) on the 700 m/deg
+    # slope, 2.5e-12 m, longitudes 2.7e-13 m, and ~13 roundings of 1.5e3 m heights (1.5e-12): <= 4.3e-12 m
+    assert np.max(np.abs(dem.height(lon, lat) - plane(lon, lat))) <= 2e-11
 
 
 def test_rotated_geotransform_plane():
@@ -52,18 +60,20 @@ def test_rotated_geotransform_plane():
     i, j = rng.uniform(0, 39, 2000), rng.uniform(0, 49, 2000)  # fractional centre-lattice indices
     lon = gt[0] + (j + 0.5) * gt[1] + (i + 0.5) * gt[2]
     lat = gt[3] + (j + 0.5) * gt[4] + (i + 0.5) * gt[5]
-    assert np.max(np.abs(dem.height(lon, lat) - plane(lon, lat))) <= 2e-11  # m; measured 4.6e-12
+    # m; measured 4.6e-12: as above with two roundings of each centre coordinate (gt[2], gt[4] != 0): <= 7e-12 m
+    assert np.max(np.abs(dem.height(lon, lat) - plane(lon, lat))) <= 2e-11
 
 
 def test_cell_centre_convention_and_outside():
     z = np.arange(12.0).reshape(3, 4)
     dem = Dem.from_array(z, GT)
     # cell (i, j) is centred at (gt0 + (j + 0.5) gt1, gt3 + (i + 0.5) gt5), GDAL's convention
-    # (m; measured 2.6e-13, 8.2e-13, 5.7e-13: the degrees-to-cells division loses ~1e-15 / 0.01)
-    assert dem.height(10.0 + 2.5 * 0.01, 46.0 - 1.5 * 0.01) == pytest.approx(z[1, 2], abs=1e-12)
+    # (m; measured 2.6e-13, 8.2e-13, 5.7e-13: the query latitude rounds by up to 3.6e-15 deg, 3.6e-13 of a row,
+    # 1.4e-12 m on this grid's 4 m per row, its longitude by 8.9e-14 m: <= 1.5e-12 m)
+    assert dem.height(10.0 + 2.5 * 0.01, 46.0 - 1.5 * 0.01) == pytest.approx(z[1, 2], abs=3e-12)
     assert dem.height(10.0 + 1.0 * 0.01, 46.0 - 1.0 * 0.01) == pytest.approx(np.mean(z[0:2, 0:2]), abs=5e-12)
     assert dem.height(np.array([10.0 + 0.5 * 0.01, 10.0 + 3.5 * 0.01]), 46.0 - 2.5 * 0.01) == pytest.approx(
-        [8.0, 11.0], abs=2e-12)  # the outermost centres are inside
+        [8.0, 11.0], abs=3e-12)  # the outermost centres are inside
     # outside the lattice of centres (the outer half cell included), far away, and NaN input: NaN
     out = dem.height([10.004, 10.036, 9.0, np.nan, 10.02], [45.98, 45.98, 45.98, 45.98, 45.9749])
     assert np.isnan(out).all()
@@ -78,9 +88,10 @@ def test_nodata_cells_give_nan_only_where_they_contribute():
     lon_c, lat_c = 10.0 + 3.5 * 0.01, 46.0 - 2.5 * 0.01  # centre of the nodata cell
     for dlon, dlat in ((0.004, 0.004), (-0.004, 0.004), (0.004, -0.004), (-0.004, -0.004), (0, 0)):
         assert np.isnan(dem.height(lon_c + dlon, lat_c + dlat))
-    # (m; measured 8.5e-13, 8.5e-13, 1.4e-12)
+    # (m; measured 8.5e-13, 8.5e-13, 1.4e-12; 6 m per row: a latitude rounding of 3.6e-15 deg is 2.1e-12 m, so
+    # <= 2.3e-12, 4.5e-12 (two roundings) and 2.2e-12 m)
     assert dem.height(lon_c + 0.01, lat_c) == pytest.approx(z[2, 4], abs=5e-12)  # the valid neighbour's centre
-    assert dem.height(lon_c + 0.005, lat_c - 0.01) == pytest.approx(0.5 * (z[3, 3] + z[3, 4]), abs=5e-12)  # edge
+    assert dem.height(lon_c + 0.005, lat_c - 0.01) == pytest.approx(0.5 * (z[3, 3] + z[3, 4]), abs=1e-11)  # edge
     assert dem.height(10.0 + 0.8 * 0.01, 46.0 - 0.7 * 0.01) == pytest.approx(
         0.7 * 0.8 * z[0, 0] + 0.3 * 0.8 * z[0, 1] + 0.7 * 0.2 * z[1, 0] + 0.3 * 0.2 * z[1, 1], abs=1e-11)
     assert dem.height_range == (0.0, 29.0)
@@ -100,7 +111,9 @@ def test_projected_utm_dem(tmp_path):
     rng = np.random.default_rng(4)
     lon, lat = to_ll.transform(rng.uniform(330020, 332370, 3000), rng.uniform(7658230, 7659980, 3000))
     e_q, n_q = to_utm.transform(lon, lat)
-    assert np.max(np.abs(dem.height(lon, lat) - utm_plane(np.asarray(e_q), np.asarray(n_q)))) <= 5e-12  # m; 9.1e-13
+    # m; measured 9.1e-13: the DEM and the test convert lon/lat with the same PROJ operation, and the centres'
+    # coordinates are exact (multiples of 15 m); ~13 roundings of ~2.1e3 m heights (2.3e-13 m each): <= 3e-12 m
+    assert np.max(np.abs(dem.height(lon, lat) - utm_plane(np.asarray(e_q), np.asarray(n_q)))) <= 5e-12
     # the same grid read back from a GeoTIFF with nodata
     path = tmp_path / "utm.tif"
     ds = gdal.GetDriverByName("GTiff").Create(str(path), 80, 60, 1, gdal.GDT_Float64)
@@ -119,7 +132,9 @@ def test_projected_utm_dem(tmp_path):
     assert 0.99 < ok.mean() < 1.0  # only around the nodata cell
     assert np.max(np.abs(dem2.height(lon, lat)[ok] - utm_plane(np.asarray(e_q), np.asarray(n_q))[ok])) <= 5e-12
     # derived properties: 30 m is about 2.71e-4 deg of latitude at 21 S (1 deg of latitude = 110.7 km there)
-    assert dem.cell_size_deg == pytest.approx(30.0 / 110_720.0, rel=5e-4)  # measured 6.3e-5; 110.72 km is rounded
+    # measured 6.3e-5: 110.72 km is rounded (the meridian degree is 110.7186 km at 21.2 S: 1.3e-5) and 30 m of
+    # UTM grid are 30.0015 m on the ground here (scale factor 0.99995 at 169 km from the central meridian: 5e-5)
+    assert dem.cell_size_deg == pytest.approx(30.0 / 110_720.0, rel=2e-4)
     lo_lon, lo_lat, hi_lon, hi_lat = dem.bounds_lonlat
     assert lo_lon < lon.min() and hi_lon > lon.max() and lo_lat < lat.min() and hi_lat > lat.max()
     assert dem.height_range == (float(utm_plane(e, n).min()), float(utm_plane(e, n).max()))
@@ -136,8 +151,10 @@ def test_open_applies_scale_offset_and_mask(tmp_path):
     ds.GetRasterBand(1).SetOffset(100.0)
     ds = None
     dem = Dem.open(path, vertical_datum="ellipsoid")
-    assert dem.height(10.0 + 2.5 * 0.01, 46.0 - 1.5 * 0.01) == pytest.approx(100.0 + 0.5 * 6, abs=1e-12)
+    # m; measured 1.3e-13: the query's rounding (see above) on 2 m per row and 0.5 m per column: <= 7.7e-13 m
+    assert dem.height(10.0 + 2.5 * 0.01, 46.0 - 1.5 * 0.01) == pytest.approx(100.0 + 0.5 * 6, abs=2e-12)
     assert dem.height_range == (100.0, 105.5)
+    # measured 2.0e-13: two centre latitudes, each rounded at 46 deg (3.6e-15 deg), are 7.1e-13 of the 0.01 deg step
     assert dem.cell_size_deg == pytest.approx(0.01, rel=1e-12)
     assert dem.bounds_lonlat == pytest.approx((10.005, 45.975, 10.035, 45.995), abs=1e-13)  # deg; measured 0
 
@@ -150,7 +167,9 @@ def test_egm96_heights_are_converted_to_ellipsoidal():
     lat = np.array([0.0, 0.1, -0.3, 0.05])
     geoid_to_ellipsoid = Transformer.from_crs("EPSG:4326+5773", "EPSG:4979", always_xy=True)
     _, _, expected = geoid_to_ellipsoid.transform(lon, lat, np.full(4, 100.0))
-    assert np.max(np.abs(dem.height(lon, lat) - expected)) <= 1e-13  # m, against pyproj directly; measured 1.4e-14
+    # m, against pyproj directly; measured 1.4e-14: the same undulation N, added to H = 100 m here and inside PROJ
+    # there, each rounding to half an ulp of 117 m (7.1e-15): <= 1.4e-14 m
+    assert np.max(np.abs(dem.height(lon, lat) - expected)) <= 1e-13
     # and against the published EGM96 undulation at (0, 0): N = +17.16 m, so h = H + N
     assert float(dem.height(0.0, 0.0)) == pytest.approx(100.0 + 17.16, abs=0.01)  # m; measured 1.6e-3 (N printed to cm)
     lo, hi = dem.height_range
@@ -265,10 +284,15 @@ def test_localise_on_dem_tilted_plane(pleiades, tol_m):
     dem, lon0, lat0 = _footprint_dem(pleiades, tilted)
     col, row = _pixels()
     lon, lat, h = pleiades.localise_on_dem(col, row, dem, tol_m=tol_m)
-    # m, on the analytic surface: the convergence tolerance asked for (measured 9.99e-7, 1.0e-3: it stops there)
-    assert np.max(np.abs(h - tilted(lon, lat, lon0, lat0))) <= tol_m
+    # m, on the analytic surface: the convergence tolerance asked for, on the DEM (measured 9.986e-7, 9.996e-4:
+    # it stops there), plus the DEM's departure from the analytic plane, round-off: its centres' coordinates
+    # round by half an ulp at 55.7 E and 21.2 S (3.6e-15, 1.8e-15 deg) on slopes of 3000 and 5000 m/deg, 2e-11 m
+    # (measured 6.8e-12 m)
+    assert np.max(np.abs(h - tilted(lon, lat, lon0, lat0))) <= tol_m + 1e-10
     c, r = pleiades.project(lon, lat, h)
-    assert np.max(np.hypot(c - col, r - row)) <= 5e-9  # px; measured 8.2e-10
+    # px; measured 8.2e-10: localise's tol_px (1e-9) plus lon, lat rounded to doubles (an ulp each, 2.2e-9 px
+    # on this RPC, see test_rpc_model.py): <= 3.3e-9 px
+    assert np.max(np.hypot(c - col, r - row)) <= 5e-9
 
 
 @pytest.mark.shared_data
@@ -281,12 +305,14 @@ def test_localise_on_dem_step(pleiades):
     lon, lat, h = pleiades.localise_on_dem(col, row, dem)
     assert np.max(np.abs(h - dem.height(lon, lat))) <= 1e-3  # m, on the DEM surface: the default tol_m (1.0e-3)
     c, r = pleiades.project(lon, lat, h)
-    assert np.max(np.hypot(c - col, r - row)) <= 5e-9  # px; measured 8.3e-10
+    assert np.max(np.hypot(c - col, r - row)) <= 5e-9  # px; measured 8.3e-10 (derivation above)
     low = lon < lon0 - 2e-4
     high = lon > lon0 + 2e-4
     assert low.sum() > 100 and high.sum() > 100
-    assert np.max(np.abs(h[low] - step(lon[low], lat[low], lon0, lat0))) <= 1e-3  # m, the plateaus: tol_m (1.0e-3)
-    assert np.max(np.abs(h[high] - step(lon[high], lat[high], lon0, lat0))) <= 1e-3  # m; measured 9.96e-4
+    # m, the plateaus: tol_m on the DEM, plus the DEM's round-off against the analytic plateau (<= 1e-11 m on
+    # 1000 m/deg, as above); measured 9.997e-4, 9.96e-4
+    assert np.max(np.abs(h[low] - step(lon[low], lat[low], lon0, lat0))) <= 1e-3 + 1e-10
+    assert np.max(np.abs(h[high] - step(lon[high], lat[high], lon0, lat0))) <= 1e-3 + 1e-10
 
 
 @pytest.mark.shared_data
@@ -295,7 +321,8 @@ def test_localise_on_dem_outside_coverage(pleiades):
     col = np.array([512.0, 5.0])  # the centre is covered, the left edge is not
     row = np.array([512.0, 5.0])
     lon, lat, h = pleiades.localise_on_dem(col, row, dem, on_failure="nan")
-    assert abs(h[0] - 2300.0) <= 1e-3 and np.isnan(h[1]) and np.isnan(lon[1])  # m: tol_m; measured 9.8e-4
+    # m: tol_m on the DEM, whose constant 2300 m it reproduces to an ulp or two (4.5e-13 m each); measured 9.8e-4
+    assert abs(h[0] - 2300.0) <= 1e-3 + 1e-10 and np.isnan(h[1]) and np.isnan(lon[1])
     with pytest.raises(ValidityError, match=r"1 pixel\(s\) \(first: col 5.00, row 5.00\) does not meet the DEM"):
         pleiades.localise_on_dem(col, row, dem)
     empty = pleiades.localise_on_dem(np.array([]), np.array([]), dem)

@@ -20,8 +20,12 @@ def test_kernel_matches_an_exactly_rounded_reference():
     a = rng.normal(size=(8, 9))
     out = np.empty(8)
     _row_sums(a, out)
-    # math.fsum rounds the exact sum once; the kernel's running sum may lose a few ulp: measured 8.9e-16
-    np.testing.assert_allclose(out, [math.fsum(r) for r in a], rtol=0, atol=5e-15)
+    # math.fsum rounds the exact sum once (u |s|, u = 2**-53); a running sum of n terms in any order is within
+    # (n - 1) u sum|a| of the exact one (Higham, recursive summation): 7.5e-15 for these rows.  Measured 8.9e-16
+    u = 2.0**-53
+    exact = np.array([math.fsum(r) for r in a])
+    bound = (a.shape[1] - 1) * u * np.abs(a).sum(axis=1) + u * np.abs(exact)
+    assert np.all(np.abs(out - exact) <= bound)
     assert _jit.HAVE_NUMBA
 
 
@@ -71,8 +75,12 @@ def test_parallel_kernels_can_be_called_from_several_threads():
     for t in threads:
         t.join()
     assert not errors and len(results) == 4
+    alone = poly(e, e, e)[0]
     for r in results:
-        np.testing.assert_allclose(r, 2 * e, rtol=0, atol=1e-13)  # e + 2e - e, values up to 20; measured 1.4e-14
+        np.testing.assert_array_equal(r, alone)  # the same kernel on the same points: bit for bit
+    # e + 2e - e, values up to 20, from a fitted polynomial that holds the linear map exactly: round-off of the fit
+    # and the evaluation only, measured 1.4e-14 (both passes); 1e-9 (px, for the simulator's maps) is negligible
+    np.testing.assert_allclose(alone, 2 * e, rtol=0, atol=1e-9)
 
 
 def test_the_cache_survives_a_new_link_to_the_plugin(tmp_path, run_python):

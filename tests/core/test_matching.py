@@ -48,9 +48,10 @@ def test_constant_shift_is_found_exactly(cost, levels):
     ref, tgt = _shifted()
     d = match_rectified(ref, tgt, 0, 31, cost=cost, levels=levels)
     inner = d[5:-5, 40:-5]  # columns >= 31 + 5 have every hypothesis inside the target
-    assert np.isfinite(inner).mean() > 0.99
+    assert np.isfinite(inner).mean() > 0.999  # measured 100 % (5250 pixels), both passes
     # every pixel on the whole-pixel shift; the parabola through neighbours whose costs are not symmetric (other
-    # texture on either side) moves off it by a little: measured max 0.21-0.32 px, median 0.034-0.047 px
+    # texture on either side) moves off it by a little: measured max 0.21-0.32 px, median 0.034-0.047 px (both
+    # passes the same)
     err = np.abs(inner - 11)
     assert np.nanmax(err) < 0.45
     assert np.nanmedian(err) < 0.07
@@ -68,7 +69,7 @@ def test_invalid_reference_pixels_stay_invalid():
     ref[30:40, 60:70] = np.nan
     d = match_rectified(ref, tgt, 0, 31)
     assert np.isnan(d[30:40, 60:70]).all()
-    assert np.isfinite(d[50:70, 60:100]).mean() > 0.99
+    assert np.isfinite(d[50:70, 60:100]).mean() > 0.995  # measured 100 % (800 pixels), both passes
 
 
 def test_min_region_size_removes_small_islands():
@@ -80,9 +81,9 @@ def test_min_region_size_removes_small_islands():
     inner = a[5:-5, 40:-5]
     assert islands.sum() > 0
     # the small wrong regions around the corrupted patch (reference columns 61-65) go; a right pixel among them
-    # is an island too (measured: 8 of 9 removed pixels wrong)
+    # is an island too (measured: 8 of 9 removed pixels wrong, both passes)
     assert np.mean(np.abs(inner[islands] - 11) > 1) >= 0.8
-    assert np.isfinite(b[5:-5, 40:-5]).mean() > 0.98
+    assert np.isfinite(b[5:-5, 40:-5]).mean() > 0.995  # measured 99.83 % (0.17 % removed), both passes
 
 
 def test_bad_arguments_are_refused_with_a_reason():
@@ -116,7 +117,7 @@ def test_progress_rises_and_cancel_stops_without_harm():
     with pytest.raises(Cancelled):
         match_rectified(ref, tgt, 0, 31, progress=CallbackProgress(is_cancelled=cancelled))
     d = match_rectified(ref, tgt, 0, 31)  # the reused buffers are sound after a cancel
-    assert np.nanmedian(d[5:-5, 40:-5]) == pytest.approx(11, abs=0.07)
+    assert np.nanmedian(d[5:-5, 40:-5]) == pytest.approx(11, abs=0.07)  # one right value; measured 11.0
 
 
 # --- mutual information ------------------------------------------------------------------------------------
@@ -127,6 +128,8 @@ def test_mi_table_of_identical_images_is_the_diagonal():
     hist = np.eye(bins) * 100.0
     table = mi.mi_table(hist, sigma=0.0)
     # mi(i, i) = h1 + h2 - h12 = log B (analytic, no Parzen window)
+    # round-off: three entropies of 16 terms, each ~16 eps |log p| <= 16 x 2.2e-16 x 2.8 = 1e-14, i.e. a relative
+    # 1e-14 / log 16 ~ 4e-15 each; 1e-12 leaves 80x (measured exact, both passes)
     np.testing.assert_allclose(np.diag(table.mi), np.log(bins), rtol=1e-12)
     assert np.all(np.diag(table.cost) == 0)
     off = ~np.eye(bins, dtype=bool)
@@ -137,6 +140,9 @@ def test_mi_table_of_independent_images_is_flat():
     p1 = np.random.default_rng(2).random(12)
     p2 = np.random.default_rng(3).random(12)
     table = mi.mi_table(np.outer(p1, p2) * 1e6, sigma=0.0)
+    # log p(a, b) - log p(a) - log p(b) of an exact product: the round-off of the normalising sums (144 terms,
+    # ~144 eps = 3e-14) and of three logs; 1e-9 nats is far below the 1/63 of the range a cost level spans
+    # (measured 1.8e-15, both passes)
     np.testing.assert_allclose(table.mi, 0.0, atol=1e-9)
 
 
@@ -155,10 +161,11 @@ def test_mi_copes_with_inverted_radiometry_where_census_cannot(pairs):
         pair = pairs[(kind, "inverted")]
         census = _bad(match_rectified(pair.left, pair.right, *D_RANGE, cost="census"), pair)
         mutual = _bad(match_rectified(pair.left, pair.right, *D_RANGE, cost="mi", levels=4), pair)
-        # measured: census 100 % bad on both; MI 0.7 % (steps) and 1.1 % (city)
+        # measured (both passes): census 100 % bad on both (an inversion flips every Census bit: by definition,
+        # not a weakness to fix); MI 0.65 % (steps) and 1.15 % (city)
         assert census["bad"] > 0.9
         assert mutual["bad"] < 0.02
-        assert mutual["median_abs"] < 0.3  # px; measured 0.13-0.17
+        assert mutual["median_abs"] < 0.3  # px; measured 0.24 (steps), 0.14 (city)
 
 
 # --- accuracy next to OpenCV -----------------------------------------------------------------------------------
@@ -186,9 +193,11 @@ def test_census_16_paths_next_to_opencv_hh(pairs, key):
     cv_default = _bad(opencv_sgbm(pair.left, pair.right, *D_RANGE, mode="hh", lr_threshold=1), pair)
     cv_same = _bad(opencv_sgbm(pair.left, pair.right, *D_RANGE, p1=p1, p2=p2, mode="hh", lr_threshold=1), pair)
     m_ours, m_cv, m_cv_same = MEASURED[key]
-    # the figures stay where they were measured (+-20 % relative, +-0.2 points)
+    # ceilings at the measured figures (+20 % relative, +0.2 points; the same figures in both passes): ours must not
+    # get worse, and the OpenCV peer must not be broken (a failing peer would make the comparisons below empty);
+    # either getting better is fine
     for got, want in ((ours["bad"], m_ours), (cv_default["bad"], m_cv), (cv_same["bad"], m_cv_same)):
-        assert abs(got - want) < 0.2 * want + 0.002
+        assert got < 1.2 * want + 0.002
     best_cv = min(cv_default["bad"], cv_same["bad"])
     if key in (("steps", "same"), ("steps", "nonlinear"), ("city", "nonlinear")):
         # the goal: fewer bad pixels than OpenCV HH, with its own penalties and with ours
@@ -205,7 +214,7 @@ def test_census_16_paths_next_to_opencv_hh(pairs, key):
 def test_weighted_cost_sits_between(pairs):
     pair = pairs[("steps", "nonlinear")]
     w = _bad(match_rectified(pair.left, pair.right, *D_RANGE, cost="weighted", levels=4), pair)
-    assert w["bad"] < 0.012  # measured 0.6-0.7 %
+    assert w["bad"] < 0.012  # measured 0.83 % (both passes)
 
 
 # --- the stack entry -------------------------------------------------------------------------------------------
@@ -224,10 +233,12 @@ def test_match_stack_equals_the_rectified_match_on_shifted_slices(pairs):
     stack = match_stack(pair.left, slice_k, n, cost="census")
     rect = match_rectified(pair.left, pair.right, *D_RANGE, cost="census", lr_check=False)
     both = np.isfinite(stack.hypothesis) & np.isfinite(rect)
-    assert both.mean() > 0.8
+    assert both.mean() > 0.99  # measured 100 % (no left-right check here)
+    # the same integer cost volume, then the same selection kernel (an integer argmin and one IEEE division of
+    # integers for the parabola): equal bit for bit on any processor
     np.testing.assert_array_equal(stack.hypothesis[both], rect[both])
     mi_run = match_stack(pair.left, np.stack([slice_k(k) for k in range(n)]), cost="mi")
-    assert _bad(mi_run.hypothesis, pair)["bad"] < 0.03  # measured 0.5 %
+    assert _bad(mi_run.hypothesis, pair)["bad"] < 0.01  # measured 0.43 % (both passes)
 
 
 def test_match_stack_bounds_and_validity():

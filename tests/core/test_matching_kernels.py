@@ -2,7 +2,10 @@
 
 Every reference here is written from the definitions (Census bit strings, the path recurrence of
 Hirschmueller 2008 in int64, argmin and parabola), not from the kernels, and compared exactly:
-the kernels work in integers, so any difference is a bug.
+the kernels work in integers, so any difference is a bug.  The two float steps are written with
+the kernels' own IEEE operations, so they too hold on any processor: the adaptive P2 (a float32
+sum and division, each correctly rounded, then truncated) and the sub-pixel fraction (one float64
+division of integers, stored in float32: compared within half a float32 ulp).
 """
 
 from __future__ import annotations
@@ -192,6 +195,8 @@ def test_select_matches_argmin_and_parabola(rng):
     expect_best = np.argmin(total, axis=2)
     np.testing.assert_array_equal(best, expect_best)
     t = total.astype(np.float64)
+    # the kernel divides integers in float64 (one IEEE division, as here) and stores b + f in float32: the bound is
+    # half a float32 ulp of b + f < 9.5, 2**-21 = 4.8e-7 (measured 3.7e-7 parabola, 2.3e-7 equiangular, both passes)
     for r in range(6):
         for c in range(7):
             b = expect_best[r, c]

@@ -85,12 +85,13 @@ def test_target_rerendered_from_reference_agrees(kind, tilt):
     # the target's own truth agrees with the disparity interpolated from the reference: the same
     # surface point; the few exceptions are slivers of another surface seen between two reference samples
     same_point = known & (np.abs(disp - pair.right_disparity) < 5e-3)
-    assert same_point.sum() >= 0.995 * known.sum()
+    # measured (both passes): no exception but 1 of 58 758 pixels (slanted); 1e-4 leaves ~6 pixels
+    assert same_point.sum() >= 0.9999 * known.sum()
     assert same_point.sum() >= 0.75 * (~pair.right_occluded).sum()  # most of the visible target is checked
     err = value[same_point] - pair.right[same_point]
-    # measured (240 x 320, d 0..48, seed 0): RMS 0.0018-0.0038, max 0.022-0.032 (6-point Lagrange
-    # on a texture with 1 px detail; intensities in [0, 1], surface contrast 0.45-0.8); 85-98 % of
-    # the visible target pixels are checked
+    # measured (240 x 320, d 0..48, seed 0; both passes the same): RMS 0.0018-0.0038, max 0.022-0.032
+    # (6-point Lagrange on a texture with 1 px detail; intensities in [0, 1], surface contrast 0.45-0.8);
+    # 85-98 % of the visible target pixels are checked
     assert np.sqrt(np.mean(err**2)) < 0.005
     assert np.abs(err).max() < 0.045
     # and the test is sharp: the truth off by 0.05 px gives an RMS of 0.0050 (0.0019 right)
@@ -180,8 +181,9 @@ def test_occlusions_match_brute_force_zbuffer(kind):
         near += int((wrong & _near_edges(pair.occluded, pair.disparity)).sum())
         checked += int(reach_in.sum())
         assert pair.occluded.any()
-    # measured: 0 to 11 of 2600-3200 checked pixels per pair, all at an edge (the brute force puts
-    # edges at half pixels, the scene at sub-pixel positions: ellipses, slanted patches)
+    # measured (both passes): 0 (smooth, city), 5 of 5455 (slanted), 11 of 5240 (steps: 0.21 %) checked
+    # pixels over the two pairs, all at an edge (the brute force puts edges at half pixels, the scene at
+    # sub-pixel positions: ellipses, slanted patches)
     assert mismatched <= 0.005 * checked
     assert near == mismatched
 
@@ -247,7 +249,8 @@ def test_target_radiometry(radiometry):
     pair = rectified_pair("steps", shape=(40, 64), d_range=(0, 16), radiometry=radiometry, noise=0.0)
     clean = pair.right_clean.astype(np.float64)
     expected = {"same": clean, "nonlinear": 0.1 + 0.8 * np.sqrt(clean), "inverted": 0.9 - 0.8 * np.sqrt(clean)}
-    np.testing.assert_allclose(pair.right, expected[radiometry], atol=1e-6)
+    # float32 images in [0, 1]: a few float32 roundings of 6e-8 each (measured 4.4e-8, both passes); 1e-6 is 17 ulp
+    np.testing.assert_allclose(pair.right, expected[radiometry], rtol=0, atol=1e-6)
     np.testing.assert_array_equal(pair.left, pair.left_clean)
 
 
@@ -312,7 +315,8 @@ def test_opencv_sgbm_on_steps():
     finite = d[np.isfinite(d)]
     assert finite.min() >= -0.5 and finite.max() <= 24.5
     s = disparity_errors(d, pair.disparity, pair.occluded, 1.0, d_range=(0, 24))
-    # measured (OpenCV 4.11): 2.3 % bad (> 1 px, invalid counted), 0.8 % invalid, median |error| 0.079 px
+    # measured (OpenCV 4.11, both passes): 2.3 % bad (> 1 px, invalid counted), 0.8 % invalid, median |error|
+    # 0.079 px: ceilings that catch a broken baseline
     assert s["bad"] < 0.03
     assert s["invalid"] < 0.012
     assert s["median_abs"] < 0.1

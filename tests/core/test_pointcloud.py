@@ -115,10 +115,13 @@ def test_points_come_from_the_model_and_pyproj_directly():
     np.testing.assert_array_equal(pts.attributes["cost"], cost[ii, jj])
     assert pts.attributes["cost"].dtype == np.uint16
     np.testing.assert_array_equal(pts.attributes["ref"], ref[ii, jj])
-    # the points project back onto their pixels: Newton stops at 1e-9 px (measured 3.5e-10 px)
+    # the points project back onto their pixels: Newton stops below 1e-9 px (guaranteed, else localise raises);
+    # then lon, lat are rounded to doubles: half an ulp of 48.14 deg (3.6e-15 deg) is 3.6e-10 px of lines here
+    # (1.5e-3 deg over 150 lines), of 11.57 deg 6.6e-11 px of samples; the evaluation's own round-off is ~1e-13 px.
+    # Bound 1e-9 + 3.6e-10 + margin.  Measured 6.6e-11 (samples), 3.5e-10 (lines): the rounding of lon, lat itself
     c, r = rpc.project(pts.lon, pts.lat, pts.h)
-    np.testing.assert_allclose(c, pts.col, rtol=0, atol=1e-9)
-    np.testing.assert_allclose(r, pts.row, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(c, pts.col, rtol=0, atol=1.5e-9)
+    np.testing.assert_allclose(r, pts.row, rtol=0, atol=1.5e-9)
 
 
 def test_points_on_a_resampled_grid_and_in_a_given_crs():
@@ -191,9 +194,10 @@ def test_las_reads_back_with_laspy(tmp_path, find_leftovers):
     las = laspy.read(str(path))
     assert las.header.version.major == 1 and las.header.version.minor == 4
     assert len(las.points) == len(pts)
-    # coordinates are stored as integers of 1 mm: off by 0.5 mm at most
+    # coordinates are stored as integers of 1 mm: off by 0.5 mm at most, plus 1 um (physically negligible) for the
+    # round-off of scaling coordinates of 5.3e6 m (an ulp there is 9.3e-10 m); measured at most 0.5 mm - 2e-8 m
     for got, want in ((las.x, pts.x), (las.y, pts.y), (las.z, pts.z)):
-        assert np.max(np.abs(np.asarray(got) - want)) <= 0.5e-3 + 1e-9
+        assert np.max(np.abs(np.asarray(got) - want)) <= 0.5e-3 + 1e-6
     assert las.header.parse_crs() == pts.crs
     assert pyproj.CRS(las.header.parse_crs().to_wkt()).to_epsg() == 32632
     np.testing.assert_array_equal(np.asarray(las["cost"]), pts.attributes["cost"].astype(np.float32))
@@ -214,6 +218,7 @@ def test_intensity_stretch_is_a_robust_percentile_stretch():
     assert np.all(out[np.isfinite(v) & (v <= lo)] == 0) and np.all(out[np.isfinite(v) & (v >= hi)] == 65535)
     mid = np.isfinite(v) & (v > lo) & (v < hi)
     expected = (v[mid] - lo) / (hi - lo) * 65535.0  # linear in between, rounded to the nearest level
+    # half a level, plus 1e-6 of a level for another order of the same operations (a few ulp of 65535: 1e-11)
     assert np.max(np.abs(out[mid] - expected)) <= 0.5 + 1e-6
     assert np.all(stretch_to_uint16(np.full(4, 3.0)) == 0)
 
@@ -259,7 +264,8 @@ def test_dsm_cell_is_the_median_of_its_points():
     assert x0 % 2.0 == 0 and top % 2.0 == 0  # aligned to multiples of the resolution
     assert x0 <= x.min() < x0 + res and top - res < y.max() <= top
     ref = _median_per_cell_loop(x, y, z, dsm.geotransform, dsm.array.shape)
-    np.testing.assert_array_equal(dsm.array, ref)  # exact, even counts included
+    # exact, even counts included: both take the middle value, or fl(a + b) / 2 of the two middle ones
+    np.testing.assert_array_equal(dsm.array, ref)
     assert dsm.array.dtype == np.float32
     counts = dsm.count
     assert counts.sum() == n and (counts % 2 == 0).any() and (counts % 2 == 1).any()
@@ -297,7 +303,9 @@ def test_hole_filling_fills_small_holes_only():
     assert np.isnan(plain.array[3, 3]) and np.isnan(plain.array[5:8, 6:10]).all()
     filled = rasterise_dsm(pts, res, fill_holes=1)
     neighbours = np.r_[z[2, 2:5], z[3, 2], z[3, 4], z[4, 2:5]].astype(np.float32)
-    assert filled.array[3, 3] == np.float32(neighbours.astype(np.float64).mean())  # mean in float64, stored float32
+    # mean in float64, stored float32; exact in any order: eight float32 values in [1, 9] sum exactly in float64
+    # (they span fewer than 53 bits) and / 8 is exact
+    assert filled.array[3, 3] == np.float32(neighbours.astype(np.float64).mean())
     assert filled.count[3, 3] == 0
     assert np.isnan(filled.array[5:8, 6:10]).all()
     np.testing.assert_array_equal(filled.array[keep], plain.array[keep])
@@ -363,14 +371,17 @@ def test_height_map_rpc_is_shifted_to_the_window(tmp_path):
     ds.SetMetadata(rpc.to_gdal_metadata(), "RPC")
     ds = None
     err = _check_height_map_georeferencing(tmp_path, reference, rpc, (137, 61), (9, 14), 650.0)
-    assert err < 1e-12, err  # degrees; measured 1.8e-15 (round-off of the shifted offsets)
+    # degrees: GDAL inverts both RPCs from the same normalised coordinates (the window shift is an integer, the
+    # offsets stay exact), so only a few ulp of 11.57 deg (1.8e-15 deg each) can differ; 1e-12 deg (0.1 um) leaves
+    # 500x.  Measured 1.8e-15 (both passes)
+    assert err < 1e-12, err
 
 
 def test_height_map_georeferenced_like_the_real_reference(tmp_path, shared_data):
     reference = shared_data / "s2p_pleiades_pair" / "img_01.tif"
     rpc = Rpc.from_gdal_metadata(gdal.Open(str(reference)).GetMetadata("RPC"), source=str(reference))
     err = _check_height_map_georeferencing(tmp_path, reference, rpc, (300, 200), (8, 11), rpc.height_off + 40)
-    assert err < 1e-12, err  # degrees (1e-12 deg ~ 0.1 um); measured 0
+    assert err < 1e-12, err  # degrees (1e-12 deg ~ 0.1 um), as above; measured 0 (both passes)
 
 
 def test_height_map_without_rpc_has_no_georeferencing(tmp_path):
@@ -434,6 +445,8 @@ def test_summary_numbers():
     s = point_cloud_summary(pts)
     assert s["count"] == 1000 and s["epsg"] == 32632 and s["attributes"] == ["cost", "target_intensity"]
     assert s["bounds"] == (pts.x.min(), pts.y.min(), pts.x.max(), pts.y.max())
+    # percentile's interpolation against median's (a + b) / 2: an ulp or two of 500 m (1e-13 m); measured 0;
+    # 1e-9 m is physically negligible
     assert s["z_quantiles"]["p50"] == pytest.approx(float(np.median(pts.z)), abs=1e-9)
     assert s["z_min"] == pts.z.min() and s["z_max"] == pts.z.max()
     assert s["z_quantiles"]["p1"] <= s["z_quantiles"]["p5"] <= s["z_quantiles"]["p99"]
@@ -447,12 +460,13 @@ def test_hillshade_against_lambert(tmp_path):
     from sar_optical_stereo.core.pointcloud.quicklook import hillshade
 
     flat = np.zeros((20, 20))
-    assert np.allclose(hillshade(flat, 1.0), math.sin(math.radians(45.0)), atol=1e-12)
+    # a few libm calls (each within an ulp, 1.1e-16 here) of exact gradients: measured 1.1e-16 (host), 0 (generic)
+    np.testing.assert_allclose(hillshade(flat, 1.0), math.sin(math.radians(45.0)), rtol=0, atol=1e-12)
     # a plane rising to the east (slope 45 deg) faces west: lit from the west (azimuth 270 deg) it is lit
-    # head-on at altitude 45 deg -> cos(0) = 1; from the east it is dark (0)
+    # head-on at altitude 45 deg -> cos(0) = 1; from the east it is dark (0); measured exact (both passes)
     ramp = np.tile(np.arange(20.0), (20, 1))
-    assert np.allclose(hillshade(ramp, 1.0, azimuth_deg=270.0)[5:15, 5:15], 1.0, atol=1e-9)
-    assert np.allclose(hillshade(ramp, 1.0, azimuth_deg=90.0)[5:15, 5:15], 0.0, atol=1e-9)
+    np.testing.assert_allclose(hillshade(ramp, 1.0, azimuth_deg=270.0)[5:15, 5:15], 1.0, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(hillshade(ramp, 1.0, azimuth_deg=90.0)[5:15, 5:15], 0.0, rtol=0, atol=1e-9)
     holes = flat.copy()
     holes[3, 4] = np.nan
     assert np.isnan(hillshade(holes, 1.0)[3, 4])

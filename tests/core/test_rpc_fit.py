@@ -34,18 +34,26 @@ def _random_ground(rpc, n, h_range, rng, size=(1024, 1024)):
     return lon, lat, h, col, row
 
 
-# px: an RPC is exactly representable by an RPC; measured 3.3e-8 (GCV picks a weight of 1e-16), 8.6e-10, 9.2e-10
-@pytest.mark.parametrize("method, tol_px", [("gcv", 2e-7), ("lcurve", 5e-9), ("none", 5e-9)])
-def test_refit_of_an_rpc_reproduces_it(truth, method, tol_px):
+# An RPC is exactly representable by an RPC: what is left is round-off, which no bound taken from one
+# processor's figure covers (the design matrix's condition number is 5e12, so a cond x eps derivation says
+# nothing useful).  Measured 8.6e-10 / 8.6e-10 / 9.2e-10 px (gcv / lcurve / none, check grid), 9.0e-10 on
+# independent points, the same in the generic-processor pass; 1e-6 px (0.5 um on the ground) is physically
+# negligible.  GCV used to pick its weight from the round-off of b.b - beta.beta (+-1 ulp of b.b, either
+# sign): 3.3e-8 px here, 2.34e-7 px on an AMD EPYC, up to 3.8e-6 px in the worst case; fit.py now takes the
+# residual vector's own norm, and GCV keeps the smallest weight on exact data on every processor.
+@pytest.mark.parametrize("method", ["gcv", "lcurve", "none"])
+def test_refit_of_an_rpc_reproduces_it(truth, method):
+    tol_px = 1e-6
     rpc, rep = fit_rpc_to_model(_AsModel(truth), 2200.0, 2400.0, regularisation=method)
     stats = rep.check.stats()
-    assert stats["max_px"] < tol_px
+    assert stats["max_px"] < tol_px  # px on the check grid (see above)
     assert rep.fit.n == 20 * 20 * 10 and rep.check.n == 19 * 19 * 9
     lon, lat, h, col, row = _random_ground(truth, 3000, (2200.0, 2400.0), np.random.default_rng(3))
     pc, pr = rpc.project(lon, lat, h)
-    assert np.max(np.hypot(pc - col, pr - row)) < tol_px  # px, independent points; measured 3.8e-8, 9.1e-10, 9.3e-10
-    assert 0 < stats["rms_col_m"] < 1e-9  # metres follow from ~0.5 m pixels; measured 2.1e-10
-    assert rpc.height_range == pytest.approx((2200.0, 2400.0), abs=1e-12)  # m; measured 0
+    assert np.max(np.hypot(pc - col, pr - row)) < tol_px  # px, independent points (see above)
+    # m: the rms in metres follows from the px figure (the pixels are ~0.5 m, and rms <= max); measured 2.1e-10
+    assert 0 < stats["rms_col_m"] < tol_px * 1.0
+    assert rpc.height_range == pytest.approx((2200.0, 2400.0), abs=1e-12)  # m: 2300 -/+ 100, exact; measured 0
 
 
 def test_window_keeps_full_image_pixel_coordinates(truth):
@@ -58,7 +66,9 @@ def test_window_keeps_full_image_pixel_coordinates(truth):
     h = rng.uniform(2250, 2350, 500)
     lon, lat = truth.localise(col, row, h)
     pc, pr = rpc.project(lon, lat, h)
-    assert np.max(np.hypot(pc - col, pr - row)) < 5e-7  # px, in the full image's frame; measured 9.6e-8
+    # px, in the full image's frame; exact up to round-off (see above): measured 9.0e-10 in both passes (9.6e-8
+    # before GCV's residual was computed directly); 1e-6 px is physically negligible
+    assert np.max(np.hypot(pc - col, pr - row)) < 1e-6
     # normalised on the window: its centre (250, 400) in the RPC's pixel-centre convention, half its size
     assert (rpc.samp_off, rpc.line_off, rpc.samp_scale, rpc.line_scale) == (249.5, 399.5, 150.0, 200.0)
 
@@ -66,9 +76,9 @@ def test_window_keeps_full_image_pixel_coordinates(truth):
 def test_strong_regularisation_costs_accuracy(truth):
     _, free = fit_rpc_to_model(_AsModel(truth), 2200.0, 2400.0, grid_size=8, height_layers=4, regularisation="none")
     _, heavy = fit_rpc_to_model(_AsModel(truth), 2200.0, 2400.0, grid_size=8, height_layers=4, regularisation=1e-2)
-    assert free.check.stats()["max_px"] < 5e-9  # px; measured 8.6e-10
+    assert free.check.stats()["max_px"] < 1e-6  # px: round-off, physically negligible (see above); measured 8.6e-10
     # px; measured 93 on the check grid and 101 on the fit grid: a weight of 1e-2 no longer fits the model
-    assert heavy.check.stats()["max_px"] > 10 and heavy.fit.stats()["max_px"] > 10
+    assert heavy.check.stats()["max_px"] > 30 and heavy.fit.stats()["max_px"] > 30
 
 
 def test_gcp_fit_with_noise_reaches_the_noise_level(truth):
@@ -94,7 +104,9 @@ def test_gcp_fit_order_3_is_exact_on_noise_free_points(truth):
     pts = _random_ground(truth, 120, (2230.0, 2390.0), rng)
     chk = _random_ground(truth, 200, (2240.0, 2380.0), rng)
     rpc, rep = fit_rpc_to_points(*pts, degree=3, regularisation="gcv", check=chk)
-    assert rep.check.stats()["max_px"] < 1e-5  # px on independent points; measured 1.4e-6
+    # px on independent points: exact up to round-off (see above): measured 3.2e-9 in both passes (1.4e-6 before
+    # GCV's residual was computed directly); 1e-6 px is physically negligible
+    assert rep.check.stats()["max_px"] < 1e-6
 
 
 def test_too_few_gcps_is_a_clear_error(truth):

@@ -431,7 +431,9 @@ def test_vrt_carries_exactly_our_rpc(pair, tmp_path, find_leftovers):
     lon, lat = rpc.localise(col, row, h)
     c_ours, r_ours = rpc.project(lon, lat, h)
     c_gdal, r_gdal = gdal_project(vrt, lon, lat, h)
-    assert np.max(np.hypot(c_ours - c_gdal, r_ours - r_gdal)) <= 1e-10  # px; measured 2.0e-11
+    # px; measured 2.0e-11.  GDAL's transformer is another implementation of the formula, with its own round-off
+    # (and GDAL version): 1e-6 px is physically negligible and holds for any correct double implementation
+    assert np.max(np.hypot(c_ours - c_gdal, r_ours - r_gdal)) <= 1e-6
     xml = vrt_path.read_text()
     assert f'<SourceFilename relativeToVRT="0">{src.absolute()}</SourceFilename>' in xml  # another folder
     again = read_rpc(vrt_path)  # our reader on the VRT (dispatch: XML that is a raster)

@@ -38,11 +38,15 @@ SIDECARS = {
     "rpc_SPOT6.xml": ("IMG_SPOT6_TEST_R1C1.tif", "RPC_SPOT6_TEST.XML"),
 }
 N_POINTS = 3000
-# The brief asks for 1e-6 px; the bounds below sit near what is measured (build/test-artifacts):
-#: px, our projection against GDAL's transformer: measured 9e-13 .. 2.6e-11 on all files but SkySat (4.7e-10)
-PROJECT_TOL_PX = 2e-10
-SKYSAT_PROJECT_TOL_PX = 2e-9
-#: px, reprojection of what localise found (it stops at tol_px = 1e-9); measured 5.5e-10 .. 2.4e-9
+#: px, our projection against GDAL's transformer: two implementations of the same formula, whose round-off
+#: differs with their evaluation order (and GDAL's version); measured 9e-13 .. 2.6e-11, SkySat 4.7e-10
+#: (build/test-artifacts).  1e-6 px (the brief's figure, well under a micrometre on the ground) is physically
+#: negligible and holds for any correct double implementation; a wrong term or convention is off by far more.
+PROJECT_TOL_PX = 1e-6
+#: px, reprojection through our model of what localise found: localise stops at tol_px = 1e-9 px, and its
+#: normalised solution is then rounded to lon, lat doubles, up to an ulp each, which moves the pixel by
+#: ulp(lon) |d pix / d lon| + ulp(lat) |d pix / d lat|: at most 5.3e-9 px on these files (JAX, 3.2e5 px/deg at
+#: |lon| = 81.7), 5.9e-10 .. 4.7e-9 on the others; 1e-9 + 5.3e-9 + ulp(col) < 1e-8.  Measured 5.5e-10 .. 2.4e-9.
 LOCALISE_TOL_PX = 1e-8
 MEASURED: dict[str, dict[str, float]] = {}
 
@@ -117,7 +121,7 @@ def test_project_agrees_with_gdal_transformer(shared_data, name):
     assert ok.all()
     diff = np.hypot(col - g_col, row - g_row)
     _measure(name, project_max_diff_px=diff.max())
-    assert diff.max() <= (SKYSAT_PROJECT_TOL_PX if name == SKYSAT else PROJECT_TOL_PX)  # px
+    assert diff.max() <= PROJECT_TOL_PX  # px
 
 
 @pytest.mark.shared_data
@@ -133,7 +137,7 @@ def test_localise_reprojects_through_ours_and_gdal(shared_data, name):
     e_ours, e_gdal = np.hypot(c1 - col, r1 - row), np.hypot(c2 - col, r2 - row)
     _measure(name, localise_reproj_ours_px=e_ours.max(), localise_reproj_gdal_px=e_gdal.max())
     assert e_ours.max() <= LOCALISE_TOL_PX  # px
-    assert e_gdal.max() <= LOCALISE_TOL_PX  # px
+    assert e_gdal.max() <= LOCALISE_TOL_PX + PROJECT_TOL_PX  # px: through GDAL's projection (measured as ours)
 
 
 def _coeffs(text: str) -> np.ndarray:
@@ -199,8 +203,8 @@ def test_skysat_corner_localisation_converges(shared_data, h, pixel):
     c1, r1 = rpc.project(lon, lat, h)
     c2, r2, ok = gdal_transform(ds, 1, lon, lat, [h])
     assert ok.all()
-    assert np.hypot(c1 - col, r1 - row)[0] <= 2e-9  # px; measured 1.0e-10 .. 3.6e-10
-    assert np.hypot(c2 - col, r2 - row)[0] <= 2e-9  # px; measured 9.9e-11 .. 3.6e-10
+    assert np.hypot(c1 - col, r1 - row)[0] <= LOCALISE_TOL_PX  # px; measured 1.0e-10 .. 3.6e-10
+    assert np.hypot(c2 - col, r2 - row)[0] <= LOCALISE_TOL_PX + PROJECT_TOL_PX  # px; measured 9.9e-11 .. 3.6e-10
     # how far GDAL's own iterative inverse lands (recorded for the report; GDAL's default threshold is 0.1 px)
     for label, options in (("default", ["METHOD=RPC"]),
                            ("strict", ["METHOD=RPC", "RPC_PIXEL_ERROR_THRESHOLD=1e-9", "RPC_MAX_ITERATIONS=200"])):
@@ -232,13 +236,15 @@ def test_half_pixel_convention():
     col, row = rpc.project(7.0, 45.0, 500.0)  # the ground centre: sample = SAMP_OFF, line = LINE_OFF
     assert (float(col), float(row)) == (2000.5, 1000.5)  # GDAL pixel coordinates: + 0.5, exactly
     g_col, g_row, ok = gdal_transform(mem_dataset(rpc), 1, [7.0], [45.0], [500.0])
-    # px, GDAL agrees; measured 0 (ulp 4.5e-13)
-    assert ok.all() and abs(g_col[0] - 2000.5) <= 2e-12 and abs(g_row[0] - 1000.5) <= 2e-12
+    # px, GDAL agrees; measured 0 (ulp 4.5e-13), but GDAL is another implementation (see PROJECT_TOL_PX)
+    assert ok.all() and abs(g_col[0] - 2000.5) <= PROJECT_TOL_PX and abs(g_row[0] - 1000.5) <= PROJECT_TOL_PX
     lon, lat = rpc.localise(2000.5, 1000.5, 500.0)
     assert abs(float(lon) - 7.0) <= 1e-13 and abs(float(lat) - 45.0) <= 1e-13  # degrees; measured 0
     # one scale unit away: sample = SAMP_OFF + SAMP_SCALE
     col, _ = rpc.project(7.07, 45.0, 500.0)
-    assert float(col) == pytest.approx(4000.5, abs=5e-11)  # px; measured 8.2e-12 ((7.07 - 7) / 0.07 rounds)
+    # px; measured 8.2e-12: 7.07 and 0.07 are not doubles: half an ulp of 7.07 (4.4e-16 deg) / LONG_SCALE 0.07 *
+    # SAMP_SCALE 2000 = 1.3e-11 px, plus ~4 roundings of relative 1.1e-16 on values <= 4000.5 (4.4e-13 each)
+    assert float(col) == pytest.approx(4000.5, abs=5e-11)
 
 
 def test_gdal_metadata_round_trip_is_exact():
@@ -288,15 +294,17 @@ def test_on_failure_nan_and_raise():
     lon, lat = rpc.localise(col, row, 500.0, on_failure="nan")
     assert np.isfinite(lon[0]) and np.isnan(lon[1]) and np.isnan(lat[1])
     c, _ = rpc.project(lon[0], lat[0], 500.0)
-    assert abs(float(c) - col[0]) <= 1e-9  # px: the solver's tol_px; measured 4.1e-12
+    # px: the solver's tol_px (1e-9) plus lon rounded to a double (an ulp of 7 deg, 8.9e-16, at 2.9e4 px/deg:
+    # 2.5e-11 px); measured 4.1e-12
+    assert abs(float(c) - col[0]) <= 2e-9
     with pytest.raises(ConvergenceError, match=r"did not converge for 1 of 2 points \(first: col 1000.500"):
         rpc.localise(col, row, 500.0)
 
 
 @pytest.mark.shared_data
-@pytest.mark.parametrize("name, tol_px", [("rpc_PLEIADES.xml", 0.01), ("rpc_SPOT6.xml", 0.05)])
+@pytest.mark.parametrize("name, tol_px", [("rpc_PLEIADES.xml", 5e-3), ("rpc_SPOT6.xml", 0.05)])
 def test_dimap_direct_model_is_a_close_inverse(shared_data, name, tol_px):
-    """The vendor's image -> ground model (sample in the longitude slot) lands within 0.01 / 0.05 px."""
+    """The vendor's image -> ground model (sample in the longitude slot) lands within 5e-3 / 0.05 px."""
     rpc = read_rpc(shared_data / "rpc_files" / name)
     assert rpc.inverse is not None
     rng = np.random.default_rng(5)
@@ -312,5 +320,7 @@ def test_dimap_direct_model_is_a_close_inverse(shared_data, name, tol_px):
     h = z * rpc.height_scale + rpc.height_off
     lon1, lat1 = rpc.localise(col, row, h)
     lon2, lat2 = rpc.copy(inverse=None).localise(col, row, h)
-    # degrees; measured 1.4e-14, 7.1e-15 (1e-9 px, the solver's tolerance, is 4.5e-15 deg here)
+    # degrees; measured 1.4e-14, 7.1e-15: both solutions reproject to <= 1e-9 px (the solver's tolerance), so
+    # they differ by <= 2e-9 px / sigma_min(d pix / d lonlat) (1.7e5 and 6.4e4 px/deg: 1.2e-14, 3.1e-14 deg)
+    # plus an ulp of lon (7.1e-15, 1.4e-14 deg): <= 4.6e-14 deg
     assert np.max(np.abs(lon1 - lon2)) <= 1e-13 and np.max(np.abs(lat1 - lat2)) <= 1e-13

@@ -51,11 +51,13 @@ def _assert_identical(a, b):
     lon_a, lat_a = a.localise(col, row, h)
     lon_b, lat_b = b.localise(col, row, h)
     # write -> read gives the same numbers, so the same results; measured 0 alone, 2.8e-14 deg (3 nm) in the full
-    # suite, where the last Newton step rounds differently (vectorised sums), hence a bound of round-off size
-    assert np.abs(lon_a - lon_b).max() <= 1e-12 and np.abs(lat_a - lat_b).max() <= 1e-12  # degrees
+    # suite, where the last Newton step rounds differently (vectorised sums), hence bounds of round-off size:
+    # 32 ulp of ECEF coordinates (9.3e-10 m each, 3e-8 m) on each side, 6e-8 m = 5.4e-13 deg of latitude and
+    # 7.9e-13 deg of longitude at the IW product's 47 deg; in pixels of >= 1 m 6e-8 px
+    assert np.abs(lon_a - lon_b).max() <= 2e-12 and np.abs(lat_a - lat_b).max() <= 2e-12  # degrees
     ca, ra = a.project(lon_a, lat_a, h)
     cb, rb = b.project(lon_a, lat_a, h)
-    assert max(np.abs(ca - cb).max(), np.abs(ra - rb).max()) <= 1e-9  # px; measured 0
+    assert max(np.abs(ca - cb).max(), np.abs(ra - rb).max()) <= 1e-7  # px; measured 0
 
 
 @pytest.mark.parametrize("name", ["slant", "ground"])
@@ -91,7 +93,9 @@ def test_alternative_keys_give_the_same_geometry(tmp_path):
     col, row, h = _sample(geometry, 200)
     lon, lat = geometry.localise(col, row, h)
     c2, r2 = back.project(lon, lat, h)
-    assert max(np.abs(c2 - col).max(), np.abs(r2 - row).max()) < 5e-9  # px; measured 9.5e-10
+    # px; a round trip (the round-off above, 6e-8 px) through values off by an ulp or so (5.6e-11 px); measured
+    # 9.5e-10 here and generic
+    assert max(np.abs(c2 - col).max(), np.abs(r2 - row).max()) < 1e-7
 
 
 def test_the_documented_example_reads_and_works(tmp_path):
@@ -105,8 +109,8 @@ def test_the_documented_example_reads_and_works(tmp_path):
     assert abs(geometry.slant_range_spacing - 2.0) < 1e-14 and abs(geometry.near_slant_range - 800e3) < 1e-9
     lon, lat = geometry.footprint(0.0)
     col, row = geometry.project(lon, lat, 0.0)
-    # px; measured 6.1e-10, 3.9e-10
-    assert np.abs(col - [0, 2000, 2000, 0]).max() < 5e-9 and np.abs(row - [0, 0, 1500, 1500]).max() < 2e-9
+    # px; a round trip, round-off 6e-8 px as above; measured 6.1e-10, 3.9e-10 here, 6.9e-10, 3.1e-10 generic
+    assert np.abs(col - [0, 2000, 2000, 0]).max() < 1e-7 and np.abs(row - [0, 0, 1500, 1500]).max() < 1e-7
     # every key of the keys table is known to the writer or documented as an alternative
     for key in geometry_to_dict(_geometries()["ground"]):
         assert f"`{key}`" in text, key

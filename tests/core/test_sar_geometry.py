@@ -1,7 +1,6 @@
 """The range-Doppler model against analytic truths: straight-line and circular orbits, round trips."""
 
 import math
-import time
 
 import numpy as np
 import pyproj
@@ -16,7 +15,17 @@ from sar_optical_stereo.core.sar.synthetic import CircularOrbitModel, LinearOrbi
 TO_ECEF = pyproj.Transformer.from_crs(4979, 4978, always_xy=True)
 TO_GEO = pyproj.Transformer.from_crs(4978, 4979, always_xy=True)
 EPOCH = "2021-04-01T12:00:00Z"
-ROUND_TRIP_TOL_PX = 1e-8  # px; measured 4.8e-10 .. 1.5e-9 over the geometries below
+#: Round-off of an ECEF coordinate (|x| < 2^23 m = 8.4e6 m: ulp 2^-30 m = 9.3e-10 m) through the orbit
+#: interpolation, geodetic_to_ecef and a Newton solve: a generous 32 ulp = 3.0e-8 m on any IEEE-754 double
+#: arithmetic (with or without FMA, any SIMD width, any libm); the bounds below are derived from it.
+ECEF_ROUNDOFF_M = 32 * 2.0**-30
+#: Round-off of the Hermite orbit's velocity, the derivative of a degree-7 fit (np.linalg.solve) to positions of
+#: 6.9e6 m over a 30 s window: ~10 ulp(6.9e6 m) / 10 s = 1e-9 m/s (measured 2.5e-10 here, 9e-11 generic, at the
+#: broadside times below; test_sar_orbit bounds it by 2e-9)
+VELOCITY_ROUNDOFF_M_S = 1e-9
+#: localise then project: two solves, 2 x 3.0e-8 m, in pixels of at least 1 m (2 m slant range, 10 m ground
+#: range, >= 3.5 m along the track) is 6e-8 px; measured 4.8e-10 .. 1.5e-9 here, 4.2e-10 .. 1.4e-9 generic
+ROUND_TRIP_TOL_PX = 1e-7
 
 
 @pytest.fixture(scope="module")
@@ -45,7 +54,7 @@ def _ecef(lon, lat, h):
 
 # --- analytic: straight-line orbit -----------------------------------------------------------
 def test_geo2rdr_matches_the_closed_form_of_a_straight_line_orbit():
-    """For P(t) = P0 + V t the zero-Doppler time is V.(T - P0)/|V|^2 exactly (tolerances 1e-12 s, 1e-8 m)."""
+    """For P(t) = P0 + V t the zero-Doppler time is V.(T - P0)/|V|^2 exactly (tolerances 1e-11 s, 1e-7 m)."""
     p0 = np.array(TO_ECEF.transform(10.0, 45.0, 700e3))
     east = np.array([-math.sin(math.radians(10)), math.cos(math.radians(10)), 0.0])
     model = LinearOrbitModel(EPOCH, p0, 7500.0 * east)
@@ -57,8 +66,10 @@ def test_geo2rdr_matches_the_closed_form_of_a_straight_line_orbit():
     h = rng.uniform(-500, 9000, 500)
     t, r = geom.geo2rdr(lon, lat, h)
     t_true, r_true = model.zero_doppler(_ecef(lon, lat, h))
-    assert np.abs(t - t_true).max() < 1e-12  # s; measured 1.2e-13
-    assert np.abs(r - r_true).max() < 1e-8  # m; measured 1.3e-9
+    # s; round-off: 2 x ECEF_ROUNDOFF_M along the track / 7500 m/s = 8e-12 s; measured 1.2e-13, 1.4e-13 generic
+    assert np.abs(t - t_true).max() < 1e-11
+    # m; round-off: 2 x ECEF_ROUNDOFF_M (target and orbit) = 6e-8 m; measured 1.3e-9 here, 3.5e-10 generic
+    assert np.abs(r - r_true).max() < 1e-7
 
 
 def test_rdr2geo_satisfies_range_doppler_and_height_on_the_look_side():
@@ -77,8 +88,11 @@ def test_rdr2geo_satisfies_range_doppler_and_height_on_the_look_side():
         target = _ecef(lon, lat, h)                                # PROJ, not our geodesy
         pos, vel = model.state(t)
         d = target - pos
-        assert np.abs(np.linalg.norm(d, axis=-1) - r).max() < 2e-8          # range sphere, m; measured 2.7e-9
-        assert np.abs(np.einsum("ij,ij->i", d, vel) / 7400.0).max() < 2e-8  # zero-Doppler plane, m; 3.2e-9
+        # m; round-off: the longitude's wrap to -180..180 rounds by up to 0.5 ulp(360 deg) = 3.2e-9 m, then
+        # 2 x ECEF_ROUNDOFF_M (target and orbit) = 6e-8 m; the Newton solve's residual after a step < 1e-8 m is
+        # quadratic, nil.  Measured 2.7e-9 (range sphere), 3.2e-9 (zero-Doppler plane); generic 2.8e-9, 2.7e-9
+        assert np.abs(np.linalg.norm(d, axis=-1) - r).max() < 1e-7          # range sphere
+        assert np.abs(np.einsum("ij,ij->i", d, vel) / 7400.0).max() < 1e-7  # zero-Doppler plane
         # look side: flying north, right is east
         assert np.all(sign * np.einsum("ij,ij->i", np.cross(vel, pos), d) > 0)
 
@@ -89,7 +103,7 @@ def test_broadside_target_of_a_circular_equatorial_orbit():
 
     A target at longitude lambda (any latitude, height) is broadside, i.e. at zero
     Doppler, exactly when n t = lambda; its range is |T - P(t)|.  Right-looking
-    from an eastward track sees the southern side.  Tolerances 2e-11 s and 2e-8 m.
+    from an eastward track sees the southern side.  Tolerances 5e-11 s and 1e-7 m.
     """
     model = CircularOrbitModel(EPOCH, altitude_m=690e3, inclination_deg=0.0, earth_rotation=False)
     geom = stripmap_geometry(model.orbit(-60, 60, 10.0), first_line_s=-10.0, n_lines=40000, near_range_m=760e3)
@@ -100,11 +114,18 @@ def test_broadside_target_of_a_circular_equatorial_orbit():
     t_true = np.radians(lon) / model.mean_motion
     p_true, _ = model.state(t_true)
     r_true = np.linalg.norm(_ecef(lon, lat, h) - p_true, axis=-1)
-    assert np.abs(t - t_true).max() < 2e-11  # s; measured 3.5e-12
-    assert np.abs(r - r_true).max() < 2e-8  # m; measured 2.4e-9
-    # and back: the broadside point on the south side at that time and range (deg; measured 2.1e-13, 2.8e-14)
+    # s; the orbit's velocity error (VELOCITY_ROUNDOFF_M_S) tilts the zero-Doppler plane:
+    # 1e-9 x 7.6e5 m / (7.5e3 m/s)^2 = 1.4e-11 s, plus 2 x ECEF_ROUNDOFF_M / 7.5e3 m/s = 8e-12 s;
+    # measured 3.5e-12 here, 1.2e-12 generic
+    assert np.abs(t - t_true).max() < 5e-11
+    # m; the Hermite position error (< 5e-9 m) plus round-off 2 x ECEF_ROUNDOFF_M = 6e-8 m; measured 2.4e-9
+    # here, 1.0e-9 generic
+    assert np.abs(r - r_true).max() < 1e-7
+    # and back: the broadside point on the south side at that time and range.  deg; the tilted plane moves it
+    # 1e-9 / 7.5e3 x 7.6e5 m = 1e-7 m (9e-13 deg) along the track, plus 2 x ECEF_ROUNDOFF_M (5.4e-13 deg);
+    # measured 2.1e-13 (lon), 2.8e-14 (lat) here, 8.5e-14, 2.1e-14 generic
     lon2, lat2 = geom.rdr2geo(t_true, r_true, h)
-    assert np.abs(lon2 - lon).max() < 1e-12 and np.abs(lat2 - lat).max() < 2e-13
+    assert np.abs(lon2 - lon).max() < 5e-12 and np.abs(lat2 - lat).max() < 5e-12
 
 
 # --- round trips over the whole image and height range -----------------------------------------
@@ -142,13 +163,18 @@ def test_round_trip_ground_range_with_two_polynomial_sets(circular):
         assert len(m) > 10
         poly = np.polynomial.Polynomial(conv.coefficients)
         g = np.array([brentq(lambda x, ri=ri, poly=poly: poly(x) - ri, -1e4, 2e5, xtol=1e-9) for ri in r[m]])
-        assert np.abs(col[m] - (g / 10.0 + 0.5)).max() < 1e-10  # px; measured 1.8e-11 (brentq's xtol: 1e-10 px)
+        # px: brentq's xtol (1e-9 m: 1e-10 px) plus, on each side, the round-off of the polynomial near 8.5e5 m
+        # (a few ulp, 1.2e-10 m each: <= 1e-9 m of slant range, 1.8e-9 m of ground range at 0.55 m/m, 1.8e-10 px);
+        # measured 1.8e-11 here, 1.9e-11 generic
+        assert np.abs(col[m] - (g / 10.0 + 0.5)).max() < 1e-9
 
 
 def test_round_trip_slant_to_ground_direction(circular):
     orbit = circular.orbit(-60, 60, 10.0)
     conv = GroundRangeConversion(orbit.utc(0.0), "slant_to_ground", 800e3, (0.0, 1.8, -1.0e-6, 2.0e-13))
-    assert abs(float(conv.ground_range(conv.slant_range(12345.678))) - 12345.678) < 2e-10  # m; measured 4.9e-11
+    # m: the slant range (8.07e5 m) the Newton inverse returns is good to a few ulp (1.2e-10 m each), times the
+    # slope 1.8 m/m: <= 1e-9 m; measured 4.9e-11 here and generic
+    assert abs(float(conv.ground_range(conv.slant_range(12345.678))) - 12345.678) < 2e-9
     geom = SarGeometry(orbit=orbit, first_line_time=orbit.utc(-5.0), line_interval=1e-3,
                        near_range_time=2 * 800e3 / 3e8, range_sampling_rate=64e6, n_lines=10000, n_samples=9000,
                        wavelength=0.0555, kind="ground", ground_range_spacing=10.0, ground_range_conversions=(conv,))
@@ -156,7 +182,7 @@ def test_round_trip_slant_to_ground_direction(circular):
 
 
 def test_doppler_centroid_geometry_solves_the_doppler_equation(circular):
-    """Squinted geometry: the solution satisfies f_dc = 2/(lambda R) V.(T - P) of the exact orbit (5e-8 Hz)."""
+    """Squinted geometry: the solution satisfies f_dc = 2/(lambda R) V.(T - P) of the exact orbit (3e-7 Hz)."""
     orbit = circular.orbit(-60, 60, 10.0)
     tau_mid = 2 * 820e3 / SPEED_OF_LIGHT
     dc = (DopplerCentroid(orbit.utc(-3.0), tau_mid, (350.0, -2.0e6)),
@@ -167,7 +193,9 @@ def test_doppler_centroid_geometry_solves_the_doppler_equation(circular):
     pos, vel = circular.state(t)
     d = _ecef(lon, lat, h) - pos
     f_geom = 2.0 / (geom.wavelength * r) * np.einsum("ij,ij->i", vel, d)
-    assert np.abs(f_geom - geom.doppler_centroid(t, r)).max() < 5e-8  # Hz; measured 1.0e-8
+    # Hz; 2 / (lambda R) = 7.9e-5 /m/s times V.(T - P)'s errors: VELOCITY_ROUNDOFF_M_S x 8.2e5 m (6.5e-8 Hz) and
+    # 7.5e3 m/s x 2 x ECEF_ROUNDOFF_M (3.6e-8 Hz); measured 1.0e-8 here and generic
+    assert np.abs(f_geom - geom.doppler_centroid(t, r)).max() < 3e-7
     # and the zero-Doppler geometry puts the same points on other lines (by about f_dc / Doppler rate, which
     # is only an estimate with squint and Earth rotation: a plausibility bound; measured 25.9 lines at least)
     zero = stripmap_geometry(orbit)
@@ -186,8 +214,10 @@ def test_bistatic_residual_moves_lines_by_half_the_range_time_difference(circula
     col0, row0 = plain.project(lon, lat, h)
     col1, row1 = shifted.project(lon, lat, h)
     expected = -(2 * r / SPEED_OF_LIGHT - tau_ref) / 2 / shifted.line_interval
-    assert np.abs((row1 - row0) - expected).max() < 5e-11  # lines; measured 7.7e-12
-    assert np.abs(col1 - col0).max() < 2e-11  # px: the range does not change; measured 0 (ulp at 2e4: 3.6e-12)
+    # lines: both geometries solve the same geo2rdr (same t, r); the rows then differ by a handful of roundings
+    # of numbers up to 2e4 lines (ulp 3.6e-12): <= 6 ulp = 2.2e-11; measured 7.7e-12 here, 7.2e-12 generic
+    assert np.abs((row1 - row0) - expected).max() < 5e-11
+    assert np.abs(col1 - col0).max() < 2e-11  # px: the same range, the same code: measured 0 (ulp at 2e4: 3.6e-12)
 
 
 # --- helpers ---------------------------------------------------------------------------------
@@ -196,23 +226,33 @@ def test_footprint_incidence_and_centre(slant, circular):
     w, hgt = slant.image_size
     lon2, lat2 = slant.localise(np.array([0, w, w, 0.0]), np.array([0, 0, hgt, hgt]), 0.0)
     assert np.array_equal(lon, lon2) and np.array_equal(lat, lat2)
-    # incidence at the centre, independently: PROJ geodetic normal and the exact orbit state
+    # incidence at the centre, independently: PROJ geodetic normal and the exact orbit state.  ECEF is linear in
+    # the height along the normal, so PROJ's points 100 km apart give it to round-off over 1e5 m (1e-14 rad;
+    # over 1 m, one ulp of 6.4e6 m is already 9.3e-10 rad = 5e-8 deg)
     clon, clat = slant.centre(0.0)
     t, _ = slant.geo2rdr(clon, clat, 0.0)
     pos, _ = circular.state(t)
     x = np.array(TO_ECEF.transform(clon, clat, 0.0))
-    up = np.array(TO_ECEF.transform(clon, clat, 1.0)) - x
+    up = np.array(TO_ECEF.transform(clon, clat, 1e5)) - x
+    up /= np.linalg.norm(up)
     los = (pos - x) / np.linalg.norm(pos - x)
-    assert abs(slant.mean_incidence_deg(0.0) - math.degrees(math.acos(float(los @ up)))) < 1e-8  # deg; 1.1e-9
+    # deg: physically negligible (1.7e-11 rad, 14 um at 800 km); both sides' round-off and the Hermite orbit's
+    # 5e-9 m, over 8e5 m of range: 2 x ECEF_ROUNDOFF_M / 8e5 m = 7.5e-14 rad = 4e-12 deg; measured 7e-14 here
+    # and generic
+    assert abs(slant.mean_incidence_deg(0.0) - math.degrees(math.acos(float(los @ up)))) < 1e-9
     # heading, independently: the exact orbit's velocity at the middle line (first line -5 s + 10000 x 0.5 ms)
-    # against PROJ's east and north directions under the satellite
+    # against PROJ's east and north directions under the satellite, central differences over +- 0.01 deg (the
+    # chord of a parallel is parallel to its tangent; a meridian's tilts only towards the vertical, to
+    # O(step^2)); round-off: ulp(6.4e6 m) over 1.7 km, 6e-13 rad
     pos, vel = (v[0] for v in circular.state(np.atleast_1d(-5.0 + 0.5 * 20000 * 5e-4)))
     sub_lon, sub_lat, _ = TO_GEO.transform(*pos)
-    x0 = np.array(TO_ECEF.transform(sub_lon, sub_lat, 0.0))
-    east, north = (np.array(TO_ECEF.transform(sub_lon + dlon, sub_lat + dlat, 0.0)) - x0
-                   for dlon, dlat in ((1e-6, 0.0), (0.0, 1e-6)))
+    east, north = (np.array(TO_ECEF.transform(sub_lon + dlon, sub_lat + dlat, 0.0))
+                   - np.array(TO_ECEF.transform(sub_lon - dlon, sub_lat - dlat, 0.0))
+                   for dlon, dlat in ((0.01, 0.0), (0.0, 0.01)))
     heading = math.degrees(math.atan2(vel @ east / np.linalg.norm(east), vel @ north / np.linalg.norm(north)))
-    assert slant.heading_deg() == pytest.approx(heading % 360.0, abs=2e-6)  # deg (347.4); measured 4.7e-7
+    # deg (347.4): physically negligible (a point 10 km along the track moves 0.2 um); the references' error is
+    # < 1e-10 deg; measured 1.7e-11 here and generic (a forward difference over 1e-6 deg missed by 4.7e-7)
+    assert slant.heading_deg() == pytest.approx(heading % 360.0, abs=1e-9)
     text = slant.describe()
     assert "slant range, 20000 x 20000 px, right-looking, zero Doppler" in text and "11 state vectors" not in text
 
@@ -223,7 +263,7 @@ def test_shapes_broadcast_and_nan_propagates(slant):
     lon, lat = slant.localise(col, row, 250.0)
     assert lon.shape == lat.shape == (3, 4)
     c, r = slant.project(lon, lat, 250.0)
-    assert c.shape == (3, 4) and np.abs(c - 1000.0).max() < 2e-9  # px; measured 5.0e-10
+    assert c.shape == (3, 4) and np.abs(c - 1000.0).max() < ROUND_TRIP_TOL_PX  # px; measured 5.0e-10, 6.9e-10
     lon[0, 0] = np.nan
     c, r = slant.project(lon, lat, 250.0)
     assert np.isnan(c[0, 0]) and np.isnan(r[0, 0]) and np.isfinite(c[1:]).all()
@@ -255,18 +295,6 @@ def test_clear_errors_outside_the_validity_domain(slant, circular):
         stripmap_geometry(circular.orbit(), kind="ground")
     with pytest.raises(InputError, match="does not cover the image lines"):
         stripmap_geometry(circular.orbit(-10, 10, 10.0), first_line_s=-5.0, n_lines=40000)
-
-
-def test_throughput_of_the_vectorised_solves(slant):
-    """200 000 points each way; measured ~0.15 s project and ~0.3 s localise (1e6: 0.75 s / 1.4 s)."""
-    col, row, h = _image_samples(slant, 200_000, seed=9)
-    t0 = time.perf_counter()
-    lon, lat = slant.localise(col, row, h)
-    t1 = time.perf_counter()
-    slant.project(lon, lat, h)
-    t2 = time.perf_counter()
-    # s; measured 0.25 and 0.14 here: a timing, so the bound leaves room for a loaded or slower machine
-    assert t1 - t0 < 3.0 and t2 - t1 < 3.0, (t1 - t0, t2 - t1)
 
 
 def test_geodetic_helpers_agree_with_proj_for_targets(slant):

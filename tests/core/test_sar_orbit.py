@@ -45,8 +45,11 @@ def circular():
     return CircularOrbitModel("2021-04-01T12:00:00Z", altitude_m=700e3, node_lon_deg=10.0, arg_latitude_deg=40.0)
 
 
-# measured: hermite 4.7e-9 m, 2.2e-10 m/s; lagrange 1.9e-7 m, 1.7e-10 m/s
-@pytest.mark.parametrize("method, pos_tol_m, vel_tol_m_s", [("hermite", 2e-8, 2e-9), ("lagrange", 1e-6, 1e-9)])
+# Hermite (degree 7 over 30 s): its error here is round-off, the bounds are derived: positions of 6.9e6 m
+# (ulp 9.3e-10 m) through np.linalg.solve and Horner, a generous 32 ulp = 3e-8 m; the velocity, their derivative,
+# ~10 ulp / 10 s = 1e-9 m/s.  Measured 4.7e-9 m, 2.2e-10 m/s here; 2.8e-9 m, 3.1e-10 m/s generic.
+# Lagrange (degree 5 over 50 s): a method error, the same on both passes: 1.9e-7 m, 1.7e-10 m/s
+@pytest.mark.parametrize("method, pos_tol_m, vel_tol_m_s", [("hermite", 5e-8, 2e-9), ("lagrange", 5e-7, 5e-10)])
 def test_interpolation_reproduces_an_analytic_orbit_between_vectors(circular, method, pos_tol_m, vel_tol_m_s):
     orbit = circular.orbit(-60, 60, 10.0, method=method)
     t = np.linspace(-55, 55, 2001)
@@ -57,11 +60,13 @@ def test_interpolation_reproduces_an_analytic_orbit_between_vectors(circular, me
     # acceleration against a central difference of the exact velocity (m/s^2)
     step = 1e-3
     a_true = (circular.state(t + step)[1] - circular.state(t - step)[1]) / (2 * step)
-    assert np.abs(acc - a_true).max() < 1e-8  # measured 1.8e-9 (the difference's own error is ~1e-9)
+    # m/s^2: the central difference's own round-off, a few ulp of 7.6e3 m/s (9.1e-13) each side over 2e-3 s:
+    # <= 4 ulp -> 3.6e-9; measured 1.8e-9 here, 1.7e-9 generic
+    assert np.abs(acc - a_true).max() < 1e-8
 
 
 def test_hermite_leave_one_out_on_an_analytic_orbit_is_sub_millimetre(circular):
-    """Removing one vector doubles the gap to 20 s; positions stay within 2e-8 m, velocities 5e-9 m/s."""
+    """Removing one vector doubles the gap to 20 s; positions stay within 5e-8 m, velocities 3e-9 m/s."""
     orbit = circular.orbit(-60, 60, 10.0)
     worst_p, worst_v = 0.0, 0.0
     for k in range(1, len(orbit.t) - 1):
@@ -70,7 +75,9 @@ def test_hermite_leave_one_out_on_an_analytic_orbit_is_sub_millimetre(circular):
         p, v, _ = orbit.subset(keep).interpolate(orbit.t[k])
         worst_p = max(worst_p, float(np.linalg.norm(p - orbit.positions[k])))
         worst_v = max(worst_v, float(np.linalg.norm(v - orbit.velocities[k])))
-    assert worst_p < 2e-8 and worst_v < 5e-9, (worst_p, worst_v)  # m, m/s; measured 4.0e-9, 6.1e-10
+    # m: round-off, as above (3e-8 m); measured 4.0e-9 here, 4.8e-9 generic.  m/s: 1e-9 m/s of round-off plus
+    # the method's 6e-10 over a 20 s gap; measured 6.1e-10 here, 5.6e-10 generic
+    assert worst_p < 5e-8 and worst_v < 3e-9, (worst_p, worst_v)
 
 
 # --- the real Sentinel-1 orbits ------------------------------------------------------------

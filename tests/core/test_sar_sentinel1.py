@@ -26,9 +26,10 @@ pytestmark = pytest.mark.shared_data
 SM_SLC = "S1A_S3_SLC__1SDV_20210401T152855_20210401T152914_037258_04638E_6001.SAFE"
 IW_GRD = "S1B_IW_GRDH_1SDV_20210401T052623_20210401T052648_026269_032297_ECC8.SAFE"
 #: what this model holds for every grid point, (col, row) px: far inside the accuracy goal of 0.05 px.
-#: Measured SM |dcol| 5.6e-4, |drow| 3.0e-3; IW |dcol| 3.5e-6, |drow| 3.4e-3
-GRID_TOL_PX = {"SM": (5e-3, 0.01), "IW": (2e-5, 0.01)}
-LOCALISE_TOL_M = 0.1     # localise(col, row, h) of a grid point vs its lat/lon, m (measured 0.011, 0.035 m)
+#: Measured SM |dcol| 5.6e-4, |drow| 3.0e-3; IW |dcol| 3.5e-6, |drow| 3.4e-3 (here and generic): 2-3x those
+GRID_TOL_PX = {"SM": (1.5e-3, 8e-3), "IW": (1e-5, 0.01)}
+#: localise(col, row, h) of a grid point vs its lat/lon, m (measured 0.011 SM, 0.035 IW, here and generic)
+LOCALISE_TOL_M = {"SM": 0.03, "IW": 0.1}
 
 
 @pytest.fixture(scope="module")
@@ -96,12 +97,13 @@ def test_every_geolocation_grid_point_is_reproduced(s1, product, artifacts):
 
 @pytest.mark.parametrize("product", ["SM", "IW"])
 def test_grid_azimuth_and_range_times_are_the_zero_doppler_solution(s1, product):
-    """geo2rdr of each grid point vs its annotated azimuthTime (1e-6 s rounding: tol 3e-6 s) and range (0.1 mm)."""
+    """geo2rdr of each grid point vs its annotated azimuthTime (1e-6 s rounding: tol 3e-6 s) and range (0.05 mm)."""
     p = s1[product]
     t, r = p.geometry.geo2rdr(p.grid.longitude, p.grid.latitude, p.grid.height)
     t_grid = p.geometry.orbit.seconds(p.grid.azimuth_time)
     assert np.abs(t - t_grid).max() < 3e-6  # s; measured 2.0e-6, 1.1e-6 (the annotation prints microseconds)
-    assert np.abs(r - 0.5 * SPEED_OF_LIGHT * p.grid.slant_range_time).max() < 1e-4  # m; measured 1.8e-5
+    # m; measured 1.8e-5 (SM and IW, here and generic)
+    assert np.abs(r - 0.5 * SPEED_OF_LIGHT * p.grid.slant_range_time).max() < 5e-5
 
 
 @pytest.mark.parametrize("product", ["SM", "IW"])
@@ -112,7 +114,7 @@ def test_localise_returns_the_grid_latitudes_and_longitudes(s1, product):
     a = np.stack(geodetic_to_ecef(lon, lat, p.grid.height))
     b = np.stack(geodetic_to_ecef(p.grid.longitude, p.grid.latitude, p.grid.height))
     err_m = np.linalg.norm(a - b, axis=0)
-    assert err_m.max() < LOCALISE_TOL_M, err_m.max()
+    assert err_m.max() < LOCALISE_TOL_M[product], err_m.max()
 
 
 @pytest.mark.parametrize("product, offset_range", [("SM", (1.0e-4, 1.4e-4)), ("IW", (0.5e-5, 3.0e-5))])
@@ -137,7 +139,7 @@ def test_plain_zero_doppler_shows_the_azimuth_offset_that_the_annotated_velociti
 
 
 def test_bistatic_residual_is_what_separates_grid_times_from_line_times(s1):
-    """azimuthTime - (first line + line * interval) = (tau - tau_ref) / 2 for every grid point (1.5e-6 s)."""
+    """azimuthTime - (first line + line * interval) = (tau - tau_ref) / 2 for every grid point (3e-6 s)."""
     for product in ("SM", "IW"):
         p = s1[product]
         g = p.geometry
@@ -145,8 +147,8 @@ def test_bistatic_residual_is_what_separates_grid_times_from_line_times(s1):
         t_grid = g.orbit.seconds(p.grid.azimuth_time)
         expected = 0.5 * (p.grid.slant_range_time - g.bistatic_reference_time)
         # s; measured 1.46e-6 (SM: the grid's 1 us printing) and 5.1e-6 (IW: tau_ref estimated from the IW2
-        # receive window)
-        tol = 1.5e-6 if product == "SM" else 6e-6
+        # receive window), here and generic
+        tol = 3e-6 if product == "SM" else 1e-5
         assert np.abs((t_grid - t_line) - expected).max() < tol
         # without the residual the rows would be off by up to 0.14 (SM) / 0.18 (IW) line
         assert np.abs(expected).max() / g.line_interval > 0.1
@@ -162,7 +164,9 @@ def test_round_trip_on_the_real_geometries(s1):
         h = np.r_[-500.0, 9000.0, rng.uniform(-500, 9000, 5000)]
         lon, lat = g.localise(col, row, h)
         col2, row2 = g.project(lon, lat, h)
-        assert max(np.abs(col2 - col).max(), np.abs(row2 - row).max()) < 1e-8  # px; measured 3.8e-10, 1.2e-9
+        # px; round-off: 32 ulp of ECEF coordinates (9.3e-10 m each, 3e-8 m) in each of the two solves, in pixels of
+        # >= 1 m: 6e-8 px; measured 1.2e-9 (SM), 3.8e-10 (IW) here, 1.2e-9, 4.5e-10 generic
+        assert max(np.abs(col2 - col).max(), np.abs(row2 - row).max()) < 1e-7
 
 
 def test_tops_slc_is_refused_with_a_clear_message(s1, tmp_path):

@@ -21,7 +21,10 @@ from sar_optical_stereo.core.sar import read_sar_metadata, read_terrasarx
 DATA = Path(__file__).resolve().parents[1] / "data" / "sar"
 SSC = DATA / "tsx_ssc_synthetic.xml"
 MGD = DATA / "tsx_mgd_synthetic.xml"
-TRUTH_TOL_PX = 1e-8   # image coordinates of the truth points, px (measured 5.3e-10 .. 1.1e-9 px)
+#: image coordinates of the truth points, px: the truth's root finders stop at 1e-13 s (3e-10 line); round-off of
+#: ECEF coordinates (a generous 32 ulp of 9.3e-10 m, 3e-8 m) on both sides, in pixels of >= 1.36 m: 4.4e-8 px.
+#: Measured 5.3e-10 .. 1.1e-9 px here, 5.9e-10 .. 1.4e-9 generic
+TRUTH_TOL_PX = 1e-7
 
 
 @pytest.fixture(scope="module")
@@ -44,7 +47,7 @@ def test_known_ground_points_project_to_their_known_pixels(path, truth):
     lon2, lat2 = geometry.localise(col_true, row_true, h)
     err_m = np.linalg.norm(np.stack(geodetic_to_ecef(lon2, lat2, h)) - np.stack(geodetic_to_ecef(lon, lat, h)),
                            axis=0)
-    assert err_m.max() < 2e-8  # m; measured 3.3e-9
+    assert err_m.max() < 1e-7  # m; the same round-off, 6e-8 m; measured 3.3e-9 here, 4.7e-9 generic
 
 
 def test_ssc_fields_are_read_with_their_units():

@@ -20,7 +20,6 @@ from sar_optical_stereo.core.sensor import (
     in_image,
     require_overlap,
 )
-from sar_optical_stereo.core.simulation.simulate import SimulationParameters, simulate
 
 
 @pytest.fixture(scope="module")
@@ -30,8 +29,8 @@ def pair(shared_data):
 
 
 @pytest.fixture(scope="module")
-def small_sim():
-    return simulate(SimulationParameters(preset="small"))
+def small_sim(small_simulation):
+    return small_simulation
 
 
 def test_every_model_implements_the_protocol(pair, small_sim):

@@ -17,8 +17,8 @@ from sar_optical_stereo.core.simulation.simulate import (
 
 
 @pytest.fixture(scope="module")
-def sim():
-    return simulate(SimulationParameters(preset="small", seed=42))
+def sim(small_simulation):
+    return small_simulation  # seed 42; test_small_preset_sizes_and_determinism builds it again
 
 
 @pytest.fixture(scope="module")
@@ -40,9 +40,11 @@ def test_small_preset_sizes_and_determinism(sim):
     np.testing.assert_array_equal(again.optical_render.image, sim.optical_render.image)
     assert [p["id"] for p in again.tie_points] == [p["id"] for p in sim.tie_points]
     for key in ("sar_col", "sar_row", "opt_col", "opt_row", "measured_opt_col", "measured_opt_row"):
+        # px: BLAS summation order (another machine's thread count) and vectorised sums may round the last Newton
+        # steps differently: 32 ulp of ECEF coordinates (3e-8 m) on each side, in 1 m pixels 6e-8 px; measured 0
+        # here and generic
         np.testing.assert_allclose([p[key] for p in again.tie_points], [p[key] for p in sim.tie_points],
-                                   rtol=0, atol=1e-9)  # px (BLAS summation order may differ in the last bits;
-        # measured 0 here: the bound is for another machine's thread count, not for this one)
+                                   rtol=0, atol=1e-7)
     other = simulate(SimulationParameters(preset="small", seed=43))
     assert not np.array_equal(other.scene.dsm, sim.scene.dsm)
 
@@ -66,28 +68,37 @@ def test_truth_points_through_every_model(sim, folder):
 
     t = _truth(sim, blunders=True)
     assert t["lon"].size >= 8
-    # rigorous SAR model, rebuilt from the written generic JSON (independent of the in-memory object)
+    # rigorous SAR model, rebuilt from the written generic JSON (independent of the in-memory object).  The truth
+    # was projected in one batch with all the candidate points, these alone: the Newton solves may take other
+    # iteration counts, so the two agree to round-off, not bit for bit: 32 ulp of ECEF coordinates (3e-8 m) on
+    # each side, in 1 m pixels: 6e-8 px.  Measured 0 here and generic
     sar = read_sar_metadata(folder / "sar.json")
     col, row = sar.project(t["lon"], t["lat"], t["h"])
-    assert np.max(np.hypot(col - t["sar_col"], row - t["sar_row"])) < 1e-9  # px; measured 0
-    # the SAR RPC fitted to it (issue 3's fitter), over the scene's heights
+    assert np.max(np.hypot(col - t["sar_col"], row - t["sar_row"])) < 1e-7  # px
+    # the SAR RPC fitted to it (issue 3's fitter), over the scene's heights: a cubic RPC over a 300-px scene
+    # reproduces the model to the fit's round-off (its least-squares conditioning and GCV weight follow the
+    # arithmetic): measured 4.8e-8 here, 6.4e-8 generic; the bound is physically negligible (1e-6 px)
     rpc, _ = fit_rpc_to_model(sar, float(sim.scene.dsm.min()) - 20, float(sim.scene.dsm.max()) + 20)
     col, row = rpc.project(t["lon"], t["lat"], t["h"])
-    assert np.max(np.hypot(col - t["sar_col"], row - t["sar_row"])) < 5e-7  # px (issue: <= 0.01); measured 4.8e-8
-    # the true optical model (from truth.json) and the true RPC through GDAL's transformer
+    assert np.max(np.hypot(col - t["sar_col"], row - t["sar_row"])) < 1e-6  # px (issue: <= 0.01)
+    # the true optical model (from truth.json; the same round-off as the SAR model's above, measured 0) and the
+    # true RPC (fitted to it, as above) through GDAL's transformer
     doc = json.loads((folder / "truth.json").read_text())
     cam = camera_from_truth(doc)
     col, row = cam.project(t["lon"], t["lat"], t["h"])
-    assert np.max(np.hypot(col - t["opt_col"], row - t["opt_row"])) < 1e-9  # px; measured 0
+    assert np.max(np.hypot(col - t["opt_col"], row - t["opt_row"])) < 1e-7  # px
     pts = np.column_stack([t["lon"], t["lat"], t["h"]]).tolist()
     vrt = gdal.Open(str(folder / "optical_true.vrt"))
     pix = np.array(gdal.Transformer(vrt, None, ["METHOD=RPC"]).TransformPoints(1, pts)[0])
-    assert np.max(np.hypot(pix[:, 0] - t["opt_col"], pix[:, 1] - t["opt_row"])) < 1e-8  # px; measured 1.9e-9
-    # the delivered RPC misses by exactly the injected bias
+    # px; the fit's round-off: measured 1.9e-9 here, 1.8e-8 generic, 3.2e-8 on an AMD EPYC; physically
+    # negligible bound
+    assert np.max(np.hypot(pix[:, 0] - t["opt_col"], pix[:, 1] - t["opt_row"])) < 1e-6
+    # the delivered RPC misses by exactly the injected bias, up to the same fit round-off (measured 3.8e-9, 2.3e-9
+    # px here, 2.3e-9, 6.6e-9 generic)
     tif = gdal.Open(str(folder / "optical.tif"))
     pix = np.array(gdal.Transformer(tif, None, ["METHOD=RPC"]).TransformPoints(1, pts)[0])
-    np.testing.assert_allclose(pix[:, 0] - t["opt_col"], doc["bias"]["col_px"], rtol=0, atol=2e-8)  # px; 3.8e-9
-    np.testing.assert_allclose(pix[:, 1] - t["opt_row"], doc["bias"]["row_px"], rtol=0, atol=2e-8)  # px; 2.3e-9
+    np.testing.assert_allclose(pix[:, 0] - t["opt_col"], doc["bias"]["col_px"], rtol=0, atol=1e-6)  # px
+    np.testing.assert_allclose(pix[:, 1] - t["opt_row"], doc["bias"]["row_px"], rtol=0, atol=1e-6)  # px
 
 
 def test_tie_point_table_has_noise_and_blunders(sim, folder):
@@ -164,8 +175,8 @@ def test_renderers_put_a_ground_patch_where_the_models_project_it(sim):
     samples = surface_samples(flat)
     optical = render_optical(flat, samples, sim.camera, sim.to_lonlat, noise_dn=0).radiance
     sar = np.sqrt(render_sar(flat, samples, sim.sar, sim.to_lonlat, looks=0).intensity)
-    # px: the renderer's pixel convention is GDAL's; measured 0.024 (optical), 0.005 (SAR)
-    for name, model, image, tol_px in (("optical", sim.camera, optical, 0.06), ("sar", sim.sar, sar, 0.03)):
+    # px: the renderer's pixel convention is GDAL's; measured 0.024 (optical), 0.0049 (SAR), here and generic
+    for name, model, image, tol_px in (("optical", sim.camera, optical, 0.06), ("sar", sim.sar, sar, 0.015)):
         shift, ncc = _roof_offset(image, model, corners, h0)
         assert ncc > 0.99, name  # measured 0.998, 0.995
         assert np.hypot(*shift) < tol_px, (name, shift)
@@ -212,7 +223,7 @@ def test_tie_points_agree_with_the_images(sim):
             # px: the roof is rasterised on the 0.5 m DSM grid (see above); measured 0.008 .. 0.15
             assert np.hypot(*shift) < 0.3, (name, p["id"], shift, ncc)
             checked[name] += 1
-    assert checked["optical"] >= 6 and checked["sar"] >= 4, checked
+    assert checked["optical"] >= 14 and checked["sar"] >= 14, checked  # of 16; measured 16 and 16
 
 
 def _flatten_tallest(sim):
@@ -284,8 +295,8 @@ def test_layover_and_relief_displacement_measured_on_the_images(sim):
     lon, lat = (float(v) for v in sim.to_lonlat(centre_e, centre_n))
     to_ll = sim.to_lonlat
     results = {}
-    # px, measured - predicted: SAR 0.0063 (col), 0.011 (row); optical 0.0007, 0.055
-    for name, model, tol_px in (("sar", sim.sar, 0.1), ("optical", sim.camera, 0.5)):
+    # px, measured - predicted: SAR 0.0063 (col), 0.011 (row); optical 0.0007, 0.055 (here and generic)
+    for name, model, tol_px, min_score in (("sar", sim.sar, 0.03, 0.98), ("optical", sim.camera, 0.15, 0.8)):
         up = np.array(model.project(lon, lat, b.roof_m))
         down = np.array(model.project(lon, lat, b.base_m))
         samples_a, samples_f = surface_samples(scene), surface_samples(flat)
@@ -302,18 +313,18 @@ def test_layover_and_relief_displacement_measured_on_the_images(sim):
         (dcol, drow), score = _measured_shift(a, f, up, down)
         predicted = up - down
         results[name] = (dcol, drow, predicted, score)
-        assert score > 0.8, (name, score)  # measured 0.994 (SAR), 0.826 (optical)
+        assert score > min_score, (name, score)  # measured 0.994 (SAR), 0.826 (optical)
         assert abs(dcol - predicted[0]) < tol_px and abs(drow - predicted[1]) < tol_px, (name, dcol, drow, predicted)
     # SAR: the roof moves to nearer range (smaller column) by about h cos(incidence) / pixel
     dcol, drow, pred, _ = results["sar"]
-    # measured rel 6.6e-4; the correlation peak is good to a few hundredths of a px of 18 (3e-3)
-    assert dcol < 0 and abs(dcol) == pytest.approx(height * np.cos(np.radians(35.0)), rel=5e-3)
+    # measured rel 6.6e-4 (here and generic)
+    assert dcol < 0 and abs(dcol) == pytest.approx(height * np.cos(np.radians(35.0)), rel=2e-3)
     # optical: the displacement points away from the sensor (its azimuth is 100 deg: roughly east)
     dcol, drow, pred, _ = results["optical"]
     east_c, east_r = np.array(sim.camera.project(lon + 1e-4, lat, b.base_m)) - np.array(
         sim.camera.project(lon, lat, b.base_m))
     assert dcol * east_c + drow * east_r < 0  # the image shift has a westward (away from the sensor) component
-    assert np.hypot(dcol, drow) == pytest.approx(height * np.tan(np.radians(22.58)), rel=5e-3)  # measured 4.8e-4
+    assert np.hypot(dcol, drow) == pytest.approx(height * np.tan(np.radians(22.58)), rel=1.5e-3)  # measured 4.8e-4
 
 
 def test_shadow_is_dark_and_speckle_has_the_chosen_looks(sim):
@@ -331,7 +342,7 @@ def test_shadow_is_dark_and_speckle_has_the_chosen_looks(sim):
     only_shadow = ~lit_any[r, c]
     dark = render.intensity[r[only_shadow], c[only_shadow]]
     assert dark.size > 100
-    assert np.median(dark) < 0.02 * np.median(render.intensity)  # shadow: only the noise floor; measured 0.0047
+    assert np.median(dark) < 0.012 * np.median(render.intensity)  # shadow: only the noise floor; measured 0.0047
     for looks in (1.0, 4.0):
         rr = render_sar(sim.scene, samples, sim.sar, sim.to_lonlat, looks=looks, seed=3)
         ratio = (rr.amplitude.astype(np.float64) ** 2 / rr.intensity).ravel()
@@ -358,12 +369,14 @@ def test_written_outputs(sim, folder):
     assert las.header.version.minor == 4
     assert pyproj.CRS(las.header.parse_crs()).to_epsg() == sim.scene.epsg
     x0, x1, y0, y1 = sim.lidar["bounds"]
-    # points per m^2; measured 0 (the count is int(6 x area): it can only lose a fraction of one point)
-    assert las.header.point_count / ((x1 - x0) * (y1 - y0)) == pytest.approx(6.0, rel=1e-5)
+    # points: the count is int(6 x area), 86400 for 120 m x 120 m (whole metres: exact); measured 86400
+    area = (x1 - x0) * (y1 - y0)
+    assert 6.0 * area - 1.0 < las.header.point_count <= 6.0 * area
     dem = Dem.open(folder / "dem.tif", vertical_datum="egm96")
     lon, lat = sim.to_lonlat(*sim.scene.centre_en)
-    # m; measured 2.9: the DEM is the surface smoothed over ~30 m (buildings partly in it) plus 2 m noise
-    assert abs(float(dem.height(lon, lat)) - float(np.median(sim.scene.terrain))) < 20.0
+    # m; measured 2.9 (here and generic): the DEM is the surface smoothed over ~30 m (buildings partly in it)
+    # plus 2 m noise
+    assert abs(float(dem.height(lon, lat)) - float(np.median(sim.scene.terrain))) < 8.0
     html = (folder / "report.html").read_text(encoding="utf-8")
     for text in ("intersection angle", "height precision", "visible to both sensors", "data:image/png"):
         assert text in html
@@ -397,7 +410,7 @@ def test_user_dsm_instead_of_the_generated_city(folder, tmp_path):
 
     sim2 = simulate(SimulationParameters(preset="small", dsm_path=str(folder / "truth_dsm.tif"), n_blunders=0))
     assert sim2.optical_render.image.std() > 10 and float(np.std(sim2.sar_amplitude)) > 0
-    assert sim2.figures["joint_visibility_fraction"] > 0.3
+    assert sim2.figures["joint_visibility_fraction"] > 0.75  # measured 0.889
     geographic = tmp_path / "geo.tif"
     gdal.Translate(str(geographic), str(folder / "dem.tif")).FlushCache()
     with pytest.raises(InputError, match="projected CRS"):

@@ -13,6 +13,8 @@ from sar_optical_stereo.core.simulation import _kernels
 from sar_optical_stereo.core.simulation.localpoly import LocalPolynomial
 
 RNG = np.random.default_rng(7)
+# The bounds below are (roundings) x u x (magnitude), u = 2^-53 = 1.1e-16 the unit round-off of float64: they
+# hold for any IEEE-754 double arithmetic (numba's kernels with or without FMA, any SIMD width, einsum's order).
 
 
 def _points(n=200, shape=(8, 9)):
@@ -45,14 +47,18 @@ def test_splat_bilinear_is_the_tent_weighting_and_keeps_the_centroid():
     col, row, w = _points()
     out = np.zeros((8, 9))
     _kernels.splat_bilinear(col, row, w, out)
-    np.testing.assert_allclose(out, _tent_splat(col, row, w), rtol=0, atol=1e-14)  # measured 1.8e-15
+    # each pixel sums <= 15 positive terms of ~6 roundings each on both sides, up to 13.5: 2 x 21 u x 13.5 =
+    # 6.3e-14; measured 1.8e-15 here and generic
+    np.testing.assert_allclose(out, _tent_splat(col, row, w), rtol=0, atol=1e-13)
     # one sample well inside: all its energy stays, and its centroid (pixel centres at +0.5) is the sample
     one = np.zeros((8, 9))
     _kernels.splat_bilinear(np.array([4.37]), np.array([3.81]), np.array([2.0]), one)
     ii, jj = np.mgrid[0:8, 0:9]
-    assert one.sum() == pytest.approx(2.0, abs=1e-15)  # measured 0
-    assert (one * (jj + 0.5)).sum() / one.sum() == pytest.approx(4.37, abs=5e-15)  # px; measured 0
-    assert (one * (ii + 0.5)).sum() / one.sum() == pytest.approx(3.81, abs=5e-15)  # px; measured 4.4e-16
+    # the four weights, 2 (1 - fx)(1 - fy) ..., are exact to 2 roundings each and their sum to 3 more: 5 u x 2 =
+    # 1.1e-15; the centroid, a ratio of two such sums, to ~10 u: 4.9e-15 px at 4.37.  Measured 0, 0 and 4.4e-16
+    assert one.sum() == pytest.approx(2.0, abs=4e-15)
+    assert (one * (jj + 0.5)).sum() / one.sum() == pytest.approx(4.37, abs=2e-14)  # px
+    assert (one * (ii + 0.5)).sum() / one.sum() == pytest.approx(3.81, abs=2e-14)  # px
 
 
 def test_zbuffer_and_visible_splat_match_brute_force():
@@ -73,10 +79,10 @@ def test_zbuffer_and_visible_splat_match_brute_force():
     in_image = (0 <= col) & (col < 9) & (0 <= row) & (row < 8)
     assert 0 < expect.sum() < in_image.sum()  # the test discriminates: some pass, some are hidden (85 pass here)
     np.testing.assert_array_equal(vis.astype(bool), expect)
-    np.testing.assert_allclose(s, _tent_splat(col[expect], row[expect], values[expect]), rtol=0,
-                               atol=2e-15)  # measured 2.2e-16
+    # as above, sums up to 2.3: 2 x 21 u x 2.3 = 1.1e-14; measured 2.2e-16 and 0 (the weights' image)
+    np.testing.assert_allclose(s, _tent_splat(col[expect], row[expect], values[expect]), rtol=0, atol=2e-14)
     np.testing.assert_allclose(w, _tent_splat(col[expect], row[expect], np.ones(expect.sum())), rtol=0,
-                               atol=2e-15)  # the weights' image; measured 0
+                               atol=2e-14)
 
 
 def test_minmax_per_pixel_matches_brute_force():
@@ -93,9 +99,12 @@ def test_local_polynomial_kernel_is_exact_on_polynomials():
         return [1 + 2 * x - 3 * y * z + 0.5 * x ** 3, x * y * z - z ** 2 + 7]
 
     poly = LocalPolynomial(cubic, (50, 150, 1920, 2080, 5, 15), degree=3)
-    assert np.max(poly.max_error) < 1e-13  # exact: the function is a cubic; measured 1.2e-14
+    # exact, the function is a cubic, up to the least-squares round-off: condition 8.7 x 20 terms x u x the
+    # coefficients' sum 9 = 1.7e-13 (LAPACK's order varies with the BLAS); physically negligible (1e-12 of a
+    # pixel or metre).  Measured 1.2e-14 (check grid) and 1.4e-14 (random points), here and generic
+    assert np.max(poly.max_error) < 1e-12
     e, n, h = RNG.uniform(50, 150, 500), RNG.uniform(1920, 2080, 500), RNG.uniform(5, 15, 500)
-    np.testing.assert_allclose(poly(e, n, h), np.array(cubic(e, n, h)), rtol=0, atol=1e-13)  # measured 1.4e-14
+    np.testing.assert_allclose(poly(e, n, h), np.array(cubic(e, n, h)), rtol=0, atol=1e-12)
 
 
 @pytest.mark.parametrize("degree", [3, 5])
@@ -113,5 +122,6 @@ def test_local_polynomial_kernel_matches_numpy_polyval3d(degree):
         for (a, b, c), coefficient in zip(poly.exps, poly.coeffs[:, k]):
             cube[a, b, c] = coefficient
         expected.append(np.polynomial.polynomial.polyval3d(x, y, z, cube))
-    # values up to 1.3; measured 8.9e-16 (degree 3), 1.3e-15 (degree 5)
-    np.testing.assert_allclose(poly(e, n, h), np.array(expected), rtol=0, atol=1e-14)
+    # two evaluation orders of the same coefficients (|x|, |y|, |z| <= 1, sum of |c| <= 4.9): <= (56 terms + 15
+    # roundings per term) u x 4.9 = 3.9e-14; measured 8.9e-16 (degree 3), 1.3e-15 (degree 5), generic 1.6e-15
+    np.testing.assert_allclose(poly(e, n, h), np.array(expected), rtol=0, atol=1e-13)

@@ -74,7 +74,9 @@ def test_numba_kernels_equal_their_numpy_twins(window):
         kernel = rows(intensity, 0, 61, window, 1.0, use_numba=True)
         twin = rows(intensity, 0, 61, window, 1.0, use_numba=False)
         np.testing.assert_array_equal(np.isnan(kernel), np.isnan(intensity))
-        # the same arithmetic in another order of summation: measured 0 difference; allowed 1e-12 relative
+        # the same arithmetic in another order of summation: window sums of <= 81 positive values are good to
+        # 81 u = 9e-15 relative, the speckle's variance ~ mean^2 cancels nothing much: a few 1e-14; measured 0
+        # here and generic; allowed 1e-12 relative
         np.testing.assert_allclose(kernel, twin, rtol=1e-12, atol=0)
 
 
@@ -126,8 +128,10 @@ def test_lee_raises_the_enl_of_a_homogeneous_field_toward_the_window_mean(looks)
     """Gamma(L) intensity speckle, 600 x 600 px, window 7: the box mean of 49 independent pixels has ENL 49 L
     (the bound of any 7 x 7 average); Lee's weight k > 0 where the local variance exceeds the speckle's
     keeps part of each pixel, so it stays below.  Measured (seed 7): ENL in 1.002 / 4.004; box mean
-    49.75 / 196.2; Lee 38.21 / 127.1; refined Lee 17.84 / 61.64 (a half-window of 28 px whose side is
-    chosen by the data); mean intensity kept to 1e-4 (Lee) and 1.5 % / 0.4 % low (refined Lee)."""
+    49.75 / 196.2; Lee 38.21 / 127.9; refined Lee 17.84 / 61.88 (a half-window of 28 px whose side is
+    chosen by the data); mean intensity kept to 1.0e-4 / 4.9e-5 (Lee) and 1.5 % / 0.4 % low (refined Lee).
+    The filters' ENL must reach 90 % of these (a floor: more smoothing is no failure) and stay below the
+    bounds of their windows."""
     intensity = gamma_intensity((600, 600), looks)
     inner = (slice(3, -3), slice(3, -3))
     box = np.lib.stride_tricks.sliding_window_view(intensity, (7, 7)).mean(axis=(2, 3))
@@ -138,17 +142,19 @@ def test_lee_raises_the_enl_of_a_homogeneous_field_toward_the_window_mean(looks)
     lee = sp.despeckle_lee(np.sqrt(intensity), 7, looks).astype(np.float64)[inner] ** 2
     refined = sp.despeckle_refined_lee(np.sqrt(intensity), 7, looks).astype(np.float64)[inner] ** 2
     enl_lee, enl_refined = sp.equivalent_number_of_looks(lee), sp.equivalent_number_of_looks(refined)
-    measured = {1: (38.21, 17.84), 4: (127.1, 61.64)}[looks]
-    assert enl_lee == pytest.approx(measured[0], rel=0.1) and enl_lee < enl_box
-    assert enl_refined == pytest.approx(measured[1], rel=0.1) and enl_refined < 28 * looks
-    assert lee.mean() / intensity[inner].mean() == pytest.approx(1.0, abs=2e-3)  # measured 1e-4, 2e-5
+    measured = {1: (38.21, 17.84), 4: (127.9, 61.88)}[looks]
+    assert 0.9 * measured[0] < enl_lee < enl_box
+    assert 0.9 * measured[1] < enl_refined < 28 * looks
+    assert lee.mean() / intensity[inner].mean() == pytest.approx(1.0, abs=3e-4)  # measured 1.0e-4, 4.9e-5
     assert refined.mean() / intensity[inner].mean() == pytest.approx(1.0, abs=0.03)  # measured 0.015, 0.004
 
 
 def test_refined_lee_keeps_a_step_edge_sharper_than_lee():
     """A vertical step 1 -> 10 in intensity at column 20, single-look, 2000 rows: the row-averaged profile's
-    10-90 % transition is 5 columns wide for Lee (it averages across the edge) and 1 for refined Lee
-    (measured); the largest relative bias of the profile within 3 px of the edge 2.75 and 0.86."""
+    10-90 % transition is 5 columns wide for Lee (it averages across the edge) and 2 for refined Lee
+    (measured); the largest relative bias of the profile within 3 px of the edge 2.73 and 0.99 (here and
+    generic).  The goals: refined Lee sharper and less biased than Lee, its own figures within 2 columns and
+    2x its bias."""
     rng = np.random.default_rng(7)
     truth = np.where(np.arange(40) < 20, 1.0, 10.0)[None, :] * np.ones((2000, 1))
     amp = np.sqrt(truth * rng.gamma(1, 1.0, truth.shape))
@@ -158,20 +164,20 @@ def test_refined_lee_keeps_a_step_edge_sharper_than_lee():
         width = int(np.sum((profile > 1.9) & (profile < 9.1)))
         bias = float(np.max(np.abs(profile[17:23] - truth[0, 17:23]) / truth[0, 17:23]))
         result[method] = width, bias
-    assert result["lee"][0] == pytest.approx(5, abs=1) and result["refined_lee"][0] <= 2
-    assert result["lee"][1] == pytest.approx(2.75, rel=0.2) and result["refined_lee"][1] == pytest.approx(0.86,
-                                                                                                            rel=0.3)
+    assert result["refined_lee"][0] <= 2 and result["refined_lee"][0] < result["lee"][0]
+    assert result["refined_lee"][1] < 2.0 and result["refined_lee"][1] < result["lee"][1]
 
 
 def test_nlmeans_smooths_a_homogeneous_field_and_keeps_its_mean():
-    """Non-local means on the log amplitude, patch 7, search 21, 300 x 300 px.  Measured (seed 7): ENL
-    1.014 -> 191.6 (1 look), 4.018 -> 976.9 (4 looks); mean intensity 2.1 % / 0.5 % high after the
-    log-mean correction (the weights favour patches like the centre's, so the average is not all in log)."""
+    """Non-local means on the log amplitude, patch 7, search 21, 300 x 300 px.  Measured (seed 7, here and
+    generic): ENL 1.014 -> 191.6 (1 look), 4.018 -> 976.9 (4 looks); mean intensity 2.1 % / 0.46 % high after
+    the log-mean correction (the weights favour patches like the centre's, so the average is not all in log).
+    The goals: an ENL of at least 80 % of these, a mean bias of at most 2.5 times these."""
     for looks, enl, bias in ((1, 191.6, 0.021), (4, 976.9, 0.0046)):
         intensity = gamma_intensity((300, 300), looks)
         out = sp.despeckle(np.sqrt(intensity), "nlmeans", 7, looks).astype(np.float64) ** 2
-        assert sp.equivalent_number_of_looks(out) == pytest.approx(enl, rel=0.2)
-        assert out.mean() / intensity.mean() - 1 == pytest.approx(bias, abs=0.02)
+        assert sp.equivalent_number_of_looks(out) > 0.8 * enl
+        assert abs(out.mean() / intensity.mean() - 1) < 2.5 * bias
 
 
 def test_refined_lee_geometry():
@@ -212,8 +218,11 @@ def test_enl_of_most_homogeneous_block_is_mean2_over_var_of_the_least_varying_bl
     enl_b, enl_a, (row, col) = sp.enl_of_most_homogeneous_block(before, after)
     assert col == 32
     block = intensity[row:row + 32, col:col + 32]
+    # two numpy routes (block axes against a contiguous copy): pairwise sums of 1024 values, 10 u relative,
+    # a two-pass variance: ~1e-14; measured 0
     assert enl_b == pytest.approx(block.mean() ** 2 / block.var(), rel=1e-12)
-    assert enl_a == pytest.approx(enl_b, rel=1e-12)  # a scaled image has the same ENL
+    # a scaled image has the same ENL: a factor 1/2 in amplitude (1/4 in intensity) is exact, measured 0
+    assert enl_a == pytest.approx(enl_b, rel=1e-12)
 
 
 # ---------------------------------------------------------------------------------------
@@ -274,10 +283,12 @@ def test_despeckle_raster_keeps_size_rpc_and_pixels_of_the_array_filter(sar_vrt,
     assert find_leftovers(tmp_path) == []
     assert result.rpc_copied and result.georeferencing == "none" and result.valid_pixels == 160 * 201
     enl_b, enl_a, (row, col) = sp.enl_of_most_homogeneous_block(src.ReadAsArray(), dst.ReadAsArray())
-    # the result is measured before the float32 rounding of the file: measured 3e-8 relative
+    # the result is measured before the float32 rounding of the file (<= 2^-24 = 6e-8 per pixel, <= 2.4e-7 on
+    # mean^2 / variance): measured 3.3e-8 relative
     assert (result.enl_before, result.enl_after) == pytest.approx((enl_b, enl_a), rel=1e-6)
     assert result.enl_block == (col, row, 32, 32)
-    assert result.enl_after > 5 * result.enl_before
+    # the ENL gain on that block: measured 12 (refined Lee), 34 (Lee), 304 (nlmeans); at least half of it
+    assert result.enl_after > {"refined_lee": 6, "lee": 17, "nlmeans": 150}[method] * result.enl_before
 
 
 def test_despeckle_raster_keeps_a_geotransform_gcps_and_no_data(tmp_path):

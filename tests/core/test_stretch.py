@@ -44,7 +44,8 @@ def test_a_large_raster_is_read_decimated(tmp_path):
     write_geotiff(tmp_path / "big.tif", amp)
     s = amplitude_stretch(tmp_path / "big.tif", max_side=500)
     assert s.samples == 500 * 333
-    np.testing.assert_allclose([s.low, s.high], np.percentile(amp, [2, 98]), rtol=0.05)  # a sample of speckle
+    # a sample of speckle: measured rel 2.0e-3 (low), 3.2e-4 (high), here and generic
+    np.testing.assert_allclose([s.low, s.high], np.percentile(amp, [2, 98]), rtol=6e-3)
 
 
 def test_no_data_zeros_and_nan_are_left_out(tmp_path):
@@ -66,6 +67,8 @@ def test_complex_pixels_give_their_modulus(tmp_path):
     z = (rng.normal(0, 300, (50, 40)) + 1j * rng.normal(0, 300, (50, 40))).round()
     path = complex_raster(tmp_path / "slc.tif", z)
     s = amplitude_stretch(path, low_percent=5, high_percent=95)
+    # the modulus of CInt16 pixels is taken in float32 (1 or 2 float32 roundings, <= 1.2e-7 relative) against
+    # numpy's float64: measured 5.5e-8 here, 2.3e-8 generic
     np.testing.assert_allclose([s.low, s.high], np.percentile(np.abs(z[np.abs(z) > 0]), [5, 95]), rtol=1e-6)
     assert s.complex_data and "modulus" in s.describe()
 
@@ -91,14 +94,13 @@ def test_simulator_sar_and_its_vrts_are_sar_the_optical_is_not(small_scene):
 
 
 @pytest.fixture(scope="module")
-def small_scene(tmp_path_factory):
+def small_scene(tmp_path_factory, small_simulation):
     from sar_optical_stereo.core.rpc.fit import fit_rpc_to_model
     from sar_optical_stereo.core.sar import read_sar_metadata
-    from sar_optical_stereo.core.simulation.simulate import SimulationParameters, simulate, write_simulation
+    from sar_optical_stereo.core.simulation.simulate import write_simulation
 
     folder = tmp_path_factory.mktemp("stretch-scene")
-    sim = simulate(SimulationParameters(preset="small"))
-    write_simulation(sim, folder)
+    write_simulation(small_simulation, folder)
     rpc, _ = fit_rpc_to_model(read_sar_metadata(folder / "sar.json"), 500.0, 650.0)
     write_rpc_vrt(folder / "sar.tif", rpc, folder / "sar_rpc.vrt")
     return folder

@@ -82,7 +82,9 @@ def test_sweep_positions_agree_with_gdal_rpc_chain(shared_data):
     grid = Grid(300.0, 300.0, 1.0, 200, 200)
     heights = Heights.spanning(H_MIN, H_MAX, 1.9)
     geom = SweepGeometry(ref, tgt, grid, heights)
-    assert geom.error_px <= 0.02  # the sweep's own check against the exact chain (measured 1.9e-5 px)
+    # the sweep's own check against the exact chain (it refines below 0.02 px): an interpolation error, measured
+    # 1.93e-5 px (both passes)
+    assert geom.error_px <= 5e-5
     rng = np.random.default_rng(1)
     worst = 0.0
     for k in (0, 7, 20, 33, 42):
@@ -95,7 +97,10 @@ def test_sweep_positions_agree_with_gdal_rpc_chain(shared_data):
             ok2, (c, r, _) = t2.TransformPoint(1, lon, lat)
             assert ok and ok2
             worst = max(worst, math.hypot(c - tc[i, j], r - tr[i, j]))
-    assert worst < 4e-4  # px; measured 4.7e-5 (float32 positions + interpolation)
+    # px: the float32 positions (coordinates < 1024 px: half an ulp is 3.05e-5 px, 4.3e-5 px over both axes), the
+    # lattice's interpolation error (above; 2-3x its 1.9e-5 px) and GDAL's inverse (1e-8 px): measured 4.66e-5
+    # (both passes)
+    assert worst < 1e-4
 
 
 def test_numba_interpolation_equals_numpy_reference(shared_data):
@@ -106,9 +111,11 @@ def test_numba_interpolation_equals_numpy_reference(shared_data):
     for k in (0.0, 7.0, 12.5):
         a, b = geom._interpolate_points(ii.ravel(), jj.ravel(), np.full(ii.size, k))
         tc, tr = geom.positions(k)
-        # float32 output of coordinates ~ 500 px: rounding 3e-5 px
-        assert np.max(np.abs(tc.ravel() - a)) < 1e-4
-        assert np.max(np.abs(tr.ravel() - b)) < 1e-4
+        # the kernel stores float32: half an ulp, 2**-24 of the value, at most; the two float64 routes (a trilinear
+        # formula here, bilinear kernel there) differ by ~1e-13 px, for which 1e-9 px is physically negligible.
+        # Measured 1.53e-5 px at coordinates of 450-490 px, 5.0e-8 relative (both passes)
+        assert np.all(np.abs(tc.ravel() - a) <= 2.0**-24 * np.abs(a) + 1e-9)
+        assert np.all(np.abs(tr.ravel() - b) <= 2.0**-24 * np.abs(b) + 1e-9)
 
 
 def test_height_step_moves_the_target_position_by_one_pixel(shared_data):
@@ -116,24 +123,27 @@ def test_height_step_moves_the_target_position_by_one_pixel(shared_data):
     step = height_step(ref, tgt, 400.0, 400.0, 2320.0)
     lon, lat = ref.localise(np.full(2, 400.0), np.full(2, 400.0), np.array([2320.0, 2320.0 + step]))
     c, r = tgt.project(lon, lat, np.array([2320.0, 2320.0 + step]))
-    assert abs(math.hypot(c[1] - c[0], r[1] - r[0]) - 1.0) < 3e-6  # px; measured 2.5e-7
+    # px: the secant over h +- 0.5 m used over 1.9 m (the curve's curvature); measured 2.55e-7 (both passes)
+    assert abs(math.hypot(c[1] - c[0], r[1] - r[0]) - 1.0) < 7.5e-7
     assert 1.8 < step < 2.0  # m per target pixel for this pair (measured 1.909)
 
 
 def test_draped_target_matches_the_exact_chain(draped):
     _, target, _, _ = draped
-    assert target.interpolation_error_px < 0.05  # reference px; measured 0.0099 (4 px lattice)
+    assert target.interpolation_error_px < 0.035  # reference px; measured 0.0141 (4 px lattice), both passes
 
 
 # --- heights against the draped truth ------------------------------------------------------------------
 
 
 @pytest.mark.parametrize("cost, levels, median_m, q90_m, over_1m, valid", [
-    # measured: census 0.174 / 0.459 / 1.4 % / 99.96 %; mi (3 levels) 0.264 / 0.683 / 1.8 % / 99.75 %;
-    # weighted 0.182 / 0.482 / 0.4 % / 99.98 %.  Height step 1.909 m: a median of 0.09-0.14 step.
-    ("census", 1, 0.35, 0.9, 0.03, 0.995),
-    ("mi", 3, 0.5, 1.3, 0.04, 0.99),
-    ("weighted", 3, 0.35, 0.95, 0.015, 0.995),
+    # measured (median / 90 % / over 1 m / valid on the grid, valid of the 3000 samples; both passes the same):
+    # census 0.174 / 0.460 / 1.43 % / 99.957 %, 100 %; mi (3 levels) 0.264 / 0.674 / 1.70 % / 99.736 %, 99.733 %;
+    # weighted 0.183 / 0.479 / 0.43 % / 99.982 %, 99.967 % (1 of 3000).  Height step 1.909 m: a median of
+    # 0.09-0.14 step.  Ceilings 2-2.4x the errors; the floors leave 2.3-3x the larger invalid fraction.
+    ("census", 1, 0.35, 0.9, 0.03, 0.999),
+    ("mi", 3, 0.5, 1.3, 0.04, 0.994),
+    ("weighted", 3, 0.35, 0.95, 0.01, 0.999),
 ])
 def test_sweep_recovers_the_draped_surface(draped, cost, levels, median_m, q90_m, over_1m, valid):
     ref_path, target, dem, ref = draped
@@ -162,7 +172,7 @@ def test_dem_range_narrows_each_pixel_and_keeps_the_truth(draped):
     # m: twice the margin plus the relief between lattice nodes 16 px (8 m) apart (measured median 15.2 m)
     assert np.median(hi - lo) < 2 * 6.0 + 5.0
     err, _ = _errors(run_sweep(plan), dem, ref)
-    assert np.median(err) <= 0.35  # m, as with the full range
+    assert np.median(err) <= 0.35  # m, as with the full range; measured 0.173 (both passes)
 
 
 def test_tiles_agree_with_one_tile(draped):
@@ -174,11 +184,11 @@ def test_tiles_agree_with_one_tile(draped):
     tiled = run_sweep(plan, CallbackProgress(on_progress=fractions.append))
     assert fractions[-1] == pytest.approx(1.0) and np.all(np.diff(fractions) >= -1e-12)
     both = np.isfinite(one.height) & np.isfinite(tiled.height)
-    assert both.mean() > 0.995
+    assert both.mean() > 0.999  # measured 99.957 % (both passes)
     diff = np.abs(one.height - tiled.height)[both]
-    assert np.mean(diff <= plan.heights.step) > 0.99  # measured 99.8 % within one step on the s2p ROI
+    assert np.mean(diff <= plan.heights.step) > 0.999  # measured 100 % within one step (both passes)
     err, _ = _errors(tiled, dem, ref)
-    assert np.median(err) <= 0.35
+    assert np.median(err) <= 0.35  # m; measured 0.174 (both passes)
 
 
 def test_grid_spacing_gives_exact_points_on_a_coarser_grid(draped):
@@ -187,8 +197,8 @@ def test_grid_spacing_gives_exact_points_on_a_coarser_grid(draped):
     assert plan.grid.step == pytest.approx(1.0 / 0.5, rel=0.15)  # Pleiades: about 0.5 m pixels
     assert plan.grid.width == pytest.approx(WINDOW[2] / plan.grid.step, abs=1)
     err, valid = _errors(run_sweep(plan), dem, ref, n=1500)
-    # measured: 99.2 % valid, median 0.32 m (the same 1.9 m height step, on 2 x 2 averaged pixels)
-    assert valid > 0.97
+    # measured (both passes): 99.2 % valid, median 0.32 m (the same 1.9 m height step, on 2 x 2 averaged pixels)
+    assert valid > 0.98
     assert np.median(err) <= 0.6
 
 
@@ -293,7 +303,9 @@ def test_point_cloud_run_writes_consistent_outputs(draped, tmp_path, spacing):
     assert len(las.points) == n
     assert las.header.parse_crs().to_epsg() == 32740  # UTM 40 S (La Reunion)
     assert {"cost", "target_intensity"} <= set(las.point_format.extra_dimension_names)
-    assert np.allclose(np.asarray(las.z), run.points.z, atol=0.0011)  # m: LAS stores 1 mm integers
+    # m: LAS stores 1 mm integers, half a millimetre off at most, plus 1 um (physically negligible) for the
+    # round-off of the scaling (measured 0.5 mm + 1e-13 m, both passes)
+    np.testing.assert_allclose(np.asarray(las.z), run.points.z, rtol=0, atol=0.5e-3 + 1e-6)
     # the DSM against the surface at its cell centres
     ds = gdal.Open(str(tmp_path / "dsm.tif"))
     dsm = ds.GetRasterBand(1).ReadAsArray()
@@ -303,17 +315,22 @@ def test_point_cloud_run_writes_consistent_outputs(draped, tmp_path, spacing):
     x, y = gt[0] + (cols + 0.5) * gt[1], gt[3] + (rows + 0.5) * gt[5]
     lon, lat = pyproj.Transformer.from_crs(32740, 4326, always_xy=True).transform(x, y)
     err = np.abs(dsm[rows, cols] - dem.height(lon, lat))
-    assert np.median(err) < 0.6  # m: the heights' error (median ~0.2-0.3 m) plus the surface's slope in a cell
-    assert (dsm != nodata).mean() > 0.8
+    # m: the heights' error plus the surface's slope in a cell; measured 0.166 (native grid), 0.314 (1 m grid),
+    # both passes
+    assert np.median(err) < 0.6
+    # cells with points: measured 98.3 % (native grid), 96.4 % (1 m grid), both passes
+    assert (dsm != nodata).mean() > (0.96 if spacing is None else 0.92)
     # the height map is georeferenced by its RPC: GDAL puts its pixels where the points are
     hmap = gdal.Open(str(tmp_path / "height.tif")).ReadAsArray()
     assert hmap.shape == plan.grid.shape
     for k in np.random.default_rng(2).choice(n, 5, replace=False):
         j = int(round((run.points.col[k] - plan.grid.col0) / plan.grid.step - 0.5))
         i = int(round((run.points.row[k] - plan.grid.row0) / plan.grid.step - 0.5))
+        # m: float32 storage (half an ulp at 2320 m: 1.2e-4 m); measured 0
         assert hmap[i, j] == pytest.approx(run.points.h[k], abs=1e-3)
         lon, lat = _gdal_lonlat(tmp_path / "height.tif", j + 0.5, i + 0.5, run.points.h[k])
-        assert abs(lon - run.points.lon[k]) < 1e-9 and abs(lat - run.points.lat[k]) < 1e-9  # deg (~0.1 mm)
+        # deg: 1e-9 deg (~0.1 mm) is physically negligible; measured 3.6e-14 (both passes)
+        assert abs(lon - run.points.lon[k]) < 1e-9 and abs(lat - run.points.lat[k]) < 1e-9
     from osgeo import ogr
 
     gpkg = ogr.Open(str(tmp_path / "points.gpkg"))  # kept: a layer dies with its data source
