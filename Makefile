@@ -10,6 +10,8 @@ SUDO        := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 VERSION     := $(shell sed -n 's/^version=//p' metadata.txt)
 DEMO_DIR    ?= demo-output
 PYTEST_ARGS ?=
+# pytest-xdist workers: one per core ("auto"); 0 runs the suite in one process
+TEST_WORKERS ?= auto
 
 export QT_QPA_PLATFORM := offscreen
 export PROJ_DATA := /usr/share/proj
@@ -21,13 +23,14 @@ TR_SOURCES := $(sort $(wildcard plugin/*.py plugin/*/*.py processing_provider/*.
 TS_FILES   := i18n/sar_optical_stereo_de.ts
 QM_FILES   := $(TS_FILES:.ts=.qm)
 
-.PHONY: help setup system-packages venv demo test test-core lint translations \
+.PHONY: help setup system-packages venv demo test test-core test-generic lint translations \
         translations-update package install-plugin bench clean
 
 help:
 	@echo "make demo            set everything up and run the main job on the sample scene"
 	@echo "make test            set everything up and run the whole test suite (lint included)"
 	@echo "make test-core       the core tests alone, without QGIS"
+	@echo "make test-generic    the core (numerical) tests as another processor computes (numba generic, numpy baseline SIMD)"
 	@echo "make lint            ruff"
 	@echo "make translations    update i18n/*.ts from the sources and compile the .qm files"
 	@echo "make package         build dist/sar_optical_stereo-$(VERSION).zip for 'Install from ZIP'"
@@ -69,10 +72,16 @@ lint: venv
 	$(VENV)/bin/ruff check .
 
 test: setup lint
-	$(PY) -m pytest $(PYTEST_ARGS)
+	$(PY) -m pytest -n $(TEST_WORKERS) --durations=15 $(PYTEST_ARGS)
 
 test-core: venv
-	$(PY) -m pytest -p no:pytest_qgis tests/core $(PYTEST_ARGS)
+	$(PY) -m pytest -p no:pytest_qgis -n $(TEST_WORKERS) tests/core $(PYTEST_ARGS)
+
+# The numerical tests again, computed as another processor would (tools/another_processor.py): their
+# round-off bounds must hold with or without FMA, at any SIMD width.  CI runs it after make test.
+test-generic: venv
+	$(PY) tools/another_processor.py --show $(PY) -m pytest -p no:pytest_qgis -n $(TEST_WORKERS) \
+	  --durations=15 tests/core $(PYTEST_ARGS)
 
 bench: setup
 	@for b in benchmarks/bench_*.py; do echo "== $$b"; $(PY) $$b || exit 1; done

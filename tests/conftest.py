@@ -11,6 +11,7 @@ import os
 import shutil
 import sys
 import tempfile
+from contextlib import contextmanager
 from pathlib import Path
 
 import pytest
@@ -68,6 +69,26 @@ def pytest_collection_finish(session):
     problem = _shared_data_problem() if needing else None
     if problem:
         raise pytest.UsageError(_shared_data_message(problem, needing))
+
+
+def pytest_report_header(config):
+    """The arithmetic the numerical tests run with (CI runs them twice: host, then tools/another_processor.py)."""
+    import numpy as np
+
+    try:
+        from numpy._core import _multiarray_umath as umath
+    except ImportError:
+        from numpy.core import _multiarray_umath as umath
+    simd = [name for name in umath.__cpu_dispatch__ if umath.__cpu_features__.get(name)]
+    try:
+        import numba
+
+        target = numba.config.CPU_NAME or "host"
+        cpu = f"numba {numba.__version__} target {target}"
+    except ImportError:
+        cpu = "numba absent (kernels run as Python)"
+    return [f"arithmetic: {cpu}; numpy {np.__version__} SIMD beyond baseline {' '.join(simd) or 'none'}; "
+            f"numba cache {os.environ['SARSTEREO_NUMBA_CACHE_DIR']}"]
 
 
 def pytest_sessionfinish(session, exitstatus):
@@ -178,32 +199,79 @@ def qgis_profile(tmp_path_factory):
     return config
 
 
+@contextmanager
+def _shared_across_workers(tmp_path_factory, name: str):
+    """``(folder, is_new)``: a folder shared by every pytest-xdist worker of this run (or the one process),
+    held under an exclusive lock while the caller fills it, so that one worker builds what the others reuse."""
+    root = tmp_path_factory.getbasetemp()
+    if os.environ.get("PYTEST_XDIST_WORKER"):
+        root = root.parent  # the run's base folder, shared by its workers
+    folder = root / "shared" / name
+    folder.parent.mkdir(parents=True, exist_ok=True)
+    with open(folder.parent / f"{name}.lock", "w") as lock:
+        try:
+            import fcntl
+        except ImportError:  # pragma: no cover - Windows: no xdist sharing there, each build is private
+            fcntl = None
+        if fcntl is not None:
+            fcntl.flock(lock, fcntl.LOCK_EX)
+        done = folder / ".complete"
+        yield folder, not done.exists()
+        done.touch()
+
+
+#: the simulations built in this process, by parameters (the simulator is deterministic)
+_SIMULATIONS: dict = {}
+
+
+def simulation(preset: str, **changes):
+    """``simulate(SimulationParameters(preset=preset, **changes))``, built once per process and shared
+    (read-only: tests must copy what they change)."""
+    from sar_optical_stereo.core.simulation.simulate import SimulationParameters, simulate
+
+    key = (preset, tuple(sorted(changes.items())))
+    if key not in _SIMULATIONS:
+        _SIMULATIONS[key] = simulate(SimulationParameters(preset=preset, **changes))
+    return _SIMULATIONS[key]
+
+
+@pytest.fixture(scope="session")
+def small_simulation():
+    """The small simulated scene (seed 42), in memory; once per process, shared read-only."""
+    return simulation("small")
+
+
 def _scene_folder(tmp_path_factory, preset: str) -> Path:
     from sar_optical_stereo.core.rpc.fit import fit_rpc_to_model
     from sar_optical_stereo.core.rpc.io import write_rpc_vrt
     from sar_optical_stereo.core.sar import read_sar_metadata
-    from sar_optical_stereo.core.simulation.simulate import SimulationParameters, simulate, write_simulation
+    from sar_optical_stereo.core.simulation.simulate import write_simulation
 
-    folder = tmp_path_factory.mktemp(f"{preset}-scene") / "scene"
-    sim = simulate(SimulationParameters(preset=preset))
-    write_simulation(sim, folder)
-    sar = read_sar_metadata(folder / "sar.json")
-    rpc, _ = fit_rpc_to_model(sar, float(sim.scene.dsm.min()) - 20, float(sim.scene.dsm.max()) + 20)
-    rpc.source = "sarstereo:sarrpc (test fixture)"
-    write_rpc_vrt(folder / "sar.tif", rpc, folder / "sar_rpc.vrt", metadata={"SARSTEREO_RPC": rpc.source})
+    with _shared_across_workers(tmp_path_factory, f"{preset}-scene") as (root, new):
+        folder = root / "scene"
+        if new:
+            shutil.rmtree(root, ignore_errors=True)  # what an interrupted build left
+            root.mkdir(parents=True)
+            sim = simulation(preset)
+            write_simulation(sim, folder)
+            sar = read_sar_metadata(folder / "sar.json")
+            rpc, _ = fit_rpc_to_model(sar, float(sim.scene.dsm.min()) - 20, float(sim.scene.dsm.max()) + 20)
+            rpc.source = "sarstereo:sarrpc (test fixture)"
+            write_rpc_vrt(folder / "sar.tif", rpc, folder / "sar_rpc.vrt", metadata={"SARSTEREO_RPC": rpc.source})
     return folder
 
 
 @pytest.fixture(scope="session")
 def small_scene_folder(tmp_path_factory):
     """The small simulated scene written to a folder, with its SAR RPC (fitted to the rigorous model) in
-    ``sar_rpc.vrt``; built once per session and shared by the GUI tests (read-only)."""
+    ``sar_rpc.vrt``; built once per run (one pytest-xdist worker builds it, the others wait and reuse it) and
+    shared by the GUI tests (read-only)."""
     return _scene_folder(tmp_path_factory, "small")
 
 
 @pytest.fixture(scope="session")
 def default_scene_folder(tmp_path_factory):
-    """The default simulated scene (~40 s), with ``sar_rpc.vrt`` as for the small one; once per session."""
+    """The default simulated scene (~40 s), with ``sar_rpc.vrt`` as for the small one; once per run."""
     return _scene_folder(tmp_path_factory, "default")
 
 
