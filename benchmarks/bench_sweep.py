@@ -4,7 +4,9 @@ OpenCV's StereoSGBM on a rectified pair of the same size and number of hypothese
 Prints, for the default sample scene (SAR reference 823 x 1691 px, the adjusted optical target, heights
 535..628 m, 172 hypotheses): the whole run (tiles, points, LAS, DSM, height map) warm; the first run in a
 fresh process with the numba cache warm; the share of the RPC-chain geometry (lattice) in it; the peak memory
-against the plan's estimate; OpenCV SGBM (HH, 16 paths) on a 823 x 1691 pair with 176 disparities.
+against the plan's estimate; the points' accuracy against the simulator's truth DSM (the README's miss:
+Census on this SAR-optical pair, median abs(dz) 14 m); OpenCV SGBM (HH, 16 paths) on a 823 x 1691 pair with
+176 disparities.
 
 Usage: .venv/bin/python benchmarks/bench_sweep.py [--scene demo-output] [--cost census]
 (``make demo`` writes demo-output/.)  Each configuration runs in its own process.
@@ -59,10 +61,33 @@ def child(scene: Path, cost: str, runs: int) -> dict:
         geom.positions(k)
     t_geom = time.perf_counter() - t0
     peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
-    return {"first": times[0], "warm": min(times[1:]) if len(times) > 1 else None, "points": summary["count"],
+    accuracy = _against_truth(out / "pc.las", scene / "truth_dsm.tif")
+    return {"accuracy": accuracy,
+            "first": times[0], "warm": min(times[1:]) if len(times) > 1 else None, "points": summary["count"],
             "valid": summary["valid_fraction"], "tiles": plan.n_tiles, "hyps": plan.heights.n,
             "estimate_mb": plan.memory_mb, "peak_mb": peak, "geometry_s": t_geom, "geometry_error_px":
             geom.error_px, "match_s": summary["match_seconds"]}
+
+
+def _against_truth(las_path: Path, truth_path: Path) -> dict | None:
+    """Each point's height minus the simulator's truth DSM at its position: median and 25 % quantile of
+    abs(dz) (m), the fraction within 1 m (None without a truth DSM)."""
+    if not truth_path.is_file():
+        return None
+    import laspy
+    import numpy as np
+    from osgeo import gdal
+
+    las = laspy.read(str(las_path))
+    ds = gdal.Open(str(truth_path))
+    truth = ds.ReadAsArray().astype(np.float64)
+    gt = ds.GetGeoTransform()
+    j = np.floor((np.asarray(las.x) - gt[0]) / gt[1]).astype(int)
+    i = np.floor((np.asarray(las.y) - gt[3]) / gt[5]).astype(int)
+    ok = (i >= 0) & (j >= 0) & (i < truth.shape[0]) & (j < truth.shape[1])
+    dz = np.abs(np.asarray(las.z)[ok] - truth[i[ok], j[ok]])
+    return {"median_m": float(np.median(dz)), "q25_m": float(np.percentile(dz, 25)),
+            "within_1m": float(np.mean(dz <= 1.0))}
 
 
 def opencv_child() -> dict:
@@ -116,6 +141,11 @@ def main(argv=None) -> int:
     print(f"geometry_s={r['geometry_s']:.2f} (lattice + {r['hyps']} slices of the biggest tile; "
           f"interpolation within {r['geometry_error_px']:.4f} px)")
     print(f"peak_mb={r['peak_mb']:.0f} estimate_mb={r['estimate_mb']:.0f}")
+    acc = r["accuracy"]
+    if acc is not None:  # the README's goal for SAR-optical matching: median <= 1 m, q25 <= 0.3 m
+        print(f"accuracy against the truth DSM: median_abs_dz_m={acc['median_m']:.2f} q25_m={acc['q25_m']:.2f} "
+              f"within_1m={acc['within_1m']:.3f} (goal: median <= 1 m, q25 <= 0.3 m, points on >= 50 % of "
+              f"the area both sensors see)")
     print(f"opencv_hh_s={cv['opencv_hh_s']:.2f} (StereoSGBM HH on 823 x 1691 x 176; the same SGM work on a "
           "rectified pair, without geometry, LR check, sub-pixel or outputs)")
     print(f"ratio_warm_vs_opencv_hh={r['warm'] / cv['opencv_hh_s']:.2f}")
