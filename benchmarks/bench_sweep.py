@@ -61,7 +61,9 @@ def child(scene: Path, cost: str, runs: int) -> dict:
         geom.positions(k)
     t_geom = time.perf_counter() - t0
     peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
-    accuracy = _against_truth(out / "pc.las", scene / "truth_dsm.tif")
+    truth = next((p for p in (scene / "truth_dsm.tif", scene / "sample_scene" / "truth_dsm.tif") if p.is_file()),
+                 scene / "truth_dsm.tif")  # make demo keeps the scene in sample_scene/
+    accuracy = _against_truth(out / "pc.las", truth)
     return {"accuracy": accuracy,
             "first": times[0], "warm": min(times[1:]) if len(times) > 1 else None, "points": summary["count"],
             "valid": summary["valid_fraction"], "tiles": plan.n_tiles, "hyps": plan.heights.n,
