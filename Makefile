@@ -72,7 +72,7 @@ lint: venv
 	$(VENV)/bin/ruff check .
 
 test: setup lint
-	$(PY) -m pytest -n $(TEST_WORKERS) --durations=15 $(PYTEST_ARGS)
+	$(PY) -m pytest -n $(TEST_WORKERS) --dist loadgroup --durations=15 $(PYTEST_ARGS)
 
 test-core: venv
 	$(PY) -m pytest -p no:pytest_qgis -n $(TEST_WORKERS) tests/core $(PYTEST_ARGS)

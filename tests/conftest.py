@@ -59,6 +59,10 @@ def pytest_collection_modifyitems(config, items):
     for item in items:  # every test that uses the data carries the marker: -m "not shared_data" selects the rest
         if "shared_data" in getattr(item, "fixturenames", ()):
             item.add_marker(pytest.mark.shared_data)
+        if "run_desktop_check" in getattr(item, "fixturenames", ()):
+            # one pytest-xdist worker starts the desktops (--dist loadgroup): concurrent `xvfb-run -a` may pick
+            # the same display, and two QGIS desktops on 2 cores gain nothing
+            item.add_marker(pytest.mark.xdist_group("desktop"))
 
 
 def pytest_collection_finish(session):

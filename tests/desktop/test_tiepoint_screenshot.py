@@ -55,9 +55,10 @@ def test_tool_state_in_the_desktop(desktop_state):
     assert "heights: 4 own, 1 DEM" in s["summary"]
     # four points with their true heights, clicked to the screen's pixel: about the simulator's bias (3.2, -2.1
     # px; the curve's heights gave -0.05, -1.67 here); the fifth, a roof corner, takes the DEM's height, metres
-    # below the roof (the DEM is best for points on the ground): its residual is the largest
-    assert abs(s["bias_at_centre"][0] - s["truth_bias"][0]) < 1.5
-    assert abs(s["bias_at_centre"][1] - s["truth_bias"][1]) < 0.5
+    # below the roof (the DEM is best for points on the ground): its residual is the largest. Measured 3.47,
+    # -2.18 px: off by 0.27, -0.075 px (screen clicks, not round-off: the generic pass passes the same bounds)
+    assert abs(s["bias_at_centre"][0] - s["truth_bias"][0]) < 0.7
+    assert abs(s["bias_at_centre"][1] - s["truth_bias"][1]) < 0.2
     res = [float(row[s["headers"].index("Res (px)")]) for row in s["table"]]
     assert res[4] == max(res)
 

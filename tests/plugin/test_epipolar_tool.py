@@ -279,7 +279,9 @@ def test_curve_passes_through_the_simulator_truth(dock, scene):
         col, row = target.to_pixel(got[40, 0], got[40, 1])
         errors.append(float(np.hypot(col - tp["opt_col"], row - tp["opt_row"])))
     assert len(errors) >= 10
-    assert max(errors) < 0.01, errors  # px
+    # px: the dock's heights have 2 decimals, so vertex 40 lies up to 0.005 m off the truth height (about 1.1 optical
+    # px per m); measured 0.0054 in both passes
+    assert max(errors) < 0.01, errors
 
 
 # --- clicks, keys, the other direction ----------------------------------------------------------
@@ -481,7 +483,9 @@ def test_shift_click_on_the_target_draws_the_curve_back_on_the_source(dock, scen
     got = vertices(band)
     np.testing.assert_allclose(got, expected, rtol=0, atol=DEG_TOL)  # degrees
     col, row = DisplayMapping.for_raster(scene.sar).to_pixel(got[40, 0], got[40, 1])
-    assert np.hypot(col - tp["sar_col"], row - tp["sar_row"]) < 0.01  # px: back through the SAR truth pixel
+    # px: back through the SAR truth pixel, up to the dock's 2-decimal heights (<= 0.005 m, 0.82 SAR px per m,
+    # whatever the truth height's decimals); measured 9.1e-5 for this point
+    assert np.hypot(col - tp["sar_col"], row - tp["sar_row"]) < 0.01
     # Shift + move previews the back curve live on the source canvas
     dock.target_tool.canvasMoveEvent(mouse(dock.canvas, QEvent.MouseMove, q, Qt.NoButton,
                                            modifiers=Qt.ShiftModifier))

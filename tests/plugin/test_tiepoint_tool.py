@@ -324,9 +324,11 @@ def test_the_residual_free_case_recovers_the_simulators_bias(dock, scene, images
     assert set(result.height_sources) == {"tie point"}
     assert "heights: 6 own" in dock.panel.summary_label.text()
     bias = result.bias_at_centre()
-    assert bias[0] == pytest.approx(scene.bias["col_px"], abs=1e-3)  # px; the truth's pixels are exact
-    assert bias[1] == pytest.approx(scene.bias["row_px"], abs=1e-3)
-    assert result.stats()["rms"] < 1e-3 and result.n_rejected == 0
+    # px: the truth's pixels are exact and its heights typed to 6 decimals (<= 5e-7 m, ~5e-7 px); measured off by
+    # 3.9e-7, -1.0e-8, RMS 2.0e-7 in both passes; allowed 1e-5 px, physically negligible
+    assert bias[0] == pytest.approx(scene.bias["col_px"], abs=1e-5)
+    assert bias[1] == pytest.approx(scene.bias["row_px"], abs=1e-5)
+    assert result.stats()["rms"] < 1e-5 and result.n_rejected == 0
     direct = core_adjustment(images, points)
     np.testing.assert_allclose(bias, direct.bias_at_centre(), rtol=0, atol=1e-9)
     assert all(p.placed == "hand" for p in points)
@@ -335,7 +337,8 @@ def test_the_residual_free_case_recovers_the_simulators_bias(dock, scene, images
     click_source(dock, sar_point(scene, tp["sar_col"], tp["sar_row"]))
     curve = dock.tiepoints.pending.curve
     h, dist = height_on_curve(curve.curve_col, curve.curve_row, curve.heights, tp["opt_col"], tp["opt_row"])
-    assert dist < 1e-3 and h == pytest.approx(tp["h"], abs=0.01)  # px, m
+    # px, m: measured 4.3e-9 px, 2.7e-8 m in both passes; allowed 1e-5 px (as the bias above), 1e-4 m: negligible
+    assert dist < 1e-5 and h == pytest.approx(tp["h"], abs=1e-4)
     corrected = compute_epipolar_curves(images.sar_rpc, result.corrected_model, [tp["sar_col"]], [tp["sar_row"]],
                                         *heights_of(dock))
     np.testing.assert_allclose(curve.curve_col, corrected.col[0], atol=1e-6)
@@ -521,8 +524,9 @@ def test_residual_arrows_on_both_canvases_and_rejected_points_in_red(dock, scene
     text = dock.panel.summary_label.text()
     assert "2 rejected" in text and all(i in text for i in blunder_ids)
     # the truth heights of the simulator's points: the bias is recovered (the processing test's figure)
-    assert result.bias_at_centre()[0] == pytest.approx(scene.bias["col_px"], abs=0.3)
-    assert result.bias_at_centre()[1] == pytest.approx(scene.bias["row_px"], abs=0.3)
+    # px: measured off by -0.084, -0.017 in both passes (noisy tie points, 0.3 px; test_model.py's seed-42 figure)
+    assert result.bias_at_centre()[0] == pytest.approx(scene.bias["col_px"], abs=0.2)
+    assert result.bias_at_centre()[1] == pytest.approx(scene.bias["row_px"], abs=0.2)
 
 
 def test_model_choice_and_errors_are_status_messages(dock, scene):

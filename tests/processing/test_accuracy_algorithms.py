@@ -109,8 +109,9 @@ def test_analytic_cloud_gives_exact_figures(sarstereo_provider, clouds, tmp_path
     _check_exact(result)
     assert result["N_EVALUATED"] == N_GOOD and result["N_EXCLUDED"] == 0 and result["N_REMOVED"] == 0
     assert math.isnan(result["Q50_FILTERED"])
-    assert result["Q25"] == pytest.approx(0.3) and result["Q50"] == pytest.approx(0.4)
-    assert result["Q75"] == pytest.approx(0.5)
+    # as in _check_exact: LAS at 1 µm, measured errors <= 4.5e-8 m in both passes; allowed 1e-5 m
+    assert result["Q25"] == pytest.approx(0.3, abs=1e-5) and result["Q50"] == pytest.approx(0.4, abs=1e-5)
+    assert result["Q75"] == pytest.approx(0.5, abs=1e-5)
     with open(table, newline="") as fh:
         rows = list(csv.DictReader(fh))
     assert [r["set"] for r in rows] == ["all"]

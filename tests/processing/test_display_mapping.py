@@ -101,8 +101,10 @@ def test_raster_with_gcps_and_rpc_is_shown_through_its_gcps(shared_data, tmp_pat
     # as corner-based coordinates, while this grid (like a Sentinel-1 annotation's) gives pixel-centre indices.
     # That is how QGIS shows real S1 measurement rasters; the plugin's geometry comes from the RPC instead.
     c, r = rpc.project(x, y, np.full(x.shape, rpc.height_off))
-    np.testing.assert_allclose(c - (cols + 0.5), 0.5, atol=1e-5)  # px; polynomial fit residual measured 1.1e-7
-    np.testing.assert_allclose(r - (rows + 0.5), 0.5, atol=1e-5)
+    # px: GDAL's polynomial fit residual (a method error, GDAL's own arithmetic), measured 1.8e-7 (columns) and
+    # 4.6e-7 (rows) in both passes; allowed 1e-6 (2.2x, and physically negligible)
+    np.testing.assert_allclose(c - (cols + 0.5), 0.5, atol=1e-6)
+    np.testing.assert_allclose(r - (rows + 0.5), 0.5, atol=1e-6)
 
 
 def test_plain_raster_and_pixel_space_copy_are_shown_in_pixel_space(tmp_path, qgis_processing):

@@ -50,7 +50,9 @@ def test_vertices_agree_with_a_chain_of_gdal_transformers(sarstereo_provider, pa
         _, (lon, lat, _) = t_src.TransformPoint(0, f["src_col"], f["src_row"], f["h"])
         _, (col, row, _) = t_tgt.TransformPoint(1, lon, lat, f["h"])
         worst = max(worst, abs(col - f["col"]), abs(row - f["row"]))
-    assert worst <= 1e-3  # px (issue: <= 1e-3 px)
+    # px (issue: <= 1e-3 px): the same RPCs by two routes, ours and GDAL's inverse iterated to 1e-9 px; measured
+    # 1.5e-9 in both passes; allowed 1e-6 px, physically negligible
+    assert worst <= 1e-6
     lines = _features(result["OUTPUT"])
     assert [f["src_id"] for f in lines] == ["1", "2", "3"]
     assert all(f["lin_max_px"] >= f["quad_max_px"] >= 0 and f["length_px"] > 10 for f in lines)
@@ -130,7 +132,9 @@ def test_curve_passes_through_the_truth_conjugate(scene, tmp_path, target, offse
             dcol -= truth["bias"]["col_px"]
             drow -= truth["bias"]["row_px"]
         worst = max(worst, float(np.hypot(dcol, drow)))
-    assert worst <= 0.01  # px (issue: <= 0.01 px with the unbiased RPC)
+    # px (issue: <= 0.01 px with the unbiased RPC): the two RPC fits' round-off-level residuals, measured 4.2e-9
+    # here, 6.6e-9 in the generic pass; allowed 1e-6 px, physically negligible
+    assert worst <= 1e-6
 
 
 def test_pixel_space_display_copies_work_as_inputs(sarstereo_provider, pair, tmp_path):

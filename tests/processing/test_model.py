@@ -88,7 +88,7 @@ def test_the_optional_steps_are_skipped_without_their_inputs(sarstereo_provider,
                                         "WINDOW": "40,40,60,60",
                                         **{key: str(tmp_path / name) for key, name in OUTPUTS.items()}})
     assert (tmp_path / "point_cloud.las").is_file()
-    assert laspy.read(str(tmp_path / "point_cloud.las")).header.point_count > 300  # measured 747 of 3600 px
+    assert laspy.read(str(tmp_path / "point_cloud.las")).header.point_count > 300  # measured 619 of 3600 px
     assert not (tmp_path / "accuracy.csv").exists() and not (tmp_path / "point_cloud_filtered.las").exists()
     assert "accuracy:accuracy_table" not in results or not results["accuracy:accuracy_table"]
 
@@ -105,8 +105,9 @@ def test_the_model_through_processing_run(sarstereo_provider, default_scene_fold
     assert n_points > 100_000
     truth = json.loads((scene / "truth.json").read_text())["bias"]
     ba = results["CHILD_RESULTS"]["blockadjustment"]
-    assert ba["BIAS_COL_PX"] == pytest.approx(truth["col_px"], abs=0.3)
-    assert ba["BIAS_ROW_PX"] == pytest.approx(truth["row_px"], abs=0.3)
+    # px: the bias from noisy tie points (0.3 px), measured off by -0.046, -0.057 (test_block_adjustment.py's)
+    assert ba["BIAS_COL_PX"] == pytest.approx(truth["col_px"], abs=0.15)
+    assert ba["BIAS_ROW_PX"] == pytest.approx(truth["row_px"], abs=0.15)
 
 
 @pytest.mark.slow
@@ -125,7 +126,7 @@ def test_the_model_through_qgis_process(qgis_profile, default_scene_folder, tmp_
     assert proc.returncode == 0, proc.stdout[-4000:] + proc.stderr[-4000:]
     results = json.loads(proc.stdout[proc.stdout.find("{"):])["results"]
     n_points, rows = _check_outputs(tmp_path, results)
-    assert n_points > 1_000  # measured 2,752 of the 40,000 px (MI keeps ground and streets: README)
+    assert n_points > 3_000  # measured 6,512 of the 40,000 px (MI keeps ground and streets: README)
 
 
 @pytest.mark.slow
@@ -145,7 +146,8 @@ def test_the_model_over_two_scenes(sarstereo_provider, small_scene_folder, tmp_p
         n_points, _ = _check_outputs(out, results)
         truth = json.loads((scene / "truth.json").read_text())["bias"]
         ba = results["CHILD_RESULTS"]["blockadjustment"]
-        assert ba["BIAS_COL_PX"] == pytest.approx(truth["col_px"], abs=0.3)
-        assert ba["BIAS_ROW_PX"] == pytest.approx(truth["row_px"], abs=0.3)
+        # px: the bias from noisy tie points, measured off by -0.084, -0.017 (seed 42) and 0.007, 0.001 (seed 7)
+        assert ba["BIAS_COL_PX"] == pytest.approx(truth["col_px"], abs=0.2)
+        assert ba["BIAS_ROW_PX"] == pytest.approx(truth["row_px"], abs=0.2)
         found.append((n_points, truth["col_px"]))
     assert found[0] != found[1]  # two different scenes, not one twice

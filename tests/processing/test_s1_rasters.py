@@ -34,7 +34,7 @@ def test_sarrpc_takes_the_measurement_raster_as_qgis_opens_it(sarstereo_provider
         "SAR_METADATA": str(safe), "SAR_RASTER": layer, "HEIGHT_MIN": -50, "HEIGHT_MAX": 2500,
         "OUTPUT_RPC": str(tmp_path / "slc_RPC.TXT"), "OUTPUT_RASTER": str(tmp_path / "slc_rpc.vrt")})
     assert raster.read_bytes() == before
-    assert result["CHECK_MAX_PX"] < 1e-3  # px; measured 5.9e-5 (issue 3)
+    assert result["CHECK_MAX_PX"] < 1.5e-4  # px; measured 5.9e-5 in both passes (issue 3's goal: < 1e-3)
     vrt = gdal.Open(str(tmp_path / "slc_rpc.vrt"))
     assert (vrt.RasterXSize, vrt.RasterYSize) == (18998, 36895)
     assert vrt.GetRasterBand(1).DataType == gdal.GDT_CInt16
@@ -61,7 +61,7 @@ def test_grd_measurement_raster_with_a_window(sarstereo_provider, s1_measurement
         "SAR_METADATA": str(safe), "SAR_RASTER": str(raster), "HEIGHT_MIN": 0, "HEIGHT_MAX": 2900,
         "WINDOW": "0,5100,25788,600", "OUTPUT_RPC": str(tmp_path / "grd_RPC.TXT"),
         "OUTPUT_RASTER": str(tmp_path / "grd_rpc.vrt")})
-    assert result["CHECK_MAX_PX"] < 1e-3  # px
+    assert result["CHECK_MAX_PX"] < 3e-4  # px; measured 1.35e-4 in both passes (issue goal: < 1e-3)
     vrt = gdal.Open(str(tmp_path / "grd_rpc.vrt"))
     assert vrt.GetRasterBand(1).DataType == gdal.GDT_UInt16 and vrt.GetGCPCount() == 0
     assert (vrt.RasterXSize, vrt.RasterYSize) == (25788, 16685)
@@ -87,7 +87,9 @@ def optical_over_s1(s1_measurement, tmp_path_factory):
               np.array([lat.min(), lat.min(), lat.max(), lat.max()]), np.full(4, 300.0))
     camera = build_pushbroom((float(lon.mean()), float(lat.mean()), 300.0), bounds, gsd_m=4.0)
     rpc, report = fit_rpc_to_model(camera, -50.0, 2500.0)
-    assert report.check.stats()["max_px"] < 1e-3  # px
+    # px: round-off level, measured 2.0e-9 in both passes (6.7e-7 on this machine before core/rpc/fit.py took
+    # GCV's residual from the residual vector); allowed 1e-6 px, physically negligible (4 µm)
+    assert report.check.stats()["max_px"] < 1e-6
     folder = tmp_path_factory.mktemp("optical-s1")
     path = folder / "optical.tif"
     ds = gdal.GetDriverByName("GTiff").Create(str(path), *camera.image_size, 1, gdal.GDT_UInt16, ["SPARSE_OK=TRUE"])
@@ -124,7 +126,7 @@ def test_epipolar_curves_from_a_raster_with_gcps_and_an_rpc(sarstereo_provider, 
         lon, lat = geom.localise(f["src_col"], f["src_row"], f["h"])
         c, r = camera.project(lon, lat, f["h"])
         worst = max(worst, float(np.hypot(c - f["col"], r - f["row"])))
-    assert worst < 1e-3  # px; the two RPC fits (5.9e-5 px and below)
+    assert worst < 7e-5  # px; the two RPC fits (the SAR one's 5.9e-5 px at most); measured 2.7e-5 in both passes
     # the same pixels given as points where QGIS shows them: through the raster's GCPs
     display = DisplayMapping.for_raster(sar)
     assert display.kind == "gcp"

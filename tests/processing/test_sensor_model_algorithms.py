@@ -23,8 +23,10 @@ def test_sarrpc_on_sentinel1_stripmap(sarstereo_provider, s1_slc, tmp_path, find
         "SAR_METADATA": str(s1_slc / "manifest.safe"), "HEIGHT_MIN": -50, "HEIGHT_MAX": 2500,
         "OUTPUT_RPC": str(tmp_path / "s1_RPC.TXT"), "OUTPUT_REPORT": str(tmp_path / "report.html"),
     })
-    assert result["CHECK_RMS_ROW_PX"] < 1e-4 and result["CHECK_RMS_COL_PX"] < 1e-4  # px, issue goal
-    assert result["CHECK_MAX_PX"] < 1e-3  # px, issue goal
+    # px; the issue's goal: RMS < 1e-4, max < 1e-3. Measured in both passes: RMS row 3.2e-7 (allowed 1e-6,
+    # physically negligible), RMS column 1.25e-5, max 5.8e-5
+    assert result["CHECK_RMS_ROW_PX"] < 1e-6 and result["CHECK_RMS_COL_PX"] < 3e-5
+    assert result["CHECK_MAX_PX"] < 1.5e-4
     rpc = read_rpc(tmp_path / "s1_RPC.TXT")
     assert rpc.height_range == pytest.approx((-50.0, 2500.0))
     html = (tmp_path / "report.html").read_text(encoding="utf-8")
@@ -54,8 +56,10 @@ def test_sarrpc_with_raster_writes_vrt_gdal_uses(sarstereo_provider, s1_slc, tmp
     row = np.array([3500.0, 12000.0]) + 0.75
     lon, lat = geom.localise(col, row, np.array([500.0, 1500.0]))
     pix = np.array(tr.TransformPoints(1, np.column_stack([lon, lat, [500.0, 1500.0]]).tolist())[0])
-    np.testing.assert_allclose(pix[:, 0], col, atol=1e-3)  # px: GDAL through the RPC vs rigorous model
-    np.testing.assert_allclose(pix[:, 1], row, atol=1e-3)
+    # px: GDAL through the RPC vs rigorous model, the fit's error: measured 2.5e-7 (columns), 1.0e-9 (rows) in
+    # both passes (the fit's check-grid maximum 1.1e-6); allowed 1e-6 px, physically negligible
+    np.testing.assert_allclose(pix[:, 0], col, atol=1e-6)
+    np.testing.assert_allclose(pix[:, 1], row, atol=1e-6)
     assert rpc.samp_off > 2000 and rpc.line_off > 3000  # full-image coordinates
 
 
@@ -96,10 +100,12 @@ def test_fitrpcgcp_from_csv(sarstereo_provider, shared_data, tmp_path):
         "GCPS": str(tmp_path / "gcps.csv"), "CHECK_POINTS": str(tmp_path / "check.csv"), "ORDER": "3",
         "OUTPUT_RPC": str(tmp_path / "gcp_RPC.TXT"), "OUTPUT_REPORT": str(tmp_path / "gcp.html")})
     assert result["N_GCPS"] == 80 and result["N_CHECK"] == 60
-    assert result["CHECK_MAX_PX"] < 1e-2  # px, noise-free points of a real RPC, order 3
+    # px, noise-free points of a real RPC, order 3: a refit of an exact model, measured 3.1e-9 in both passes;
+    # allowed 1e-6 px, physically negligible
+    assert result["CHECK_MAX_PX"] < 1e-6
     fitted = read_rpc(tmp_path / "gcp_RPC.TXT")
     lon, lat = truth.localise(512.0, 512.0, 2300.0)
-    assert np.hypot(*(np.array(fitted.project(lon, lat, 2300.0)) - 512.0)) < 1e-2  # px
+    assert np.hypot(*(np.array(fitted.project(lon, lat, 2300.0)) - 512.0)) < 1e-6  # px; measured 8.4e-11
 
 
 @pytest.mark.parametrize("order, terms", [("1", 4), ("2", 10), ("3", 20)])
@@ -169,7 +175,7 @@ def test_sarrpc_height_range_from_a_dem(sarstereo_provider, s1_slc, tmp_path):
     heights = 100.0 + 1500.0 * np.arange(nx) / nx
     assert heights.min() - 25.0 - 1e-3 <= result["HEIGHT_MIN_USED"] <= heights.max()
     assert result["HEIGHT_MIN_USED"] < result["HEIGHT_MAX_USED"] <= heights.max() + 25.0 + 1e-3  # m
-    assert result["CHECK_MAX_PX"] < 1e-3  # px
+    assert result["CHECK_MAX_PX"] < 5e-5  # px; measured 2.0e-5 in both passes (issue goal: < 1e-3)
     assert "from the DEM dem.tif" in (tmp_path / "dem.html").read_text(encoding="utf-8")
 
 
@@ -191,7 +197,8 @@ def test_grd_fit_over_polynomial_switches_is_refused(sarstereo_provider, shared_
     result = processing.run("sarstereo:sarrpc", {
         "SAR_METADATA": str(grd), "HEIGHT_MIN": 0, "HEIGHT_MAX": 2900, "WINDOW": "0,5100,25788,600",
         "OUTPUT_RPC": str(tmp_path / "grd_RPC.TXT"), "OUTPUT_REPORT": str(tmp_path / "grd.html")})
-    assert result["CHECK_RMS_COL_PX"] < 1e-4 and result["CHECK_MAX_PX"] < 1e-3  # px, inside one span
+    # px, inside one span; measured RMS column 4.7e-5, max 1.35e-4 in both passes (issue goal: 1e-4, 1e-3)
+    assert result["CHECK_RMS_COL_PX"] < 1e-4 and result["CHECK_MAX_PX"] < 3e-4
     assert "polynomial set changes" not in (tmp_path / "grd.html").read_text(encoding="utf-8")
     with pytest.raises(QgsProcessingException) as err:
         processing.run("sarstereo:sarrpc", {
@@ -205,7 +212,7 @@ def test_grd_fit_over_polynomial_switches_is_refused(sarstereo_provider, shared_
     window = text.split("WINDOW=")[1].split(" ")[0]
     ok = processing.run("sarstereo:sarrpc", {"SAR_METADATA": str(grd), "HEIGHT_MIN": 0, "HEIGHT_MAX": 2900,
                                              "WINDOW": window, "OUTPUT_RPC": str(tmp_path / "span_RPC.TXT")})
-    assert ok["CHECK_MAX_PX"] < 1e-3  # px: the suggested window lies inside one span
+    assert ok["CHECK_MAX_PX"] < 3e-4  # px: the suggested window lies inside one span; measured 1.3e-4
 
 
 def test_grd_polynomial_set_rule_evidence(shared_data):
@@ -269,12 +276,14 @@ def test_sarrpc_on_generic_json(sarstereo_provider, tmp_path):
     write_generic_json(geom, path)
     result = processing.run("sarstereo:sarrpc", {"SAR_METADATA": str(path), "HEIGHT_MIN": 400, "HEIGHT_MAX": 700,
                                                  "OUTPUT_RPC": str(tmp_path / "g_RPC.TXT")})
-    assert result["CHECK_MAX_PX"] < 1e-4  # px: a 3 km x 0.6 km spotlight-like scene
+    # px: a 3 km x 0.6 km spotlight-like scene; measured 5.7e-9 in both passes: allowed 1e-6 px, physically
+    # negligible (a bound of a few times that figure would be a round-off-level one)
+    assert result["CHECK_MAX_PX"] < 1e-6
     rpc = read_rpc(tmp_path / "g_RPC.TXT")
     lon, lat = geom.localise(np.array([100.3, 2900.7]), np.array([50.2, 3900.9]), np.array([450.0, 650.0]))
     col, row = rpc.project(lon, lat, np.array([450.0, 650.0]))
-    np.testing.assert_allclose(col, [100.3, 2900.7], atol=1e-4)  # px
-    np.testing.assert_allclose(row, [50.2, 3900.9], atol=1e-4)
+    np.testing.assert_allclose(col, [100.3, 2900.7], atol=1e-6)  # px; measured 4.7e-9
+    np.testing.assert_allclose(row, [50.2, 3900.9], atol=1e-6)  # px; measured 1.0e-9
 
 
 class _Log(QgsProcessingFeedback):

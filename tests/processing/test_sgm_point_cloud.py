@@ -104,7 +104,7 @@ def test_dem_and_aoi_instead_of_heights_and_window(sarstereo_provider, pair, tmp
         "AOI": aoi, **_outputs(tmp_path)}, feedback=Log())
     text = "\n".join(feedback_log)
     assert "+- 6 m per pixel" in text
-    assert result["VALID_FRACTION"] > 0.9
+    assert result["VALID_FRACTION"] > 0.95  # measured 1.0
     hmap = gdal.Open(str(tmp_path / "height.tif"))
     # the AOI's box, mapped through the RPC, gives a window around 330..430 (slightly larger: axis-aligned boxes)
     assert 95 <= hmap.RasterXSize <= 140 and 95 <= hmap.RasterYSize <= 140
@@ -172,7 +172,7 @@ def test_through_qgis_process(qgis_profile, pair, tmp_path):
     proc = qgis_env.qgis_process(args, qgis_profile)
     assert proc.returncode == 0, proc.stdout + proc.stderr
     results = json.loads(proc.stdout[proc.stdout.find("{"):])["results"]
-    assert results["N_POINTS"] > 0.9 * 80 * 80  # a 1 m grid over 160 x 160 px of 0.5 m
+    assert results["N_POINTS"] > 0.95 * 80 * 80  # a 1 m grid over 160 x 160 px of 0.5 m; measured 0.9986 of it
     assert (tmp_path / "points.gpkg").is_file() and (tmp_path / "pc.las").is_file()
     assert "ERROR 1" not in proc.stderr, proc.stderr
     bad = qgis_env.qgis_process(["run", "sarstereo:sgmpointcloud", "--", f"REFERENCE_RASTER={ref}",
@@ -201,10 +201,12 @@ def _errors_against_truth(las_path, truth_path):
 @pytest.mark.slow
 def test_sample_scene_sar_optical_accuracy(sarstereo_provider, default_scene_folder, tmp_path):
     """The issue's check, on the default sample scene: SAR reference, optical target with the RPC corrected by
-    sarstereo:blockadjustment, against the simulator's truth DSM.  Measured (whole scene): Census (defaults)
-    median |dz| 14.0 m, q25 2.49 m, 16.9 % of the SAR pixels; MI (LEVELS=3, P1=30, P2=192) 0.87 m, 0.34 m,
-    54.1 % of the points within 1 m, 12.8 % of the pixels.  The issue's goal (Census: median <= 1 m, q25 <= 0.3 m,
-    points on >= 50 % of the area both see) is missed; see the README."""
+    sarstereo:blockadjustment, against the simulator's truth DSM.  Measured (whole scene, this processor and the
+    generic pass of tools/another_processor.py alike): Census (defaults) median |dz| 14.0 m, q25 2.49 m, 13.7 %
+    of the points within 1 m, 16.9 % of the SAR pixels; MI (LEVELS=3, P1=30, P2=192) 0.86 m, 0.34 m, 54.1 %,
+    12.8 % of the pixels.  The issue's goal (Census: median <= 1 m, q25 <= 0.3 m, points on >= 50 % of the area
+    both see) is missed; see the README.  The bounds below are goals near the measured figures (errors capped,
+    fractions floored): an improvement passes, a regression fails."""
     scene = default_scene_folder
     processing.run("sarstereo:blockadjustment", {
         "REFERENCE_RASTER": str(scene / "sar_rpc.vrt"), "TARGET_RASTER": str(scene / "optical.tif"),
@@ -215,13 +217,14 @@ def test_sample_scene_sar_optical_accuracy(sarstereo_provider, default_scene_fol
     mi = processing.run("sarstereo:sgmpointcloud", {**common, "COST": "mi", "LEVELS": 3, "P1": 30, "P2": 192,
                                                     "OUTPUT_LAS": str(tmp_path / "mi.las")})
     err = _errors_against_truth(tmp_path / "mi.las", scene / "truth_dsm.tif")
-    assert np.median(err) < 1.2  # m (measured 0.87)
+    assert np.median(err) < 1.2  # m (measured 0.86)
     assert np.percentile(err, 25) < 0.5  # m (measured 0.34)
     assert np.mean(err <= 1.0) > 0.45  # (measured 0.541)
-    assert 0.09 < mi["VALID_FRACTION"] < 0.2  # (measured 0.128)
+    assert mi["VALID_FRACTION"] > 0.1  # (measured 0.128)
     census = processing.run("sarstereo:sgmpointcloud", {**common, "COST": "census",
                                                         "OUTPUT_LAS": str(tmp_path / "census.las")})
     err = _errors_against_truth(tmp_path / "census.las", scene / "truth_dsm.tif")
-    # the README's claim that Census fails on this SAR-optical pair (measured median 14.0 m, q25 2.49 m)
-    assert 7.0 < np.median(err) < 28.0
-    assert 0.12 < census["VALID_FRACTION"] < 0.25  # (measured 0.169)
+    # Census misses the goal on this SAR-optical pair (README); these only keep it from getting worse
+    assert np.median(err) < 28.0  # m (measured 14.0; goal <= 1 m)
+    assert np.percentile(err, 25) < 5.0  # m (measured 2.49; goal <= 0.3 m)
+    assert census["VALID_FRACTION"] > 0.12  # (measured 0.169; goal >= 0.5 of the area both see)

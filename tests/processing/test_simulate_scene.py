@@ -28,7 +28,8 @@ def test_outputs_and_figures(scene):
         assert str(path).startswith(str(out)), key
     assert 5.0 < result["INTERSECTION_ANGLE_DEG"] < 40.0  # deg, plausibility; measured 12.5
     # px/m, 1 m pixels: cos(incidence), the incidence of 35 deg holding at the scene centre; measured rel 2.9e-4
-    assert result["SAR_PARALLAX_PX_PER_M"] == pytest.approx(np.cos(np.radians(35.0)), rel=2e-3)
+    # in both passes (the geometry's departure from the flat-earth relation)
+    assert result["SAR_PARALLAX_PX_PER_M"] == pytest.approx(np.cos(np.radians(35.0)), rel=8e-4)
     assert 0.3 < result["JOINT_VISIBILITY"] < 1.0  # plausibility; measured 0.675
     assert result["N_TIE_POINTS"] >= 8
     truth = json.loads((out / "truth.json").read_text())
@@ -39,8 +40,10 @@ def test_outputs_and_figures(scene):
     tif = gdal.Open(str(out / "optical.tif"))
     pix = np.array(gdal.Transformer(tif, None, ["METHOD=RPC"]).TransformPoints(
         1, [[p["lon"], p["lat"], p["h"]] for p in tps])[0])
-    np.testing.assert_allclose(pix[:, 0] - [p["opt_col"] for p in tps], 2.5, rtol=0, atol=2e-7)  # px; 2.5e-8
-    np.testing.assert_allclose(pix[:, 1] - [p["opt_row"] for p in tps], -1.5, rtol=0, atol=2e-7)  # px; 3.1e-8
+    # px: the RPC fit's round-off-level residual, measured 4.3e-9, 1.1e-9 here, 3.3e-9, 4.9e-9 in the generic
+    # pass; allowed 1e-6 px, physically negligible
+    np.testing.assert_allclose(pix[:, 0] - [p["opt_col"] for p in tps], 2.5, rtol=0, atol=1e-6)
+    np.testing.assert_allclose(pix[:, 1] - [p["opt_row"] for p in tps], -1.5, rtol=0, atol=1e-6)
 
 
 def test_sar_rpc_of_the_simulated_scene(scene, tmp_path):
@@ -52,12 +55,13 @@ def test_sar_rpc_of_the_simulated_scene(scene, tmp_path):
         "SAR_METADATA": str(out / "sar.json"), "SAR_RASTER": str(out / "sar.tif"),
         "HEIGHT_MIN": min(h) - 60.0, "HEIGHT_MAX": max(h) + 30.0,
         "OUTPUT_RPC": str(tmp_path / "sar_RPC.TXT"), "OUTPUT_RASTER": str(tmp_path / "sar_rpc.vrt")})
-    assert result["CHECK_MAX_PX"] < 5e-7  # px; measured 8.5e-8
+    # px: round-off level (measured 2.7e-9 here, 2.3e-9 in the generic pass); allowed 1e-6, physically negligible
+    assert result["CHECK_MAX_PX"] < 1e-6
     ds = gdal.Open(str(tmp_path / "sar_rpc.vrt"))
     pix = np.array(gdal.Transformer(ds, None, ["METHOD=RPC"]).TransformPoints(
         1, [[p["lon"], p["lat"], p["h"]] for p in tps])[0])
     assert np.max(np.hypot(pix[:, 0] - [p["sar_col"] for p in tps],
-                           pix[:, 1] - [p["sar_row"] for p in tps])) < 5e-7  # px; measured 7.2e-8
+                           pix[:, 1] - [p["sar_row"] for p in tps])) < 1e-6  # px; 1.5e-9 (generic 1.4e-9)
 
 
 def test_needs_laspy_numba_opencv(sarstereo_provider, monkeypatch):
