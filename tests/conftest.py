@@ -26,6 +26,13 @@ sys.path.insert(0, str(REPO / "tools"))  # qgis_env, package: development tools
 
 os.environ.setdefault("PROJ_DATA", "/usr/share/proj")
 os.environ.setdefault("SARSTEREO_NUMBA_CACHE_DIR", str(REPO / "build" / "numba-cache"))
+if os.environ.get("PYTEST_XDIST_WORKER_COUNT"):
+    # each pytest-xdist worker gets its share of the cores for numba's parallel kernels (and the qgis_process
+    # runs it starts): n workers with all the cores' threads each oversubscribe the machine.  Before numba is
+    # imported; NUMBA_NUM_THREADS set by the caller wins.
+    _cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
+    os.environ.setdefault("NUMBA_NUM_THREADS",
+                          str(max(1, _cores // int(os.environ["PYTEST_XDIST_WORKER_COUNT"]))))
 
 #: where the real test data lives (read-only); override with SARSTEREO_SHARED_DATA.  Tests reach it only
 #: through the ``shared_data`` fixture.  Where it is absent and any collected test needs it, the run fails
@@ -63,6 +70,9 @@ def pytest_collection_modifyitems(config, items):
             # one pytest-xdist worker starts the desktops (--dist loadgroup): concurrent `xvfb-run -a` may pick
             # the same display, and two QGIS desktops on 2 cores gain nothing
             item.add_marker(pytest.mark.xdist_group("desktop"))
+    # the slow tests first (a stable sort: collection order otherwise), so that pytest-xdist hands the long ones
+    # out while the short ones can still fill the other workers; the run does not end on one worker's long tail
+    items.sort(key=lambda item: item.get_closest_marker("slow") is None)
 
 
 def pytest_collection_finish(session):
@@ -277,6 +287,31 @@ def small_scene_folder(tmp_path_factory):
 def default_scene_folder(tmp_path_factory):
     """The default simulated scene (~40 s), with ``sar_rpc.vrt`` as for the small one; once per run."""
     return _scene_folder(tmp_path_factory, "default")
+
+
+def _errors_against_truth(las_path, truth_path):
+    """|h - truth DSM at the point's position| (m) of every point of a LAS (the truth on a 0.5 m UTM grid)."""
+    import laspy
+    import numpy as np
+    from osgeo import gdal
+
+    las = laspy.read(las_path)
+    t = gdal.Open(str(truth_path))
+    truth = t.ReadAsArray().astype(np.float64)
+    gt = t.GetGeoTransform()
+    x, y, z = np.asarray(las.x), np.asarray(las.y), np.asarray(las.z)
+    j = np.floor((x - gt[0]) / gt[1]).astype(int)
+    i = np.floor((y - gt[3]) / gt[5]).astype(int)
+    ok = (i >= 0) & (j >= 0) & (i < truth.shape[0]) & (j < truth.shape[1])
+    assert ok.mean() > 0.99, f"{1 - ok.mean():.1%} of the points lie outside the truth DSM"
+    return np.abs(z[ok] - truth[i[ok], j[ok]])
+
+
+@pytest.fixture(scope="session")
+def errors_against_truth():
+    """``errors_against_truth(las_path, truth_dsm_path)``: the absolute height error (m) of every point of a LAS
+    against a simulated scene's truth DSM, sampled at the cell each point falls in."""
+    return _errors_against_truth
 
 
 # --- Sentinel-1 measurement rasters made the way real products are ------------------------------------

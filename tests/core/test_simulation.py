@@ -182,6 +182,7 @@ def test_renderers_put_a_ground_patch_where_the_models_project_it(sim):
         assert np.hypot(*shift) < tol_px, (name, shift)
 
 
+@pytest.mark.slow
 def test_tie_points_agree_with_the_images(sim):
     """Around every tie point the building's roof correlates best where the rigorous models put it.
 

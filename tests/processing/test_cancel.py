@@ -131,6 +131,7 @@ def test_epipolarcurves(sarstereo_provider, small_scene, tmp_path):
     assert cancelled >= 10 and complete == ["c.gpkg", "c.html", "v.gpkg"]
 
 
+@pytest.mark.slow
 def test_simulatescene(sarstereo_provider, tmp_path):
     def params(out):
         return {"PRESET": "small", "OUTPUT_FOLDER": str(out / "scene")}
@@ -178,6 +179,7 @@ def test_despeckle(sarstereo_provider, small_scene_folder, tmp_path, monkeypatch
     assert cancelled >= 8 and complete == ["d.tif", "d.tif.aux.xml"]
 
 
+@pytest.mark.slow
 def test_sgmpointcloud(sarstereo_provider, shared_data, tmp_path):
     """Real Pleiades pair, a small window in 9 tiles (memory cap): a cancel at a sample of the progress reports
     (during the tiles, between them, in the point cloud and before the writes) leaves nothing."""

@@ -6,6 +6,7 @@ import csv
 import json
 
 import laspy
+import numpy as np
 import processing
 import pytest
 from qgis.core import QgsApplication, QgsProcessingModelAlgorithm
@@ -94,7 +95,9 @@ def test_the_optional_steps_are_skipped_without_their_inputs(sarstereo_provider,
 
 
 @pytest.mark.slow
-def test_the_model_through_processing_run(sarstereo_provider, default_scene_folder, tmp_path):
+def test_the_model_through_processing_run(sarstereo_provider, default_scene_folder, errors_against_truth, tmp_path):
+    """The whole default scene with the model's defaults (mutual information, LEVELS=3, P1=30, P2=192): the
+    bias the block adjustment finds, and the cloud against the simulator's truth DSM."""
     scene = default_scene_folder
     lo, hi = _height_range(scene)
     params = _inputs(scene, HEIGHT_MIN=lo, HEIGHT_MAX=hi, DEM=str(scene / "dem.tif"),
@@ -108,6 +111,12 @@ def test_the_model_through_processing_run(sarstereo_provider, default_scene_fold
     # px: the bias from noisy tie points (0.3 px), measured off by -0.046, -0.057 (test_block_adjustment.py's)
     assert ba["BIAS_COL_PX"] == pytest.approx(truth["col_px"], abs=0.15)
     assert ba["BIAS_ROW_PX"] == pytest.approx(truth["row_px"], abs=0.15)
+    # the cloud (mutual information, the model's default) against the truth: goals near the measured figures
+    err = errors_against_truth(tmp_path / "point_cloud.las", scene / "truth_dsm.tif")
+    assert np.median(err) < 1.2  # m (measured 0.85)
+    assert np.percentile(err, 25) < 0.5  # m (measured 0.34)
+    assert np.mean(err <= 1.0) > 0.45  # (measured 0.544)
+    assert results["CHILD_RESULTS"]["sgm"]["VALID_FRACTION"] > 0.1  # of the SAR pixels (measured 0.127)
 
 
 @pytest.mark.slow

@@ -182,48 +182,25 @@ def test_through_qgis_process(qgis_profile, pair, tmp_path):
     assert not (tmp_path / "index.las").exists()
 
 
-def _errors_against_truth(las_path, truth_path):
-    """|h - truth DSM at the point's position| (m) of every point of a LAS (the truth on a 0.5 m UTM grid)."""
-    import laspy
-
-    las = laspy.read(las_path)
-    t = gdal.Open(str(truth_path))
-    truth = t.ReadAsArray().astype(np.float64)
-    gt = t.GetGeoTransform()
-    x, y, z = np.asarray(las.x), np.asarray(las.y), np.asarray(las.z)
-    j = np.floor((x - gt[0]) / gt[1]).astype(int)
-    i = np.floor((y - gt[3]) / gt[5]).astype(int)
-    ok = (i >= 0) & (j >= 0) & (i < truth.shape[0]) & (j < truth.shape[1])
-    assert ok.mean() > 0.99
-    return np.abs(z[ok] - truth[i[ok], j[ok]])
-
-
 @pytest.mark.slow
-def test_sample_scene_sar_optical_accuracy(sarstereo_provider, default_scene_folder, tmp_path):
+def test_sample_scene_sar_optical_accuracy(sarstereo_provider, default_scene_folder, errors_against_truth,
+                                          tmp_path):
     """The issue's check, on the default sample scene: SAR reference, optical target with the RPC corrected by
-    sarstereo:blockadjustment, against the simulator's truth DSM.  Measured (whole scene, this processor and the
-    generic pass of tools/another_processor.py alike): Census (defaults) median |dz| 14.0 m, q25 2.49 m, 13.7 %
-    of the points within 1 m, 16.9 % of the SAR pixels; MI (LEVELS=3, P1=30, P2=192) 0.86 m, 0.34 m, 54.1 %,
-    12.8 % of the pixels.  The issue's goal (Census: median <= 1 m, q25 <= 0.3 m, points on >= 50 % of the area
-    both see) is missed; see the README.  The bounds below are goals near the measured figures (errors capped,
-    fractions floored): an improvement passes, a regression fails."""
+    sarstereo:blockadjustment, Census, against the simulator's truth DSM.  Measured (whole scene, this processor
+    and the generic pass of tools/another_processor.py alike): median |dz| 14.0 m, q25 2.49 m, 13.7 % of the
+    points within 1 m, 16.9 % of the SAR pixels.  The issue's goal (median <= 1 m, q25 <= 0.3 m, points on
+    >= 50 % of the area both see) is missed; see the README.  The bounds below are goals near the measured
+    figures (errors capped, fractions floored): an improvement passes, a regression fails.  Mutual information
+    on the same chain is checked on the shipped model's cloud (test_model.py, the full scene)."""
     scene = default_scene_folder
     processing.run("sarstereo:blockadjustment", {
         "REFERENCE_RASTER": str(scene / "sar_rpc.vrt"), "TARGET_RASTER": str(scene / "optical.tif"),
         "TIE_POINTS": str(scene / "tiepoints.csv"), "MODEL": "shift", "OUTPUT_RASTER": str(tmp_path / "opt.vrt"),
         "OUTPUT_RPC": str(tmp_path / "opt_RPC.TXT"), "OUTPUT_REPORT": str(tmp_path / "ba.html")})
-    common = {"REFERENCE_RASTER": str(scene / "sar_rpc.vrt"), "TARGET_RASTER": str(tmp_path / "opt.vrt"),
-              "HEIGHT_MIN": 535, "HEIGHT_MAX": 628}
-    mi = processing.run("sarstereo:sgmpointcloud", {**common, "COST": "mi", "LEVELS": 3, "P1": 30, "P2": 192,
-                                                    "OUTPUT_LAS": str(tmp_path / "mi.las")})
-    err = _errors_against_truth(tmp_path / "mi.las", scene / "truth_dsm.tif")
-    assert np.median(err) < 1.2  # m (measured 0.86)
-    assert np.percentile(err, 25) < 0.5  # m (measured 0.34)
-    assert np.mean(err <= 1.0) > 0.45  # (measured 0.541)
-    assert mi["VALID_FRACTION"] > 0.1  # (measured 0.128)
-    census = processing.run("sarstereo:sgmpointcloud", {**common, "COST": "census",
-                                                        "OUTPUT_LAS": str(tmp_path / "census.las")})
-    err = _errors_against_truth(tmp_path / "census.las", scene / "truth_dsm.tif")
+    census = processing.run("sarstereo:sgmpointcloud", {
+        "REFERENCE_RASTER": str(scene / "sar_rpc.vrt"), "TARGET_RASTER": str(tmp_path / "opt.vrt"),
+        "HEIGHT_MIN": 535, "HEIGHT_MAX": 628, "COST": "census", "OUTPUT_LAS": str(tmp_path / "census.las")})
+    err = errors_against_truth(tmp_path / "census.las", scene / "truth_dsm.tif")
     # Census misses the goal on this SAR-optical pair (README); these only keep it from getting worse
     assert np.median(err) < 28.0  # m (measured 14.0; goal <= 1 m)
     assert np.percentile(err, 25) < 5.0  # m (measured 2.49; goal <= 0.3 m)
