@@ -167,9 +167,8 @@ def run_python():
 _SESSION_PROVIDER = {}
 
 
-@pytest.fixture(scope="session")
-def sarstereo_provider(qgis_processing):
-    """Our provider, registered once for the session (as processing-r's conftest does)."""
+def _registered_provider():
+    """Our provider as the registry holds it now, registered where it is not."""
     from qgis.core import QgsApplication
 
     from sar_optical_stereo.processing_provider.provider import SarStereoProvider
@@ -179,7 +178,21 @@ def sarstereo_provider(qgis_processing):
         provider = SarStereoProvider()
         assert registry.addProvider(provider)
         _SESSION_PROVIDER["provider"] = provider  # keep a Python reference (ENVIRONMENT.md)
-    yield registry.providerById("sarstereo")
+    return registry.providerById("sarstereo")
+
+
+@pytest.fixture
+def sarstereo_provider(qgis_processing):
+    """Our provider, registered (as processing-r's conftest does) and looked up for each test: the plugin tests
+    (``without_sarstereo_provider``) replace it, and the registry deletes the one it drops, so a provider kept
+    from an earlier test may be gone."""
+    return _registered_provider()
+
+
+@pytest.fixture(scope="module")
+def sarstereo_registered(qgis_processing):
+    """Our provider registered when a module's fixture runs algorithms (tests take ``sarstereo_provider``)."""
+    _registered_provider()
 
 
 @pytest.fixture

@@ -138,7 +138,7 @@ def test_batch_string_forms_are_read(sarstereo_provider, shared_data):
 
 # --- real batches -------------------------------------------------------------------------------------------
 @pytest.fixture(scope="module")
-def scenes(sarstereo_provider, small_scene_folder, tmp_path_factory):
+def scenes(sarstereo_registered, small_scene_folder, tmp_path_factory):
     """Two small scenes: the session's (seed 42) and one made by sarstereo:simulatescene with seed 7."""
     second = tmp_path_factory.mktemp("batch-scene") / "seed7"
     processing.run("sarstereo:simulatescene", {"PRESET": "small", "SEED": 7, "OUTPUT_FOLDER": str(second)})

@@ -73,7 +73,7 @@ def _sweep(alg, make_params, tmp_path, inputs_folder=None, ks=None):
 
 
 @pytest.fixture(scope="module")
-def small_scene(sarstereo_provider, tmp_path_factory):
+def small_scene(sarstereo_registered, tmp_path_factory):
     folder = tmp_path_factory.mktemp("cancel-scene") / "scene"
     processing.run("sarstereo:simulatescene", {"PRESET": "small", "OUTPUT_FOLDER": str(folder)})
     return folder

@@ -105,7 +105,7 @@ def test_errors_and_skipped_points(sarstereo_provider, pair, tmp_path):
 
 
 @pytest.fixture(scope="module")
-def scene(sarstereo_provider, tmp_path_factory):
+def scene(sarstereo_registered, tmp_path_factory):
     out = tmp_path_factory.mktemp("epi-scene")
     processing.run("sarstereo:simulatescene", {"PRESET": "small", "OUTPUT_FOLDER": str(out)})
     truth = json.loads((out / "truth.json").read_text())

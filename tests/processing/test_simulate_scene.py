@@ -12,7 +12,7 @@ from osgeo import gdal
 
 
 @pytest.fixture(scope="module")
-def scene(sarstereo_provider, tmp_path_factory):
+def scene(sarstereo_registered, tmp_path_factory):
     out = tmp_path_factory.mktemp("sim")
     result = processing.run("sarstereo:simulatescene", {"PRESET": "small", "SEED": 7, "OUTPUT_FOLDER": str(out),
                                                         "BIAS_COL_PX": 2.5, "BIAS_ROW_PX": -1.5})
