@@ -71,8 +71,14 @@ def pytest_collection_modifyitems(config, items):
             # the same display, and two QGIS desktops on 2 cores gain nothing
             item.add_marker(pytest.mark.xdist_group("desktop"))
     # the slow tests first (a stable sort: collection order otherwise), so that pytest-xdist hands the long ones
-    # out while the short ones can still fill the other workers; the run does not end on one worker's long tail
-    items.sort(key=lambda item: item.get_closest_marker("slow") is None)
+    # out while the short ones can still fill the other workers and the run does not end on one worker's long
+    # tail; among them those on the default scene first, so that one worker builds it (~40 s) while another
+    # starts the desktop checks (pytest-xdist hands out its largest group first), which need it last
+    def on_the_default_scene_first(item):
+        names = getattr(item, "fixturenames", ())
+        return "default_scene_folder" in names and "run_desktop_check" not in names
+
+    items.sort(key=lambda item: (item.get_closest_marker("slow") is None, not on_the_default_scene_first(item)))
 
 
 def pytest_collection_finish(session):

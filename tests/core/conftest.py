@@ -27,8 +27,11 @@ def local_cluster():
     with pytest.MonkeyPatch.context() as mp:
         mp.setenv("PYTHONPATH", os.pathsep.join(p for p in (link_root, os.environ.get("PYTHONPATH")) if p))
         start = time.perf_counter()
+        # no dashboard; the scheduler's HTTP server (health, metrics) on a free port: pytest-xdist workers each
+        # start a cluster, and the second would find 8787 taken
         cluster = distributed.LocalCluster(n_workers=2, processes=True, threads_per_worker=1,
-                                           dashboard_address=None, silence_logs=logging.ERROR)
+                                           dashboard_address=None, scheduler_kwargs={"dashboard_address": ":0"},
+                                           silence_logs=logging.ERROR)
         cluster.sarstereo_startup_s = time.perf_counter() - start
         try:
             yield cluster
