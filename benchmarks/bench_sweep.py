@@ -76,18 +76,12 @@ def _against_truth(las_path: Path, truth_path: Path) -> dict | None:
     abs(dz) (m), the fraction within 1 m (None without a truth DSM)."""
     if not truth_path.is_file():
         return None
-    import laspy
     import numpy as np
-    from osgeo import gdal
 
-    las = laspy.read(str(las_path))
-    ds = gdal.Open(str(truth_path))
-    truth = ds.ReadAsArray().astype(np.float64)
-    gt = ds.GetGeoTransform()
-    j = np.floor((np.asarray(las.x) - gt[0]) / gt[1]).astype(int)
-    i = np.floor((np.asarray(las.y) - gt[3]) / gt[5]).astype(int)
-    ok = (i >= 0) & (j >= 0) & (i < truth.shape[0]) & (j < truth.shape[1])
-    dz = np.abs(np.asarray(las.z)[ok] - truth[i[ok], j[ok]])
+    sys.path.insert(0, str(REPO / "tools"))
+    from scene_truth import height_errors
+
+    dz, _ = height_errors(las_path, truth_path)
     return {"median_m": float(np.median(dz)), "q25_m": float(np.percentile(dz, 25)),
             "within_1m": float(np.mean(dz <= 1.0))}
 

@@ -310,20 +310,11 @@ def default_scene_folder(tmp_path_factory):
 
 def _errors_against_truth(las_path, truth_path):
     """|h - truth DSM at the point's position| (m) of every point of a LAS (the truth on a 0.5 m UTM grid)."""
-    import laspy
-    import numpy as np
-    from osgeo import gdal
+    from scene_truth import height_errors
 
-    las = laspy.read(las_path)
-    t = gdal.Open(str(truth_path))
-    truth = t.ReadAsArray().astype(np.float64)
-    gt = t.GetGeoTransform()
-    x, y, z = np.asarray(las.x), np.asarray(las.y), np.asarray(las.z)
-    j = np.floor((x - gt[0]) / gt[1]).astype(int)
-    i = np.floor((y - gt[3]) / gt[5]).astype(int)
-    ok = (i >= 0) & (j >= 0) & (i < truth.shape[0]) & (j < truth.shape[1])
-    assert ok.mean() > 0.99, f"{1 - ok.mean():.1%} of the points lie outside the truth DSM"
-    return np.abs(z[ok] - truth[i[ok], j[ok]])
+    dz, inside = height_errors(las_path, truth_path)
+    assert inside > 0.99, f"{1 - inside:.1%} of the points lie outside the truth DSM"
+    return dz
 
 
 @pytest.fixture(scope="session")

@@ -231,18 +231,10 @@ def bias_at_centre(original: Path, corrected: Path, height: float) -> tuple[floa
 
 def point_cloud_accuracy(las_path: Path, truth_path: Path) -> str:
     """One line: the points' heights against the simulator's truth DSM at their positions."""
-    import laspy
     import numpy as np
-    from osgeo import gdal
+    from scene_truth import height_errors
 
-    las = laspy.read(str(las_path))
-    t = gdal.Open(str(truth_path))
-    truth = t.ReadAsArray().astype(np.float64)
-    gt = t.GetGeoTransform()
-    j = np.floor((np.asarray(las.x) - gt[0]) / gt[1]).astype(int)
-    i = np.floor((np.asarray(las.y) - gt[3]) / gt[5]).astype(int)
-    ok = (i >= 0) & (j >= 0) & (i < truth.shape[0]) & (j < truth.shape[1])
-    dz = np.abs(np.asarray(las.z)[ok] - truth[i[ok], j[ok]])
+    dz, _ = height_errors(las_path, truth_path)
     return (f"against the truth DSM: median |dz| {np.median(dz):.2f} m, 25 % quantile {np.percentile(dz, 25):.2f} m, "
             f"{100 * np.mean(dz <= 1.0):.0f} % within 1 m")
 
