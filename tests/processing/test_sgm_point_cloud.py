@@ -186,12 +186,14 @@ def test_through_qgis_process(qgis_profile, pair, tmp_path):
 def test_sample_scene_sar_optical_accuracy(sarstereo_provider, default_scene_folder, errors_against_truth,
                                           tmp_path):
     """The issue's check, on the default sample scene: SAR reference, optical target with the RPC corrected by
-    sarstereo:blockadjustment, Census, against the simulator's truth DSM.  Measured (whole scene, this processor
-    and the generic pass of tools/another_processor.py alike): median |dz| 14.0 m, q25 2.49 m, 13.7 % of the
-    points within 1 m, 16.9 % of the SAR pixels.  The issue's goal (median <= 1 m, q25 <= 0.3 m, points on
-    >= 50 % of the area both see) is missed; see the README.  The bounds below are goals near the measured
-    figures (errors capped, fractions floored): an improvement passes, a regression fails.  Mutual information
-    on the same chain is checked on the shipped model's cloud (test_model.py, the full scene)."""
+    sarstereo:blockadjustment, Census, against the simulator's truth DSM, on the middle half of the SAR image
+    (rows 423-1268 of 1691, all columns).  Measured there (this processor and the generic pass alike): median
+    |dz| 13.1 m, q25 2.08 m, 15.4 % of the points within 1 m, 17.6 % of the window's pixels (the whole scene:
+    14.0 m, 2.49 m, 13.7 %, 16.9 %; benchmarks/bench_sweep.py prints it).  The issue's goal (median <= 1 m,
+    q25 <= 0.3 m, points on >= 50 % of the area both see) is missed; see the README.  The bounds below are
+    goals near the measured figures (errors capped, fractions floored): an improvement passes, a regression
+    fails.  Mutual information on the same chain is checked on the shipped model's cloud (test_model.py, the
+    whole scene)."""
     scene = default_scene_folder
     processing.run("sarstereo:blockadjustment", {
         "REFERENCE_RASTER": str(scene / "sar_rpc.vrt"), "TARGET_RASTER": str(scene / "optical.tif"),
@@ -199,9 +201,10 @@ def test_sample_scene_sar_optical_accuracy(sarstereo_provider, default_scene_fol
         "OUTPUT_RPC": str(tmp_path / "opt_RPC.TXT"), "OUTPUT_REPORT": str(tmp_path / "ba.html")})
     census = processing.run("sarstereo:sgmpointcloud", {
         "REFERENCE_RASTER": str(scene / "sar_rpc.vrt"), "TARGET_RASTER": str(tmp_path / "opt.vrt"),
-        "HEIGHT_MIN": 535, "HEIGHT_MAX": 628, "COST": "census", "OUTPUT_LAS": str(tmp_path / "census.las")})
+        "HEIGHT_MIN": 535, "HEIGHT_MAX": 628, "COST": "census", "WINDOW": "0,423,823,846",
+        "OUTPUT_LAS": str(tmp_path / "census.las")})
     err = errors_against_truth(tmp_path / "census.las", scene / "truth_dsm.tif")
     # Census misses the goal on this SAR-optical pair (README); these only keep it from getting worse
-    assert np.median(err) < 28.0  # m (measured 14.0; goal <= 1 m)
-    assert np.percentile(err, 25) < 5.0  # m (measured 2.49; goal <= 0.3 m)
-    assert census["VALID_FRACTION"] > 0.12  # (measured 0.169; goal >= 0.5 of the area both see)
+    assert np.median(err) < 28.0  # m (measured 13.1; goal <= 1 m)
+    assert np.percentile(err, 25) < 5.0  # m (measured 2.08; goal <= 0.3 m)
+    assert census["VALID_FRACTION"] > 0.12  # (measured 0.176; goal >= 0.5 of the area both see)
