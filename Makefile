@@ -23,7 +23,7 @@ TR_SOURCES := $(sort $(wildcard plugin/*.py plugin/*/*.py processing_provider/*.
 TS_FILES   := i18n/sar_optical_stereo_de.ts
 QM_FILES   := $(TS_FILES:.ts=.qm)
 
-.PHONY: help setup system-packages venv demo test test-core test-generic lint translations \
+.PHONY: help setup system-packages venv demo test test-core test-generic test-debian13 lint translations \
         translations-update package install-plugin bench clean
 
 help:
@@ -31,6 +31,7 @@ help:
 	@echo "make test            set everything up and run the whole test suite (lint included)"
 	@echo "make test-core       the core tests alone, without QGIS"
 	@echo "make test-generic    the core (numerical) tests as another processor computes (numba generic, numpy baseline SIMD)"
+	@echo "make test-debian13   the whole suite on Debian 13's QGIS 3.40 in a debootstrap chroot (root)"
 	@echo "make lint            ruff"
 	@echo "make translations    update i18n/*.ts from the sources and compile the .qm files"
 	@echo "make package         build dist/sar_optical_stereo-$(VERSION).zip for 'Install from ZIP'"
@@ -47,10 +48,12 @@ system-packages:
 
 $(VENV)/.stamp: requirements.txt requirements-dev.txt requirements-optional.txt constraints.txt | system-packages
 	@[ -x $(PY) ] || $(SYS_PYTHON) -m venv --system-site-packages $(VENV)
-	$(PY) -m pip install --disable-pip-version-check -q -c constraints.txt -r requirements-dev.txt \
-	  -r requirements-optional.txt
+	@# numpy (and GDAL, scipy, matplotlib) are QGIS's own: pip may only pick what matches the numpy found
+	@mkdir -p build && $(SYS_PYTHON) -c "import numpy; print('numpy==' + numpy.__version__)" > build/constraints-system.txt
+	$(PY) -m pip install --disable-pip-version-check -q -c constraints.txt -c build/constraints-system.txt \
+	  -r requirements-dev.txt -r requirements-optional.txt
 	$(PY) -c "import numpy, osgeo.gdal_array, scipy.ndimage, numba, cv2, laspy, dask, distributed, qgis.core; \
-	  assert numpy.__version__ == '1.24.2', numpy.__version__"
+	  assert numpy.__file__.startswith('/usr/lib/python3/'), 'numpy is not the system one: ' + numpy.__file__"
 	@touch $@
 
 venv: system-packages $(VENV)/.stamp
@@ -82,6 +85,11 @@ test-core: venv
 test-generic: venv
 	$(PY) tools/another_processor.py --show $(PY) -m pytest -p no:pytest_qgis -n $(TEST_WORKERS) \
 	  --durations=15 tests/core $(PYTEST_ARGS)
+
+# The whole suite on Debian 13's QGIS 3.40 (Python 3.13, numpy 2, GDAL 3.10), in a debootstrap chroot built
+# once and kept in /var/cache/sarstereo (root; tools/debian_chroot.sh).  Not yet green: see the CHANGELOG.
+test-debian13:
+	tools/debian_chroot.sh trixie make test PYTEST_ARGS="$(PYTEST_ARGS)"
 
 bench: setup
 	@for b in benchmarks/bench_*.py; do echo "== $$b"; $(PY) $$b || exit 1; done

@@ -62,7 +62,7 @@ def write_statistics_csv(path: str | os.PathLike, result: AccuracyResult) -> Pat
         writer.writerow(header)
         for name, s in sets:
             row = statistics_row(s)
-            writer.writerow([name, *(repr(row[c]) if isinstance(row[c], float) else row[c]
+            writer.writerow([name, *(repr(float(row[c])) if isinstance(row[c], float) else row[c]
                                      for c in STATISTICS_COLUMNS),
                              *(int(s.excluded_by_reason.get(c, 0)) for c in codes)])
     return Path(path)

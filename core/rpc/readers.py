@@ -303,7 +303,7 @@ def _dimap_from_root(root: ET.Element, p: Path) -> Rpc:
     fmt_node = root.find("Metadata_Identification/METADATA_FORMAT")
     if fmt_node is not None and fmt_node.get("version"):
         version = fmt_node.get("version")
-    extra = {"first_col": repr(first_col), "first_row": repr(first_row)}
+    extra = {"first_col": repr(float(first_col)), "first_row": repr(float(first_row))}
     profile = find_text(root, "Metadata_Identification/METADATA_PROFILE", source, required=False)
     if profile:
         extra["profile"] = profile

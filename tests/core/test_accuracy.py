@@ -303,7 +303,7 @@ def test_ply_round_trips(tmp_path):
     np.testing.assert_array_equal(back.z, c.z.astype(np.float32).astype(np.float64))
     # ASCII
     asc = tmp_path / "a.ply"
-    lines = [f"{x!r} {y!r} {z!r} 3" for x, y, z in c.xyz]
+    lines = [f"{x!r} {y!r} {z!r} 3" for x, y, z in c.xyz.tolist()]
     asc.write_text(f"ply\nformat ascii 1.0\ncomment made by hand\nelement vertex {len(c)}\nproperty double x\n"
                    "property double y\nproperty double z\nproperty int flag\nend_header\n" + "\n".join(lines) + "\n")
     back = read_cloud(asc, crs="EPSG:32632")
@@ -322,9 +322,9 @@ def test_text_round_trips(tmp_path):
     with pytest.raises(InputError, match="CRS"):
         read_cloud(path)
     # no header, semicolons; white space with a comment line; a header of other names and order
-    (tmp_path / "semi.csv").write_text("\n".join(f"{x!r};{y!r};{z!r}" for x, y, z in c.xyz))
-    (tmp_path / "ws.xyz").write_text("# x y z\n" + "\n".join(f"{x!r}  {y!r}\t{z!r} 1" for x, y, z in c.xyz))
-    (tmp_path / "enh.txt").write_text("h,E,N\n" + "\n".join(f"{z!r},{x!r},{y!r}" for x, y, z in c.xyz))
+    (tmp_path / "semi.csv").write_text("\n".join(f"{x!r};{y!r};{z!r}" for x, y, z in c.xyz.tolist()))
+    (tmp_path / "ws.xyz").write_text("# x y z\n" + "\n".join(f"{x!r}  {y!r}\t{z!r} 1" for x, y, z in c.xyz.tolist()))
+    (tmp_path / "enh.txt").write_text("h,E,N\n" + "\n".join(f"{z!r},{x!r},{y!r}" for x, y, z in c.xyz.tolist()))
     for name in ("semi.csv", "ws.xyz", "enh.txt"):
         np.testing.assert_array_equal(read_cloud(tmp_path / name, crs=32632).xyz, c.xyz)
 

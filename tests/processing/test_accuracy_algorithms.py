@@ -81,7 +81,7 @@ def clouds(tmp_path_factory):
     with open(folder / "cloud.csv", "w", newline="") as fh:
         w = csv.writer(fh)
         w.writerow(["x", "y", "z"])
-        w.writerows(zip(map(repr, x), map(repr, y), map(repr, z)))
+        w.writerows(zip(map(repr, x.tolist()), map(repr, y.tolist()), map(repr, z.tolist())))  # Python floats
     return folder
 
 

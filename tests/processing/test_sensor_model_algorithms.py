@@ -87,8 +87,11 @@ def _write_gcps(path, rpc, n, rng, noise_px=0.0):
         writer = csv.writer(fh)
         writer.writerow(["id", "lon", "lat", "h", "col", "row"])
         for i in range(n):
-            writer.writerow([i, repr(lon[i]), repr(lat[i]), repr(h[i]),
-                             repr(col[i] + rng.normal(0, noise_px) if noise_px else col[i]), repr(row[i])])
+            # repr of a Python float: the shortest text that reads back exactly (numpy 2's repr of its own
+            # scalars is "np.float64(...)")
+            writer.writerow([i, repr(float(lon[i])), repr(float(lat[i])), repr(float(h[i])),
+                             repr(float(col[i] + rng.normal(0, noise_px) if noise_px else col[i])),
+                             repr(float(row[i]))])
 
 
 def test_fitrpcgcp_from_csv(sarstereo_provider, shared_data, tmp_path):
