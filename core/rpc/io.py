@@ -24,9 +24,11 @@ Readers (all return a :class:`~.model.Rpc` in GDAL's RPC-domain semantics):
   (``row_offset``, ``col_num``, ...) or GDAL keys (``LINE_OFF``, ...).
 
 Offsets follow GDAL everywhere: sample/line are pixel-centre coordinates with
-(0, 0) the centre of the first pixel.  DIMAP files count from 1 (v2) or from
-``ImagetoGround_Validity_Domain/FIRST_COL`` (v3); the reader subtracts that,
-exactly as GDAL's DIMAP reader does, so both agree.
+(0, 0) the centre of the first pixel.  DIMAP files count from their sensor
+profile's origin (1 for Pleiades 1A/1B and SPOT 6/7, 0 for Pleiades Neo); the
+reader subtracts it as GDAL >= 3.7.1 does, so both agree (GDAL 3.5-3.7.0 read
+v3's ``ImagetoGround_Validity_Domain/FIRST_COL`` instead: the same wherever a
+product's FIRST_COL is its profile's origin).
 
 Validity bounds (``min_lon`` ...) are checked against the offsets before they
 are kept: files with longitude and latitude swapped (real SPOT 6 RPCs) are

@@ -257,12 +257,23 @@ def read_dimap_rpc(path: str | os.PathLike) -> Rpc:
     The ground -> image model (DIMAP v2 ``Inverse_Model``, v3
     ``GroundtoImage_Values``) becomes the RPC; the image -> ground model (v2
     ``Direct_Model``, v3 ``ImagetoGround_Values``) becomes ``Rpc.inverse``.
-    LINE_OFF and SAMP_OFF are converted from DIMAP's first-pixel convention (1
-    in v2; ``ImagetoGround_Validity_Domain`` FIRST_ROW/FIRST_COL in v3) to
-    GDAL's (0), as GDAL's own DIMAP reader does.
+    LINE_OFF and SAMP_OFF are converted from DIMAP's first-pixel convention to
+    GDAL's (0 at the centre of the first pixel).  DIMAP's origin follows the
+    sensor profile (``METADATA_PROFILE``): 1 for Pleiades 1A/1B and SPOT 6/7
+    (``PHR_SENSOR``, ``S6_SENSOR``, ``S7_SENSOR``), 0 for Pleiades Neo
+    (``PNEO_SENSOR``; Airbus's answer in GDAL issue #5716).  That is what GDAL
+    >= 3.7.1 does (its PR #7653); GDAL 3.5 to 3.7.0 (Debian 12's 3.6.2) read
+    the origin from v3's ``ImagetoGround_Validity_Domain`` FIRST_COL/FIRST_ROW
+    instead, which gives the same answer wherever a product's FIRST_COL is its
+    profile's origin.  Without a known profile: FIRST_COL/FIRST_ROW in v3, 1 in
+    v2.
     """
     p = _existing_file(path)
     return _dimap_from_root(parse_xml(p), p)
+
+
+#: DIMAP's first-pixel index by sensor profile (the centre of the first pixel), as GDAL >= 3.7.1 reads it
+_DIMAP_PROFILE_ORIGIN = {"PHR_SENSOR": 1.0, "S6_SENSOR": 1.0, "S7_SENSOR": 1.0, "PNEO_SENSOR": 0.0}
 
 
 def _dimap_from_root(root: ET.Element, p: Path) -> Rpc:
@@ -280,7 +291,11 @@ def _dimap_from_root(root: ET.Element, p: Path) -> Rpc:
     val = "RFM_Validity"
     scalars = {k: find_text(grfm, f"{val}/{k}", source) for k in _SCALARS}
     coeffs = {k: [find_text(grfm, f"{g2i}/{k}_{i}", source) for i in range(1, 21)] for k in _COEFFS}
-    if v3:
+    profile = find_text(root, "Metadata_Identification/METADATA_PROFILE", source, required=False)
+    if profile in _DIMAP_PROFILE_ORIGIN:
+        first_col = first_row = _DIMAP_PROFILE_ORIGIN[profile]
+        dom = f"{val}/GroundtoImage_Validity_Domain" if v3 else f"{val}/Inverse_Model_Validity_Domain"
+    elif v3:
         first_col = find_text(grfm, f"{val}/ImagetoGround_Validity_Domain/FIRST_COL", source, required=False)
         first_row = find_text(grfm, f"{val}/ImagetoGround_Validity_Domain/FIRST_ROW", source, required=False)
         first_col = 1.0 if first_col is None else _number(first_col, "FIRST_COL", source)
@@ -304,7 +319,6 @@ def _dimap_from_root(root: ET.Element, p: Path) -> Rpc:
     if fmt_node is not None and fmt_node.get("version"):
         version = fmt_node.get("version")
     extra = {"first_col": repr(float(first_col)), "first_row": repr(float(first_row))}
-    profile = find_text(root, "Metadata_Identification/METADATA_PROFILE", source, required=False)
     if profile:
         extra["profile"] = profile
     for tag in ("ERR_BIAS_ROW", "ERR_BIAS_COL"):

@@ -309,20 +309,35 @@ def _dimap_v3(v2_text: str, first: str) -> str:
         "<FIRST_COL>1</FIRST_COL>", f"<FIRST_COL>{first}</FIRST_COL>")
 
 
+#: GDAL from 3.7.1 on takes DIMAP's origin from the sensor profile (its PR #7653), as we do; 3.5 to 3.7.0 took
+#: it from v3's ImagetoGround_Validity_Domain FIRST_COL/FIRST_ROW
+GDAL_DIMAP_ORIGIN_BY_PROFILE = int(gdal.VersionInfo("VERSION_NUM")) >= 3070100
+
+
 @pytest.mark.shared_data
-@pytest.mark.parametrize("first", ["0", "1"])
-def test_dimap_v3_first_pixel_as_gdal(rpc_dir, tmp_path, first):
+@pytest.mark.parametrize(("profile", "first", "origin"), [
+    ("PHR_SENSOR", "1", 1.0), ("PHR_SENSOR", "0", 1.0),  # Pleiades 1A/1B: the first pixel is 1, whatever FIRST_COL
+    ("PNEO_SENSOR", "0", 0.0), ("PNEO_SENSOR", "1", 0.0),  # Pleiades Neo: 0
+    ("OTHER_SENSOR", "0", 0.0), ("OTHER_SENSOR", "1", 1.0),  # no known profile: FIRST_COL
+])
+def test_dimap_v3_first_pixel_as_gdal(rpc_dir, tmp_path, profile, first, origin):
     v2 = read_rpc(rpc_dir / "rpc_PLEIADES.xml")
-    (tmp_path / "RPC_PNEO_T.XML").write_text(_dimap_v3((rpc_dir / "rpc_PLEIADES.xml").read_text(), first))
-    make_raster(tmp_path / "IMG_PNEO_T_R1C1.tif", 8, 8)
-    md = gdal.Open(str(tmp_path / "IMG_PNEO_T_R1C1.tif")).GetMetadata("RPC")
+    text = _dimap_v3((rpc_dir / "rpc_PLEIADES.xml").read_text(), first)
+    (tmp_path / "RPC_PNEO_T.XML").write_text(text.replace("<METADATA_PROFILE>PHR_SENSOR<",
+                                                          f"<METADATA_PROFILE>{profile}<"))
     v3 = read_rpc(tmp_path / "RPC_PNEO_T.XML")
     assert v3.source == "RPC_PNEO_T.XML (DIMAP v3.0 RPC XML)"
-    assert v3.line_off == float(md["LINE_OFF"]) == 18088.5 - float(first)  # as GDAL
-    assert v3.samp_off == float(md["SAMP_OFF"]) == 20000.5 - float(first)
+    assert v3.line_off == 18088.5 - origin  # LINE_OFF 18088.5 in the file, DIMAP's origin taken off
+    assert v3.samp_off == 20000.5 - origin
     np.testing.assert_array_equal(v3.samp_num, v2.samp_num)
     for k in ("lon_num", "lon_den", "lat_num", "lat_den"):
         np.testing.assert_array_equal(v3.inverse[k], v2.inverse[k])
+    # GDAL agrees where its rule and ours coincide: from 3.7.1 on for the known profiles; before, where FIRST_COL
+    # is the profile's origin
+    if profile != "OTHER_SENSOR" and (GDAL_DIMAP_ORIGIN_BY_PROFILE or float(first) == origin):
+        make_raster(tmp_path / "IMG_PNEO_T_R1C1.tif", 8, 8)
+        md = gdal.Open(str(tmp_path / "IMG_PNEO_T_R1C1.tif")).GetMetadata("RPC")
+        assert (v3.line_off, v3.samp_off) == (float(md["LINE_OFF"]), float(md["SAMP_OFF"]))
 
 
 @pytest.mark.shared_data
