@@ -115,6 +115,9 @@ def test_fit_planes_matches_an_svd_per_neighbourhood():
         c = nb[m].mean(axis=0)
         _, sv, vt = np.linalg.svd(nb[m] - c)
         n_ref = vt[-1] * np.sign(vt[-1][2])
+        # centroids of 6 points of size <= ~10: a sum of 6 and a division, <= 7 u x 10 = 8e-15 each; normals and
+        # eigenvalues from an eigen-decomposition against an SVD: their error is u x the condition (spread 3 : 0.2,
+        # (3 / 0.2)^2 = 225: ~2.5e-14), LAPACK's order varying with the BLAS; 3e-10 and rtol 1e-9 leave 1e4x
         np.testing.assert_allclose(centroid[m], c, atol=1e-12)
         np.testing.assert_allclose(normal[m], n_ref, atol=3e-10)
         np.testing.assert_allclose(w[m], (sv[::-1] ** 2) / 6, rtol=1e-9, atol=1e-12)

@@ -41,6 +41,8 @@ def test_correction_apply_and_remove_are_inverse():
     # definition: true = projection + delta(true)
     pc, pr = corr.remove(col, row)
     dx, dy = corr.delta(col, row)
+    # px: remove and delta apply the same affine to values < 1024 px; a few roundings (half an ulp 5.7e-14 each,
+    # as above): <= 3e-13 px; 1e-12 px leaves 3x for FMA or not
     np.testing.assert_allclose(col - pc, dx, atol=1e-12)
     np.testing.assert_allclose(row - pr, dy, atol=1e-12)
     assert corr.bias_at(0.0, 0.0) == (-1.5, 0.7)

@@ -33,6 +33,9 @@ def test_percentiles_of_a_small_raster_are_numpys(tmp_path):
     amp = speckle((90, 70))
     write_geotiff(tmp_path / "a.tif", amp)
     s = amplitude_stretch(tmp_path / "a.tif")
+    # np.percentile of the same float32 values read back losslessly: the same linear interpolation between two
+    # order statistics, in float64 both times (the weight is a float64 array), a few roundings (~3 u = 3.3e-16
+    # relative) at most; rtol 1e-12 leaves 3000x
     np.testing.assert_allclose([s.low, s.high], np.percentile(amp, [2, 98]), rtol=1e-12)  # every pixel read
     assert s.samples == amp.size and not s.complex_data
     assert s.high < 0.05 * amp.max()  # min/max would put 98 % of the pixels in the lowest 5 % of the grey levels

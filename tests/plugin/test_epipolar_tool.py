@@ -238,6 +238,8 @@ def test_pixel_space_display_copies(dock, scene, qgis_canvas, copy_folder):
     point = QgsPointXY(tp["sar_col"], -tp["sar_row"])  # pixel space: x = col, y = -row
     hover(dock, point)
     expected, curves = core_curve(src_copy, tgt_copy, point, heights_of(dock), scene.sar, scene.optical)
+    # the tool and core_curve run the same core code on the same RPCs and heights; only the sign flip of the
+    # pixel-space y differs, which is exact: 1e-12 px (10 ulp of 1000 px) allows nothing but a reordering
     np.testing.assert_allclose(expected, np.column_stack([curves.col[0], -curves.row[0]]), atol=1e-12)
     np.testing.assert_allclose(vertices(dock.controller.live_band()), expected, rtol=0, atol=PX_TOL)  # px
     # a second press reuses the copies instead of stacking new layers

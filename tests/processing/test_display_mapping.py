@@ -117,6 +117,8 @@ def test_plain_raster_and_pixel_space_copy_are_shown_in_pixel_space(tmp_path, qg
         cols, rows = _pixel_centres(120, 90)
         x, y = mapping.to_display(cols + 0.5, rows + 0.5)
         assert [_shown(layer, a, b, 120) for a, b in zip(x, y)] == list(zip(cols.tolist(), rows.tolist()))
+        # an index raster's mapping is an exact affine (scale 1, offset 0): at most one rounding each way of values
+        # < 120 (1.4e-14); 1e-12 px leaves 70x
         np.testing.assert_allclose(mapping.to_pixel(x, y), [cols + 0.5, rows + 0.5], atol=1e-12)
 
 

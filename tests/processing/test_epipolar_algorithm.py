@@ -62,6 +62,8 @@ def test_vertices_agree_with_a_chain_of_gdal_transformers(sarstereo_provider, pa
     first = [v for v in vertices if v["src_id"] == "1"][0]
     x, y = mapping.to_display(first["col"], first["row"])
     line0 = lines[0].geometry().asPolyline()[0]
+    # the same mapping of the same vertex, stored as doubles in the GeoPackage: equal but for the order of a few
+    # operations (ulp of 50 deg: 7e-15 deg); 1e-10 deg (1 cm) is a bound no processor reaches and negligible
     assert abs(line0.x() - x) < 1e-10 and abs(line0.y() - y) < 1e-10  # degrees
 
 
@@ -152,6 +154,8 @@ def test_pixel_space_display_copies_work_as_inputs(sarstereo_provider, pair, tmp
                                                        "TARGET_RASTER": str(tgt_copy), **common})
     a = [(f["col"], f["row"]) for f in _features(raw["OUTPUT_POINTS"])]
     b = [(f["col"], f["row"]) for f in _features(copy["OUTPUT_POINTS"])]
+    # the same computation on byte-identical RPCs: equal on any processor (measured 0); 1e-12 px (10 ulp of
+    # 1000 px) only allows the rounding of the points' text form in the GeoPackage
     np.testing.assert_allclose(a, b, atol=1e-12)  # px: the copies use the originals' RPCs
     line = _features(copy["OUTPUT"])[0].geometry().asPolyline()
     np.testing.assert_allclose([(p.x(), -p.y()) for p in line], b, atol=1e-9)  # pixel space: x = col, y = -row
