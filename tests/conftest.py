@@ -94,12 +94,9 @@ def pytest_collection_finish(session):
 def pytest_report_header(config):
     """The arithmetic the numerical tests run with (CI runs them twice: host, then tools/another_processor.py)."""
     import numpy as np
+    from another_processor import numpy_features_beyond_baseline
 
-    try:
-        from numpy._core import _multiarray_umath as umath
-    except ImportError:
-        from numpy.core import _multiarray_umath as umath
-    simd = [name for name in umath.__cpu_dispatch__ if umath.__cpu_features__.get(name)]
+    simd = numpy_features_beyond_baseline()
     try:
         import numba
 
