@@ -25,6 +25,7 @@ from qgis.PyQt.QtGui import QIcon
 from ...core import about
 from ...core.dependencies import find_missing, pip_command
 from ...core.errors import Cancelled, SarStereoError
+from ...core.pyproj_threads import hold_thread_context
 from ..feedback import FeedbackProgress
 
 ICON_DIR = Path(__file__).resolve().parents[2] / "resources" / "icons"
@@ -91,6 +92,7 @@ class SarStereoAlgorithm(QgsProcessingAlgorithm):
 
     # -- running ---------------------------------------------------------------------
     def processAlgorithm(self, parameters, context, feedback):  # noqa: N802
+        hold_thread_context()  # a task thread's pyproj context must outlive this run (core/pyproj_threads.py)
         ok, message = self.canExecute()
         if not ok:
             raise QgsProcessingException(message)

@@ -227,3 +227,44 @@ def test_through_qgis_process(qgis_profile, clouds, tmp_path):
                                  "K_NEIGHBOURS=2", f"OUTPUT_REPORT={tmp_path / 'bad.html'}"], qgis_profile)
     assert bad.returncode != 0 and "K_NEIGHBOURS" in bad.stdout + bad.stderr
     assert not (tmp_path / "bad.html").exists()
+
+
+def _in_background_task(alg_id, params, timeout=120.0):
+    """Run one algorithm as the Processing toolbox does in the desktop: a QgsProcessingAlgRunnerTask in one
+    of the task manager's pool threads (threads that Python did not start)."""
+    import time
+
+    from qgis.core import (
+        QgsApplication,
+        QgsProcessingAlgRunnerTask,
+        QgsProcessingContext,
+        QgsProcessingFeedback,
+        QgsProject,
+    )
+    from qgis.PyQt.QtCore import QCoreApplication
+
+    context, feedback = QgsProcessingContext(), QgsProcessingFeedback()
+    context.setProject(QgsProject.instance())
+    done = []
+    task = QgsProcessingAlgRunnerTask(QgsApplication.processingRegistry().createAlgorithmById(alg_id), params,
+                                      context, feedback)
+    task.executed.connect(lambda ok, results: done.append((ok, results)))
+    QgsApplication.taskManager().addTask(task)
+    deadline = time.monotonic() + timeout
+    while not done:
+        assert time.monotonic() < deadline, f"{alg_id} did not finish in {timeout} s"
+        QCoreApplication.processEvents()
+        time.sleep(0.01)
+    return done[0]
+
+
+def test_runs_one_after_another_in_the_task_threads(sarstereo_provider, clouds, tmp_path):
+    """The DEM filter (pyproj reads the DEM's and the cloud's CRS) four times as background tasks, one after the
+    other, so that the task manager's pool threads run it again: with pyproj 3.7's per-thread contexts (Debian
+    13) the second run in a thread crashed QGIS before core/pyproj_threads.py; each run gives the known answer."""
+    for n in range(4):
+        out = tmp_path / f"clean{n}.las"
+        ok, result = _in_background_task("sarstereo:demoutlierfilter", {
+            "POINT_CLOUD": str(clouds / "with_outliers.las"), "DEM": str(clouds / "dem.tif"),
+            "DEM_DATUM": "ellipsoid", "THRESHOLD": 5.0, "OUTPUT": str(out)})
+        assert ok and result["N_REMOVED"] == N_OUT and out.is_file(), n
