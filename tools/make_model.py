@@ -218,6 +218,18 @@ def register_providers():
 _KEEP: list = []
 
 
+def keep_output_names(path: Path) -> None:
+    """Drop the ``internal_version`` element that QGIS 3.40 writes (Version2): with it, QGIS names the model's
+    output parameters "point_cloud" instead of "sgm:point_cloud"; without it -- as QGIS 3.22 writes the file --
+    every QGIS keeps the "child:output" names that the README, tools/demo.py and users' scripts use."""
+    import re
+
+    text = path.read_text(encoding="utf-8")
+    kept = re.sub(r'\n[ \t]*<Option [^>]*name="internal_version"[^>]*/>', "", text)
+    if kept != text:
+        path.write_text(kept, encoding="utf-8")
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--output", type=Path, default=MODEL_PATH)
@@ -229,6 +241,8 @@ def main(argv=None) -> int:
     register_providers()
     args.output.parent.mkdir(parents=True, exist_ok=True)
     ok = build_model().toFile(str(args.output))
+    if ok:
+        keep_output_names(args.output)
     print(f"wrote {args.output}" if ok else f"could not write {args.output}")
     app.exitQgis()
     return 0 if ok else 1

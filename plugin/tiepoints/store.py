@@ -28,7 +28,7 @@ import csv
 import hashlib
 import math
 import re
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, fields, replace
 from pathlib import Path
 
 from qgis.core import (
@@ -62,7 +62,7 @@ _TRUE = {"1", "true", "yes", "y", "t", "on"}
 _FALSE = {"0", "false", "no", "n", "f", "off"}
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class TiePoint:
     """One tie point (pixels: GDAL convention, 0,0 the top-left corner of the image).
 
@@ -89,6 +89,21 @@ class TiePoint:
     score: float = math.nan
     placed: str = "suggestion"
     h_curve: float = math.nan
+
+    # Equal when every field is equal, NaN (unknown) equal to NaN: a point read back from its table equals the
+    # point saved.  Python 3.13's dataclasses compare field by field (nan != nan), 3.11's compared tuples,
+    # where the one shared math.nan object passed by identity; neither held for NaNs read from a file.
+    def _key(self) -> tuple:
+        return tuple(None if isinstance(v, float) and math.isnan(v) else v
+                     for v in (getattr(self, f.name) for f in fields(self)))
+
+    def __eq__(self, other):
+        if other.__class__ is not self.__class__:
+            return NotImplemented
+        return self._key() == other._key()
+
+    def __hash__(self):
+        return hash(self._key())
 
     def values(self) -> list:
         """The attribute values in :data:`FIELDS`' order (NaN as NULL)."""

@@ -193,6 +193,8 @@ def shot():
         "bias_at_centre": list(tp.result.bias_at_centre()) if tp.result is not None else None,
         "truth_bias": [json.loads((SCENE / "truth.json").read_text())["bias"][k] for k in ("col_px", "row_px")],
         "on_disk": _rows_on_disk(tp.store.path) if tp.store else None,
+        # image pixels per screen pixel of the two views (both layers in pixel space): a click's resolution
+        "px_per_screen_px": [iface.mapCanvas().mapUnitsPerPixel(), dock.canvas.mapUnitsPerPixel()],
     })
     state["screenshot"] = _grab("tiepoint.png")
     finish()

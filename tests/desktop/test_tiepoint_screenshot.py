@@ -55,10 +55,16 @@ def test_tool_state_in_the_desktop(desktop_state):
     assert "heights: 4 own, 1 DEM" in s["summary"]
     # four points with their true heights, clicked to the screen's pixel: about the simulator's bias (3.2, -2.1
     # px; the curve's heights gave -0.05, -1.67 here); the fifth, a roof corner, takes the DEM's height, metres
-    # below the roof (the DEM is best for points on the ground): its residual is the largest. Measured 3.47,
-    # -2.18 px: off by 0.27, -0.075 px (screen clicks, not round-off: the generic pass passes the same bounds)
-    assert abs(s["bias_at_centre"][0] - s["truth_bias"][0]) < 0.7
-    assert abs(s["bias_at_centre"][1] - s["truth_bias"][1]) < 0.2
+    # below the roof (the DEM is best for points on the ground): its residual is the largest.  The budget: a
+    # click lands within half a screen pixel of the truth point in each view, so the bias found is off by at
+    # most half a screen pixel of both views together (all clicks rounded the same way; the views show 0.75
+    # and 1.75 image px per screen px on QGIS 3.22: 1.25 px).  Measured off by 0.27, -0.075 px on QGIS 3.22,
+    # 0.24 px in rows on 3.40 (its window lays the views out at other zooms); not round-off (the generic pass
+    # gives the same).
+    limit = 0.5 * sum(s["px_per_screen_px"])
+    assert 0.0 < limit < 2.0, s["px_per_screen_px"]  # the views are zoomed in on the points as the script asks
+    assert abs(s["bias_at_centre"][0] - s["truth_bias"][0]) < limit
+    assert abs(s["bias_at_centre"][1] - s["truth_bias"][1]) < limit
     res = [float(row[s["headers"].index("Res (px)")]) for row in s["table"]]
     assert res[4] == max(res)
 

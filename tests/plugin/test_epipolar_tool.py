@@ -813,7 +813,11 @@ def test_sar_layers_the_dock_shows_get_a_percentile_stretch(qgis_iface, scene, l
         assert before < 30 and after > 60
         # 0 (no echo: QGIS's warped view fills around the footprint with it) is transparent, no longer black
         assert [(r.min(), r.max()) for r in sar.dataProvider().userNoDataValues(1)] == [(0.0, 0.0)]
-        assert background_share(sar) > before_background + 0.15  # measured 0.43 -> 0.62 of the rendering
+        # the background shows through 0.62 of the rendering (QGIS 3.22 and 3.40); a fresh layer showed it through
+        # 0.43 on 3.22 (the fill around the footprint black) and 0.61 on 3.40 (GDAL 3.10's warped view already
+        # leaves it transparent)
+        after_background = background_share(sar)
+        assert after_background >= before_background and after_background > 0.55
         assert optical.customProperty(STRETCH_PROPERTY) is None
         assert (optical.renderer().contrastEnhancement().minimumValue(),
                 optical.renderer().contrastEnhancement().maximumValue()) == optical_style

@@ -712,3 +712,15 @@ def test_the_table_lies_next_to_a_saved_project(scene, tmp_path, tie_point_folde
         assert default_store_path(str(scene.sar), str(scene.optical)) == tmp_path / "tiepoints_sar_rpc_optical.gpkg"
     finally:
         project.setFileName(old)
+
+
+def test_a_tie_point_with_unknown_values_equals_itself_read_back():
+    """NaN fields (unknown height, no score) compare equal: a point read back from its table (new NaN
+    objects) is the point saved, on Python 3.11 and 3.13 (whose dataclasses compare field by field)."""
+    from sar_optical_stereo.plugin.tiepoints.store import TiePoint
+
+    saved = TiePoint(1, True, 10.5, 20.25, 11.0, 21.0)  # h, score, h_curve: NaN
+    read = TiePoint(1, True, 10.5, 20.25, 11.0, 21.0, float("nan"), float("nan"), "suggestion", float("nan"))
+    assert read == saved and hash(read) == hash(saved) and len({saved, read}) == 1
+    assert TiePoint(1, True, 10.5, 20.25, 11.0, 21.0, h=500.0) != saved  # a known height is another point
+    assert TiePoint(2, True, 10.5, 20.25, 11.0, 21.0) != saved

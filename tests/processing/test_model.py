@@ -68,17 +68,27 @@ def test_the_model_is_shipped_loaded_and_valid(sarstereo_provider):
     assert (defaults["COST"], defaults["LEVELS"], defaults["P1"], defaults["P2"]) == ("mi", 3, 30, 192)
 
 
-def test_the_shipped_file_is_what_the_generator_writes(sarstereo_provider, repo, tmp_path):
+def _canonical_model(path) -> str:
+    """The model file's XML canonicalised (Qt writes an element's attributes in a different order in each
+    process), without the element QGIS 3.40 adds to the models it writes: ``internal_version`` = Version2,
+    which makes QGIS name an output's parameter "report" instead of "child:report".  A file without it --
+    what QGIS 3.22 writes -- keeps the "child:output" names on 3.40 too (measured), so the shipped model is
+    written on 3.22 and its parameter names are the same on every QGIS."""
+    import re
     from xml.etree.ElementTree import canonicalize
 
+    text = canonicalize(from_file=str(path))
+    return re.sub(r'\s*<Option name="internal_version" type="QString" value="Version\d+"></Option>', "", text)
+
+
+def test_the_shipped_file_is_what_the_generator_writes(sarstereo_provider, repo, tmp_path):
     import make_model
 
     fresh = tmp_path / "fresh.model3"
     assert make_model.build_model().toFile(str(fresh))
-    # compared canonicalised: Qt writes an element's XML attributes in a different order each process
     shipped = repo / "processing_provider/models/sar_optical_stereo.model3"
-    assert canonicalize(from_file=str(fresh)) == canonicalize(from_file=str(shipped)), \
-        "run python tools/make_model.py"
+    assert "internal_version" not in shipped.read_text(encoding="utf-8")  # the names every QGIS keeps
+    assert _canonical_model(fresh) == _canonical_model(shipped), "run python tools/make_model.py on QGIS 3.22"
 
 
 @pytest.mark.slow

@@ -136,8 +136,13 @@ def test_provider_loads_shipped_models(sarstereo_provider, tmp_path):
         assert "sarstereotest:checkinstallation" in ids
         assert len(provider.model_errors) == 1 and "broken.model3" in provider.model_errors[0]
         report = tmp_path / "model_report.html"
-        result = processing.run("sarstereotest:shipped_check", {"check:report": str(report)})
-        assert Path(result["check:report"]).is_file()
+        # the model output's parameter: "check:report" as QGIS 3.22 names it, "report" in a model QGIS 3.40
+        # writes itself (its internal_version Version2; test_model.py)
+        (name,) = [p.name() for p in registry.algorithmById("sarstereotest:shipped_check")
+                   .destinationParameterDefinitions()]
+        assert name in ("check:report", "report")
+        result = processing.run("sarstereotest:shipped_check", {name: str(report)})
+        assert Path(result[name]) == report and report.is_file()
     finally:
         registry.removeProvider(provider)
 

@@ -8,6 +8,21 @@ import qgis_env
 pytestmark = pytest.mark.slow
 
 
+def _gdal_message_left(line: str) -> bool:
+    """A GDAL message on stderr that the plugin's filter should have dropped or that says something is wrong.
+
+    QGIS 3.40 (not 3.22) pushes its own GDAL error handler around the transformer it tries for a raster
+    without geotransform, and that handler prints "GDAL ERROR 1: Unable to compute a transformation ..." with
+    std::cerr: a handler pushed for one call comes before the process-wide one a plugin can set, so no plugin
+    can drop it.  That line, from QGIS itself, is the one allowed; GDAL's own "ERROR n:" lines (what the
+    plugin's filter prints for every real message) are not."""
+    from qgis.core import Qgis
+
+    if line.startswith("GDAL ERROR 1: Unable to compute a transformation") and Qgis.QGIS_VERSION_INT >= 34000:
+        return False
+    return "ERROR 1" in line or "Unable to compute a transformation" in line
+
+
 def test_list_shows_provider_and_algorithms(qgis_profile):
     proc = qgis_env.qgis_process(["--json", "list"], qgis_profile)
     assert proc.returncode == 0, proc.stderr
@@ -53,7 +68,7 @@ def test_names_not_indexes_and_no_stray_gdal_errors(qgis_profile, tmp_path):
                                    qgis_profile)
     assert attach.returncode == 0, attach.stdout + attach.stderr
     for proc in (sim, rpc, attach):
-        assert "ERROR 1" not in proc.stderr and "Unable to compute a transformation" not in proc.stderr, proc.stderr
+        assert [line for line in proc.stderr.splitlines() if _gdal_message_left(line)] == [], proc.stderr
     bad = qgis_env.qgis_process(["run", "sarstereo:simulatescene", "--", "PRESET=1", f"OUTPUT_FOLDER={scene}2"],
                                 qgis_profile)
     assert bad.returncode != 0 and "PRESET" in bad.stdout + bad.stderr  # an index is no name
