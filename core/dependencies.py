@@ -19,7 +19,8 @@ import os
 import sys
 from dataclasses import dataclass
 
-__all__ = ["DEPENDENCIES", "Dependency", "find_missing", "is_available", "pip_command", "qgis_python"]
+__all__ = ["DEPENDENCIES", "Dependency", "externally_managed", "find_missing", "is_available", "pip_command",
+           "qgis_python"]
 
 
 @dataclass(frozen=True)
@@ -34,18 +35,23 @@ class Dependency:
     requirement: str
     purpose: str
     only_for: str = ""
+    #: the version the suite is run with (requirements*.txt pin the same): the install hint asks for it
+    tested: str = ""
+
+    @property
+    def pinned(self) -> str:
+        """The pip requirement with the tested version (``numba==0.68.1``)."""
+        return f"{self.requirement}=={self.tested}" if self.tested else self.requirement
 
 
 DEPENDENCIES: dict[str, Dependency] = {
-    "numba": Dependency("numba", "numba", "fast compiled kernels (rendering, matching)"),
-    "cv2": Dependency(
-        "cv2", "opencv-python-headless", "image filtering and resampling"
-    ),
-    "laspy": Dependency("laspy", "laspy[lazrs]", "LAS/LAZ point clouds"),
-    "dask": Dependency("dask", "dask", "running tiles on a Dask cluster", only_for="DASK_SCHEDULER"),
-    "distributed": Dependency(
-        "distributed", "distributed", "running tiles on a Dask cluster", only_for="DASK_SCHEDULER"
-    ),
+    "numba": Dependency("numba", "numba", "fast compiled kernels (rendering, matching)", tested="0.68.1"),
+    "cv2": Dependency("cv2", "opencv-python-headless", "image filtering and resampling", tested="4.11.0.86"),
+    "laspy": Dependency("laspy", "laspy[lazrs]", "LAS/LAZ point clouds", tested="2.7.0"),
+    "dask": Dependency("dask", "dask", "running tiles on a Dask cluster", only_for="DASK_SCHEDULER",
+                       tested="2026.11.0"),
+    "distributed": Dependency("distributed", "distributed", "running tiles on a Dask cluster",
+                              only_for="DASK_SCHEDULER", tested="2026.11.0"),
 }
 
 
@@ -94,19 +100,38 @@ def qgis_python() -> str:
     return "python3"
 
 
-def pip_command(missing: list[Dependency], platform: str | None = None) -> str:
+def externally_managed() -> bool:
+    """True when the distribution marks this Python as managed by its package manager (PEP 668: an
+    ``EXTERNALLY-MANAGED`` file beside the standard library; Debian 12 and 13, Ubuntu 23.04 on).  pip then
+    refuses ``--user`` installs unless told ``--break-system-packages``."""
+    stdlib = os.path.dirname(os.__file__)  # the base interpreter's, in a virtual environment too
+    return os.path.isfile(os.path.join(stdlib, "EXTERNALLY-MANAGED"))
+
+
+def pip_command(missing: list[Dependency], platform: str | None = None,
+                managed: bool | None = None) -> str:
     """The command that installs ``missing`` into QGIS's Python.
 
-    numpy is pinned to the installed version: an unpinned install pulls numpy 2,
-    which breaks GDAL's and QGIS's own numpy-based modules.
+    The packages at the versions the suite runs with, and numpy pinned to the installed version: numpy
+    (like GDAL, scipy, matplotlib) is QGIS's own, and pip may only pick packages that fit it (an unpinned
+    install could pull another numpy, which breaks GDAL's and QGIS's numpy-based modules).
+
+    On Linux the packages go to the user's site-packages (``--user``: ``~/.local``, which QGIS's Python
+    reads; nothing of the system changes).  Where the distribution marks its Python as externally managed
+    (PEP 668, ``managed``; default: as this Python is), pip refuses that without
+    ``--break-system-packages``: with ``--user`` and numpy pinned, the flag writes nothing outside
+    ``~/.local`` (tried on Debian 12 and 13: numba, OpenCV and laspy installed, the system's numpy kept).
     """
     if not missing:
         return ""
     import numpy
 
     platform = platform or sys.platform
-    reqs = " ".join(f'"{d.requirement}"' for d in missing)
+    reqs = " ".join(f'"{d.pinned}"' for d in missing)
     pin = f'"numpy=={numpy.__version__}"'
     if platform.startswith("win"):
         return f"python -m pip install {reqs} {pin}   (in the OSGeo4W Shell)"
-    return f'"{qgis_python()}" -m pip install --user {reqs} {pin}'
+    if managed is None:
+        managed = externally_managed()
+    flags = "--user --break-system-packages" if managed else "--user"
+    return f'"{qgis_python()}" -m pip install {flags} {reqs} {pin}'

@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import threading
 
-__all__ = ["hold_thread_context", "held_contexts"]
+__all__ = ["held_threads", "hold_thread_context"]
 
 _HELD: dict[int, object] = {}
 _LOCK = threading.Lock()
@@ -55,7 +55,7 @@ def hold_thread_context() -> bool:
     return True
 
 
-def held_contexts() -> int:
-    """How many threads' contexts are held (for tests)."""
+def held_threads() -> set[int]:
+    """The ids of the threads whose contexts are held (for tests)."""
     with _LOCK:
-        return len(_HELD)
+        return set(_HELD)

@@ -62,9 +62,9 @@ class SarOpticalStereoPlugin:
             "Missing Python packages: {names}. The algorithms that need them are "
             "disabled. Install them into QGIS's Python with: {command}"
         ).format(names=names, command=pip_command(self.missing))
-        QgsMessageLog.logMessage(text, LOG_TAG, Qgis.Warning)
+        QgsMessageLog.logMessage(text, LOG_TAG, Qgis.MessageLevel.Warning)
         if self.iface is not None:
-            self.iface.messageBar().pushMessage(self.tr("SAR-Optical Stereo"), text, Qgis.Warning, 0)
+            self.iface.messageBar().pushMessage(self.tr("SAR-Optical Stereo"), text, Qgis.MessageLevel.Warning, 0)
 
     # -- GUI ---------------------------------------------------------------------------
     def initGui(self):  # noqa: N802
@@ -142,7 +142,7 @@ class SarOpticalStereoPlugin:
             dock = EpipolarDock(self.iface, self.iface.mainWindow())
             dock.source_tool.setAction(self.epipolar_action)
             dock.closed.connect(self._epipolar_closed)
-            self.iface.addDockWidget(Qt.RightDockWidgetArea, dock)
+            self.iface.addDockWidget(Qt.DockWidgetArea.RightDockWidgetArea, dock)
             self.docks.append(dock)
             self.map_tools.append(dock.source_tool)
             self.epipolar_dock = dock

@@ -56,6 +56,6 @@ class SarStereoProvider(QgsProcessingProvider):
                     "SarStereoProvider", "Could not load the model {path}"
                 ).format(path=path)
                 self.model_errors.append(message)
-                QgsMessageLog.logMessage(message, "SAR-Optical Stereo", Qgis.Warning)
+                QgsMessageLog.logMessage(message, "SAR-Optical Stereo", Qgis.MessageLevel.Warning)
                 continue
             self.addAlgorithm(model)

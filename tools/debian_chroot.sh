@@ -44,7 +44,10 @@ mkdir -p "$cache"
 if [ ! -e "$root/.sarstereo-base" ]; then
   echo "== debootstrap $suite into $root (once)"
   rm -rf "$root.tmp"
-  debootstrap --variant=minbase --include=ca-certificates "$suite" "$root.tmp" "$mirror"
+  # a suite newer than this machine's debootstrap (Debian 12's knows no "forky") is made as sid is
+  script=/usr/share/debootstrap/scripts/$suite
+  [ -e "$script" ] || script=/usr/share/debootstrap/scripts/sid
+  debootstrap --variant=minbase --include=ca-certificates "$suite" "$root.tmp" "$mirror" "$script"
   touch "$root.tmp/.sarstereo-base"
   rm -rf "$root" && mv "$root.tmp" "$root"
 fi

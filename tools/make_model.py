@@ -37,14 +37,12 @@ NO_RANGE = "@HEIGHT_MIN IS NULL OR @HEIGHT_MAX IS NULL"
 def build_model():
     from qgis.core import (
         QgsApplication,
-        QgsProcessing,
         QgsProcessingModelAlgorithm,
         QgsProcessingModelChildAlgorithm,
         QgsProcessingModelChildDependency,
         QgsProcessingModelChildParameterSource,
         QgsProcessingModelOutput,
         QgsProcessingModelParameter,
-        QgsProcessingParameterDefinition,
         QgsProcessingParameterEnum,
         QgsProcessingParameterFeatureSource,
         QgsProcessingParameterFile,
@@ -53,6 +51,8 @@ def build_model():
         QgsProcessingParameterString,
     )
     from qgis.PyQt.QtCore import QPointF
+
+    from sar_optical_stereo.processing_provider.qgis_enums import FLAG_ADVANCED, SOURCE_VECTOR
 
     Src = QgsProcessingModelChildParameterSource  # noqa: N806
     num = QgsProcessingParameterNumber
@@ -82,7 +82,7 @@ def build_model():
         model.addModelParameter(param, component)
 
     def advanced(param):
-        param.setFlags(param.flags() | QgsProcessingParameterDefinition.FlagAdvanced)
+        param.setFlags(param.flags() | FLAG_ADVANCED)
         return param
 
     add_param(QgsProcessingParameterFile("SAR_METADATA", "SAR product metadata (SAFE, annotation XML, JSON)"),
@@ -91,7 +91,7 @@ def build_model():
     add_param(QgsProcessingParameterRasterLayer("OPTICAL_RASTER", "Optical image (with RPC)"), 120, 180)
     add_param(QgsProcessingParameterFeatureSource(
         "TIE_POINTS", "Tie points (ref_col, ref_row = SAR; tgt_col, tgt_row = optical; id, enabled, h)",
-        [QgsProcessing.TypeVector]), 120, 240)
+        [SOURCE_VECTOR]), 120, 240)
     add_param(num("HEIGHT_MIN", "Lowest height (m, ellipsoidal)", type=num.Double, optional=True), 120, 300)
     add_param(num("HEIGHT_MAX", "Highest height (m, ellipsoidal)", type=num.Double, optional=True), 120, 360)
     add_param(QgsProcessingParameterRasterLayer("DEM", "DEM (height range, outlier filter)", optional=True),

@@ -78,11 +78,11 @@ class _Placed:
 
 def make_rubber_band(canvas, colour: QColor, width: int = 2, dashed: bool = False) -> QgsRubberBand:
     """A line rubber band (explicit geometry type) in the given style."""
-    band = QgsRubberBand(canvas, QgsWkbTypes.LineGeometry)
+    band = QgsRubberBand(canvas, QgsWkbTypes.GeometryType.LineGeometry)
     band.setStrokeColor(colour)
     band.setWidth(int(width))
     if dashed:
-        band.setLineStyle(Qt.DashLine)
+        band.setLineStyle(Qt.PenStyle.DashLine)
     band.setZValue(20)
     return band
 
@@ -90,7 +90,7 @@ def make_rubber_band(canvas, colour: QColor, width: int = 2, dashed: bool = Fals
 def make_marker(canvas, point: QgsPointXY, colour: QColor) -> QgsVertexMarker:
     """A cross-in-a-box marker at ``point`` (map coordinates of ``canvas``)."""
     marker = QgsVertexMarker(canvas)
-    marker.setIconType(QgsVertexMarker.ICON_X)
+    marker.setIconType(QgsVertexMarker.IconType.ICON_X)
     marker.setIconSize(14)
     marker.setPenWidth(3)
     marker.setColor(colour)
@@ -295,7 +295,7 @@ class HeightTicksItem(QgsMapCanvasItem):
         painter.save()
         painter.setRenderHint(painter.Antialiasing, True)
         tick_pen = QPen(self._colour, 2.0)
-        tick_pen.setCapStyle(Qt.FlatCap)
+        tick_pen.setCapStyle(Qt.PenCapStyle.FlatCap)
         shown = self._shown(self._place())
         painter.setPen(tick_pen)
         for p in shown:
@@ -308,11 +308,11 @@ class HeightTicksItem(QgsMapCanvasItem):
             labels.addText(QPointF(box.x(), box.y() + self._metrics.ascent()), self._font, p.tick.label)
         if not labels.isEmpty():
             halo = QPen(QColor(255, 255, 255, 230), 3.5)
-            halo.setJoinStyle(Qt.RoundJoin)
+            halo.setJoinStyle(Qt.PenJoinStyle.RoundJoin)
             painter.setPen(halo)
-            painter.setBrush(Qt.NoBrush)
+            painter.setBrush(Qt.BrushStyle.NoBrush)
             painter.drawPath(labels)
-            painter.setPen(Qt.NoPen)
+            painter.setPen(Qt.PenStyle.NoPen)
             painter.setBrush(QColor(20, 20, 20))
             painter.drawPath(labels)
         painter.restore()
@@ -409,5 +409,5 @@ class NumberLabelItem(QgsMapCanvasItem):
         painter.drawRoundedRect(box, NUMBER_RADIUS_PX, NUMBER_RADIUS_PX)
         painter.setFont(self._font)
         painter.setPen(QColor(255, 255, 255))
-        painter.drawText(box, int(Qt.AlignCenter), self._text)
+        painter.drawText(box, int(Qt.AlignmentFlag.AlignCenter), self._text)
         painter.restore()

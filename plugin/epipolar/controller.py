@@ -83,7 +83,8 @@ CURVE_FIELDS = ("src_id", "src_col", "src_row", "h_min", "h_max", "h_step",
                 "lin_rms_px", "lin_max_px", "quad_max_px", "length_px", "n_outside")
 #: the fields of the saved vertex tables, in order (h: m; col, row: the vertex's pixel in the image it lies in)
 VERTEX_FIELDS = ("src_id", "vertex", "h", "col", "row", "inside")
-_FIELD_TYPES = {"src_id": QVariant.Int, "n_outside": QVariant.Int, "vertex": QVariant.Int, "inside": QVariant.Bool}
+_FIELD_TYPES = {"src_id": QVariant.Type.Int, "n_outside": QVariant.Type.Int, "vertex": QVariant.Type.Int,
+                "inside": QVariant.Type.Bool}
 #: candidate height ticks per curve (the tick item draws those that fit the screen)
 TICK_CANDIDATES = 50
 _NICE_STEPS = (0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1, 2, 5, 10, 20, 50, 100, 200, 500, 1000, 2000, 5000, 10000)
@@ -432,7 +433,7 @@ class EpipolarController(QObject):
         curve = self._curve_or_status(point, role, 0)
         band, ticks = self._live[role]
         if curve is None:
-            band.reset(QgsWkbTypes.LineGeometry)
+            band.reset(QgsWkbTypes.GeometryType.LineGeometry)
             band.hide()
             ticks.clear()
             return None
@@ -479,7 +480,7 @@ class EpipolarController(QObject):
     def reset_live(self) -> None:
         """Hide the live curves (the tool was deactivated, the layers changed)."""
         for band, ticks in self._live.values():
-            band.reset(QgsWkbTypes.LineGeometry)
+            band.reset(QgsWkbTypes.GeometryType.LineGeometry)
             band.hide()
             ticks.clear()
 
@@ -572,7 +573,7 @@ class EpipolarController(QObject):
             if crs.isValid() and not authid:
                 layer.setCrs(crs)
         for layer, names in ((lines, CURVE_FIELDS), (vertices, VERTEX_FIELDS)):
-            layer.dataProvider().addAttributes([QgsField(n, _FIELD_TYPES.get(n, QVariant.Double)) for n in names])
+            layer.dataProvider().addAttributes([QgsField(n, _FIELD_TYPES.get(n, QVariant.Type.Double)) for n in names])
             layer.updateFields()
         line_features, vertex_features = [], []
         for curve in curves:
@@ -604,11 +605,11 @@ class EpipolarController(QObject):
         options.driverName = "GPKG"
         options.layerName = table
         options.fileEncoding = "UTF-8"
-        options.actionOnExistingFile = (QgsVectorFileWriter.CreateOrOverwriteFile if first
-                                        else QgsVectorFileWriter.CreateOrOverwriteLayer)
+        options.actionOnExistingFile = (QgsVectorFileWriter.ActionOnExistingFile.CreateOrOverwriteFile if first
+                                        else QgsVectorFileWriter.ActionOnExistingFile.CreateOrOverwriteLayer)
         error, message, _, _ = QgsVectorFileWriter.writeAsVectorFormatV3(
             layer, str(path), QgsProject.instance().transformContext(), options)
-        if error != QgsVectorFileWriter.NoError:
+        if error != QgsVectorFileWriter.WriterError.NoError:
             raise OutputError(self.tr("Cannot write the table {table} to {path}: {message}").format(
                 table=table, path=path, message=message))
 

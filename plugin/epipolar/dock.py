@@ -38,7 +38,6 @@ from qgis.core import (
     QgsApplication,
     QgsCoordinateReferenceSystem,
     QgsLineSymbol,
-    QgsMapLayerProxyModel,
     QgsPalLayerSettings,
     QgsProject,
     QgsRasterLayer,
@@ -68,6 +67,7 @@ from qgis.PyQt.QtWidgets import (
 from ...core.errors import SarStereoError
 from ...core.io.display import write_pixel_space_vrt
 from ...core.rpc.io import read_raster_rpc
+from ...processing_provider.qgis_enums import LABEL_PLACEMENT_LINE, LAYER_FILTER_RASTER
 from ..tiepoints.controller import TiePointController
 from ..tiepoints.panel import TiePointPanel
 from .canvas_items import KEPT_COLOUR
@@ -195,10 +195,10 @@ class EpipolarDock(QgsDockWidget):
         layout.setContentsMargins(4, 4, 4, 4)
         form = QFormLayout()
         self.source_combo = QgsMapLayerComboBox(body)
-        self.source_combo.setFilters(QgsMapLayerProxyModel.RasterLayer)
+        self.source_combo.setFilters(LAYER_FILTER_RASTER)
         self.source_combo.setToolTip(self.tr("The image shown on the main map: hover over it to see curves"))
         self.target_combo = QgsMapLayerComboBox(body)
-        self.target_combo.setFilters(QgsMapLayerProxyModel.RasterLayer)
+        self.target_combo.setFilters(LAYER_FILTER_RASTER)
         self.target_combo.setToolTip(self.tr("The image shown in the view below, where the curves are drawn"))
         form.addRow(self.tr("Source image (main map)"), self.source_combo)
         form.addRow(self.tr("Target image (view below)"), self.target_combo)
@@ -228,12 +228,12 @@ class EpipolarDock(QgsDockWidget):
         form.addRow(self.tr("A click in the source image"), self.mode_combo)
         layout.addLayout(form)
 
-        self.splitter = QSplitter(Qt.Vertical, body)
+        self.splitter = QSplitter(Qt.Orientation.Vertical, body)
         self.canvas = QgsMapCanvas(self.splitter)
         self.canvas.setObjectName(TARGET_CANVAS_OBJECT_NAME)
         self.canvas.setCanvasColor(QColor(255, 255, 255))
         self.canvas.setMinimumSize(240, 200)
-        self.canvas.setSizePolicy(QSizePolicy.Expanding, QSizePolicy.Expanding)
+        self.canvas.setSizePolicy(QSizePolicy.Policy.Expanding, QSizePolicy.Policy.Expanding)
         self.canvas.setToolTip(self.tr("Target image. Drag to pan, wheel to zoom. A click places the pending tie "
                                        "point (or moves the selected one), Shift-click draws the curve back in "
                                        "the source image."))
@@ -262,7 +262,7 @@ class EpipolarDock(QgsDockWidget):
 
         self.status_label = QLabel(body)
         self.status_label.setWordWrap(True)
-        self.status_label.setTextInteractionFlags(Qt.TextSelectableByMouse)
+        self.status_label.setTextInteractionFlags(Qt.TextInteractionFlag.TextSelectableByMouse)
         self.status_label.setMinimumHeight(36)
         layout.addWidget(self.status_label)
         self.setWidget(body)
@@ -311,7 +311,7 @@ class EpipolarDock(QgsDockWidget):
     def status_text(self) -> str:
         return self.status_label.text()
 
-    def _push(self, text: str, level=Qgis.Warning) -> None:
+    def _push(self, text: str, level=Qgis.MessageLevel.Warning) -> None:
         bar = self.iface.messageBar() if self.iface is not None else None
         if bar is not None:
             bar.pushMessage(self.tr("Epipolar curves"), text, level, 8)
@@ -386,7 +386,7 @@ class EpipolarDock(QgsDockWidget):
                 SENSOR_PROPERTY):
             self._complex_noted.add(layer.id())
             self._push(self.tr("QGIS does not draw the complex pixels of {name}; \"Display copies in pixel space\" "
-                               "shows their amplitude.").format(name=layer.name()), Qgis.Info)
+                               "shows their amplitude.").format(name=layer.name()), Qgis.MessageLevel.Info)
 
     def _show_target(self, layer) -> None:
         self.canvas.setLayers([layer] if layer is not None else [])
@@ -555,7 +555,7 @@ class EpipolarDock(QgsDockWidget):
         if confirm and self.tiepoints.points and QMessageBox.question(
                 self, self.tr("Load tie points"),
                 self.tr("The {n} tie points of the table are replaced by those of {path}. Go on?").format(
-                    n=len(self.tiepoints.points), path=path)) != QMessageBox.Yes:
+                    n=len(self.tiepoints.points), path=path)) != QMessageBox.StandardButton.Yes:
             return 0
         QgsSettings().setValue(TIEPOINTS_FOLDER_SETTING, str(Path(path).parent))
         return self.tiepoints.load(path)
@@ -642,7 +642,7 @@ class EpipolarDock(QgsDockWidget):
         text = self.tr("Saved {n} curves to {path} ({names}), in the coordinates of the image they lie in.").format(
             n=sum(item.count for item in saved), path=path, names=names)
         self.show_status(text)
-        self._push(text, Qgis.Success)
+        self._push(text, Qgis.MessageLevel.Success)
         return layers
 
     def _ask_curves_path(self) -> str:
@@ -783,7 +783,7 @@ def _style_curve_layer(layer: QgsVectorLayer) -> None:
     layer.renderer().setSymbol(symbol)
     settings = QgsPalLayerSettings()
     settings.fieldName = "src_id"
-    settings.placement = QgsPalLayerSettings.Line
+    settings.placement = LABEL_PLACEMENT_LINE
     text = QgsTextFormat()
     font = QFont()
     font.setBold(True)

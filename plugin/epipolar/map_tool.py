@@ -62,7 +62,7 @@ class EpipolarMapTool(QgsMapToolPan):
         if role is Role.SOURCE:
             self._cursor = QgsApplication.getThemeCursor(QgsApplication.Cursor.CrossHair)
         else:
-            self._cursor = QCursor(Qt.OpenHandCursor)
+            self._cursor = QCursor(Qt.CursorShape.OpenHandCursor)
         self.setCursor(self._cursor)
 
     def tr(self, text: str) -> str:
@@ -74,20 +74,20 @@ class EpipolarMapTool(QgsMapToolPan):
 
     # -- events ---------------------------------------------------------------------
     def canvasPressEvent(self, e):  # noqa: N802
-        if e.button() == Qt.LeftButton:
+        if e.button() == Qt.MouseButton.LeftButton:
             self._press_pos = QPoint(e.pos())
             self._panning = False
         super().canvasPressEvent(e)
 
     def canvasMoveEvent(self, e):  # noqa: N802
-        if e.buttons() & Qt.LeftButton:
+        if e.buttons() & Qt.MouseButton.LeftButton:
             self._drag(e)
             return
         if self._wants(e):
             self.hovered.emit(QgsPointXY(e.mapPoint()))
 
     def canvasReleaseEvent(self, e):  # noqa: N802
-        if e.button() != Qt.LeftButton:
+        if e.button() != Qt.MouseButton.LeftButton:
             super().canvasReleaseEvent(e)
             return
         self._press_pos = None
@@ -108,8 +108,8 @@ class EpipolarMapTool(QgsMapToolPan):
         # SOURCE: a double click is two clicks (two kept curves), not a zoom
 
     def keyPressEvent(self, e):  # noqa: N802
-        signal = {Qt.Key_Escape: self.escaped, Qt.Key_Return: self.accepted, Qt.Key_Enter: self.accepted,
-                  Qt.Key_Delete: self.deleted, Qt.Key_Backspace: self.deleted}.get(e.key())
+        signal = {Qt.Key.Key_Escape: self.escaped, Qt.Key.Key_Return: self.accepted, Qt.Key.Key_Enter: self.accepted,
+                  Qt.Key.Key_Delete: self.deleted, Qt.Key.Key_Backspace: self.deleted}.get(e.key())
         if signal is not None and not e.isAutoRepeat():
             signal.emit()
             e.accept()
@@ -118,7 +118,7 @@ class EpipolarMapTool(QgsMapToolPan):
 
     # -- helpers --------------------------------------------------------------------
     def _wants(self, e) -> bool:
-        return self.role is Role.SOURCE or bool(e.modifiers() & Qt.ShiftModifier)
+        return self.role is Role.SOURCE or bool(e.modifiers() & Qt.KeyboardModifier.ShiftModifier)
 
     def _drag(self, e) -> None:
         """Pan once the mouse has moved past the drag distance (a shaky click stays a click)."""

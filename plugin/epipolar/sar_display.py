@@ -112,13 +112,13 @@ def apply_sar_stretch(layer, force: bool = False) -> AmplitudeStretch | None:
         return None
     provider = layer.dataProvider()
     enhancement = QgsContrastEnhancement(provider.dataType(band))
-    enhancement.setContrastEnhancementAlgorithm(QgsContrastEnhancement.StretchToMinimumMaximum)
+    enhancement.setContrastEnhancementAlgorithm(QgsContrastEnhancement.ContrastEnhancementAlgorithm.StretchToMinimumMaximum)
     enhancement.setMinimumValue(stretch.low)
     enhancement.setMaximumValue(stretch.high)
     gray = QgsSingleBandGrayRenderer(provider, band)
     gray.setContrastEnhancement(enhancement)
     origin = QgsRasterMinMaxOrigin()
-    origin.setLimits(QgsRasterMinMaxOrigin.None_)  # user-defined: QGIS keeps the values
+    origin.setLimits(QgsRasterMinMaxOrigin.Limits.None_)  # user-defined: QGIS keeps the values
     gray.setMinMaxOrigin(origin)
     gray.setOpacity(renderer.opacity())
     layer.setRenderer(gray)

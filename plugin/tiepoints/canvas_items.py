@@ -85,11 +85,11 @@ def _text_path(font: QFont, at: QPointF, text: str) -> QPainterPath:
 
 def _draw_haloed(painter, path: QPainterPath, colour: QColor, halo: float = 3.5) -> None:
     pen = QPen(_HALO, halo)
-    pen.setJoinStyle(Qt.RoundJoin)
+    pen.setJoinStyle(Qt.PenJoinStyle.RoundJoin)
     painter.setPen(pen)
-    painter.setBrush(Qt.NoBrush)
+    painter.setBrush(Qt.BrushStyle.NoBrush)
     painter.drawPath(path)
-    painter.setPen(Qt.NoPen)
+    painter.setPen(Qt.PenStyle.NoPen)
     painter.setBrush(colour)
     painter.drawPath(path)
 
@@ -197,9 +197,9 @@ class TiePointsItem(_ScreenItem):
         wing = QPointF(-uy * head * 0.45, ux * head * 0.45)
         for pen_colour, width in ((_HALO, 4.5), (colour, 2.2)):
             pen = QPen(pen_colour, width)
-            pen.setCapStyle(Qt.RoundCap)
+            pen.setCapStyle(Qt.PenCapStyle.RoundCap)
             if cut and pen_colour is colour:
-                pen.setStyle(Qt.DashLine)
+                pen.setStyle(Qt.PenStyle.DashLine)
             painter.setPen(pen)
             painter.drawLine(a, base)
         painter.setPen(QPen(_HALO, 1.5))
@@ -212,11 +212,11 @@ class TiePointsItem(_ScreenItem):
         r = MARKER_RADIUS_PX
         if mark.selected:
             painter.setPen(QPen(SELECTED_COLOUR, 4.0))
-            painter.setBrush(Qt.NoBrush)
+            painter.setBrush(Qt.BrushStyle.NoBrush)
             painter.drawEllipse(c, r + 4.0, r + 4.0)
         for pen_colour, width in ((_HALO, 4.0), (colour, 2.0)):
             painter.setPen(QPen(pen_colour, width))
-            painter.setBrush(Qt.NoBrush)
+            painter.setBrush(Qt.BrushStyle.NoBrush)
             painter.drawEllipse(c, r, r)
             painter.drawLine(QPointF(c.x() - r - 3, c.y()), QPointF(c.x() - 2, c.y()))
             painter.drawLine(QPointF(c.x() + 2, c.y()), QPointF(c.x() + r + 3, c.y()))
@@ -237,7 +237,7 @@ class TiePointsItem(_ScreenItem):
         width = self._metrics.horizontalAdvance(text) if hasattr(self._metrics, "horizontalAdvance") \
             else self._metrics.width(text)
         box = QRectF(x0 - 6, y0 - self._metrics.height() - 10, max(width, bar) + 12, self._metrics.height() + 18)
-        painter.setPen(Qt.NoPen)
+        painter.setPen(Qt.PenStyle.NoPen)
         painter.setBrush(QColor(255, 255, 255, 215))
         painter.drawRoundedRect(box, 4, 4)
         pen = QPen(STATE_COLOURS["used"], 2.5)
@@ -303,7 +303,7 @@ class SuggestionItem(_ScreenItem):
         r = SUGGESTION_RADIUS_PX
         for pen_colour, width in ((_DARK, 4.5), (SUGGESTION_COLOUR, 2.5)):
             painter.setPen(QPen(pen_colour, width))
-            painter.setBrush(Qt.NoBrush)
+            painter.setBrush(Qt.BrushStyle.NoBrush)
             painter.drawEllipse(c, r, r)
             painter.drawLine(QPointF(c.x() - r - 6, c.y()), QPointF(c.x() - 4, c.y()))
             painter.drawLine(QPointF(c.x() + 4, c.y()), QPointF(c.x() + r + 6, c.y()))
@@ -316,5 +316,5 @@ class SuggestionItem(_ScreenItem):
             painter.drawRoundedRect(box, 4, 4)
             painter.setPen(_DARK)
             painter.setFont(self._font)
-            painter.drawText(box, int(Qt.AlignCenter), self._text)
+            painter.drawText(box, int(Qt.AlignmentFlag.AlignCenter), self._text)
         painter.restore()

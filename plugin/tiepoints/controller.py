@@ -327,7 +327,7 @@ class TiePointController(QObject):
         if pending.curve is None:
             return
         source, target = self.epipolar.pair()
-        QApplication.setOverrideCursor(Qt.WaitCursor)
+        QApplication.setOverrideCursor(Qt.CursorShape.WaitCursor)
         started = time.perf_counter()
         try:
             with ImageWindows(source.sensor) as ref_reader, ImageWindows(target.sensor) as tgt_reader:
@@ -482,7 +482,7 @@ class TiePointController(QObject):
         self.dem, self.dem_source = None, ""
         problem = ""
         if source:
-            QApplication.setOverrideCursor(Qt.WaitCursor)
+            QApplication.setOverrideCursor(Qt.CursorShape.WaitCursor)
             try:
                 self.dem = Dem.open(source, vertical_datum="auto")
                 self.dem_source = source
@@ -781,7 +781,7 @@ class TiePointController(QObject):
         elif self.selected is not None and self.point(self.selected) is not None:
             curve = self._curve_of(self.point(self.selected))
         if curve is None:
-            self._curve_band.reset(QgsWkbTypes.LineGeometry)
+            self._curve_band.reset(QgsWkbTypes.GeometryType.LineGeometry)
             self._curve_band.hide()
             self._curve_ticks.clear()
             return

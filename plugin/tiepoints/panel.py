@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import math
 
-from qgis.core import QgsMapLayerProxyModel
 from qgis.gui import QgsDoubleSpinBox, QgsMapLayerComboBox
 from qgis.PyQt.QtCore import QCoreApplication, QEvent, QItemSelectionModel, Qt, pyqtSignal
 from qgis.PyQt.QtGui import QBrush, QColor, QFont
@@ -32,6 +31,7 @@ from qgis.PyQt.QtWidgets import (
 
 from ...core.adjustment import MODELS
 from ...core.adjustment.conjugate import METHODS
+from ...processing_provider.qgis_enums import LAYER_FILTER_RASTER
 from .controller import DEFAULT_METHOD, DEFAULT_MODEL, DEFAULT_WINDOW, EDITABLE, heights_reason
 
 #: the table's columns (key, decimals; None: not a number)
@@ -43,7 +43,7 @@ _REJECTED_TEXT = QColor(190, 0, 0)
 _OFF_TEXT = QColor(140, 140, 140)
 _ERROR_STYLE = "QLabel { color: #b00020; }"
 #: Qt.UserRole slot of the id column holding the point's id
-ID_ROLE = Qt.UserRole + 1
+ID_ROLE = Qt.ItemDataRole.UserRole + 1
 
 
 class _NumberItem(QTableWidgetItem):
@@ -52,10 +52,10 @@ class _NumberItem(QTableWidgetItem):
     def __init__(self, value: float, decimals: int, editable: bool):
         super().__init__("" if not math.isfinite(value) else f"{round(value, decimals) + 0.0:.{decimals}f}")
         self.value = value
-        self.setTextAlignment(int(Qt.AlignRight | Qt.AlignVCenter))
-        flags = Qt.ItemIsSelectable | Qt.ItemIsEnabled
+        self.setTextAlignment(int(Qt.AlignmentFlag.AlignRight | Qt.AlignmentFlag.AlignVCenter))
+        flags = Qt.ItemFlag.ItemIsSelectable | Qt.ItemFlag.ItemIsEnabled
         if editable:
-            flags |= Qt.ItemIsEditable
+            flags |= Qt.ItemFlag.ItemIsEditable
         self.setFlags(flags)
 
 
@@ -125,7 +125,7 @@ class TiePointPanel(QWidget):
         heights.addWidget(self.heights_label)
         heights.addWidget(QLabel(self.tr("DEM"), self))
         self.dem_combo = QgsMapLayerComboBox(self)
-        self.dem_combo.setFilters(QgsMapLayerProxyModel.RasterLayer)
+        self.dem_combo.setFilters(LAYER_FILTER_RASTER)
         self.dem_combo.setAllowEmptyLayer(True)
         self.dem_combo.setLayer(None)
         self.dem_combo.setToolTip(self.tr("A DEM (a raster layer; its vertical datum as the file declares it, else "
@@ -172,17 +172,18 @@ class TiePointPanel(QWidget):
             self.table.setHorizontalHeaderItem(i, item)
         self.table.verticalHeader().setVisible(False)
         self.table.verticalHeader().setDefaultSectionSize(self.fontMetrics().height() + 6)
-        self.table.setSelectionBehavior(QAbstractItemView.SelectRows)
-        self.table.setSelectionMode(QAbstractItemView.ExtendedSelection)
-        self.table.setEditTriggers(QAbstractItemView.DoubleClicked | QAbstractItemView.EditKeyPressed)
+        self.table.setSelectionBehavior(QAbstractItemView.SelectionBehavior.SelectRows)
+        self.table.setSelectionMode(QAbstractItemView.SelectionMode.ExtendedSelection)
+        self.table.setEditTriggers(QAbstractItemView.EditTrigger.DoubleClicked
+                                   | QAbstractItemView.EditTrigger.EditKeyPressed)
         self.table.setAlternatingRowColors(True)
         header = self.table.horizontalHeader()
-        header.setSectionResizeMode(QHeaderView.Stretch)
+        header.setSectionResizeMode(QHeaderView.ResizeMode.Stretch)
         for key in ("id", "enabled"):
-            header.setSectionResizeMode(COLUMN[key], QHeaderView.ResizeToContents)
-        header.setSectionResizeMode(COLUMN["state"], QHeaderView.ResizeToContents)
+            header.setSectionResizeMode(COLUMN[key], QHeaderView.ResizeMode.ResizeToContents)
+        header.setSectionResizeMode(COLUMN["state"], QHeaderView.ResizeMode.ResizeToContents)
         self.table.setMinimumHeight(96)  # the header and three rows: room for the view above
-        self.table.setSizePolicy(QSizePolicy.Expanding, QSizePolicy.Expanding)
+        self.table.setSizePolicy(QSizePolicy.Policy.Expanding, QSizePolicy.Policy.Expanding)
         self.table.itemChanged.connect(self._item_changed)
         self.table.itemSelectionChanged.connect(self._selection_changed)
         self.table.installEventFilter(self)  # Del deletes the selected rows
@@ -190,14 +191,14 @@ class TiePointPanel(QWidget):
 
         self.summary_label = QLabel(self)
         self.summary_label.setWordWrap(True)
-        self.summary_label.setTextInteractionFlags(Qt.TextSelectableByMouse)
+        self.summary_label.setTextInteractionFlags(Qt.TextInteractionFlag.TextSelectableByMouse)
         font = QFont(self.summary_label.font())
         font.setBold(True)
         self.summary_label.setFont(font)
         layout.addWidget(self.summary_label)
 
         self.path_label = QLabel(self)
-        self.path_label.setTextInteractionFlags(Qt.TextSelectableByMouse)
+        self.path_label.setTextInteractionFlags(Qt.TextInteractionFlag.TextSelectableByMouse)
         self.path_label.setWordWrap(True)
         layout.addWidget(self.path_label)
 
@@ -255,21 +256,22 @@ class TiePointPanel(QWidget):
 
     def _select_more(self, row: int) -> None:
         index = self.table.model().index(row, 0)
-        self.table.selectionModel().select(index, QItemSelectionModel.Select | QItemSelectionModel.Rows)
+        self.table.selectionModel().select(
+            index, QItemSelectionModel.SelectionFlag.Select | QItemSelectionModel.SelectionFlag.Rows)
 
     def _fill_row(self, r: int, p, res_col: float, res_row: float, length: float, state: str) -> None:
         id_item = QTableWidgetItem(str(p.id))
         id_item.setData(ID_ROLE, p.id)
-        id_item.setFlags(Qt.ItemIsSelectable | Qt.ItemIsEnabled)
-        id_item.setTextAlignment(int(Qt.AlignCenter))
+        id_item.setFlags(Qt.ItemFlag.ItemIsSelectable | Qt.ItemFlag.ItemIsEnabled)
+        id_item.setTextAlignment(int(Qt.AlignmentFlag.AlignCenter))
         tip = self.tr("placed: {how}").format(how=self._placed_text(p.placed))
         if math.isfinite(p.score):
             tip += self.tr(", score {score:.3f}").format(score=p.score)
         id_item.setToolTip(tip)
         self.table.setItem(r, COLUMN["id"], id_item)
         on = QTableWidgetItem()
-        on.setFlags(Qt.ItemIsSelectable | Qt.ItemIsEnabled | Qt.ItemIsUserCheckable)
-        on.setCheckState(Qt.Checked if p.enabled else Qt.Unchecked)
+        on.setFlags(Qt.ItemFlag.ItemIsSelectable | Qt.ItemFlag.ItemIsEnabled | Qt.ItemFlag.ItemIsUserCheckable)
+        on.setCheckState(Qt.CheckState.Checked if p.enabled else Qt.CheckState.Unchecked)
         self.table.setItem(r, COLUMN["enabled"], on)
         values = {"ref_col": p.ref_col, "ref_row": p.ref_row, "tgt_col": p.tgt_col, "tgt_row": p.tgt_row, "h": p.h,
                   "res_col": res_col, "res_row": res_row, "res": length}
@@ -281,7 +283,7 @@ class TiePointPanel(QWidget):
         state_text = {"used": self.tr("used"), "rejected": self.tr("✗ rejected"), "off": self.tr("off"),
                       "": ""}.get(state, state)
         state_item = QTableWidgetItem(state_text)
-        state_item.setFlags(Qt.ItemIsSelectable | Qt.ItemIsEnabled)
+        state_item.setFlags(Qt.ItemFlag.ItemIsSelectable | Qt.ItemFlag.ItemIsEnabled)
         self.table.setItem(r, COLUMN["state"], state_item)
         for c in range(len(COLUMNS)):
             item = self.table.item(r, c)
@@ -375,9 +377,9 @@ class TiePointPanel(QWidget):
         return -1
 
     def eventFilter(self, watched, event):  # noqa: N802
-        if watched is self.table and event.type() == QEvent.KeyPress \
-                and event.key() in (Qt.Key_Delete, Qt.Key_Backspace) \
-                and self.table.state() != QAbstractItemView.EditingState:
+        if watched is self.table and event.type() == QEvent.Type.KeyPress \
+                and event.key() in (Qt.Key.Key_Delete, Qt.Key.Key_Backspace) \
+                and self.table.state() != QAbstractItemView.State.EditingState:
             self.request_delete()
             return True
         return super().eventFilter(watched, event)
@@ -396,7 +398,7 @@ class TiePointPanel(QWidget):
         point_id = id_item.data(ID_ROLE)
         key = COLUMNS[item.column()][0]
         if key == "enabled":
-            self.enabledToggled.emit(point_id, item.checkState() == Qt.Checked)
+            self.enabledToggled.emit(point_id, item.checkState() == Qt.CheckState.Checked)
             return
         if key in EDITABLE:
             text = item.text().strip().replace(",", ".")

@@ -49,10 +49,10 @@ _translate = QCoreApplication.translate  # pylupdate5 reads translate("TiePointS
 #: the GeoPackage table of the tie points
 TABLE = "tie_points"
 #: the table's fields, in order (the first seven are those sarstereo:blockadjustment reads)
-FIELDS = (("id", QVariant.Int), ("enabled", QVariant.Bool), ("ref_col", QVariant.Double),
-          ("ref_row", QVariant.Double), ("tgt_col", QVariant.Double), ("tgt_row", QVariant.Double),
-          ("h", QVariant.Double), ("score", QVariant.Double), ("placed", QVariant.String),
-          ("h_curve", QVariant.Double))
+FIELDS = (("id", QVariant.Type.Int), ("enabled", QVariant.Type.Bool), ("ref_col", QVariant.Type.Double),
+          ("ref_row", QVariant.Type.Double), ("tgt_col", QVariant.Type.Double), ("tgt_row", QVariant.Type.Double),
+          ("h", QVariant.Type.Double), ("score", QVariant.Type.Double), ("placed", QVariant.Type.String),
+          ("h_curve", QVariant.Type.Double))
 FIELD_NAMES = tuple(name for name, _ in FIELDS)
 #: the fields a tie point file must have
 REQUIRED = ("ref_col", "ref_row", "tgt_col", "tgt_row")
@@ -162,11 +162,11 @@ def _write_table(points, path: Path, new_file: bool) -> None:
     options.driverName = "GPKG"
     options.layerName = TABLE
     options.fileEncoding = "UTF-8"
-    options.actionOnExistingFile = (QgsVectorFileWriter.CreateOrOverwriteFile if new_file
-                                    else QgsVectorFileWriter.CreateOrOverwriteLayer)
+    options.actionOnExistingFile = (QgsVectorFileWriter.ActionOnExistingFile.CreateOrOverwriteFile if new_file
+                                    else QgsVectorFileWriter.ActionOnExistingFile.CreateOrOverwriteLayer)
     error, message, _, _ = QgsVectorFileWriter.writeAsVectorFormatV3(
         _memory_layer(points), str(path), QgsProject.instance().transformContext(), options)
-    if error != QgsVectorFileWriter.NoError:
+    if error != QgsVectorFileWriter.WriterError.NoError:
         text = _translate("TiePointStore", "Cannot write the tie points to {path}: {message}")
         raise OutputError(text.format(path=path, message=message))
 

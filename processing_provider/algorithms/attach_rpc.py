@@ -8,6 +8,7 @@ from ...core.io.outputs import OutputSet, refuse_overwrite
 from ...core.progress import check_cancelled
 from ...core.rpc.io import KNOWN_FORMATS, read_rpc, write_rpc_raster
 from ..layers import raster_parameter_source
+from ..qgis_enums import FILE_BEHAVIOUR_FILE
 from .base import SarStereoAlgorithm
 from .params import VrtDestination
 
@@ -36,7 +37,7 @@ class AttachRpcAlgorithm(SarStereoAlgorithm):
         self.addParameter(QgsProcessingParameterRasterLayer(self.RASTER, self.tr("Raster")))
         self.addParameter(QgsProcessingParameterFile(
             self.RPC_FILE, self.tr("RPC file (DIMAP XML, Maxar XML/RPB, _RPC.TXT, _rpc.txt, JSON, raster)"),
-            behavior=QgsProcessingParameterFile.File,
+            behavior=FILE_BEHAVIOUR_FILE,
             fileFilter=self.tr("RPC files (*.xml *.XML *.RPB *.rpb *.txt *.TXT *.json *.tif);;All files (*)")))
         self.addParameter(VrtDestination(self.OUTPUT_RASTER, self.tr("Raster with RPC")))
 

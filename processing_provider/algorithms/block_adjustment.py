@@ -9,7 +9,6 @@ from qgis.core import (
     QgsFeatureSink,
     QgsField,
     QgsFields,
-    QgsProcessing,
     QgsProcessingException,
     QgsProcessingOutputNumber,
     QgsProcessingParameterFeatureSink,
@@ -17,7 +16,6 @@ from qgis.core import (
     QgsProcessingParameterFileDestination,
     QgsProcessingParameterNumber,
     QgsProcessingParameterRasterLayer,
-    QgsWkbTypes,
 )
 from qgis.PyQt.QtCore import QVariant
 
@@ -28,18 +26,21 @@ from ...core.io.outputs import OutputSet, refuse_overwrite
 from ...core.progress import SubProgress, check_cancelled
 from ...core.rpc.io import read_raster_rpc, write_rpc_raster, write_rpc_txt
 from ..layers import raster_parameter_source
+from ..qgis_enums import NUMBER_DOUBLE, SOURCE_VECTOR, SOURCE_VECTOR_POINT, WKB_NO_GEOMETRY
 from .base import SarStereoAlgorithm
 from .params import VrtDestination, advanced, enum_parameter, enum_value, optional_number, tie_point_table
 
 DATUMS = ["auto", "ellipsoid", "egm96", "egm2008"]
 #: fields of OUTPUT_RESIDUALS, in order
-RESIDUAL_FIELDS = (("id", QVariant.String), ("enabled", QVariant.Bool), ("used", QVariant.Bool),
-                   ("rejected", QVariant.Bool), ("ref_col", QVariant.Double), ("ref_row", QVariant.Double),
-                   ("tgt_col", QVariant.Double), ("tgt_row", QVariant.Double), ("h", QVariant.Double),
-                   ("h_source", QVariant.String), ("before_col_px", QVariant.Double),
-                   ("before_row_px", QVariant.Double), ("res_col_px", QVariant.Double),
-                   ("res_row_px", QVariant.Double), ("res_px", QVariant.Double), ("res_m", QVariant.Double),
-                   ("ref_res_col_px", QVariant.Double), ("ref_res_row_px", QVariant.Double))
+RESIDUAL_FIELDS = (("id", QVariant.Type.String), ("enabled", QVariant.Type.Bool), ("used", QVariant.Type.Bool),
+                   ("rejected", QVariant.Type.Bool), ("ref_col", QVariant.Type.Double),
+                   ("ref_row", QVariant.Type.Double),
+                   ("tgt_col", QVariant.Type.Double), ("tgt_row", QVariant.Type.Double), ("h", QVariant.Type.Double),
+                   ("h_source", QVariant.Type.String), ("before_col_px", QVariant.Type.Double),
+                   ("before_row_px", QVariant.Type.Double), ("res_col_px", QVariant.Type.Double),
+                   ("res_row_px", QVariant.Type.Double), ("res_px", QVariant.Type.Double),
+                   ("res_m", QVariant.Type.Double),
+                   ("ref_res_col_px", QVariant.Type.Double), ("ref_res_row_px", QVariant.Type.Double))
 
 
 class BlockAdjustmentAlgorithm(SarStereoAlgorithm):
@@ -101,30 +102,30 @@ class BlockAdjustmentAlgorithm(SarStereoAlgorithm):
             self.TARGET_RASTER, self.tr("Target image (with the RPC to correct)")))
         self.addParameter(QgsProcessingParameterFeatureSource(
             self.TIE_POINTS, self.tr("Tie points (fields ref_col, ref_row, tgt_col, tgt_row; id, enabled, h)"),
-            [QgsProcessing.TypeVectorPoint, QgsProcessing.TypeVector]))
+            [SOURCE_VECTOR_POINT, SOURCE_VECTOR]))
         self.addParameter(QgsProcessingParameterNumber(
             self.HEIGHT, self.tr("Height of points without h or DEM (m, ellipsoidal)"),
-            type=QgsProcessingParameterNumber.Double, optional=True))
+            type=NUMBER_DOUBLE, optional=True))
         self.addParameter(QgsProcessingParameterRasterLayer(self.DEM, self.tr("DEM for points without h"),
                                                             optional=True))
         self.addParameter(enum_parameter(self.DEM_DATUM, self.tr("Vertical datum of the DEM"), DATUMS, "auto"))
         self.addParameter(enum_parameter(self.MODEL, self.tr("Correction model"), list(MODELS), "shift"))
         self.addParameter(QgsProcessingParameterNumber(
             self.OUTLIER_THRESHOLD_PX, self.tr("Outlier threshold, at least (px)"),
-            type=QgsProcessingParameterNumber.Double, defaultValue=1.0, minValue=0.0))
+            type=NUMBER_DOUBLE, defaultValue=1.0, minValue=0.0))
         self.addParameter(advanced(QgsProcessingParameterNumber(
             self.OUTLIER_SIGMAS, self.tr("Outlier sigmas (threshold = this x a robust sigma)"),
-            type=QgsProcessingParameterNumber.Double, defaultValue=3.0, minValue=0.0)))
+            type=NUMBER_DOUBLE, defaultValue=3.0, minValue=0.0)))
         self.addParameter(QgsProcessingParameterFeatureSource(
             self.CHECK_POINTS, self.tr("Check points (same fields, h required)"),
-            [QgsProcessing.TypeVectorPoint, QgsProcessing.TypeVector], optional=True))
+            [SOURCE_VECTOR_POINT, SOURCE_VECTOR], optional=True))
         self.addParameter(VrtDestination(self.OUTPUT_RASTER, self.tr("Target image with the corrected RPC (VRT)"),
                                          optional=True, createByDefault=True))
         self.addParameter(QgsProcessingParameterFileDestination(
             self.OUTPUT_RPC, self.tr("Corrected RPC (GDAL _RPC.TXT)"), self.tr("RPC text (*.txt *.TXT)"),
             optional=True, createByDefault=True))
         self.addParameter(QgsProcessingParameterFeatureSink(
-            self.OUTPUT_RESIDUALS, self.tr("Tie point residuals"), QgsProcessing.TypeVector, optional=True,
+            self.OUTPUT_RESIDUALS, self.tr("Tie point residuals"), SOURCE_VECTOR, optional=True,
             createByDefault=True))
         self.addParameter(QgsProcessingParameterFileDestination(
             self.OUTPUT_REPORT, self.tr("Block adjustment report"), self.tr("HTML files (*.html)"), optional=True,
@@ -219,7 +220,7 @@ class BlockAdjustmentAlgorithm(SarStereoAlgorithm):
         fields = QgsFields()
         for name, kind in RESIDUAL_FIELDS:
             fields.append(QgsField(name, kind))
-        sink, dest = self.parameterAsSink(parameters, self.OUTPUT_RESIDUALS, context, fields, QgsWkbTypes.NoGeometry)
+        sink, dest = self.parameterAsSink(parameters, self.OUTPUT_RESIDUALS, context, fields, WKB_NO_GEOMETRY)
         if sink is None:
             return {}
         tp = result.tie_points
@@ -231,5 +232,5 @@ class BlockAdjustmentAlgorithm(SarStereoAlgorithm):
                 float(result.heights[i]), str(result.height_sources[i]), float(result.before_dcol[i]),
                 float(result.before_drow[i]), float(result.dcol[i]), float(result.drow[i]), float(result.norm[i]),
                 float(result.norm[i] * result.tgt_m_per_px[i]), float(result.ref_dcol[i]), float(result.ref_drow[i])])
-            sink.addFeature(feature, QgsFeatureSink.FastInsert)
+            sink.addFeature(feature, QgsFeatureSink.Flag.FastInsert)
         return {self.OUTPUT_RESIDUALS: dest}

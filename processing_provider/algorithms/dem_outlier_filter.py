@@ -15,6 +15,7 @@ from qgis.core import (
 
 from ...core.io.outputs import OutputSet, refuse_overwrite
 from ...core.progress import check_cancelled
+from ..qgis_enums import NUMBER_DOUBLE
 from .base import SarStereoAlgorithm
 from .params import advanced, enum_parameter
 from .point_cloud_accuracy import DATUMS, cloud_parameter, cloud_source, crs_override, load_cloud, open_dem
@@ -69,7 +70,7 @@ class DemOutlierFilterAlgorithm(SarStereoAlgorithm):
                                  self.tr("auto: as the DEM declares (EGM96 where it declares none); ellipsoid, "
                                          "egm96 or egm2008: the DEM's heights are of that datum.")))
         self.addParameter(helped(QgsProcessingParameterNumber(
-            self.THRESHOLD, self.tr("Threshold (m)"), type=QgsProcessingParameterNumber.Double, defaultValue=5.0,
+            self.THRESHOLD, self.tr("Threshold (m)"), type=NUMBER_DOUBLE, defaultValue=5.0,
             minValue=0.0),
             self.tr("Points whose height differs from the DEM by more than this (m) are removed (the paper: 5 m "
                     "from SRTM).")))

@@ -7,7 +7,6 @@ import math
 from qgis.core import (
     QgsProcessingException,
     QgsProcessingOutputNumber,
-    QgsProcessingParameterDefinition,
     QgsProcessingParameterNumber,
     QgsProcessingParameterRasterDestination,
     QgsProcessingParameterRasterLayer,
@@ -16,6 +15,7 @@ from qgis.core import (
 from ...core.io.outputs import refuse_overwrite
 from ...core.sar.speckle import ENL_BLOCK, METHODS, despeckle_raster
 from ..layers import raster_parameter_source
+from ..qgis_enums import FLAG_OPTIONAL, NUMBER_DOUBLE, NUMBER_INTEGER
 from .base import SarStereoAlgorithm
 from .params import advanced, enum_parameter, enum_value
 
@@ -31,7 +31,7 @@ class GeoTiffDestination(QgsProcessingParameterRasterDestination):
 
     def clone(self):
         copy = GeoTiffDestination(self.name(), self.description(), self.defaultValue(),
-                                  bool(self.flags() & QgsProcessingParameterDefinition.FlagOptional),
+                                  bool(self.flags() & FLAG_OPTIONAL),
                                   self.createByDefault())
         copy.setFlags(self.flags())
         copy.setHelp(self.help())
@@ -90,7 +90,7 @@ class DespeckleAlgorithm(SarStereoAlgorithm):
         # a number, not a band parameter: that one loads the image as a QGIS layer to check the value, and a SAR
         # image in its own geometry is then warped through its RPC (GDAL and PROJ errors in the log)
         self.addParameter(helped(QgsProcessingParameterNumber(
-            self.BAND, self.tr("Band number"), type=QgsProcessingParameterNumber.Integer, defaultValue=1,
+            self.BAND, self.tr("Band number"), type=NUMBER_INTEGER, defaultValue=1,
             minValue=1),
             self.tr("The band of the image to filter (1 = the first).")))
         self.addParameter(helped(enum_parameter(
@@ -98,18 +98,18 @@ class DespeckleAlgorithm(SarStereoAlgorithm):
             self.tr("refined_lee: edge-aligned Lee (keeps edges); lee: Lee's square-window MMSE filter; "
                     "nlmeans: non-local means on the log amplitude (OpenCV).")))
         self.addParameter(helped(QgsProcessingParameterNumber(
-            self.WINDOW, self.tr("Window (px, odd)"), type=QgsProcessingParameterNumber.Integer,
+            self.WINDOW, self.tr("Window (px, odd)"), type=NUMBER_INTEGER,
             defaultValue=7, minValue=3),
             self.tr("Side of the square filter window in pixels, odd and at least 3 (7: Lee's refined filter); "
                     "for nlmeans the patch size.")))
         self.addParameter(helped(QgsProcessingParameterNumber(
-            self.LOOKS, self.tr("Equivalent number of looks of the input"), type=QgsProcessingParameterNumber.Double,
+            self.LOOKS, self.tr("Equivalent number of looks of the input"), type=NUMBER_DOUBLE,
             defaultValue=1.0, minValue=0.0),
             self.tr("Equivalent number of looks of the input intensity (dimensionless, > 0): 1 for single-look "
                     "data; sets the speckle level the filter removes.")))
         self.addParameter(advanced(helped(QgsProcessingParameterNumber(
             self.STRENGTH, self.tr("Strength (nlmeans; 1 = the speckle level)"),
-            type=QgsProcessingParameterNumber.Double, defaultValue=1.0, minValue=0.0),
+            type=NUMBER_DOUBLE, defaultValue=1.0, minValue=0.0),
             self.tr("nlmeans only: the filter strength in units of the speckle level of the given looks "
                     "(dimensionless, > 0); larger smooths more."))))
         self.addParameter(helped(GeoTiffDestination(self.OUTPUT, self.tr("Despeckled amplitude (GeoTIFF)")),

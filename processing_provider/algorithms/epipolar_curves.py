@@ -14,7 +14,6 @@ from qgis.core import (
     QgsLineString,
     QgsPoint,
     QgsPointXY,
-    QgsProcessing,
     QgsProcessingException,
     QgsProcessingOutputNumber,
     QgsProcessingParameterFeatureSink,
@@ -35,6 +34,15 @@ from ...core.progress import check_cancelled
 from ...core.rpc.io import read_raster_rpc
 from ...core.sensor import common_height_range
 from ..layers import raster_parameter_source
+from ..qgis_enums import (
+    FIELD_NUMERIC,
+    NUMBER_DOUBLE,
+    SOURCE_VECTOR,
+    SOURCE_VECTOR_LINE,
+    SOURCE_VECTOR_POINT,
+    WKB_LINESTRING,
+    WKB_POINT,
+)
 from .base import SarStereoAlgorithm
 from .params import optional_number
 
@@ -96,26 +104,26 @@ class EpipolarCurvesAlgorithm(SarStereoAlgorithm):
         self.addParameter(QgsProcessingParameterRasterLayer(self.TARGET_RASTER, self.tr("Target image (with RPC)")))
         self.addParameter(QgsProcessingParameterFeatureSource(
             self.POINTS, self.tr("Source points (point layer, or table with pixel fields)"),
-            [QgsProcessing.TypeVectorPoint, QgsProcessing.TypeVector]))
+            [SOURCE_VECTOR_POINT, SOURCE_VECTOR]))
         self.addParameter(QgsProcessingParameterField(
             self.COL_FIELD, self.tr("Column field (source pixels)"), parentLayerParameterName=self.POINTS,
-            type=QgsProcessingParameterField.Numeric, optional=True))
+            type=FIELD_NUMERIC, optional=True))
         self.addParameter(QgsProcessingParameterField(
             self.ROW_FIELD, self.tr("Row field (source pixels)"), parentLayerParameterName=self.POINTS,
-            type=QgsProcessingParameterField.Numeric, optional=True))
+            type=FIELD_NUMERIC, optional=True))
         self.addParameter(QgsProcessingParameterNumber(
             self.HEIGHT_MIN, self.tr("Lowest height (m, ellipsoidal; empty: from the RPCs)"),
-            type=QgsProcessingParameterNumber.Double, optional=True))
+            type=NUMBER_DOUBLE, optional=True))
         self.addParameter(QgsProcessingParameterNumber(
             self.HEIGHT_MAX, self.tr("Highest height (m, ellipsoidal; empty: from the RPCs)"),
-            type=QgsProcessingParameterNumber.Double, optional=True))
+            type=NUMBER_DOUBLE, optional=True))
         self.addParameter(QgsProcessingParameterNumber(
-            self.HEIGHT_STEP, self.tr("Height step (m)"), type=QgsProcessingParameterNumber.Double,
+            self.HEIGHT_STEP, self.tr("Height step (m)"), type=NUMBER_DOUBLE,
             defaultValue=10.0, minValue=0.001))
         self.addParameter(QgsProcessingParameterFeatureSink(
-            self.OUTPUT, self.tr("Epipolar curves"), QgsProcessing.TypeVectorLine))
+            self.OUTPUT, self.tr("Epipolar curves"), SOURCE_VECTOR_LINE))
         self.addParameter(QgsProcessingParameterFeatureSink(
-            self.OUTPUT_POINTS, self.tr("Epipolar curve vertices"), QgsProcessing.TypeVectorPoint, optional=True,
+            self.OUTPUT_POINTS, self.tr("Epipolar curve vertices"), SOURCE_VECTOR_POINT, optional=True,
             createByDefault=True))
         self.addParameter(QgsProcessingParameterFileDestination(
             self.OUTPUT_REPORT, self.tr("Straightness and conjugacy report"), self.tr("HTML files (*.html)"),
@@ -160,7 +168,7 @@ class EpipolarCurvesAlgorithm(SarStereoAlgorithm):
                         id=ident, c=pixel_fields[0], r=pixel_fields[1])) from err
             else:
                 geom = feature.geometry()
-                if geom.isNull() or geom.type() != QgsWkbTypes.PointGeometry:
+                if geom.isNull() or geom.type() != QgsWkbTypes.GeometryType.PointGeometry:
                     raise QgsProcessingException(self.tr(
                         "Point {id} has no point geometry, and the points have no pixel fields (col/row or "
                         "ref_col/ref_row; they have {have}). Choose the Column field and Row field "
@@ -245,14 +253,15 @@ class EpipolarCurvesAlgorithm(SarStereoAlgorithm):
                       vertices) -> dict:
         """Create the sinks and write every feature (not interrupted: the sinks are either absent or whole)."""
         fields = QgsFields()
-        for name, kind in (("src_id", QVariant.String), ("src_col", QVariant.Double), ("src_row", QVariant.Double),
-                           ("h_min", QVariant.Double), ("h_max", QVariant.Double), ("h_step", QVariant.Double),
-                           ("lin_rms_px", QVariant.Double), ("lin_max_px", QVariant.Double),
-                           ("quad_max_px", QVariant.Double), ("length_px", QVariant.Double),
-                           ("n_outside", QVariant.Int)):
+        for name, kind in (("src_id", QVariant.Type.String), ("src_col", QVariant.Type.Double),
+                           ("src_row", QVariant.Type.Double), ("h_min", QVariant.Type.Double),
+                           ("h_max", QVariant.Type.Double), ("h_step", QVariant.Type.Double),
+                           ("lin_rms_px", QVariant.Type.Double), ("lin_max_px", QVariant.Type.Double),
+                           ("quad_max_px", QVariant.Type.Double), ("length_px", QVariant.Type.Double),
+                           ("n_outside", QVariant.Type.Int)):
             fields.append(QgsField(name, kind))
         crs = _crs(tgt_map)
-        sink, dest = self.parameterAsSink(parameters, self.OUTPUT, context, fields, QgsWkbTypes.LineString, crs)
+        sink, dest = self.parameterAsSink(parameters, self.OUTPUT, context, fields, WKB_LINESTRING, crs)
         if sink is None:
             raise QgsProcessingException(self.invalidSinkError(parameters, self.OUTPUT))
         for ident, i, x, y, st, n_out in lines:
@@ -261,20 +270,21 @@ class EpipolarCurvesAlgorithm(SarStereoAlgorithm):
             feature.setAttributes([str(ident), float(cols[i]), float(rows[i]), float(h_min), float(h_max),
                                    float(h_step), st["lin_rms_px"], st["lin_max_px"], st["quad_max_px"],
                                    st["length_px"], n_out])
-            sink.addFeature(feature, QgsFeatureSink.FastInsert)
+            sink.addFeature(feature, QgsFeatureSink.Flag.FastInsert)
         results = {self.OUTPUT: dest}
         pfields = QgsFields()
-        for name, kind in (("src_id", QVariant.String), ("src_col", QVariant.Double), ("src_row", QVariant.Double),
-                           ("h", QVariant.Double), ("col", QVariant.Double), ("row", QVariant.Double),
-                           ("inside", QVariant.Bool)):
+        for name, kind in (("src_id", QVariant.Type.String), ("src_col", QVariant.Type.Double),
+                           ("src_row", QVariant.Type.Double),
+                           ("h", QVariant.Type.Double), ("col", QVariant.Type.Double), ("row", QVariant.Type.Double),
+                           ("inside", QVariant.Type.Bool)):
             pfields.append(QgsField(name, kind))
-        psink, pdest = self.parameterAsSink(parameters, self.OUTPUT_POINTS, context, pfields, QgsWkbTypes.Point, crs)
+        psink, pdest = self.parameterAsSink(parameters, self.OUTPUT_POINTS, context, pfields, WKB_POINT, crs)
         if psink is not None:
             for ident, i, k, h, x, y in vertices:
                 pf = QgsFeature(pfields)
                 pf.setGeometry(QgsGeometry.fromPointXY(QgsPointXY(x, y)))
                 pf.setAttributes([str(ident), float(cols[i]), float(rows[i]), h, float(curves.col[i, k]),
                                   float(curves.row[i, k]), bool(curves.inside[i, k])])
-                psink.addFeature(pf, QgsFeatureSink.FastInsert)
+                psink.addFeature(pf, QgsFeatureSink.Flag.FastInsert)
             results[self.OUTPUT_POINTS] = pdest
         return results

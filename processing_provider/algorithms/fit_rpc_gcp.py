@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 from qgis.core import (
-    QgsProcessing,
     QgsProcessingOutputNumber,
     QgsProcessingParameterFeatureSource,
     QgsProcessingParameterFileDestination,
@@ -14,6 +13,7 @@ from ...core.progress import check_cancelled
 from ...core.rpc.fit import fit_rpc_to_points
 from ...core.rpc.io import write_rpc_txt
 from ...core.rpc.report import fit_report
+from ..qgis_enums import SOURCE_VECTOR
 from .base import SarStereoAlgorithm
 from .params import enum_parameter, enum_value, table_columns
 
@@ -55,10 +55,10 @@ class FitRpcGcpAlgorithm(SarStereoAlgorithm):
     def initAlgorithm(self, config=None):  # noqa: N802
         self.addParameter(QgsProcessingParameterFeatureSource(
             self.GCPS, self.tr("Ground control points (fields lon, lat, h, col, row)"),
-            [QgsProcessing.TypeVector]))
+            [SOURCE_VECTOR]))
         self.addParameter(QgsProcessingParameterFeatureSource(
             self.CHECK_POINTS, self.tr("Independent check points (same fields)"),
-            [QgsProcessing.TypeVector], optional=True))
+            [SOURCE_VECTOR], optional=True))
         self.addParameter(enum_parameter(self.ORDER, self.tr("RPC order (1: 7 points or more, 2: 19, 3: 39)"),
                                          ORDERS, "3"))
         self.addParameter(enum_parameter(self.REGULARISATION, self.tr("Regularisation weight"), REGULARISATIONS,

@@ -5,11 +5,12 @@ from __future__ import annotations
 import numpy as np
 from qgis.core import (
     QgsProcessingException,
-    QgsProcessingParameterDefinition,
     QgsProcessingParameterEnum,
     QgsProcessingParameterRasterDestination,
 )
 from qgis.PyQt.QtCore import QT_TRANSLATE_NOOP, QCoreApplication
+
+from ..qgis_enums import FLAG_ADVANCED, FLAG_OPTIONAL
 
 _CTX = "SarStereoParameters"
 _MSG = {
@@ -41,7 +42,7 @@ class VrtDestination(QgsProcessingParameterRasterDestination):
 
     def clone(self):
         copy = VrtDestination(self.name(), self.description(), self.defaultValue(),
-                              bool(self.flags() & QgsProcessingParameterDefinition.FlagOptional),
+                              bool(self.flags() & FLAG_OPTIONAL),
                               self.createByDefault())
         copy.setFlags(self.flags())
         copy.setHelp(self.help())
@@ -57,7 +58,7 @@ def enum_parameter(name: str, description: str, options, default: str, optional:
     param = QgsProcessingParameterEnum(name, description, options=list(options), allowMultiple=False,
                                        defaultValue=default, optional=optional, usesStaticStrings=True)
     if advanced:
-        param.setFlags(param.flags() | QgsProcessingParameterDefinition.FlagAdvanced)
+        param.setFlags(param.flags() | FLAG_ADVANCED)
     return param
 
 
@@ -75,7 +76,7 @@ def optional_number(algorithm, parameters, name: str, context) -> float | None:
 
 def advanced(param):
     """Mark a parameter as advanced (shown under 'Advanced parameters' in the dialog); returns it."""
-    param.setFlags(param.flags() | QgsProcessingParameterDefinition.FlagAdvanced)
+    param.setFlags(param.flags() | FLAG_ADVANCED)
     return param
 
 

@@ -20,6 +20,7 @@ from ...core.io.dem import Dem
 from ...core.io.outputs import OutputSet, refuse_overwrite
 from ...core.progress import SubProgress, check_cancelled
 from ..layers import raster_parameter_source
+from ..qgis_enums import FILE_BEHAVIOUR_FILE
 from .base import SarStereoAlgorithm
 from .params import advanced, enum_parameter, enum_value, optional_number
 
@@ -38,7 +39,7 @@ def cloud_filter() -> str:
 
 
 def cloud_parameter(name: str, description: str, help_text: str, optional: bool = False):
-    param = QgsProcessingParameterFile(name, description, behavior=QgsProcessingParameterFile.File,
+    param = QgsProcessingParameterFile(name, description, behavior=FILE_BEHAVIOUR_FILE,
                                        fileFilter=cloud_filter(), optional=optional)
     param.setHelp(help_text)
     return param

@@ -29,6 +29,7 @@ from ...core.rpc.io import write_rpc_raster, write_rpc_txt
 from ...core.rpc.report import fit_report
 from ...core.sar import read_sar_metadata
 from ..layers import raster_parameter_source
+from ..qgis_enums import FILE_BEHAVIOUR_FILE, NUMBER_DOUBLE, NUMBER_INTEGER
 from .base import SarStereoAlgorithm
 from .params import VrtDestination, advanced, enum_parameter, enum_value, optional_number
 
@@ -91,7 +92,7 @@ class SarRpcAlgorithm(SarStereoAlgorithm):
         self.addParameter(QgsProcessingParameterFile(
             self.SAR_METADATA, self.tr("SAR product metadata (SAFE folder or manifest.safe, annotation XML, "
                                        "TerraSAR-X XML, generic JSON)"),
-            behavior=QgsProcessingParameterFile.File, fileFilter=self.tr(
+            behavior=FILE_BEHAVIOUR_FILE, fileFilter=self.tr(
                 "SAR metadata (manifest.safe *.xml *.XML *.json);;All files (*)")))
         self.addParameter(advanced(QgsProcessingParameterString(
             self.POLARISATION, self.tr("Polarisation (Sentinel-1, e.g. VV)"), optional=True)))
@@ -99,28 +100,28 @@ class SarRpcAlgorithm(SarStereoAlgorithm):
             self.SAR_RASTER, self.tr("SAR image (for the output VRT)"), optional=True))
         self.addParameter(QgsProcessingParameterNumber(
             self.HEIGHT_MIN, self.tr("Lowest height (m, ellipsoidal)"),
-            type=QgsProcessingParameterNumber.Double, optional=True))
+            type=NUMBER_DOUBLE, optional=True))
         self.addParameter(QgsProcessingParameterNumber(
             self.HEIGHT_MAX, self.tr("Highest height (m, ellipsoidal)"),
-            type=QgsProcessingParameterNumber.Double, optional=True))
+            type=NUMBER_DOUBLE, optional=True))
         self.addParameter(QgsProcessingParameterRasterLayer(
             self.DEM, self.tr("DEM setting the height range"), optional=True))
         self.addParameter(enum_parameter(self.DEM_DATUM, self.tr("Vertical datum of the DEM"), DATUMS, "auto"))
         self.addParameter(QgsProcessingParameterNumber(
             self.DEM_MARGIN, self.tr("Margin around the DEM's heights (m)"),
-            type=QgsProcessingParameterNumber.Double, defaultValue=50.0, minValue=0.0))
+            type=NUMBER_DOUBLE, defaultValue=50.0, minValue=0.0))
         self.addParameter(QgsProcessingParameterString(
             self.WINDOW, self.tr("Image window col_off,row_off,width,height (px; empty: whole image)"),
             optional=True))
         self.addParameter(advanced(QgsProcessingParameterNumber(
             self.GRID_SIZE, self.tr("Fit grid size (points per image axis)"),
-            type=QgsProcessingParameterNumber.Integer, defaultValue=20, minValue=4, maxValue=200)))
+            type=NUMBER_INTEGER, defaultValue=20, minValue=4, maxValue=200)))
         self.addParameter(advanced(QgsProcessingParameterNumber(
             self.HEIGHT_LAYERS, self.tr("Height layers of the fit grid"),
-            type=QgsProcessingParameterNumber.Integer, defaultValue=10, minValue=2, maxValue=100)))
+            type=NUMBER_INTEGER, defaultValue=10, minValue=2, maxValue=100)))
         self.addParameter(advanced(QgsProcessingParameterNumber(
             self.MAX_CHECK_ERROR_PX, self.tr("Largest check-grid residual accepted (px)"),
-            type=QgsProcessingParameterNumber.Double, defaultValue=0.1, minValue=0.0)))
+            type=NUMBER_DOUBLE, defaultValue=0.1, minValue=0.0)))
         self.addParameter(QgsProcessingParameterFileDestination(
             self.OUTPUT_RPC, self.tr("RPC file (GDAL _RPC.TXT)"), self.tr("RPC text (*.txt *.TXT)")))
         self.addParameter(VrtDestination(

@@ -9,7 +9,6 @@ from qgis.core import (
     QgsGraduatedSymbolRenderer,
     QgsMarkerSymbol,
     QgsPointCloudLayer,
-    QgsProcessing,
     QgsProcessingContext,
     QgsProcessingException,
     QgsProcessingLayerPostProcessorInterface,
@@ -36,6 +35,7 @@ from ...core.matching.tiles import DEFAULT_MEMORY_MB, plan_sweep
 from ...core.pointcloud.pipeline import PointCloudOutputs, sgm_point_cloud
 from ...core.progress import SubProgress, check_cancelled
 from ..layers import raster_parameter_source
+from ..qgis_enums import SOURCE_VECTOR_POINT, WKT_PREFERRED
 from .base import SarStereoAlgorithm
 from .params import advanced, enum_parameter, enum_value, optional_number
 
@@ -228,7 +228,7 @@ class SgmPointCloudAlgorithm(SarStereoAlgorithm):
         self.addParameter(QgsProcessingParameterRasterDestination(
             self.OUTPUT_HEIGHT, self.tr("Height map in reference geometry"), optional=True, createByDefault=True))
         self.addParameter(QgsProcessingParameterVectorDestination(
-            self.OUTPUT_POINTS, self.tr("Points (GeoPackage PointZ)"), QgsProcessing.TypeVectorPoint,
+            self.OUTPUT_POINTS, self.tr("Points (GeoPackage PointZ)"), SOURCE_VECTOR_POINT,
             optional=True, createByDefault=False))
         self.addOutput(QgsProcessingOutputNumber("N_POINTS", self.tr("Number of points")))
         self.addOutput(QgsProcessingOutputNumber("VALID_FRACTION",
@@ -304,7 +304,7 @@ class SgmPointCloudAlgorithm(SarStereoAlgorithm):
             raise QgsProcessingException(self.tr(
                 "OUTPUT_CRS {crs} is geographic; the point cloud needs a projected CRS in metres (leave it empty "
                 "for the scene's UTM zone).").format(crs=crs.authid()))
-        return crs.authid() or crs.toWkt(QgsCoordinateReferenceSystem.WKT_PREFERRED)
+        return crs.authid() or crs.toWkt(WKT_PREFERRED)
 
     # -- running -----------------------------------------------------------------------------------------------
     def compute(self, parameters, context, feedback, progress):

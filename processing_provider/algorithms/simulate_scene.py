@@ -7,7 +7,6 @@ from qgis.core import (
     QgsProcessingOutputNumber,
     QgsProcessingOutputRasterLayer,
     QgsProcessingParameterBoolean,
-    QgsProcessingParameterDefinition,
     QgsProcessingParameterFolderDestination,
     QgsProcessingParameterNumber,
     QgsProcessingParameterRasterLayer,
@@ -16,6 +15,7 @@ from qgis.core import (
 from ...core.progress import SubProgress
 from ...core.simulation.simulate import PRESETS, SimulationParameters, simulate, write_simulation
 from ..layers import raster_parameter_source
+from ..qgis_enums import FLAG_ADVANCED, NUMBER_DOUBLE, NUMBER_INTEGER
 from .base import SarStereoAlgorithm
 from .params import enum_parameter, enum_value
 
@@ -93,45 +93,45 @@ class SimulateSceneAlgorithm(SarStereoAlgorithm):
         self.addParameter(enum_parameter(self.PRESET, self.tr("Scene size (default: 1000 m x 1500 m; small: "
                                                               "200 m x 200 m)"), list(PRESETS), "default"))
         self.addParameter(QgsProcessingParameterNumber(
-            self.SEED, self.tr("Random seed"), type=QgsProcessingParameterNumber.Integer, defaultValue=42, minValue=0))
+            self.SEED, self.tr("Random seed"), type=NUMBER_INTEGER, defaultValue=42, minValue=0))
         self.addParameter(QgsProcessingParameterRasterLayer(
             self.DSM, self.tr("Your own DSM instead (projected CRS, metres)"), optional=True))
         self.addParameter(enum_parameter(self.SAR_PASS, self.tr("SAR orbit pass"), PASSES, "descending"))
         self.addParameter(enum_parameter(self.SAR_LOOK, self.tr("SAR look side"), LOOKS, "right"))
         self.addParameter(QgsProcessingParameterNumber(
             self.SAR_INCIDENCE_DEG, self.tr("SAR incidence angle at the scene centre (degrees)"),
-            type=QgsProcessingParameterNumber.Double, defaultValue=35.0, minValue=10.0, maxValue=70.0))
+            type=NUMBER_DOUBLE, defaultValue=35.0, minValue=10.0, maxValue=70.0))
         self.addParameter(QgsProcessingParameterNumber(
             self.SAR_PIXEL_M, self.tr("SAR pixel spacing, slant range and azimuth (m)"),
-            type=QgsProcessingParameterNumber.Double, defaultValue=1.0, minValue=0.2, maxValue=20.0))
+            type=NUMBER_DOUBLE, defaultValue=1.0, minValue=0.2, maxValue=20.0))
         self.addParameter(QgsProcessingParameterNumber(
             self.SAR_LOOKS, self.tr("SAR equivalent number of looks (0: no speckle)"),
-            type=QgsProcessingParameterNumber.Double, defaultValue=1.0, minValue=0.0, maxValue=100.0))
+            type=NUMBER_DOUBLE, defaultValue=1.0, minValue=0.0, maxValue=100.0))
         param = QgsProcessingParameterBoolean(self.SAR_DESPECKLE, self.tr("Despeckle the SAR image (non-local means)"),
                                               defaultValue=False)
-        param.setFlags(param.flags() | QgsProcessingParameterDefinition.FlagAdvanced)
+        param.setFlags(param.flags() | FLAG_ADVANCED)
         self.addParameter(param)
         self.addParameter(QgsProcessingParameterNumber(
             self.OPTICAL_OFF_NADIR_DEG, self.tr("Optical off-nadir angle (degrees)"),
-            type=QgsProcessingParameterNumber.Double, defaultValue=20.0, minValue=0.0, maxValue=45.0))
+            type=NUMBER_DOUBLE, defaultValue=20.0, minValue=0.0, maxValue=45.0))
         self.addParameter(QgsProcessingParameterNumber(
             self.OPTICAL_AZIMUTH_DEG,
             self.tr("Azimuth of the optical satellite seen from the scene (degrees from north)"),
-            type=QgsProcessingParameterNumber.Double, defaultValue=100.0, minValue=0.0, maxValue=360.0))
+            type=NUMBER_DOUBLE, defaultValue=100.0, minValue=0.0, maxValue=360.0))
         self.addParameter(QgsProcessingParameterNumber(
             self.OPTICAL_GSD_M, self.tr("Optical ground sample distance (m)"),
-            type=QgsProcessingParameterNumber.Double, defaultValue=1.0, minValue=0.2, maxValue=10.0))
+            type=NUMBER_DOUBLE, defaultValue=1.0, minValue=0.2, maxValue=10.0))
         self.addParameter(QgsProcessingParameterNumber(
             self.BIAS_COL_PX, self.tr("Bias injected into the optical RPC, columns (px)"),
-            type=QgsProcessingParameterNumber.Double, defaultValue=3.2))
+            type=NUMBER_DOUBLE, defaultValue=3.2))
         self.addParameter(QgsProcessingParameterNumber(
             self.BIAS_ROW_PX, self.tr("Bias injected into the optical RPC, rows (px)"),
-            type=QgsProcessingParameterNumber.Double, defaultValue=-2.1))
+            type=NUMBER_DOUBLE, defaultValue=-2.1))
         self.addParameter(QgsProcessingParameterNumber(
             self.TIE_POINT_NOISE_PX, self.tr("Tie point noise, standard deviation (optical px)"),
-            type=QgsProcessingParameterNumber.Double, defaultValue=0.3, minValue=0.0))
+            type=NUMBER_DOUBLE, defaultValue=0.3, minValue=0.0))
         self.addParameter(QgsProcessingParameterNumber(
-            self.N_BLUNDERS, self.tr("Tie point blunders"), type=QgsProcessingParameterNumber.Integer,
+            self.N_BLUNDERS, self.tr("Tie point blunders"), type=NUMBER_INTEGER,
             defaultValue=2, minValue=0))
         self.addParameter(QgsProcessingParameterFolderDestination(self.OUTPUT_FOLDER, self.tr("Output folder")))
         descriptions = {

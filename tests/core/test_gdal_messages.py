@@ -25,7 +25,7 @@ def exceptions_mode(request):
         gdal.DontUseExceptions()
 
 
-def test_only_the_expected_message_is_dropped(tmp_path, capsys, exceptions_mode):
+def test_only_the_expected_message_is_dropped(tmp_path, capfd, exceptions_mode):
     path = tmp_path / "pixels.tif"
     gdal.GetDriverByName("GTiff").Create(str(path), 4, 4, 1).FlushCache()
     raised = []
@@ -45,7 +45,7 @@ def test_only_the_expected_message_is_dropped(tmp_path, capsys, exceptions_mode)
         gdal.Error(gdal.CE_Warning, 1, "a real warning")
     finally:
         uninstall_filtered_handler()
-    err = capsys.readouterr().err
+    err = capfd.readouterr().err  # file descriptor 2: GDAL 3.10 prints a warning under UseExceptions itself
     assert "Unable to compute a transformation" not in err
     assert "Warning 1: a real warning" in err
     if exceptions_mode == "exceptions":

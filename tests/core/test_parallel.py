@@ -116,7 +116,7 @@ def test_without_dask_a_scheduler_gives_the_install_command(monkeypatch):
         parallel.run_jobs(abs, [-1], scheduler="tcp://127.0.0.1:8786")
     err = info.value
     assert "DASK_SCHEDULER" in err.message and "dask" in err.message
-    assert '-m pip install' in err.hint and '"dask"' in err.hint and '"distributed"' in err.hint
+    assert '-m pip install' in err.hint and '"dask==' in err.hint and '"distributed==' in err.hint
     assert f'"numpy=={np.__version__}"' in err.hint
     # they are optional for that one feature: the plugin does not report them missing at load
     assert find_missing() == []

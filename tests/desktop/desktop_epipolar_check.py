@@ -84,9 +84,9 @@ def set_up():
     state["profile"] = QgsApplication.qgisSettingsDirPath()
     state["scene_files"] = sorted(p.name for p in SCENE.iterdir())
     layers_dock = win.findChild(QDockWidget, "Layers")
-    win.resizeDocks([dock], [780], Qt.Horizontal)
+    win.resizeDocks([dock], [780], Qt.Orientation.Horizontal)
     if layers_dock is not None:
-        win.resizeDocks([layers_dock], [290], Qt.Horizontal)
+        win.resizeDocks([layers_dock], [290], Qt.Orientation.Horizontal)
     ctx.update(win=win, dock=dock, action=action, sar=sar, optical=optical)
     QTimer.singleShot(1500, zoom_to_tie_point)
 
@@ -134,7 +134,7 @@ def zoom_to_tie_point():
 
 
 def _send(widget, kind, pos, button, buttons):
-    QApplication.sendEvent(widget, QMouseEvent(kind, pos, button, buttons, Qt.NoModifier))
+    QApplication.sendEvent(widget, QMouseEvent(kind, pos, button, buttons, Qt.KeyboardModifier.NoModifier))
 
 
 def _screen(canvas, point) -> QPoint:
@@ -148,13 +148,15 @@ def hover_and_click():
     viewport = canvas.viewport()
     for i, point in enumerate(ctx["points"]):
         pos = _screen(canvas, point)
-        _send(viewport, QEvent.MouseMove, pos, Qt.NoButton, Qt.NoButton)
+        _send(viewport, QEvent.Type.MouseMove, pos, Qt.MouseButton.NoButton, Qt.MouseButton.NoButton)
         if i == 0:
             state["live_vertices_after_hover"] = dock.controller.live_band().numberOfVertices()
-        _send(viewport, QEvent.MouseButtonPress, pos, Qt.LeftButton, Qt.LeftButton)
-        _send(viewport, QEvent.MouseButtonRelease, pos, Qt.LeftButton, Qt.NoButton)
+        _send(viewport, QEvent.Type.MouseButtonPress, pos, Qt.MouseButton.LeftButton, Qt.MouseButton.LeftButton)
+        _send(viewport, QEvent.Type.MouseButtonRelease, pos, Qt.MouseButton.LeftButton, Qt.MouseButton.NoButton)
     # the mouse moves on: the live curve follows, the kept ones stay
-    _send(viewport, QEvent.MouseMove, _screen(canvas, ctx["points"][0]) + QPoint(-70, 110), Qt.NoButton, Qt.NoButton)
+    _send(viewport, QEvent.Type.MouseMove, _screen(canvas, ctx["points"][0]) + QPoint(-70, 110),
+          Qt.MouseButton.NoButton,
+          Qt.MouseButton.NoButton)
     kept = dock.controller.kept_curves
     if kept:  # the dock's canvas zoomed to the kept curves
         box = QgsRectangle()

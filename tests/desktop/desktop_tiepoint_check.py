@@ -67,7 +67,7 @@ def set_up():
     dem = QgsRasterLayer(str(SCENE / "dem.tif"), "dem")
     QgsProject.instance().addMapLayer(dem, False)  # a layer of the project, not drawn on the maps
     state["dem_used"] = dock.set_dem_layer(dem)
-    win.resizeDocks([dock], [900], Qt.Horizontal)
+    win.resizeDocks([dock], [900], Qt.Orientation.Horizontal)
     dock.splitter.setSizes([340, 360])  # the table: five rows, its summary and the heights of points without h
     state.update(source_layer=dock.source_combo.currentLayer().name(),
                  target_layer=dock.target_combo.currentLayer().name(), copies=[c.source() for c in copies],
@@ -121,17 +121,20 @@ def _click(canvas, point):
     p = canvas.getCoordinateTransform().transform(point)
     pos = QPoint(round(p.x()), round(p.y()))
     viewport = canvas.viewport()
-    QApplication.sendEvent(viewport, QMouseEvent(QEvent.MouseMove, pos, Qt.NoButton, Qt.NoButton, Qt.NoModifier))
-    QApplication.sendEvent(viewport, QMouseEvent(QEvent.MouseButtonPress, pos, Qt.LeftButton, Qt.LeftButton,
-                                                 Qt.NoModifier))
-    QApplication.sendEvent(viewport, QMouseEvent(QEvent.MouseButtonRelease, pos, Qt.LeftButton, Qt.NoButton,
-                                                 Qt.NoModifier))
+    QApplication.sendEvent(viewport, QMouseEvent(QEvent.Type.MouseMove, pos, Qt.MouseButton.NoButton,
+                                                 Qt.MouseButton.NoButton, Qt.KeyboardModifier.NoModifier))
+    QApplication.sendEvent(viewport, QMouseEvent(QEvent.Type.MouseButtonPress, pos, Qt.MouseButton.LeftButton,
+                                                 Qt.MouseButton.LeftButton,
+                                                 Qt.KeyboardModifier.NoModifier))
+    QApplication.sendEvent(viewport, QMouseEvent(QEvent.Type.MouseButtonRelease, pos, Qt.MouseButton.LeftButton,
+                                                 Qt.MouseButton.NoButton,
+                                                 Qt.KeyboardModifier.NoModifier))
 
 
 def _key(canvas, which):
     canvas.setFocus()
-    QApplication.sendEvent(canvas, QKeyEvent(QEvent.KeyPress, which, Qt.NoModifier))
-    QApplication.sendEvent(canvas, QKeyEvent(QEvent.KeyRelease, which, Qt.NoModifier))
+    QApplication.sendEvent(canvas, QKeyEvent(QEvent.Type.KeyPress, which, Qt.KeyboardModifier.NoModifier))
+    QApplication.sendEvent(canvas, QKeyEvent(QEvent.Type.KeyRelease, which, Qt.KeyboardModifier.NoModifier))
 
 
 @guarded
@@ -149,7 +152,7 @@ def measure():
             _click(dock.canvas, optical_point)
             _type_height(dock, i, ctx["points"][i]["h"])  # ... and types its known height
         elif i == 4:  # accepted as suggested
-            _key(canvas, Qt.Key_Return)
+            _key(canvas, Qt.Key.Key_Return)
         # the sixth stays pending, its suggestion on the screen
     s = tp.pending.suggestion if tp.pending is not None else None
     state.update(clicks=clicks, points=len(tp.points), placed=[p.placed for p in tp.points],

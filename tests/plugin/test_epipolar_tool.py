@@ -105,29 +105,31 @@ def dock(qgis_iface, qgis_canvas, layers):
     yield dock
     dock.cleanup()
     dock.deleteLater()
-    QCoreApplication.sendPostedEvents(None, QEvent.DeferredDelete)
+    QCoreApplication.sendPostedEvents(None, QEvent.Type.DeferredDelete)
 
 
 # --- helpers -------------------------------------------------------------------------------
-def mouse(canvas, kind, point, button=Qt.LeftButton, buttons=Qt.NoButton, modifiers=Qt.NoModifier, pos=None):
+def mouse(canvas, kind, point, button=Qt.MouseButton.LeftButton, buttons=Qt.MouseButton.NoButton,
+          modifiers=Qt.KeyboardModifier.NoModifier, pos=None):
     event = QgsMapMouseEvent(canvas, kind, pos or QPoint(0, 0), button, buttons, modifiers)
     event.mapPoint = lambda: QgsPointXY(point)
     return event
 
 
 def hover(dock, point):
-    dock.source_tool.canvasMoveEvent(mouse(dock.main_canvas, QEvent.MouseMove, point, Qt.NoButton))
+    dock.source_tool.canvasMoveEvent(mouse(dock.main_canvas, QEvent.Type.MouseMove, point, Qt.MouseButton.NoButton))
 
 
 def click(dock, point):
-    dock.source_tool.canvasPressEvent(mouse(dock.main_canvas, QEvent.MouseButtonPress, point))
-    dock.source_tool.canvasReleaseEvent(mouse(dock.main_canvas, QEvent.MouseButtonRelease, point))
+    dock.source_tool.canvasPressEvent(mouse(dock.main_canvas, QEvent.Type.MouseButtonPress, point))
+    dock.source_tool.canvasReleaseEvent(mouse(dock.main_canvas, QEvent.Type.MouseButtonRelease, point))
 
 
 def shift_click(dock, point):
     tool, canvas = dock.target_tool, dock.canvas
-    tool.canvasPressEvent(mouse(canvas, QEvent.MouseButtonPress, point, modifiers=Qt.ShiftModifier))
-    tool.canvasReleaseEvent(mouse(canvas, QEvent.MouseButtonRelease, point, modifiers=Qt.ShiftModifier))
+    shift = Qt.KeyboardModifier.ShiftModifier
+    tool.canvasPressEvent(mouse(canvas, QEvent.Type.MouseButtonPress, point, modifiers=shift))
+    tool.canvasReleaseEvent(mouse(canvas, QEvent.Type.MouseButtonRelease, point, modifiers=shift))
 
 
 def vertices(band) -> np.ndarray:
@@ -307,7 +309,7 @@ def test_click_keeps_curves_and_esc_clears(dock, scene, qgis_canvas):
     click(dock, b)
     assert [c.curve_id for c in dock.controller.kept_curves] == [1, 2]
     items = dock.controller.canvas_items()
-    dock.source_tool.keyPressEvent(QKeyEvent(QEvent.KeyPress, Qt.Key_Escape, Qt.NoModifier))
+    dock.source_tool.keyPressEvent(QKeyEvent(QEvent.Type.KeyPress, Qt.Key.Key_Escape, Qt.KeyboardModifier.NoModifier))
     assert dock.controller.kept_curves == [] and dock.controller.kept_graphics() == []
     live = dock.controller.live_band()
     assert live.asGeometry().isEmpty() and not live.isVisible()
@@ -459,21 +461,25 @@ def zoom_to(canvas, centre, map_units_per_pixel):
 def test_drag_pans_instead_of_keeping(dock, scene, qgis_canvas):
     a = display_point(scene.sar, scene.tie_points[0]["sar_col"], scene.tie_points[0]["sar_row"])
     tool = dock.source_tool
-    tool.canvasPressEvent(mouse(qgis_canvas, QEvent.MouseButtonPress, a, pos=QPoint(100, 100)))
-    tool.canvasMoveEvent(mouse(qgis_canvas, QEvent.MouseMove, a, Qt.NoButton, Qt.LeftButton, pos=QPoint(160, 130)))
-    tool.canvasReleaseEvent(mouse(qgis_canvas, QEvent.MouseButtonRelease, a, pos=QPoint(160, 130)))
+    tool.canvasPressEvent(mouse(qgis_canvas, QEvent.Type.MouseButtonPress, a, pos=QPoint(100, 100)))
+    tool.canvasMoveEvent(mouse(qgis_canvas, QEvent.Type.MouseMove, a, Qt.MouseButton.NoButton,
+                               Qt.MouseButton.LeftButton,
+                               pos=QPoint(160, 130)))
+    tool.canvasReleaseEvent(mouse(qgis_canvas, QEvent.Type.MouseButtonRelease, a, pos=QPoint(160, 130)))
     assert dock.controller.kept_curves == []
     # a shaky click (1 px) is still a click
-    tool.canvasPressEvent(mouse(qgis_canvas, QEvent.MouseButtonPress, a, pos=QPoint(100, 100)))
-    tool.canvasMoveEvent(mouse(qgis_canvas, QEvent.MouseMove, a, Qt.NoButton, Qt.LeftButton, pos=QPoint(101, 100)))
-    tool.canvasReleaseEvent(mouse(qgis_canvas, QEvent.MouseButtonRelease, a, pos=QPoint(101, 100)))
+    tool.canvasPressEvent(mouse(qgis_canvas, QEvent.Type.MouseButtonPress, a, pos=QPoint(100, 100)))
+    tool.canvasMoveEvent(mouse(qgis_canvas, QEvent.Type.MouseMove, a, Qt.MouseButton.NoButton,
+                               Qt.MouseButton.LeftButton,
+                               pos=QPoint(101, 100)))
+    tool.canvasReleaseEvent(mouse(qgis_canvas, QEvent.Type.MouseButtonRelease, a, pos=QPoint(101, 100)))
     assert len(dock.controller.kept_curves) == 1
 
 
 def test_shift_click_on_the_target_draws_the_curve_back_on_the_source(dock, scene, qgis_canvas):
     tp = scene.tie_points[4]
     q = display_point(scene.optical, tp["opt_col"], tp["opt_row"])
-    dock.target_tool.canvasReleaseEvent(mouse(dock.canvas, QEvent.MouseButtonRelease, q))  # no Shift: nothing
+    dock.target_tool.canvasReleaseEvent(mouse(dock.canvas, QEvent.Type.MouseButtonRelease, q))  # no Shift: nothing
     assert dock.controller.kept_curves == []
     dock.set_heights(tp["h"] - 10.0, tp["h"] + 10.0, 0.25)  # the truth height is vertex 40
     shift_click(dock, q)
@@ -489,10 +495,10 @@ def test_shift_click_on_the_target_draws_the_curve_back_on_the_source(dock, scen
     # whatever the truth height's decimals); measured 9.1e-5 for this point
     assert np.hypot(col - tp["sar_col"], row - tp["sar_row"]) < 0.01
     # Shift + move previews the back curve live on the source canvas
-    dock.target_tool.canvasMoveEvent(mouse(dock.canvas, QEvent.MouseMove, q, Qt.NoButton,
-                                           modifiers=Qt.ShiftModifier))
+    dock.target_tool.canvasMoveEvent(mouse(dock.canvas, QEvent.Type.MouseMove, q, Qt.MouseButton.NoButton,
+                                           modifiers=Qt.KeyboardModifier.ShiftModifier))
     np.testing.assert_allclose(vertices(dock.controller.live_band(Role.TARGET)), expected, rtol=0, atol=DEG_TOL)
-    dock.target_tool.keyPressEvent(QKeyEvent(QEvent.KeyPress, Qt.Key_Escape, Qt.NoModifier))
+    dock.target_tool.keyPressEvent(QKeyEvent(QEvent.Type.KeyPress, Qt.Key.Key_Escape, Qt.KeyboardModifier.NoModifier))
     assert dock.controller.kept_curves == [] and band.scene() is None
 
 
@@ -528,7 +534,7 @@ def test_save_curves_to_a_geopackage(dock, scene, tmp_path, find_leftovers):
         forward, backward = layers
         assert all(layer.providerType() == "ogr" and layer.source().startswith(str(path)) for layer in layers)
         assert forward.crs().authid() == WGS84 and QgsWkbTypes.hasZ(forward.wkbType())
-        assert forward.geometryType() == QgsWkbTypes.LineGeometry
+        assert forward.geometryType() == QgsWkbTypes.GeometryType.LineGeometry
         # in the Layers panel: right above the raster the curves lie in (the target for clicked source points)
         root = QgsProject.instance().layerTreeRoot()
         pairs = ((forward, dock.target_combo.currentLayer()), (backward, dock.source_combo.currentLayer()))
@@ -632,7 +638,7 @@ def test_raster_without_rpc_gives_a_clear_message(dock, scene, layers, qgis_ifac
     dock.source_combo.setLayer(layers.plain_sar)
     assert dock.status_label.property("error") is True
     assert "carries no RPC" in dock.status_text() and "sar.tif" in dock.status_text()
-    assert any("carries no RPC" in m for m in bar.get_messages(Qgis.Warning))
+    assert any("carries no RPC" in m for m in bar.get_messages(Qgis.MessageLevel.Warning))
     hover(dock, QgsPointXY(50, -50))  # no crash, no curve
     click(dock, QgsPointXY(50, -50))
     assert dock.controller.kept_curves == [] and dock.controller.live_band().asGeometry().isEmpty()
@@ -713,7 +719,7 @@ def test_plugin_action_dock_tool_and_unload(qgis_iface, qgis_canvas, without_sar
     assert qgis_canvas.mapTool() is None
     assert all(item.scene() is None for item in items)
     assert plugin.docks == [] and plugin.map_tools == [] and plugin.epipolar_dock is None
-    QCoreApplication.sendPostedEvents(None, QEvent.DeferredDelete)
+    QCoreApplication.sendPostedEvents(None, QEvent.Type.DeferredDelete)
     for obj in (dock, action):
         with pytest.raises(RuntimeError):  # the C++ objects were deleted
             obj.objectName()
@@ -806,7 +812,7 @@ def test_sar_layers_the_dock_shows_get_a_percentile_stretch(qgis_iface, scene, l
         enhancement = sar.renderer().contrastEnhancement()
         assert (enhancement.minimumValue(), enhancement.maximumValue()) == pytest.approx((expected.low, expected.high),
                                                                                          rel=1e-6)
-        assert sar.renderer().minMaxOrigin().limits() == QgsRasterMinMaxOrigin.None_  # kept, not recomputed
+        assert sar.renderer().minMaxOrigin().limits() == QgsRasterMinMaxOrigin.Limits.None_  # kept, not recomputed
         assert "2-98 %" in sar.customProperty(STRETCH_PROPERTY)
         after = float(np.median(render_grey(sar)))
         print(f"median grey of the SAR image: QGIS min/max {before:.0f}, 2-98 % stretch {after:.0f}")
@@ -863,10 +869,11 @@ def test_complex_sar_display_copies_show_the_amplitude(qgis_iface, scene, layers
         dock.source_combo.setLayer(slc)
         dock.target_combo.setLayer(layers.optical)
         assert render_grey(slc).size == 0  # nothing drawn
-        assert any("complex pixels" in m for m in qgis_iface.messageBar().get_messages(Qgis.Info))
+        assert any("complex pixels" in m for m in qgis_iface.messageBar().get_messages(Qgis.MessageLevel.Info))
         copies = dock.make_display_copies()
         assert Path(gdal_source(copies[0])).name.endswith("_amplitude_pixelspace.vrt")
-        assert copies[0].dataProvider().dataType(1) in (Qgis.Float32, Qgis.Float64)  # real: the modulus
+        # real: the modulus
+        assert copies[0].dataProvider().dataType(1) in (Qgis.DataType.Float32, Qgis.DataType.Float64)
         expected = amplitude_stretch(scene.plain_sar)
         assert copies[0].renderer().contrastEnhancement().maximumValue() == pytest.approx(expected.high, rel=1e-5)
         assert float(np.median(render_grey(copies[0]))) > 60

@@ -40,7 +40,7 @@ def test_unload_leaves_nothing_behind(qgis_iface, without_sarstereo_provider):
     assert plugin.provider is None and plugin.translator is None
     from qgis.PyQt.QtCore import QCoreApplication, QEvent
 
-    QCoreApplication.sendPostedEvents(None, QEvent.DeferredDelete)
+    QCoreApplication.sendPostedEvents(None, QEvent.Type.DeferredDelete)
     toolbars = qgis_iface.mainWindow().findChildren(QToolBar, "SarOpticalStereoToolbar")
     assert toolbars == []
     for action in actions:
@@ -64,7 +64,7 @@ def test_missing_packages_show_message_and_plugin_still_loads(qgis_iface, withou
     bar.clear_messages()
     plugin = _load(qgis_iface)
     try:
-        warnings = bar.get_messages(Qgis.Warning)
+        warnings = bar.get_messages(Qgis.MessageLevel.Warning)
         assert len(warnings) == 1
         assert "numba" in warnings[0] and "laspy[lazrs]" in warnings[0]
         assert "-m pip install" in warnings[0]
@@ -80,4 +80,4 @@ def test_no_message_when_everything_is_installed(qgis_iface, without_sarstereo_p
     bar.clear_messages()
     plugin = _load(qgis_iface)
     plugin.unload()
-    assert bar.get_messages(Qgis.Warning) == []
+    assert bar.get_messages(Qgis.MessageLevel.Warning) == []

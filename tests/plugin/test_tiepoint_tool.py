@@ -99,7 +99,7 @@ def make_dock(qgis_iface, qgis_canvas, layers):
 def close_dock(dock):
     dock.cleanup()
     dock.deleteLater()
-    QCoreApplication.sendPostedEvents(None, QEvent.DeferredDelete)
+    QCoreApplication.sendPostedEvents(None, QEvent.Type.DeferredDelete)
 
 
 @pytest.fixture
@@ -110,7 +110,8 @@ def dock(qgis_iface, qgis_canvas, layers):
 
 
 # --- helpers -----------------------------------------------------------------------------------------
-def mouse(canvas, kind, point, button=Qt.LeftButton, buttons=Qt.NoButton, modifiers=Qt.NoModifier):
+def mouse(canvas, kind, point, button=Qt.MouseButton.LeftButton, buttons=Qt.MouseButton.NoButton,
+          modifiers=Qt.KeyboardModifier.NoModifier):
     event = QgsMapMouseEvent(canvas, kind, QPoint(0, 0), button, buttons, modifiers)
     event.mapPoint = lambda: QgsPointXY(point)
     return event
@@ -118,15 +119,15 @@ def mouse(canvas, kind, point, button=Qt.LeftButton, buttons=Qt.NoButton, modifi
 
 def click_source(dock, point):
     """A click in the SAR image on the main map."""
-    dock.source_tool.canvasPressEvent(mouse(dock.main_canvas, QEvent.MouseButtonPress, point))
-    dock.source_tool.canvasReleaseEvent(mouse(dock.main_canvas, QEvent.MouseButtonRelease, point))
+    dock.source_tool.canvasPressEvent(mouse(dock.main_canvas, QEvent.Type.MouseButtonPress, point))
+    dock.source_tool.canvasReleaseEvent(mouse(dock.main_canvas, QEvent.Type.MouseButtonRelease, point))
 
 
-def click_target(dock, point, modifiers=Qt.NoModifier):
+def click_target(dock, point, modifiers=Qt.KeyboardModifier.NoModifier):
     """A click in the optical image in the dock's view."""
     tool, canvas = dock.target_tool, dock.canvas
-    tool.canvasPressEvent(mouse(canvas, QEvent.MouseButtonPress, point, modifiers=modifiers))
-    tool.canvasReleaseEvent(mouse(canvas, QEvent.MouseButtonRelease, point, modifiers=modifiers))
+    tool.canvasPressEvent(mouse(canvas, QEvent.Type.MouseButtonPress, point, modifiers=modifiers))
+    tool.canvasReleaseEvent(mouse(canvas, QEvent.Type.MouseButtonRelease, point, modifiers=modifiers))
 
 
 def key(widget, which):
@@ -146,7 +147,7 @@ def optical_point(scene, col, row) -> QgsPointXY:
 def measure(dock, scene, tp) -> None:
     """Click the truth tie point's SAR pixel and accept the suggestion with Enter."""
     click_source(dock, sar_point(scene, tp["sar_col"], tp["sar_row"]))
-    key(dock.main_canvas, Qt.Key_Return)
+    key(dock.main_canvas, Qt.Key.Key_Return)
 
 
 def on_disk(path) -> list[tuple]:
@@ -162,7 +163,7 @@ def table_rows(dock) -> list[dict]:
     rows = []
     for r in range(table.rowCount()):
         row = {key: table.item(r, c).text() for key, c in COLUMN.items()}
-        row["checked"] = table.item(r, COLUMN["enabled"]).checkState() == Qt.Checked
+        row["checked"] = table.item(r, COLUMN["enabled"]).checkState() == Qt.CheckState.Checked
         rows.append(row)
     return rows
 
@@ -228,7 +229,7 @@ def test_a_click_suggests_the_conjugate_and_enter_accepts_it(dock, scene, images
     assert "suggested conjugate" in dock.status_text() and dock.status_label.property("error") is False
     assert dock.panel.accept_button.isEnabled()
     # Enter on the main map accepts it: the table, the file and the adjustment
-    key(dock.main_canvas, Qt.Key_Return)
+    key(dock.main_canvas, Qt.Key.Key_Return)
     assert dock.tiepoints.pending is None and not item.isVisible()
     (point,) = dock.tiepoints.points
     assert (point.id, point.placed, point.enabled) == (1, "suggestion", True)
@@ -428,16 +429,16 @@ def test_esc_drops_the_pending_point_and_shift_click_still_draws_the_curve_back(
     tp = scene.good[0]
     click_source(dock, sar_point(scene, tp["sar_col"], tp["sar_row"]))
     assert dock.tiepoints.pending is not None
-    key(dock.canvas, Qt.Key_Escape)  # Esc in either view
+    key(dock.canvas, Qt.Key.Key_Escape)  # Esc in either view
     assert dock.tiepoints.pending is None and dock.tiepoints.points == []
     assert not dock.tiepoints.suggestion_item().isVisible() and dock.tiepoints.pending_marker() is None
     assert not dock.tiepoints.curve_band().isVisible() and "dropped" in dock.status_text()
-    key(dock.main_canvas, Qt.Key_Return)  # nothing to accept: a message, no point
+    key(dock.main_canvas, Qt.Key.Key_Return)  # nothing to accept: a message, no point
     assert dock.tiepoints.points == [] and dock.status_label.property("error") is True
-    click_target(dock, optical_point(scene, tp["opt_col"], tp["opt_row"]), modifiers=Qt.ShiftModifier)
+    click_target(dock, optical_point(scene, tp["opt_col"], tp["opt_row"]), modifiers=Qt.KeyboardModifier.ShiftModifier)
     (kept,) = dock.controller.kept_curves  # Shift-click: the curve back in the SAR image, as before
     assert kept.role is Role.TARGET and dock.tiepoints.points == []
-    key(dock.main_canvas, Qt.Key_Escape)  # nothing pending: Esc clears the kept curves
+    key(dock.main_canvas, Qt.Key.Key_Escape)  # nothing pending: Esc clears the kept curves
     assert dock.controller.kept_curves == []
 
 
@@ -448,7 +449,7 @@ def test_disable_delete_and_move_rerun_the_adjustment_and_are_written_at_once(do
     assert [r[0] for r in on_disk(store)] == [1, 2, 3, 4, 5]
     table = dock.panel.table
     # switch point 2 off: the box in the table
-    table.item(1, COLUMN["enabled"]).setCheckState(Qt.Unchecked)
+    table.item(1, COLUMN["enabled"]).setCheckState(Qt.CheckState.Unchecked)
     assert [r[1] for r in on_disk(store)] == [1, 0, 1, 1, 1]
     result = dock.tiepoints.result
     assert not result.used[1] and result.tie_points.enabled.tolist() == [True, False, True, True, True]
@@ -459,7 +460,7 @@ def test_disable_delete_and_move_rerun_the_adjustment_and_are_written_at_once(do
     # delete point 4: select its row, Del in the table
     table.selectRow(3)
     assert dock.tiepoints.selected == 4 and dock.tiepoints.curve_band().isVisible()  # its curve is drawn
-    key(table, Qt.Key_Delete)
+    key(table, Qt.Key.Key_Delete)
     assert [p.id for p in dock.tiepoints.points] == [1, 2, 3, 5] and [r[0] for r in on_disk(store)] == [1, 2, 3, 5]
     assert len(dock.tiepoints.result.tie_points) == 4 and dock.panel.table.rowCount() == 4
     # move point 5's target pixel: select it, click in the view
@@ -479,10 +480,10 @@ def test_disable_delete_and_move_rerun_the_adjustment_and_are_written_at_once(do
     table.item(dock.panel.row_of(5), COLUMN["tgt_row"]).setText("100.5")
     assert dock.tiepoints.point(5).tgt_row == 100.5 and on_disk(store)[-1][5] == 100.5
     # Esc ends the selection; Del on the map with the row selected deletes it as well
-    key(dock.main_canvas, Qt.Key_Escape)
+    key(dock.main_canvas, Qt.Key.Key_Escape)
     assert dock.tiepoints.selected is None and not dock.tiepoints.curve_band().isVisible()
     table.selectRow(0)
-    key(dock.main_canvas, Qt.Key_Delete)
+    key(dock.main_canvas, Qt.Key.Key_Delete)
     assert [r[0] for r in on_disk(store)] == [2, 3, 5]
     # the ids go on from the highest ever given in this table
     measure(dock, scene, scene.good[6])
@@ -578,7 +579,7 @@ def test_load_export_and_save_as_round_trip(dock, scene, tmp_path):
     assert all(math.isnan(p.h_curve) for p in loaded)
     assert set(dock.tiepoints.result.height_sources) == {"tie point"}
     assert len(on_disk(dock.tiepoints.store.path)) == len(loaded)  # written to the tool's table
-    dock.panel.table.item(0, COLUMN["enabled"]).setCheckState(Qt.Unchecked)
+    dock.panel.table.item(0, COLUMN["enabled"]).setCheckState(Qt.CheckState.Unchecked)
     exported = dock.export_tie_points(str(tmp_path / "out.csv"))
     with open(exported, newline="") as fh:
         rows = list(csv.DictReader(fh))
@@ -645,7 +646,7 @@ def test_hidden_with_the_dock_and_gone_when_the_plugin_unloads(qgis_iface, qgis_
     assert marks.isVisible() and dock.tiepoints.suggestion_item().isVisible()
     plugin.unload()
     assert all(item.scene() is None for item in items)
-    QCoreApplication.sendPostedEvents(None, QEvent.DeferredDelete)
+    QCoreApplication.sendPostedEvents(None, QEvent.Type.DeferredDelete)
 
 
 def test_run_adjustment_hands_the_points_to_the_processing_algorithm(dock, scene, sarstereo_provider, tmp_path,

@@ -19,6 +19,8 @@ import processing
 import pytest
 from osgeo import gdal
 
+from sar_optical_stereo.processing_provider.qgis_enums import FLAG_ADVANCED, FLAG_OPTIONAL
+
 ALGORITHMS = Path(__file__).resolve().parents[2] / "processing_provider"
 
 #: parameter types the 3.22 batch panel has a widget for (C++ wrappers or processing/gui/wrappers.py)
@@ -89,19 +91,19 @@ def test_every_parameter_is_a_type_the_batch_panel_fills(sarstereo_provider):
 
 
 def test_vrt_destination_clones_as_a_raster_destination():
-    from qgis.core import QgsProcessingParameterDefinition, QgsProcessingParameterRasterDestination
+    from qgis.core import QgsProcessingParameterRasterDestination
 
     from sar_optical_stereo.processing_provider.algorithms.params import VrtDestination
 
     param = VrtDestination("OUT", "Out", None, True, False)
     param.setHelp("help text")
-    param.setFlags(param.flags() | QgsProcessingParameterDefinition.FlagAdvanced)
+    param.setFlags(param.flags() | FLAG_ADVANCED)
     copy = param.clone()
     assert isinstance(copy, VrtDestination) and isinstance(copy, QgsProcessingParameterRasterDestination)
     assert copy.type() == "rasterDestination" == QgsProcessingParameterRasterDestination.typeName()
     assert copy.defaultFileExtension() == "vrt" and not copy.createByDefault()
-    assert copy.flags() & QgsProcessingParameterDefinition.FlagOptional
-    assert copy.flags() & QgsProcessingParameterDefinition.FlagAdvanced
+    assert copy.flags() & FLAG_OPTIONAL
+    assert copy.flags() & FLAG_ADVANCED
     assert copy.help() == "help text"
 
 

@@ -68,16 +68,23 @@ def test_the_model_is_shipped_loaded_and_valid(sarstereo_provider):
     assert (defaults["COST"], defaults["LEVELS"], defaults["P1"], defaults["P2"]) == ("mi", 3, 30, 192)
 
 
-def _canonical_model(path) -> str:
-    """The model file's XML canonicalised (Qt writes an element's attributes in a different order in each
-    process), without the element QGIS 3.40 adds to the models it writes: ``internal_version`` = Version2,
-    which makes QGIS name an output's parameter "report" instead of "child:report".  A file without it --
-    what QGIS 3.22 writes -- keeps the "child:output" names on 3.40 too (measured), so the shipped model is
-    written on 3.22 and its parameter names are the same on every QGIS."""
+def _canonical_model(path, tmp_path) -> str:
+    """The model file as this QGIS reads and writes it back, canonicalised (Qt writes an element's attributes
+    in a different order in each process), without ``internal_version``.  On QGIS 3.22 that is the file
+    itself; QGIS 3.40 writes more elements (outputGroup, outputOrder, ...) and ``internal_version`` =
+    Version2, which makes it name an output's parameter "report" instead of "child:report".  A file without
+    it -- what QGIS 3.22 writes -- keeps the "child:output" names on 3.40 too (measured), so the shipped model
+    is written on 3.22 and its parameter names are the same on every QGIS."""
     import re
     from xml.etree.ElementTree import canonicalize
 
-    text = canonicalize(from_file=str(path))
+    from qgis.core import QgsProcessingModelAlgorithm
+
+    model = QgsProcessingModelAlgorithm()
+    assert model.fromFile(str(path)), path
+    again = tmp_path / f"again-{path.name}"
+    assert model.toFile(str(again))
+    text = canonicalize(from_file=str(again))
     return re.sub(r'\s*<Option name="internal_version" type="QString" value="Version\d+"></Option>', "", text)
 
 
@@ -88,7 +95,8 @@ def test_the_shipped_file_is_what_the_generator_writes(sarstereo_provider, repo,
     assert make_model.build_model().toFile(str(fresh))
     shipped = repo / "processing_provider/models/sar_optical_stereo.model3"
     assert "internal_version" not in shipped.read_text(encoding="utf-8")  # the names every QGIS keeps
-    assert _canonical_model(fresh) == _canonical_model(shipped), "run python tools/make_model.py on QGIS 3.22"
+    assert _canonical_model(fresh, tmp_path) == _canonical_model(shipped, tmp_path), \
+        "run python tools/make_model.py on QGIS 3.22"
 
 
 @pytest.mark.slow

@@ -48,7 +48,7 @@ def test_pyproj_in_task_threads_again_and_again(qgis_app):
 
     # pyproj with per-thread contexts: one held per pool thread
     if importlib.util.find_spec("pyproj._context") is not None:
-        assert 1 <= pyproj_threads.held_contexts() <= len({ident for ident, _ in results})
+        assert {ident for ident, _ in results} <= pyproj_threads.held_threads()
 
 
 def test_nothing_is_held_in_threads_python_started():
