@@ -62,7 +62,8 @@ for d in proc sys dev dev/pts; do bind "/$d" "$root/$d"; done
 stamp="$root/.sarstereo-packages"
 if [ ! -e "$stamp" ] || [ "$(cat "$stamp")" != "$packages" ]; then
   echo "== apt-get install in $suite: $packages"
-  chroot "$root" apt-get update -qq
+  # the registry this machine reaches may serve testing's Release file after its one-week Valid-Until
+  chroot "$root" apt-get -o Acquire::Check-Valid-Until=false update -qq
   chroot "$root" env DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends $packages
   # the package ca-certificates rewrote the bundle: this machine's again
   cp /etc/ssl/certs/ca-certificates.crt "$root/etc/ssl/certs/ca-certificates.crt"

@@ -33,7 +33,7 @@ def test_dask_is_reported_as_optional_not_as_missing(monkeypatch):
     monkeypatch.setitem(sys.modules, "distributed", None)
     result = diagnostics.check_installation()
     assert result.failed == [] and result.pip == ""  # no algorithm is disabled for want of dask
-    assert '"dask" "distributed"' in result.optional_pip
+    assert '"dask==2026.11.0" "distributed==2026.11.0"' in result.optional_pip
     html = diagnostics.installation_report(result).to_html()
     assert "Missing packages" not in html
     assert "Not installed, optional: dask, distributed, needed only for DASK_SCHEDULER" in html
