@@ -5,7 +5,7 @@ SHELL := /bin/bash
 VENV        := .venv
 PY          := $(VENV)/bin/python
 SYS_PYTHON  := /usr/bin/python3
-APT_PACKAGES := qgis python3-qgis qgis-providers xvfb xauth qttools5-dev-tools pyqt5-dev-tools python3-matplotlib
+APT_PACKAGES := qgis python3-qgis qgis-providers python3-scipy python3-pyproj python3-matplotlib xvfb xauth qttools5-dev-tools pyqt5-dev-tools
 SUDO        := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 VERSION     := $(shell sed -n 's/^version=//p' metadata.txt)
 DEMO_DIR    ?= demo-output
@@ -23,7 +23,7 @@ TR_SOURCES := $(sort $(wildcard plugin/*.py plugin/*/*.py processing_provider/*.
 TS_FILES   := i18n/sar_optical_stereo_de.ts
 QM_FILES   := $(TS_FILES:.ts=.qm)
 
-.PHONY: help setup system-packages venv demo test test-core test-generic test-debian13 lint translations \
+.PHONY: help setup system-packages venv demo test test-core test-generic test-debian13 test-debian-testing lint translations \
         translations-update package install-plugin bench clean
 
 help:
@@ -32,6 +32,7 @@ help:
 	@echo "make test-core       the core tests alone, without QGIS"
 	@echo "make test-generic    the core (numerical) tests as another processor computes (numba generic, numpy baseline SIMD)"
 	@echo "make test-debian13   the whole suite on Debian 13's QGIS 3.40 in a debootstrap chroot (root)"
+	@echo "make test-debian-testing  the same on Debian testing (forky: QGIS 3.44, Python 3.14)"
 	@echo "make lint            ruff"
 	@echo "make translations    update i18n/*.ts from the sources and compile the .qm files"
 	@echo "make package         build dist/sar_optical_stereo-$(VERSION).zip for 'Install from ZIP'"
@@ -90,6 +91,10 @@ test-generic: venv
 # once and kept in /var/cache/sarstereo (root; tools/debian_chroot.sh).  Not yet green: see the CHANGELOG.
 test-debian13:
 	tools/debian_chroot.sh trixie make test PYTEST_ARGS="$(PYTEST_ARGS)"
+
+# Debian testing: "forky" in 2026 (QGIS 3.44, Python 3.14, numpy 2.4, GDAL 3.13)
+test-debian-testing:
+	tools/debian_chroot.sh forky make test PYTEST_ARGS="$(PYTEST_ARGS)"
 
 bench: setup
 	@for b in benchmarks/bench_*.py; do echo "== $$b"; $(PY) $$b || exit 1; done

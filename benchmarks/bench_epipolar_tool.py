@@ -106,7 +106,7 @@ def run_case(app, name, source, target, source_sensor, target_sensor, heights, p
         controller.preview(p)
     tool_times, vertex_counts = [], []
     for i, p in enumerate(points):
-        event = QgsMapMouseEvent(canvases[0], QEvent.MouseMove, QPoint(10 + i % 700, 300), Qt.NoButton)
+        event = QgsMapMouseEvent(canvases[0], QEvent.Type.MouseMove, QPoint(10 + i % 700, 300), Qt.MouseButton.NoButton)
         event.mapPoint = lambda p=p: p
         start = time.perf_counter()
         tool.canvasMoveEvent(event)

@@ -52,7 +52,7 @@ def build_model():
     )
     from qgis.PyQt.QtCore import QPointF
 
-    from sar_optical_stereo.processing_provider.qgis_enums import FLAG_ADVANCED, SOURCE_VECTOR
+    from sar_optical_stereo.processing_provider.qgis_compat import FLAG_ADVANCED, SOURCE_VECTOR
 
     Src = QgsProcessingModelChildParameterSource  # noqa: N806
     num = QgsProcessingParameterNumber

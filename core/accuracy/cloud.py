@@ -31,6 +31,7 @@ from pyproj.exceptions import CRSError
 
 from ..errors import DependencyError, InputError, OutputError
 from ..io.outputs import atomic_output
+from ..transform import transform_arrays
 from .types import Cloud
 
 __all__ = ["CLOUD_EXTENSIONS", "is_projected_metres", "read_cloud", "read_cloud_with_notes", "reproject",
@@ -367,8 +368,7 @@ def reproject(cloud: Cloud, crs) -> Cloud:
     if _same_crs(cloud.crs, target):
         return Cloud(cloud.x, cloud.y, cloud.z, target, dict(cloud.attributes), cloud.source)
     tr = pyproj.Transformer.from_crs(_horizontal(cloud.crs), _horizontal(target), always_xy=True)
-    x, y = tr.transform(cloud.x, cloud.y)
-    x, y = np.asarray(x, np.float64), np.asarray(y, np.float64)
+    x, y = transform_arrays(tr, cloud.x, cloud.y)
     bad = ~(np.isfinite(x) & np.isfinite(y))
     x[bad] = np.nan
     y[bad] = np.nan

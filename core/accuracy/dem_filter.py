@@ -18,6 +18,7 @@ import pyproj
 
 from ..errors import InputError, NoOverlapError
 from ..io.dem import VERTICAL_DATUMS, Dem, _geoid_transformer
+from ..transform import transform_arrays
 from .types import Cloud
 
 __all__ = ["dem_outlier_filter", "dem_outlier_mask"]
@@ -51,13 +52,12 @@ def dem_outlier_filter(cloud: Cloud, dem: Dem, threshold: float = 5.0,
     if n:
         to_ll = pyproj.Transformer.from_crs(cloud.crs.sub_crs_list[0] if cloud.crs.is_compound else cloud.crs,
                                             "EPSG:4326", always_xy=True)
-        lon, lat = (np.asarray(v, np.float64) for v in to_ll.transform(cloud.x, cloud.y))
+        lon, lat = transform_arrays(to_ll, cloud.x, cloud.y)
         h_dem = dem.height(lon, lat)
         z = cloud.z
         geoid = _geoid_transformer(datum)
         if geoid is not None:
-            _, _, z = geoid.transform(lon, lat, cloud.z)
-            z = np.asarray(z, np.float64)
+            _, _, z = transform_arrays(geoid, lon, lat, cloud.z)
         judged = np.isfinite(h_dem) & np.isfinite(z)
         if not judged.any():  # the wrong DEM (or CRS): filtering nothing would pass the cloud on unchecked
             raise NoOverlapError(f"The {dem.description} covers none of the cloud's {n:,} point(s): the cloud and "

@@ -32,6 +32,7 @@ from pyproj.exceptions import CRSError
 from pyproj.transformer import TransformerGroup
 
 from ..errors import DependencyError, InputError
+from ..transform import transform_arrays
 from .raster import is_gdal_connection
 
 __all__ = ["VERTICAL_DATUMS", "Dem"]
@@ -240,8 +241,7 @@ class Dem:
     def _grid_xy(self, lon, lat):
         if self._identity:
             return lon, lat
-        x, y = self._to_dem.transform(lon, lat)
-        x = np.asarray(x, np.float64)
+        x, y = transform_arrays(self._to_dem, lon, lat)
         y = np.asarray(y, np.float64)
         bad = ~(np.isfinite(x) & np.isfinite(y))
         x[bad] = np.nan
@@ -288,8 +288,7 @@ class Dem:
         """Geoid undulation N (m) at lon/lat; 0 for an ellipsoidal DEM."""
         if self._geoid is None:
             return np.zeros_like(lon)
-        _, _, h = self._geoid.transform(lon, lat, np.zeros_like(lon))
-        h = np.asarray(h, np.float64)
+        _, _, h = transform_arrays(self._geoid, lon, lat, np.zeros_like(lon))
         h[~np.isfinite(h)] = np.nan
         return h
 
@@ -322,8 +321,7 @@ class Dem:
         y = gt[3] + jj * gt[4] + ii * gt[5]
         if self._identity:
             return x, y
-        lon, lat = self._to_wgs84.transform(x, y)
-        return np.asarray(lon, np.float64), np.asarray(lat, np.float64)
+        return transform_arrays(self._to_wgs84, x, y)
 
     def _compute_height_range(self) -> tuple[float, float]:
         """(min, max) ellipsoidal height over the valid cells, metres.
@@ -345,7 +343,7 @@ class Dem:
             if self._identity:
                 lon, lat = x, y
             else:
-                lon, lat = (np.asarray(v, np.float64) for v in self._to_wgs84.transform(x, y))
+                lon, lat = transform_arrays(self._to_wgs84, x, y)
             h = z[ii, jj].astype(np.float64) + self._undulation(lon, lat)
             return float(np.nanmin(h)), float(np.nanmax(h))
         lon, lat = self._cell_centres_lonlat(np.unique(np.linspace(0, rows - 1, 1001).astype(int)),

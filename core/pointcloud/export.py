@@ -38,6 +38,7 @@ from ..errors import InputError, OutputError
 from ..io import las as _las
 from ..io.outputs import atomic_output
 from ..io.raster import write_geotiff
+from ..transform import transform_arrays
 
 __all__ = [
     "DSM_NODATA",
@@ -227,8 +228,7 @@ def points_from_heights(model, height_map, window=(0, 0), crs=None, attributes: 
                              "Check that the heights lie in the model's height range and the window in its image.")
     target = utm_crs(*_median_lonlat(lon, lat)) if crs is None else _as_crs(crs)
     _check_vertical(vertical, target)
-    x, y = pyproj.Transformer.from_crs(_WGS84, target, always_xy=True).transform(lon, lat)
-    x, y = np.asarray(x, np.float64), np.asarray(y, np.float64)
+    x, y = transform_arrays(pyproj.Transformer.from_crs(_WGS84, target, always_xy=True), lon, lat)
     if not (np.isfinite(x).all() and np.isfinite(y).all()):
         raise InputError(f"Some points lie outside the domain of the CRS {target.name}.",
                          "Choose a CRS that covers the area (the default UTM zone does).")

@@ -24,6 +24,7 @@ from ..errors import InputError
 from ..progress import Progress, SubProgress, check_cancelled, ensure_progress
 from ..rpc.fit import FitReport, fit_rpc_to_model
 from ..rpc.model import Rpc
+from ..transform import transform_arrays
 from .render import OpticalRender, SarRender, render_optical, render_sar, surface_samples
 from .scene import MATERIALS, Scene, generate_scene, scene_from_dsm
 from .sensors import build_pushbroom, build_sar_geometry
@@ -388,7 +389,7 @@ def _srtm_like(sim: Simulation) -> dict:
     import pyproj
 
     geoid = pyproj.Transformer.from_crs("EPSG:4979", "EPSG:4326+5773", always_xy=True)
-    _, _, h_geoid = geoid.transform(glon, glat, h_ell)
+    _, _, h_geoid = transform_arrays(geoid, glon, glat, h_ell)
     undulation = float(np.mean(h_ell - h_geoid))
     if not np.all(np.isfinite(h_geoid)) or abs(undulation) < 1e-6:
         raise InputError("PROJ could not convert ellipsoidal heights to EGM96 (grid egm96_15.gtx missing?).")

@@ -45,7 +45,6 @@ from qgis.core import (
     QgsCoordinateTransform,
     QgsCsException,
     QgsFeature,
-    QgsField,
     QgsGeometry,
     QgsLineString,
     QgsPoint,
@@ -65,6 +64,7 @@ from ...core.io.outputs import atomic_output
 from ...core.rpc.io import read_raster_rpc
 from ...core.sensor import common_height_range
 from ...processing_provider.layers import gdal_source
+from ...processing_provider.qgis_compat import new_field
 from .canvas_items import (
     KEPT_COLOUR,
     LIVE_COLOUR,
@@ -573,7 +573,7 @@ class EpipolarController(QObject):
             if crs.isValid() and not authid:
                 layer.setCrs(crs)
         for layer, names in ((lines, CURVE_FIELDS), (vertices, VERTEX_FIELDS)):
-            layer.dataProvider().addAttributes([QgsField(n, _FIELD_TYPES.get(n, QVariant.Type.Double)) for n in names])
+            layer.dataProvider().addAttributes([new_field(n, _FIELD_TYPES.get(n, QVariant.Type.Double)) for n in names])
             layer.updateFields()
         line_features, vertex_features = [], []
         for curve in curves:

@@ -67,7 +67,7 @@ from qgis.PyQt.QtWidgets import (
 from ...core.errors import SarStereoError
 from ...core.io.display import write_pixel_space_vrt
 from ...core.rpc.io import read_raster_rpc
-from ...processing_provider.qgis_enums import LABEL_PLACEMENT_LINE, LAYER_FILTER_RASTER
+from ...processing_provider.qgis_compat import LABEL_PLACEMENT_LINE, LAYER_FILTER_RASTER
 from ..tiepoints.controller import TiePointController
 from ..tiepoints.panel import TiePointPanel
 from .canvas_items import KEPT_COLOUR

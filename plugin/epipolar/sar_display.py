@@ -27,6 +27,7 @@ from qgis.core import QgsContrastEnhancement, QgsRasterMinMaxOrigin, QgsRasterRa
 from ...core.errors import SarStereoError
 from ...core.io.stretch import AmplitudeStretch, amplitude_stretch, sar_evidence
 from ...core.rpc.io import read_raster_rpc
+from ...processing_provider.qgis_compat import grey_band
 from .controller import SENSOR_PROPERTY, layer_source, sensor_path
 
 #: layer custom property holding the stretch the dock set (its description)
@@ -102,7 +103,7 @@ def apply_sar_stretch(layer, force: bool = False) -> AmplitudeStretch | None:
     renderer = layer.renderer()
     if renderer is None or renderer.type() != "singlebandgray" or is_complex_layer(layer):
         return None
-    band = renderer.grayBand()
+    band = grey_band(renderer)
     try:
         stretch = amplitude_stretch(layer_source(layer), band=band, low_percent=STRETCH_PERCENTS[0],
                                     high_percent=STRETCH_PERCENTS[1])

@@ -31,7 +31,7 @@ from qgis.PyQt.QtWidgets import (
 
 from ...core.adjustment import MODELS
 from ...core.adjustment.conjugate import METHODS
-from ...processing_provider.qgis_enums import LAYER_FILTER_RASTER
+from ...processing_provider.qgis_compat import LAYER_FILTER_RASTER
 from .controller import DEFAULT_METHOD, DEFAULT_MODEL, DEFAULT_WINDOW, EDITABLE, heights_reason
 
 #: the table's columns (key, decimals; None: not a number)

@@ -34,7 +34,6 @@ from pathlib import Path
 from qgis.core import (
     QgsApplication,
     QgsFeature,
-    QgsField,
     QgsProject,
     QgsVectorFileWriter,
     QgsVectorLayer,
@@ -43,6 +42,7 @@ from qgis.PyQt.QtCore import QCoreApplication, QVariant
 
 from ...core.errors import InputError, OutputError
 from ...core.io.outputs import atomic_output
+from ...processing_provider.qgis_compat import new_field
 
 _translate = QCoreApplication.translate  # pylupdate5 reads translate("TiePointStore", "text") calls
 
@@ -146,7 +146,7 @@ def default_store_path(reference: str, target: str, project: QgsProject | None =
 # -- the table ------------------------------------------------------------------------------------
 def _memory_layer(points) -> QgsVectorLayer:
     layer = QgsVectorLayer("None", TABLE, "memory")
-    layer.dataProvider().addAttributes([QgsField(name, kind) for name, kind in FIELDS])
+    layer.dataProvider().addAttributes([new_field(name, kind) for name, kind in FIELDS])
     layer.updateFields()
     features = []
     for point in points:
@@ -222,7 +222,7 @@ class TiePointStore:
 
     def _add_missing_fields(self) -> None:
         provider = self._layer.dataProvider()
-        missing = [QgsField(name, kind) for name, kind in FIELDS if self._layer.fields().indexOf(name) < 0]
+        missing = [new_field(name, kind) for name, kind in FIELDS if self._layer.fields().indexOf(name) < 0]
         if missing:
             if not provider.addAttributes(missing):
                 text = _translate("TiePointStore", "Cannot add the fields {names} to the tie point table of {path}.")

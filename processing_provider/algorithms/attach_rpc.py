@@ -8,7 +8,7 @@ from ...core.io.outputs import OutputSet, refuse_overwrite
 from ...core.progress import check_cancelled
 from ...core.rpc.io import KNOWN_FORMATS, read_rpc, write_rpc_raster
 from ..layers import raster_parameter_source
-from ..qgis_enums import FILE_BEHAVIOUR_FILE
+from ..qgis_compat import FILE_BEHAVIOUR_FILE
 from .base import SarStereoAlgorithm
 from .params import VrtDestination
 

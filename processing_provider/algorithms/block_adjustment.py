@@ -7,7 +7,6 @@ from pathlib import Path
 from qgis.core import (
     QgsFeature,
     QgsFeatureSink,
-    QgsField,
     QgsFields,
     QgsProcessingException,
     QgsProcessingOutputNumber,
@@ -26,7 +25,7 @@ from ...core.io.outputs import OutputSet, refuse_overwrite
 from ...core.progress import SubProgress, check_cancelled
 from ...core.rpc.io import read_raster_rpc, write_rpc_raster, write_rpc_txt
 from ..layers import raster_parameter_source
-from ..qgis_enums import NUMBER_DOUBLE, SOURCE_VECTOR, SOURCE_VECTOR_POINT, WKB_NO_GEOMETRY
+from ..qgis_compat import NUMBER_DOUBLE, SOURCE_VECTOR, SOURCE_VECTOR_POINT, WKB_NO_GEOMETRY, new_field
 from .base import SarStereoAlgorithm
 from .params import VrtDestination, advanced, enum_parameter, enum_value, optional_number, tie_point_table
 
@@ -219,7 +218,7 @@ class BlockAdjustmentAlgorithm(SarStereoAlgorithm):
     def _residuals(self, parameters, context, result) -> dict:
         fields = QgsFields()
         for name, kind in RESIDUAL_FIELDS:
-            fields.append(QgsField(name, kind))
+            fields.append(new_field(name, kind))
         sink, dest = self.parameterAsSink(parameters, self.OUTPUT_RESIDUALS, context, fields, WKB_NO_GEOMETRY)
         if sink is None:
             return {}

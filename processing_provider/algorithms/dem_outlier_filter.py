@@ -15,7 +15,7 @@ from qgis.core import (
 
 from ...core.io.outputs import OutputSet, refuse_overwrite
 from ...core.progress import check_cancelled
-from ..qgis_enums import NUMBER_DOUBLE
+from ..qgis_compat import NUMBER_DOUBLE
 from .base import SarStereoAlgorithm
 from .params import advanced, enum_parameter
 from .point_cloud_accuracy import DATUMS, cloud_parameter, cloud_source, crs_override, load_cloud, open_dem

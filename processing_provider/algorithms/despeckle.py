@@ -15,7 +15,7 @@ from qgis.core import (
 from ...core.io.outputs import refuse_overwrite
 from ...core.sar.speckle import ENL_BLOCK, METHODS, despeckle_raster
 from ..layers import raster_parameter_source
-from ..qgis_enums import FLAG_OPTIONAL, NUMBER_DOUBLE, NUMBER_INTEGER
+from ..qgis_compat import FLAG_OPTIONAL, NUMBER_DOUBLE, NUMBER_INTEGER
 from .base import SarStereoAlgorithm
 from .params import advanced, enum_parameter, enum_value
 

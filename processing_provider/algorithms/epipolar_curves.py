@@ -8,7 +8,6 @@ from qgis.core import (
     QgsCoordinateTransform,
     QgsFeature,
     QgsFeatureSink,
-    QgsField,
     QgsFields,
     QgsGeometry,
     QgsLineString,
@@ -34,7 +33,7 @@ from ...core.progress import check_cancelled
 from ...core.rpc.io import read_raster_rpc
 from ...core.sensor import common_height_range
 from ..layers import raster_parameter_source
-from ..qgis_enums import (
+from ..qgis_compat import (
     FIELD_NUMERIC,
     NUMBER_DOUBLE,
     SOURCE_VECTOR,
@@ -42,6 +41,7 @@ from ..qgis_enums import (
     SOURCE_VECTOR_POINT,
     WKB_LINESTRING,
     WKB_POINT,
+    new_field,
 )
 from .base import SarStereoAlgorithm
 from .params import optional_number
@@ -259,7 +259,7 @@ class EpipolarCurvesAlgorithm(SarStereoAlgorithm):
                            ("lin_rms_px", QVariant.Type.Double), ("lin_max_px", QVariant.Type.Double),
                            ("quad_max_px", QVariant.Type.Double), ("length_px", QVariant.Type.Double),
                            ("n_outside", QVariant.Type.Int)):
-            fields.append(QgsField(name, kind))
+            fields.append(new_field(name, kind))
         crs = _crs(tgt_map)
         sink, dest = self.parameterAsSink(parameters, self.OUTPUT, context, fields, WKB_LINESTRING, crs)
         if sink is None:
@@ -277,7 +277,7 @@ class EpipolarCurvesAlgorithm(SarStereoAlgorithm):
                            ("src_row", QVariant.Type.Double),
                            ("h", QVariant.Type.Double), ("col", QVariant.Type.Double), ("row", QVariant.Type.Double),
                            ("inside", QVariant.Type.Bool)):
-            pfields.append(QgsField(name, kind))
+            pfields.append(new_field(name, kind))
         psink, pdest = self.parameterAsSink(parameters, self.OUTPUT_POINTS, context, pfields, WKB_POINT, crs)
         if psink is not None:
             for ident, i, k, h, x, y in vertices:

@@ -13,7 +13,7 @@ from ...core.progress import check_cancelled
 from ...core.rpc.fit import fit_rpc_to_points
 from ...core.rpc.io import write_rpc_txt
 from ...core.rpc.report import fit_report
-from ..qgis_enums import SOURCE_VECTOR
+from ..qgis_compat import SOURCE_VECTOR
 from .base import SarStereoAlgorithm
 from .params import enum_parameter, enum_value, table_columns
 

@@ -10,7 +10,7 @@ from qgis.core import (
 )
 from qgis.PyQt.QtCore import QT_TRANSLATE_NOOP, QCoreApplication
 
-from ..qgis_enums import FLAG_ADVANCED, FLAG_OPTIONAL
+from ..qgis_compat import FLAG_ADVANCED, FLAG_OPTIONAL
 
 _CTX = "SarStereoParameters"
 _MSG = {

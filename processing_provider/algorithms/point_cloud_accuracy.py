@@ -20,7 +20,7 @@ from ...core.io.dem import Dem
 from ...core.io.outputs import OutputSet, refuse_overwrite
 from ...core.progress import SubProgress, check_cancelled
 from ..layers import raster_parameter_source
-from ..qgis_enums import FILE_BEHAVIOUR_FILE
+from ..qgis_compat import FILE_BEHAVIOUR_FILE
 from .base import SarStereoAlgorithm
 from .params import advanced, enum_parameter, enum_value, optional_number
 

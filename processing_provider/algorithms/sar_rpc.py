@@ -29,7 +29,7 @@ from ...core.rpc.io import write_rpc_raster, write_rpc_txt
 from ...core.rpc.report import fit_report
 from ...core.sar import read_sar_metadata
 from ..layers import raster_parameter_source
-from ..qgis_enums import FILE_BEHAVIOUR_FILE, NUMBER_DOUBLE, NUMBER_INTEGER
+from ..qgis_compat import FILE_BEHAVIOUR_FILE, NUMBER_DOUBLE, NUMBER_INTEGER
 from .base import SarStereoAlgorithm
 from .params import VrtDestination, advanced, enum_parameter, enum_value, optional_number
 

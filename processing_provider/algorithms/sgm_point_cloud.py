@@ -35,7 +35,7 @@ from ...core.matching.tiles import DEFAULT_MEMORY_MB, plan_sweep
 from ...core.pointcloud.pipeline import PointCloudOutputs, sgm_point_cloud
 from ...core.progress import SubProgress, check_cancelled
 from ..layers import raster_parameter_source
-from ..qgis_enums import SOURCE_VECTOR_POINT, WKT_PREFERRED
+from ..qgis_compat import SOURCE_VECTOR_POINT, WKT_PREFERRED
 from .base import SarStereoAlgorithm
 from .params import advanced, enum_parameter, enum_value, optional_number
 

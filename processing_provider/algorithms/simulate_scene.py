@@ -15,7 +15,7 @@ from qgis.core import (
 from ...core.progress import SubProgress
 from ...core.simulation.simulate import PRESETS, SimulationParameters, simulate, write_simulation
 from ..layers import raster_parameter_source
-from ..qgis_enums import FLAG_ADVANCED, NUMBER_DOUBLE, NUMBER_INTEGER
+from ..qgis_compat import FLAG_ADVANCED, NUMBER_DOUBLE, NUMBER_INTEGER
 from .base import SarStereoAlgorithm
 from .params import enum_parameter, enum_value
 

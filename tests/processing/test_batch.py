@@ -19,7 +19,7 @@ import processing
 import pytest
 from osgeo import gdal
 
-from sar_optical_stereo.processing_provider.qgis_enums import FLAG_ADVANCED, FLAG_OPTIONAL
+from sar_optical_stereo.processing_provider.qgis_compat import FLAG_ADVANCED, FLAG_OPTIONAL
 
 ALGORITHMS = Path(__file__).resolve().parents[2] / "processing_provider"
 

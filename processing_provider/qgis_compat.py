@@ -1,4 +1,6 @@
-"""QGIS enum values that moved between QGIS 3.22 and 3.40, spelled the way the running QGIS spells them.
+"""What QGIS 3.22 and 3.40 spell differently, spelled the way the running QGIS spells it.
+
+Enum values:
 
 QGIS 3.22 has these values as members of the classes that use them (``QgsProcessingParameterNumber.Double``,
 whose scoped form is ``QgsProcessingParameterNumber.Type.Double``).  From QGIS 3.34-3.36 on they live in the
@@ -6,6 +8,10 @@ whose scoped form is ``QgsProcessingParameterNumber.Type.Double``).  From QGIS 3
 kept only as deprecated aliases, which QGIS 4 (Qt 6) is to drop.  No spelling is common to 3.22 and a
 Qt 6 QGIS, so each value is looked up once, the new ``Qgis`` enum first, the 3.22 name where that does not
 exist.  (The Qt enums and the ``Qgis`` enums that 3.22 already has are written fully scoped in the code.)
+
+Fields: :func:`new_field` makes a ``QgsField`` from a ``QMetaType`` on QGIS >= 3.38 (the ``QVariant``
+constructor is deprecated there and goes with Qt 6), from a ``QVariant`` type before.  Band of a grey
+renderer: :func:`grey_band` (``inputBand()`` on 3.40, ``grayBand()``, deprecated there, on 3.22).
 """
 
 from __future__ import annotations
@@ -13,6 +19,7 @@ from __future__ import annotations
 from qgis.core import (
     Qgis,
     QgsCoordinateReferenceSystem,
+    QgsField,
     QgsMapLayerProxyModel,
     QgsPalLayerSettings,
     QgsProcessing,
@@ -22,11 +29,13 @@ from qgis.core import (
     QgsProcessingParameterNumber,
     QgsWkbTypes,
 )
+from qgis.PyQt.QtCore import QMetaType, QVariant
 
 __all__ = [
     "FIELD_NUMERIC", "FILE_BEHAVIOUR_FILE", "FLAG_ADVANCED", "FLAG_OPTIONAL", "LABEL_PLACEMENT_LINE",
     "LAYER_FILTER_RASTER", "NUMBER_DOUBLE", "NUMBER_INTEGER", "SOURCE_VECTOR", "SOURCE_VECTOR_LINE",
-    "SOURCE_VECTOR_POINT", "WKB_LINESTRING", "WKB_NO_GEOMETRY", "WKB_POINT", "WKT_PREFERRED", "MOVED",
+    "SOURCE_VECTOR_POINT", "WKB_LINESTRING", "WKB_NO_GEOMETRY", "WKB_POINT", "WKT_PREFERRED", "MOVED", "new_field",
+    "grey_band",
 ]
 
 
@@ -73,3 +82,23 @@ WKB_NO_GEOMETRY = _value(*MOVED["WKB_NO_GEOMETRY"])
 WKB_LINESTRING = _value(*MOVED["WKB_LINESTRING"])
 LABEL_PLACEMENT_LINE = _value(*MOVED["LABEL_PLACEMENT_LINE"])
 WKT_PREFERRED = _value(*MOVED["WKT_PREFERRED"])
+
+#: the field types the plugin writes, QVariant's (QGIS 3.22) and QMetaType's (QGIS >= 3.38)
+_META_TYPES = {
+    QVariant.Type.Double: QMetaType.Type.Double, QVariant.Type.Int: QMetaType.Type.Int,
+    QVariant.Type.LongLong: QMetaType.Type.LongLong, QVariant.Type.Bool: QMetaType.Type.Bool,
+    QVariant.Type.String: QMetaType.Type.QString,
+}
+_FIELDS_FROM_META_TYPE = Qgis.QGIS_VERSION_INT >= 33800
+
+
+def new_field(name: str, kind) -> QgsField:
+    """A field of the QVariant type ``kind`` (one of those in ``_META_TYPES``), made as this QGIS wants."""
+    if _FIELDS_FROM_META_TYPE:
+        return QgsField(name, _META_TYPES[kind])
+    return QgsField(name, kind)
+
+
+def grey_band(renderer) -> int:
+    """The band a single-band grey renderer shows."""
+    return renderer.inputBand() if hasattr(renderer, "inputBand") else renderer.grayBand()
