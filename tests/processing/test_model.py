@@ -93,6 +93,7 @@ def test_the_shipped_file_is_what_the_generator_writes(sarstereo_provider, repo,
 
     fresh = tmp_path / "fresh.model3"
     assert make_model.build_model().toFile(str(fresh))
+    make_model.keep_output_names(fresh)  # as tools/make_model.py writes the file (a no-op on QGIS 3.22)
     shipped = repo / "processing_provider/models/sar_optical_stereo.model3"
     assert "internal_version" not in shipped.read_text(encoding="utf-8")  # the names every QGIS keeps
     assert _canonical_model(fresh, tmp_path) == _canonical_model(shipped, tmp_path), \
