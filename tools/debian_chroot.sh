@@ -15,7 +15,10 @@ set -euo pipefail
 suite=${1:?usage: tools/debian_chroot.sh SUITE COMMAND...}
 shift
 [ $# -gt 0 ] || { echo "usage: tools/debian_chroot.sh SUITE COMMAND..." >&2; exit 2; }
-[ "$(id -u)" = 0 ] || { echo "tools/debian_chroot.sh: debootstrap and chroot need root" >&2; exit 2; }
+if [ "$(id -u)" != 0 ]; then  # debootstrap, chroot and mount need root
+  command -v sudo >/dev/null || { echo "tools/debian_chroot.sh: debootstrap and chroot need root (or sudo)" >&2; exit 2; }
+  exec sudo --preserve-env=CI,SARSTEREO_CHROOT_CACHE,SARSTEREO_DEBIAN_MIRROR "$0" "$suite" "$@"
+fi
 
 repo=$(cd "$(dirname "$0")/.." && pwd)
 shared=$(cd "$repo/.." && pwd)/shared

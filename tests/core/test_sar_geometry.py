@@ -11,6 +11,7 @@ from sar_optical_stereo.core.errors import InputError, ValidityError
 from sar_optical_stereo.core.geodesy import SPEED_OF_LIGHT, geodetic_to_ecef
 from sar_optical_stereo.core.sar.geometry import DopplerCentroid, GroundRangeConversion, SarGeometry
 from sar_optical_stereo.core.sar.synthetic import CircularOrbitModel, LinearOrbitModel, stripmap_geometry
+from sar_optical_stereo.core.transform import transform_arrays
 
 TO_ECEF = pyproj.Transformer.from_crs(4979, 4978, always_xy=True)
 TO_GEO = pyproj.Transformer.from_crs(4978, 4979, always_xy=True)
@@ -300,5 +301,5 @@ def test_clear_errors_outside_the_validity_domain(slant, circular):
 def test_geodetic_helpers_agree_with_proj_for_targets(slant):
     lon, lat = slant.localise(np.array([5000.0]), np.array([5000.0]), 1234.5)
     x = np.stack(geodetic_to_ecef(lon, lat, 1234.5), axis=-1)
-    _, _, h = TO_GEO.transform(x[:, 0], x[:, 1], x[:, 2])
+    _, _, h = transform_arrays(TO_GEO, x[:, 0], x[:, 1], x[:, 2])  # one point: pyproj's array path
     assert abs(h[0] - 1234.5) < 1e-7  # m; measured 1.0e-8

@@ -46,3 +46,19 @@ def test_zip_installs_and_loads_in_qgis_process(plugin_zip, tmp_path):
     result = qgis_env.run_algorithm("sarstereo:checkinstallation",
                                     {"OUTPUT_REPORT": tmp_path / "r.html"}, config)
     assert result["results"]["N_FAILED"] == 0
+
+
+def test_metadata_declares_the_qgis_this_suite_runs_on(repo):
+    """qgisMinimumVersion..qgisMaximumVersion covers the QGIS this suite passes on (3.22, 3.40 and 3.44 are
+    run: make test, test-debian13, test-debian-testing); a newer QGIS fails here until it is run and added."""
+    import configparser
+
+    from qgis.core import Qgis
+
+    meta = configparser.ConfigParser()
+    meta.read(repo / "metadata.txt", encoding="utf-8")
+    version = (Qgis.QGIS_VERSION_INT // 10000, Qgis.QGIS_VERSION_INT // 100 % 100)
+    low = tuple(int(p) for p in meta["general"]["qgisMinimumVersion"].split("."))
+    high = tuple(int(p) for p in meta["general"]["qgisMaximumVersion"].split("."))
+    assert (low, high) == ((3, 22), (3, 44))
+    assert low <= version <= high, version
