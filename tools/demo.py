@@ -83,6 +83,9 @@ def epipolar_summary(curves_path: Path, vertices_path: Path, tie_points: list[di
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--output", type=Path, default=Path("demo-output"))
+    parser.add_argument("--scene", type=Path, default=None,
+                        help="a scene folder simulatescene wrote (e.g. on another machine) instead of simulating "
+                             "one: the same inputs, to compare the matching alone across QGIS versions")
     args = parser.parse_args(argv)
     out = args.output.resolve()
     out.mkdir(parents=True, exist_ok=True)
@@ -107,18 +110,27 @@ def main(argv=None) -> int:
         return 1
 
     scene = out / "sample_scene"
-    sim = step("sample scene", "sarstereo:simulatescene", {"PRESET": "default", "OUTPUT_FOLDER": scene}, config,
-               timings)
+    if args.scene is None:
+        sim = step("sample scene", "sarstereo:simulatescene", {"PRESET": "default", "OUTPUT_FOLDER": scene},
+                   config, timings)
+    else:
+        import shutil
+
+        shutil.rmtree(scene, ignore_errors=True)
+        shutil.copytree(args.scene, scene)
+        print(f"== sample scene: {args.scene} (given)")
+        sim = {}
     truth = json.loads((scene / "truth.json").read_text())
     g = truth["geometry"]
     print(f"   SAR {g['sar_image_size'][0]} x {g['sar_image_size'][1]} px "
           f"(incidence {g['sar_incidence_deg']:.1f} deg), "
           f"optical {g['optical_image_size'][0]} x {g['optical_image_size'][1]} px "
           f"(off-nadir {g['optical_off_nadir_deg']:.0f} deg)")
-    print(f"   intersection angle {sim['INTERSECTION_ANGLE_DEG']:.1f} deg; parallax "
-          f"{sim['SAR_PARALLAX_PX_PER_M']:.3f} SAR px/m, {sim['OPTICAL_PARALLAX_PX_PER_M']:.3f} optical px/m; "
-          f"height precision {sim['HEIGHT_PRECISION_M']:.2f} m for 0.5 px; both sensors see "
-          f"{100 * sim['JOINT_VISIBILITY']:.0f} % of the scene; {sim['N_TIE_POINTS']} tie points")
+    if sim:
+        print(f"   intersection angle {sim['INTERSECTION_ANGLE_DEG']:.1f} deg; parallax "
+              f"{sim['SAR_PARALLAX_PX_PER_M']:.3f} SAR px/m, {sim['OPTICAL_PARALLAX_PX_PER_M']:.3f} optical px/m; "
+              f"height precision {sim['HEIGHT_PRECISION_M']:.2f} m for 0.5 px; both sensors see "
+              f"{100 * sim['JOINT_VISIBILITY']:.0f} % of the scene; {sim['N_TIE_POINTS']} tie points")
     print(f"   injected optical RPC bias: {truth['bias']['col_px']:+.2f} px (columns), "
           f"{truth['bias']['row_px']:+.2f} px (rows); report {scene / 'report.html'}")
 
