@@ -4,37 +4,37 @@
 <context>
     <name>AttachRpcAlgorithm</name>
     <message>
-        <location filename="../processing_provider/algorithms/attach_rpc.py" line="24"/>
+        <location filename="../processing_provider/algorithms/attach_rpc.py" line="25"/>
         <source>Attach RPC to raster</source>
         <translation>RPC an Raster anhängen</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/attach_rpc.py" line="36"/>
+        <location filename="../processing_provider/algorithms/attach_rpc.py" line="37"/>
         <source>Raster</source>
         <translation>Raster</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/attach_rpc.py" line="37"/>
+        <location filename="../processing_provider/algorithms/attach_rpc.py" line="38"/>
         <source>RPC file (DIMAP XML, Maxar XML/RPB, _RPC.TXT, _rpc.txt, JSON, raster)</source>
         <translation>RPC-Datei (DIMAP-XML, Maxar-XML/RPB, _RPC.TXT, _rpc.txt, JSON, Raster)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/attach_rpc.py" line="37"/>
+        <location filename="../processing_provider/algorithms/attach_rpc.py" line="38"/>
         <source>RPC files (*.xml *.XML *.RPB *.rpb *.txt *.TXT *.json *.tif);;All files (*)</source>
         <translation>RPC-Dateien (*.xml *.XML *.RPB *.rpb *.txt *.TXT *.json *.tif);;Alle Dateien (*)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/attach_rpc.py" line="41"/>
+        <location filename="../processing_provider/algorithms/attach_rpc.py" line="42"/>
         <source>Raster with RPC</source>
         <translation>Raster mit RPC</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/attach_rpc.py" line="49"/>
+        <location filename="../processing_provider/algorithms/attach_rpc.py" line="50"/>
         <source>RPC read: {}</source>
         <translation>RPC gelesen: {}</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/attach_rpc.py" line="27"/>
+        <location filename="../processing_provider/algorithms/attach_rpc.py" line="28"/>
         <source>Writes a VRT that wraps the Raster (RASTER, unchanged) and carries the RPC read from the RPC file (RPC_FILE) in GDAL&apos;s RPC metadata domain, so that GDAL, gdalwarp -rpc, QGIS and this plugin&apos;s algorithms use it. Known RPC formats: {formats}. With a .tif name for Raster with RPC (OUTPUT_RASTER) a GeoTIFF copy with the RPC tag is written instead of a VRT. GCPs of the raster are left out of the output, so that GDAL and QGIS use the RPC.</source>
         <translation>Schreibt ein VRT, das das Raster (RASTER, unverändert) umschließt und den aus der RPC-Datei (RPC_FILE) gelesenen RPC in GDALs RPC-Metadatenbereich trägt, sodass GDAL, gdalwarp -rpc, QGIS und die Algorithmen dieses Plugins ihn verwenden. Bekannte RPC-Formate: {formats}. Mit einem .tif-Namen für Raster mit RPC (OUTPUT_RASTER) wird statt eines VRT eine GeoTIFF-Kopie mit RPC-Tag geschrieben. GCPs des Rasters werden nicht übernommen, damit GDAL und QGIS den RPC verwenden.</translation>
     </message>
@@ -272,12 +272,12 @@ Ausgaben: Zielbild mit korrigiertem RPC (OUTPUT_RASTER, ein VRT), der korrigiert
 <context>
     <name>DemOutlierFilterAlgorithm</name>
     <message>
-        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="40"/>
+        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="41"/>
         <source>DEM outlier filter (point cloud)</source>
         <translation>DGM-Ausreißerfilter (Punktwolke)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="43"/>
+        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="44"/>
         <source>Removes the points of a Point cloud (POINT_CLOUD: LAS/LAZ, PLY, CSV or XYZ/TXT with x, y, z columns, or a GeoPackage point layer) whose height differs from a DEM (DEM, e.g. SRTM; its Vertical datum DEM_DATUM: auto, ellipsoid, egm96 or egm2008) by more than the Threshold (THRESHOLD, m, default 5 as in the paper). The cloud&apos;s heights are taken as ellipsoidal (what sarstereo:sgmpointcloud writes); the DEM&apos;s are converted to ellipsoidal heights, bilinear at each point. Points where the DEM has no height (outside it, no-data) are kept and counted in the log. A cloud without a CRS (CSV, XYZ, PLY) takes the CRS given (CRS).
 
 Output: the cleaned cloud (OUTPUT) in the input&apos;s CRS with its attributes, in the format of its extension: .las (default; LAS 1.4, the input&apos;s coordinate scales where it is a LAS), .laz, .ply, .csv, .xyz, .txt or .gpkg. Results: N_IN (points read), N_REMOVED (points removed).</source>
@@ -286,92 +286,92 @@ Output: the cleaned cloud (OUTPUT) in the input&apos;s CRS with its attributes, 
 Ausgabe: die bereinigte Punktwolke (OUTPUT) im KBS der Eingabe mit ihren Attributen, im Format ihrer Dateiendung: .las (Vorgabe; LAS 1.4, bei einer LAS-Eingabe mit deren Koordinatenskalen), .laz, .ply, .csv, .xyz, .txt oder .gpkg. Ergebnisse: N_IN (gelesene Punkte), N_REMOVED (entfernte Punkte).</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="61"/>
+        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="62"/>
         <source>Point cloud</source>
         <translation>Punktwolke</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="61"/>
+        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="62"/>
         <source>The cloud to clean: LAS/LAZ, PLY, CSV or XYZ (x, y, z; m) or a GeoPackage point layer; heights ellipsoidal.</source>
         <translation>Die zu bereinigende Punktwolke: LAS/LAZ, PLY, CSV oder XYZ (x, y, z; m) oder ein GeoPackage-Punktlayer; Höhen ellipsoidisch.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="65"/>
+        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="66"/>
         <source>DEM (e.g. SRTM)</source>
         <translation>DGM (z. B. SRTM)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="65"/>
+        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="66"/>
         <source>The DEM the points are compared with (heights in m).</source>
         <translation>Das DGM, mit dem die Punkte verglichen werden (Höhen in m).</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="67"/>
+        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="68"/>
         <source>Vertical datum of the DEM</source>
         <translation>Höhenbezug des DGM</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="67"/>
+        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="68"/>
         <source>auto: as the DEM declares (EGM96 where it declares none); ellipsoid, egm96 or egm2008: the DEM&apos;s heights are of that datum.</source>
         <translation>auto: wie im DGM angegeben (EGM96, wenn es keinen angibt); ellipsoid, egm96 oder egm2008: Die Höhen des DGM beziehen sich auf diesen Höhenbezug.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="71"/>
+        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="72"/>
         <source>Threshold (m)</source>
         <translation>Schwelle (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="71"/>
+        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="72"/>
         <source>Points whose height differs from the DEM by more than this (m) are removed (the paper: 5 m from SRTM).</source>
         <translation>Punkte, deren Höhe um mehr als diesen Wert (m) vom DGM abweicht, werden entfernt (im Artikel: 5 m gegenüber SRTM).</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="76"/>
+        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="77"/>
         <source>CRS of a cloud that has none</source>
         <translation>KBS einer Punktwolke ohne KBS</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="76"/>
+        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="77"/>
         <source>The CRS of a cloud whose file declares none (CSV, XYZ, PLY).</source>
         <translation>Das KBS einer Punktwolke, deren Datei keines angibt (CSV, XYZ, PLY).</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="79"/>
+        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="80"/>
         <source>Cleaned point cloud</source>
         <translation>Bereinigte Punktwolke</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="79"/>
+        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="80"/>
         <source>LAS files (*.las);;LAZ files (*.laz);;PLY files (*.ply);;CSV files (*.csv);;XYZ files (*.xyz *.txt);;GeoPackage (*.gpkg)</source>
         <translation>LAS-Dateien (*.las);;LAZ-Dateien (*.laz);;PLY-Dateien (*.ply);;CSV-Dateien (*.csv);;XYZ-Dateien (*.xyz *.txt);;GeoPackage (*.gpkg)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="79"/>
+        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="80"/>
         <source>The points within the threshold, with their attributes, in the input&apos;s CRS; the format from the extension.</source>
         <translation>Die Punkte innerhalb der Schwelle mit ihren Attributen im KBS der Eingabe; das Format ergibt sich aus der Dateiendung.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="85"/>
+        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="86"/>
         <source>Points read</source>
         <translation>Gelesene Punkte</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="86"/>
+        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="87"/>
         <source>Points removed</source>
         <translation>Entfernte Punkte</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="94"/>
+        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="95"/>
         <source>Give the point cloud.</source>
         <translation>Geben Sie die Punktwolke an.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="97"/>
+        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="98"/>
         <source>OUTPUT {path}: give a file ending in {extensions}.</source>
         <translation>OUTPUT {path}: Geben Sie eine Datei mit einer dieser Endungen an: {extensions}.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="101"/>
+        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="102"/>
         <source>Give the DEM.</source>
         <translation>Geben Sie das DGM an.</translation>
     </message>
@@ -510,62 +510,62 @@ Ergebnisse: die äquivalente Anzahl der Looks (ENL = Mittelwert^2 / Varianz der 
 <context>
     <name>EpipolarController</name>
     <message>
-        <location filename="../plugin/epipolar/controller.py" line="335"/>
+        <location filename="../plugin/epipolar/controller.py" line="336"/>
         <source>Hover over the source image on the map to see its epipolar curve in the target view; click to keep it. Shift-click in the target view for the curve back in the source image. Esc clears the curves.</source>
         <translation>Fahren Sie mit der Maus über das Quellbild in der Karte, um seine Epipolarkurve in der Zielansicht zu sehen; ein Klick behält sie. Umschalt-Klick in der Zielansicht zeigt die Kurve zurück im Quellbild. Esc löscht die Kurven.</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/controller.py" line="462"/>
+        <location filename="../plugin/epipolar/controller.py" line="463"/>
         <source>Kept curve {id}: {text}</source>
         <translation>Behaltene Kurve {id}: {text}</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/controller.py" line="554"/>
+        <location filename="../plugin/epipolar/controller.py" line="555"/>
         <source>Epipolar curves in {name}</source>
         <translation>Epipolarkurven in {name}</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/controller.py" line="640"/>
+        <location filename="../plugin/epipolar/controller.py" line="641"/>
         <source>Choose a source and a target raster layer.</source>
         <translation>Wählen Sie einen Quell- und einen Ziel-Rasterlayer.</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/controller.py" line="642"/>
+        <location filename="../plugin/epipolar/controller.py" line="643"/>
         <source>The source and the target are the same layer; choose two images.</source>
         <translation>Quelle und Ziel sind derselbe Layer; wählen Sie zwei Bilder.</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/controller.py" line="653"/>
+        <location filename="../plugin/epipolar/controller.py" line="654"/>
         <source>No curve: {detail}</source>
         <translation>Keine Kurve: {detail}</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/controller.py" line="655"/>
+        <location filename="../plugin/epipolar/controller.py" line="656"/>
         <source>The point cannot be transformed into the layer&apos;s coordinate reference system.</source>
         <translation>Der Punkt lässt sich nicht in das Koordinatenbezugssystem des Layers umrechnen.</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/controller.py" line="679"/>
+        <location filename="../plugin/epipolar/controller.py" line="680"/>
         <source>the curve does not reach the target image&apos;s display</source>
         <translation>die Kurve erreicht die Anzeige des Zielbildes nicht</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/controller.py" line="780"/>
+        <location filename="../plugin/epipolar/controller.py" line="781"/>
         <source>source pixel ({col}, {row}): curve in the target image at {n} heights, {h_min}..{h_max} m.</source>
         <translation>Quellpixel ({col}, {row}): Kurve im Zielbild in {n} Höhen, {h_min}..{h_max} m.</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/controller.py" line="782"/>
+        <location filename="../plugin/epipolar/controller.py" line="783"/>
         <source>target pixel ({col}, {row}): curve back in the source image at {n} heights, {h_min}..{h_max} m.</source>
         <translation>Zielpixel ({col}, {row}): Kurve zurück im Quellbild in {n} Höhen, {h_min}..{h_max} m.</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/controller.py" line="539"/>
+        <location filename="../plugin/epipolar/controller.py" line="540"/>
         <source>There are no kept curves to save: click on the source image to keep one.</source>
         <translation>Es gibt keine behaltenen Kurven zu speichern: Klicken Sie auf das Quellbild, um eine zu behalten.</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/controller.py" line="612"/>
+        <location filename="../plugin/epipolar/controller.py" line="613"/>
         <source>Cannot write the table {table} to {path}: {message}</source>
         <translation>Die Tabelle {table} lässt sich nicht nach {path} schreiben: {message}</translation>
     </message>
@@ -573,97 +573,97 @@ Ergebnisse: die äquivalente Anzahl der Looks (ENL = Mittelwert^2 / Varianz der 
 <context>
     <name>EpipolarCurvesAlgorithm</name>
     <message>
-        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="115"/>
+        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="123"/>
         <source>Epipolar curves</source>
         <translation>Epipolarkurven</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="95"/>
+        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="103"/>
         <source>Source image (with RPC)</source>
         <translation>Quellbild (mit RPC)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="96"/>
+        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="104"/>
         <source>Target image (with RPC)</source>
         <translation>Zielbild (mit RPC)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="106"/>
+        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="114"/>
         <source>Lowest height (m, ellipsoidal; empty: from the RPCs)</source>
         <translation>Niedrigste Höhe (m, ellipsoidisch; leer: aus den RPCs)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="109"/>
+        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="117"/>
         <source>Highest height (m, ellipsoidal; empty: from the RPCs)</source>
         <translation>Größte Höhe (m, ellipsoidisch; leer: aus den RPCs)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="112"/>
+        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="120"/>
         <source>Height step (m)</source>
         <translation>Höhenschritt (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="117"/>
+        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="125"/>
         <source>Epipolar curve vertices</source>
         <translation>Stützpunkte der Epipolarkurven</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="120"/>
+        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="128"/>
         <source>Straightness and conjugacy report</source>
         <translation>Bericht zu Geradheit und Konjugiertheit</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="120"/>
+        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="128"/>
         <source>HTML files (*.html)</source>
         <translation>HTML-Dateien (*.html)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="123"/>
+        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="131"/>
         <source>Number of curves</source>
         <translation>Anzahl der Kurven</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="124"/>
+        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="132"/>
         <source>Points skipped</source>
         <translation>Übersprungene Punkte</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="176"/>
+        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="184"/>
         <source>The points table is empty.</source>
         <translation>Die Punkttabelle ist leer.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="177"/>
+        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="185"/>
         <source>point geometries ({})</source>
         <translation>Punktgeometrien ({})</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="179"/>
+        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="187"/>
         <source>{n} source point(s) read from {how}.</source>
         <translation>{n} Quellpunkt(e) gelesen aus {how}.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="187"/>
+        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="195"/>
         <source>Give both the source and the target image.</source>
         <translation>Geben Sie das Quell- und das Zielbild an.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="216"/>
+        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="224"/>
         <source>Point {id} skipped: {why}.</source>
         <translation>Punkt {id} übersprungen: {why}.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="240"/>
+        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="248"/>
         <source>Heights {lo:g}..{hi:g} m every {st:g} m; the target is {how}.</source>
         <translation>Höhen {lo:g}..{hi:g} m alle {st:g} m; das Ziel ist {how}.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="232"/>
+        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="240"/>
         <source>Epipolar curves: straightness and conjugacy</source>
         <translation>Epipolarkurven: Geradheit und Konjugiertheit</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="71"/>
+        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="79"/>
         <source>Epipolar curves of pixels of a Source image in a Target image (SOURCE_RASTER, TARGET_RASTER: any rasters with an RPC: a file, a VRT from sarstereo:sarrpc or sarstereo:attachrpc, a layer; rasters that also carry GCPs work too): each pixel is localised with the source RPC at the heights Lowest height, Lowest height + Height step, ..., Highest height (HEIGHT_MIN, HEIGHT_STEP, HEIGHT_MAX; m, ellipsoidal; default: the heights both RPCs are valid for; heights outside an RPC's HEIGHT_OFF ± HEIGHT_SCALE are refused) and projected with the target RPC.
 
 Source points (POINTS) is a point layer or a table (a CSV such as the simulator's tiepoints.csv). With the Column field and Row field (COL_FIELD, ROW_FIELD; default: fields col and row, else ref_col and ref_row) the source pixels are read from the attributes (GDAL convention: 0,0 is the image's top-left corner); without such fields, from the point geometries, in the source raster's display coordinates as QGIS shows it (EPSG:4326 for a raster shown through its RPC, pixel space x = col, y = -row for a raster without georeferencing).
@@ -676,47 +676,47 @@ Quellpunkte (POINTS) ist ein Punktlayer oder eine Tabelle (eine CSV-Datei wie di
 Epipolarkurven (OUTPUT) enthält eine Linie je Punkt in den Anzeigekoordinaten des Zielrasters, Stützpunkte nach Höhe geordnet, mit der Geradheit der Kurve (RMS und größtes Residuum einer Geradenanpassung, größtes Residuum einer Parabelanpassung, Länge, in Zielpixeln) und der Zahl ihrer Stützpunkte außerhalb des Zielbildes; Stützpunkte der Epipolarkurven (OUTPUT_POINTS) jeden Stützpunkt mit seiner Höhe, seinem Zielpixel und ob er im Zielbild liegt. Punkte außerhalb des Quellbildes und Kurven, die ganz außerhalb des Zielbildes liegen, werden gemeldet und übersprungen; erreicht keine Kurve das Zielbild, überlappen die Bilder in diesen Höhen nicht, und der Algorithmus bricht mit dieser Meldung ab.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="97"/>
+        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="105"/>
         <source>Source points (point layer, or table with pixel fields)</source>
         <translation>Quellpunkte (Punktlayer oder Tabelle mit Pixelfeldern)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="100"/>
+        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="108"/>
         <source>Column field (source pixels)</source>
         <translation>Spaltenfeld (Quellpixel)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="103"/>
+        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="111"/>
         <source>Row field (source pixels)</source>
         <translation>Zeilenfeld (Quellpixel)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="135"/>
+        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="143"/>
         <source>Give both the column and the row field; the points have the fields {have}.</source>
         <translation>Geben Sie Spalten- und Zeilenfeld an; die Punkte haben die Felder {have}.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="135"/>
+        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="143"/>
         <source>none</source>
         <translation>keine</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="159"/>
+        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="167"/>
         <source>Point {id}: {c}/{r} are not numbers.</source>
         <translation>Punkt {id}: {c}/{r} sind keine Zahlen.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="164"/>
+        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="172"/>
         <source>Point {id} has no point geometry, and the points have no pixel fields (col/row or ref_col/ref_row; they have {have}). Choose the Column field and Row field (COL_FIELD, ROW_FIELD).</source>
         <translation>Punkt {id} hat keine Punktgeometrie, und die Punkte haben keine Pixelfelder (col/row oder ref_col/ref_row; sie haben {have}). Wählen Sie Spaltenfeld und Zeilenfeld (COL_FIELD, ROW_FIELD).</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="177"/>
+        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="185"/>
         <source>fields {c}/{r}</source>
         <translation>Feldern {c}/{r}</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="225"/>
+        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="233"/>
         <source>{n} of {m} point(s) have no curve in the target image.</source>
         <translation>{n} von {m} Punkt(en) haben keine Kurve im Zielbild.</translation>
     </message>
@@ -1073,252 +1073,252 @@ Epipolarkurven (OUTPUT) enthält eine Linie je Punkt in den Anzeigekoordinaten d
 <context>
     <name>PointCloudAccuracyAlgorithm</name>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="117"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="118"/>
         <source>Point cloud accuracy (against a reference cloud)</source>
         <translation>Genauigkeit einer Punktwolke (gegenüber einer Referenzpunktwolke)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="158"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="159"/>
         <source>Point cloud to assess</source>
         <translation>Zu bewertende Punktwolke</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="158"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="159"/>
         <source>The reconstructed cloud: LAS/LAZ, PLY, CSV or XYZ (x, y, z; m) or a GeoPackage point layer.</source>
         <translation>Die rekonstruierte Punktwolke: LAS/LAZ, PLY, CSV oder XYZ (x, y, z; m) oder ein GeoPackage-Punktlayer.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="161"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="162"/>
         <source>Reference point cloud (e.g. LiDAR)</source>
         <translation>Referenzpunktwolke (z. B. LiDAR)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="161"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="162"/>
         <source>The reference, e.g. airborne LiDAR (LAS/LAZ, PLY, CSV, XYZ or GeoPackage); its CRS is the CRS of the comparison.</source>
         <translation>Die Referenz, z. B. luftgestütztes LiDAR (LAS/LAZ, PLY, CSV, XYZ oder GeoPackage); ihr KBS ist das KBS des Vergleichs.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="165"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="166"/>
         <source>Reference points per plane (k)</source>
         <translation>Referenzpunkte je Ebene (k)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="165"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="166"/>
         <source>How many nearest reference points the plane of each point is fitted to (at least 3; the paper used 6).</source>
         <translation>An wie viele nächste Referenzpunkte die Ebene jedes Punktes angepasst wird (mindestens 3; der Artikel verwendete 6).</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="170"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="171"/>
         <source>Largest neighbour distance (m)</source>
         <translation>Größter Nachbarabstand (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="175"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="176"/>
         <source>DEM for the outlier filter (e.g. SRTM)</source>
         <translation>DGM für den Ausreißerfilter (z. B. SRTM)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="175"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="176"/>
         <source>A DEM: points farther than the DEM threshold from it (in height) are removed for the second set of statistics.</source>
         <translation>Ein DGM: Punkte, die (in der Höhe) weiter als die DGM-Schwelle davon entfernt sind, werden für die zweite Statistik entfernt.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="179"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="180"/>
         <source>Vertical datum of the DEM</source>
         <translation>Höhenbezug des DGM</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="179"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="180"/>
         <source>auto: as the DEM declares (EGM96 where it declares none); ellipsoid, egm96 or egm2008: the DEM&apos;s heights are of that datum.</source>
         <translation>auto: wie im DGM angegeben (EGM96, wenn es keinen angibt); ellipsoid, egm96 oder egm2008: Die Höhen des DGM beziehen sich auf diesen Höhenbezug.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="183"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="184"/>
         <source>DEM threshold (m)</source>
         <translation>DGM-Schwelle (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="183"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="184"/>
         <source>Points whose height differs from the DEM (ellipsoidal) by more than this (m) are outliers (the paper: 5 m from SRTM).</source>
         <translation>Punkte, deren Höhe um mehr als diesen Wert (m) vom DGM (ellipsoidisch) abweicht, sind Ausreißer (im Artikel: 5 m gegenüber SRTM).</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="187"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="188"/>
         <source>CRS of clouds that have none</source>
         <translation>KBS von Punktwolken ohne KBS</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="187"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="188"/>
         <source>The CRS of a cloud whose file declares none (CSV, XYZ, PLY); a projected CRS in metres.</source>
         <translation>Das KBS einer Punktwolke, deren Datei keines angibt (CSV, XYZ, PLY); ein projiziertes KBS in Metern.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="190"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="191"/>
         <source>Accuracy report</source>
         <translation>Genauigkeitsbericht</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="190"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="191"/>
         <source>HTML files (*.html)</source>
         <translation>HTML-Dateien (*.html)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="190"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="191"/>
         <source>HTML report with the paper&apos;s tables, histograms and a map of the distances.</source>
         <translation>HTML-Bericht mit den Tabellen des Artikels, Histogrammen und einer Karte der Abstände.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="194"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="195"/>
         <source>Accuracy statistics (CSV)</source>
         <translation>Genauigkeitsstatistik (CSV)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="194"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="195"/>
         <source>CSV files (*.csv)</source>
         <translation>CSV-Dateien (*.csv)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="194"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="195"/>
         <source>One row per set (all, dem_filtered), the columns named as the results (m; counts).</source>
         <translation>Eine Zeile je Menge (all, dem_filtered), die Spalten benannt wie die Ergebnisse (m; Anzahlen).</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="198"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="199"/>
         <source>Points with their distance</source>
         <translation>Punkte mit ihrem Abstand</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="198"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="199"/>
         <source>GeoPackage (*.gpkg);;CSV files (*.csv);;LAS files (*.las)</source>
         <translation>GeoPackage (*.gpkg);;CSV-Dateien (*.csv);;LAS-Dateien (*.las)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="198"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="199"/>
         <source>Every point of the cloud (in the reference&apos;s CRS) with distance, dx, dy, dz (m) and reason; GeoPackage PointZ, CSV or LAS by the extension.</source>
         <translation>Jeder Punkt der Punktwolke (im KBS der Referenz) mit distance, dx, dy, dz (m) und reason; GeoPackage PointZ, CSV oder LAS je nach Endung.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="205"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="206"/>
         <source>Mean of the X components (m)</source>
         <translation>Mittelwert der X-Komponenten (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="205"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="206"/>
         <source>Mean of the Y components (m)</source>
         <translation>Mittelwert der Y-Komponenten (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="206"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="207"/>
         <source>Mean of the Z components (m)</source>
         <translation>Mittelwert der Z-Komponenten (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="206"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="207"/>
         <source>STD of the X components (m)</source>
         <translation>Standardabweichung der X-Komponenten (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="207"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="208"/>
         <source>STD of the Y components (m)</source>
         <translation>Standardabweichung der Y-Komponenten (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="207"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="208"/>
         <source>STD of the Z components (m)</source>
         <translation>Standardabweichung der Z-Komponenten (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="208"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="209"/>
         <source>RMSE of the X components (m)</source>
         <translation>RMSE der X-Komponenten (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="208"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="209"/>
         <source>RMSE of the Y components (m)</source>
         <translation>RMSE der Y-Komponenten (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="209"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="210"/>
         <source>RMSE of the Z components (m)</source>
         <translation>RMSE der Z-Komponenten (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="210"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="211"/>
         <source>25 % quantile of the absolute distance (m)</source>
         <translation>25-%-Quantil des absoluten Abstands (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="211"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="212"/>
         <source>Median of the absolute distance (m)</source>
         <translation>Median des absoluten Abstands (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="212"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="213"/>
         <source>75 % quantile of the absolute distance (m)</source>
         <translation>75-%-Quantil des absoluten Abstands (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="213"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="214"/>
         <source>Mean of the absolute distance (m)</source>
         <translation>Mittelwert des absoluten Abstands (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="214"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="215"/>
         <source>Points evaluated</source>
         <translation>Bewertete Punkte</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="214"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="215"/>
         <source>Points excluded</source>
         <translation>Ausgeschlossene Punkte</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="219"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="220"/>
         <source>{what}, after the DEM filter</source>
         <translation>{what}, nach dem DGM-Filter</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="221"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="222"/>
         <source>Points removed by the DEM filter</source>
         <translation>Vom DGM-Filter entfernte Punkte</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="230"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="231"/>
         <source>Give both the point cloud and the reference point cloud.</source>
         <translation>Geben Sie sowohl die Punktwolke als auch die Referenzpunktwolke an.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="236"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="237"/>
         <source>OUTPUT_POINTS {path}: give a .gpkg, .csv or .las file.</source>
         <translation>OUTPUT_POINTS {path}: Geben Sie eine .gpkg-, .csv- oder .las-Datei an.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="263"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="264"/>
         <source>Point cloud accuracy</source>
         <translation>Genauigkeit der Punktwolke</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="285"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="286"/>
         <source>all points</source>
         <translation>alle Punkte</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="287"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="288"/>
         <source>after the DEM filter ({n} removed, |z - DEM| &gt; {t:g} m)</source>
         <translation>nach dem DGM-Filter ({n} entfernt, |z - DGM| &gt; {t:g} m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="292"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="293"/>
         <source>{which}: {n} points evaluated, {x} excluded; mean X, Y, Z {mx:+.3f}, {my:+.3f}, {mz:+.3f} m; STD {sx:.3f}, {sy:.3f}, {sz:.3f} m; RMSE {rx:.3f}, {ry:.3f}, {rz:.3f} m; absolute distance: quantiles 25/50/75 % {q25:.3f}, {q50:.3f}, {q75:.3f} m, mean {md:.3f} m.</source>
         <translation>{which}: {n} Punkte bewertet, {x} ausgeschlossen; Mittelwert X, Y, Z {mx:+.3f}, {my:+.3f}, {mz:+.3f} m; Standardabweichung {sx:.3f}, {sy:.3f}, {sz:.3f} m; RMSE {rx:.3f}, {ry:.3f}, {rz:.3f} m; absoluter Abstand: Quantile 25/50/75 % {q25:.3f}, {q50:.3f}, {q75:.3f} m, Mittelwert {md:.3f} m.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="170"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="171"/>
         <source>Points whose k nearest reference points are not all within this 3-D distance (m) are excluded (also points far above or below the reference); empty: no limit.</source>
         <translation>Punkte, deren k nächste Referenzpunkte nicht alle innerhalb dieses 3-D-Abstands (m) liegen, werden ausgeschlossen (auch Punkte weit über oder unter der Referenz); leer: keine Grenze.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="120"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="121"/>
         <source>Step 5 of the paper: the accuracy of a reconstructed Point cloud (POINT_CLOUD, e.g. the LAS of sarstereo:sgmpointcloud) against a Reference point cloud (REFERENCE, e.g. airborne LiDAR such as the simulator&apos;s reference.las). Both are files: LAS/LAZ, PLY, CSV or XYZ/TXT (x, y, z columns) or a GeoPackage point layer (file.gpkg|layername=... picks a layer). For every point a plane is fitted to its K nearest reference points (K_NEIGHBOURS, at least 3, default 6 as in the paper); its perpendicular distance to that plane (m) is the error, split into X, Y and Z components. Points whose nearest reference points lie farther than the Largest neighbour distance (MAX_NEIGHBOUR_DISTANCE, m; empty = no limit; a 3-D distance, so it also drops points far above or below the reference, the worst errors) or whose neighbours are degenerate (collinear, coincident) are excluded and counted. Points outside the reference&apos;s area (no reference point within 5 times the reference&apos;s typical point spacing in plan view) are left out and counted. The cloud is taken into the reference&apos;s CRS; a cloud without a CRS (CSV, XYZ, PLY) takes the CRS given (CRS); projected CRSs in metres suit best.
 
 DEM outlier removal as in the paper (SRTM, 5 m): with a DEM (DEM, its Vertical datum DEM_DATUM: auto, ellipsoid, egm96 or egm2008; the clouds&apos; heights are taken as ellipsoidal, as sarstereo:sgmpointcloud writes them), the statistics are also given for the points within the DEM threshold (DEM_THRESHOLD, m, default 5) of the DEM.
@@ -1387,182 +1387,182 @@ Ausgaben: ein HTML-Bericht (OUTPUT_REPORT) mit den beiden Tabellen des Artikels 
 <context>
     <name>SarRpcAlgorithm</name>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="61"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="62"/>
         <source>SAR RPC from product metadata</source>
         <translation>SAR-RPC aus Produktmetadaten</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="91"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="92"/>
         <source>SAR product metadata (SAFE folder or manifest.safe, annotation XML, TerraSAR-X XML, generic JSON)</source>
         <translation>SAR-Produktmetadaten (SAFE-Ordner oder manifest.safe, Annotations-XML, TerraSAR-X-XML, generisches JSON)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="91"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="92"/>
         <source>SAR metadata (manifest.safe *.xml *.XML *.json);;All files (*)</source>
         <translation>SAR-Metadaten (manifest.safe *.xml *.XML *.json);;Alle Dateien (*)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="96"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="97"/>
         <source>Polarisation (Sentinel-1, e.g. VV)</source>
         <translation>Polarisation (Sentinel-1, z. B. VV)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="100"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="101"/>
         <source>Lowest height (m, ellipsoidal)</source>
         <translation>Niedrigste Höhe (m, ellipsoidisch)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="103"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="104"/>
         <source>Highest height (m, ellipsoidal)</source>
         <translation>Größte Höhe (m, ellipsoidisch)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="108"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="109"/>
         <source>Vertical datum of the DEM</source>
         <translation>Höhenbezug des DGM</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="109"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="110"/>
         <source>Margin around the DEM&apos;s heights (m)</source>
         <translation>Zuschlag zu den Höhen des DGM (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="112"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="113"/>
         <source>Image window col_off,row_off,width,height (px; empty: whole image)</source>
         <translation>Bildausschnitt col_off,row_off,width,height (px; leer: ganzes Bild)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="115"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="116"/>
         <source>Fit grid size (points per image axis)</source>
         <translation>Größe des Anpassungsgitters (Punkte je Bildachse)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="118"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="119"/>
         <source>Height layers of the fit grid</source>
         <translation>Höhenschichten des Anpassungsgitters</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="124"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="125"/>
         <source>RPC file (GDAL _RPC.TXT)</source>
         <translation>RPC-Datei (GDAL _RPC.TXT)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="124"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="125"/>
         <source>RPC text (*.txt *.TXT)</source>
         <translation>RPC-Text (*.txt *.TXT)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="126"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="127"/>
         <source>SAR image with the RPC (VRT)</source>
         <translation>SAR-Bild mit RPC (VRT)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="128"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="129"/>
         <source>Fit report</source>
         <translation>Bericht der Anpassung</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="128"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="129"/>
         <source>HTML files (*.html)</source>
         <translation>HTML-Dateien (*.html)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="172"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="173"/>
         <source>Give the SAR product metadata (SAR_METADATA).</source>
         <translation>Geben Sie die SAR-Produktmetadaten an (SAR_METADATA).</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="175"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="176"/>
         <source>Rigorous model: {}</source>
         <translation>Strenges Modell: {}</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="167"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="168"/>
         <source>heights given as HEIGHT_MIN/HEIGHT_MAX (ellipsoidal)</source>
         <translation>Höhen aus HEIGHT_MIN/HEIGHT_MAX (ellipsoidisch)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="156"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="157"/>
         <source>The DEM covers only {:.0f} % of the image footprint.</source>
         <translation>Das DGM deckt nur {:.0f} % der Bildfläche ab.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="165"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="166"/>
         <source>Give the height range: HEIGHT_MIN and HEIGHT_MAX (m, ellipsoidal), or a DEM.</source>
         <translation>Geben Sie den Höhenbereich an: HEIGHT_MIN und HEIGHT_MAX (m, ellipsoidisch) oder ein DGM.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="188"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="189"/>
         <source>Height range {lo:.1f} .. {hi:.1f} m ({note})</source>
         <translation>Höhenbereich {lo:.1f} .. {hi:.1f} m ({note})</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="209"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="210"/>
         <source>OUTPUT_RASTER needs SAR_RASTER; no raster was written.</source>
         <translation>OUTPUT_RASTER braucht SAR_RASTER; es wurde kein Raster geschrieben.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="219"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="220"/>
         <source>SAR RPC fit</source>
         <translation>SAR-RPC-Anpassung</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="233"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="234"/>
         <source>Check grid: RMS row {r:.3g} px, RMS column {c:.3g} px, max {m:.3g} px</source>
         <translation>Kontrollgitter: RMS Zeile {r:.3g} px, RMS Spalte {c:.3g} px, Maximum {m:.3g} px</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="132"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="133"/>
         <source>Check grid: RMS of row residuals (px)</source>
         <translation>Kontrollgitter: RMS der Zeilenresiduen (px)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="133"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="134"/>
         <source>Check grid: RMS of column residuals (px)</source>
         <translation>Kontrollgitter: RMS der Spaltenresiduen (px)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="134"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="135"/>
         <source>Check grid: largest residual (px)</source>
         <translation>Kontrollgitter: größtes Residuum (px)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="135"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="136"/>
         <source>Fit grid: RMS of row residuals (px)</source>
         <translation>Anpassungsgitter: RMS der Zeilenresiduen (px)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="136"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="137"/>
         <source>Fit grid: RMS of column residuals (px)</source>
         <translation>Anpassungsgitter: RMS der Spaltenresiduen (px)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="137"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="138"/>
         <source>Fit grid: largest residual (px)</source>
         <translation>Anpassungsgitter: größtes Residuum (px)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="138"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="139"/>
         <source>Check grid: RMS of row residuals (m)</source>
         <translation>Kontrollgitter: RMS der Zeilenresiduen (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="139"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="140"/>
         <source>Check grid: RMS of column residuals (m)</source>
         <translation>Kontrollgitter: RMS der Spaltenresiduen (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="140"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="141"/>
         <source>Lowest height fitted (m)</source>
         <translation>Niedrigste angepasste Höhe (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="141"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="142"/>
         <source>Highest height fitted (m)</source>
         <translation>Größte angepasste Höhe (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="64"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="65"/>
         <source>Builds the rigorous range-Doppler model of a SAR image from its product metadata (orbit state vectors, azimuth times, range sampling) and fits a terrain-independent 3rd-order RPC to it: a grid of virtual control points (Fit grid size x Fit grid size image points at Height layers heights over the height range) is localised through the rigorous model, and the 78 RPC coefficients are estimated by least squares with Tikhonov regularisation (weight chosen by generalised cross-validation). The RPC is checked on a separate grid offset by half a cell, never used in the fit; the report gives RMS, STD and maximum of the row and column residuals in pixels and metres. An RPC whose check grid misses the rigorous model by more than Largest check-grid residual (MAX_CHECK_ERROR_PX, default 0.1 px) is not written: the error says why and which Image window fits.
 
 SAR product metadata (SAR_METADATA): Sentinel-1 SAFE (folder, manifest.safe or annotation XML; stripmap SLC and GRD), TerraSAR-X/TanDEM-X/PAZ level-1b XML, or the plugin&apos;s generic SAR JSON (written by the scene simulator).
@@ -1579,27 +1579,27 @@ Höhen sind ellipsoidische Meter: Geben Sie Niedrigste Höhe und Größte Höhe 
 Bildausschnitt (WINDOW, col_off,row_off,width,height in Pixeln) passt nur einen Teil der Szene an; der RPC behält die Pixelkoordinaten des ganzen Bildes. Mit dem SAR-Bild (SAR_RASTER: das Messraster des Produkts, dessen Größe zu den Metadaten passen muss) ist SAR-Bild mit RPC (OUTPUT_RASTER) ein VRT des Bildes mit dem RPC, das GDAL, gdalwarp -rpc und QGIS direkt verwenden (GCPs des Rasters, etwa ein Sentinel-1-Geolokalisierungsgitter, werden nicht in das VRT übernommen, damit GDAL und QGIS den RPC verwenden).</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="98"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="99"/>
         <source>SAR image (for the output VRT)</source>
         <translation>SAR-Bild (für das Ausgabe-VRT)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="106"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="107"/>
         <source>DEM setting the height range</source>
         <translation>DGM, das den Höhenbereich festlegt</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="121"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="122"/>
         <source>Largest check-grid residual accepted (px)</source>
         <translation>Größtes zulässiges Residuum des Kontrollgitters (px)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="158"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="159"/>
         <source>from the DEM {dem} ({datum}, converted to ellipsoidal) ± {m:g} m under the image; the DEM covers {pct:.0f} % of the footprint</source>
         <translation>aus dem DGM {dem} ({datum}, in ellipsoidische Höhen umgerechnet) ± {m:g} m unter dem Bild; das DGM deckt {pct:.0f} % der Bildfläche ab</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="182"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="183"/>
         <source>The SAR image {name} is {w} x {h} pixels but the metadata describes {mw} x {mh}: they do not belong together.</source>
         <translation>Das SAR-Bild {name} hat {w} x {h} Pixel, die Metadaten beschreiben aber {mw} x {mh}: Sie gehören nicht zusammen.</translation>
     </message>
@@ -1607,47 +1607,47 @@ Bildausschnitt (WINDOW, col_off,row_off,width,height in Pixeln) passt nur einen 
 <context>
     <name>SarStereoAlgorithm</name>
     <message>
-        <location filename="../processing_provider/algorithms/base.py" line="86"/>
+        <location filename="../processing_provider/algorithms/base.py" line="87"/>
         <source>This algorithm needs the Python package(s) {names}, which QGIS&apos;s Python does not have. Install them with: {command} and restart QGIS.</source>
         <translation>Dieser Algorithmus benötigt die Python-Pakete {names}, die im Python von QGIS fehlen. Installieren Sie sie mit: {command} und starten Sie QGIS neu.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/base.py" line="101"/>
+        <location filename="../processing_provider/algorithms/base.py" line="103"/>
         <source>Cancelled: no output was written.</source>
         <translation>Abgebrochen: Es wurde keine Ausgabe geschrieben.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/base.py" line="36"/>
+        <location filename="../processing_provider/algorithms/base.py" line="37"/>
         <source>Sensor models</source>
         <translation>Sensormodelle</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/base.py" line="39"/>
+        <location filename="../processing_provider/algorithms/base.py" line="40"/>
         <source>Simulation</source>
         <translation>Simulation</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/base.py" line="40"/>
+        <location filename="../processing_provider/algorithms/base.py" line="41"/>
         <source>Stereo geometry</source>
         <translation>Stereogeometrie</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/base.py" line="41"/>
+        <location filename="../processing_provider/algorithms/base.py" line="42"/>
         <source>Utilities</source>
         <translation>Werkzeuge</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/base.py" line="110"/>
+        <location filename="../processing_provider/algorithms/base.py" line="112"/>
         <source>Unexpected error ({kind}: {message}). This is a bug; please report it with the algorithm&apos;s log.</source>
         <translation>Unerwarteter Fehler ({kind}: {message}). Das ist ein Programmfehler; bitte melden Sie ihn mit dem Protokoll des Algorithmus.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/base.py" line="37"/>
+        <location filename="../processing_provider/algorithms/base.py" line="38"/>
         <source>Dense matching</source>
         <translation>Dichte Bildzuordnung</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/base.py" line="38"/>
+        <location filename="../processing_provider/algorithms/base.py" line="39"/>
         <source>Accuracy assessment</source>
         <translation>Genauigkeitsbewertung</translation>
     </message>
@@ -1655,32 +1655,32 @@ Bildausschnitt (WINDOW, col_off,row_off,width,height in Pixeln) passt nur einen 
 <context>
     <name>SarStereoParameters</name>
     <message>
-        <location filename="../processing_provider/algorithms/params.py" line="16"/>
+        <location filename="../processing_provider/algorithms/params.py" line="17"/>
         <source>The {what} could not be read.</source>
         <translation>Die Eingabe „{what}“ konnte nicht gelesen werden.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/params.py" line="17"/>
+        <location filename="../processing_provider/algorithms/params.py" line="18"/>
         <source>The {what} lacks the field(s) {missing}; it has {have}. Name the columns {need}.</source>
         <translation>In „{what}“ fehlen die Felder {missing}; vorhanden sind {have}. Benennen Sie die Spalten {need}.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/params.py" line="19"/>
+        <location filename="../processing_provider/algorithms/params.py" line="20"/>
         <source>Row {row} of the {what}: {field} = {value!r} is not a number.</source>
         <translation>Zeile {row} von „{what}“: {field} = {value!r} ist keine Zahl.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/params.py" line="20"/>
+        <location filename="../processing_provider/algorithms/params.py" line="21"/>
         <source>The {what} is empty.</source>
         <translation>„{what}“ ist leer.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/params.py" line="21"/>
+        <location filename="../processing_provider/algorithms/params.py" line="22"/>
         <source>Row {row} of the {what} has no value in field {field}.</source>
         <translation>Zeile {row} von „{what}“ hat keinen Wert im Feld {field}.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/params.py" line="22"/>
+        <location filename="../processing_provider/algorithms/params.py" line="23"/>
         <source>Row {row} of the {what}: {field} = {value!r} is neither yes/no, true/false nor 1/0.</source>
         <translation>Zeile {row} von „{what}“: {field} = {value!r} ist weder yes/no noch true/false noch 1/0.</translation>
     </message>
@@ -1688,7 +1688,7 @@ Bildausschnitt (WINDOW, col_off,row_off,width,height in Pixeln) passt nur einen 
 <context>
     <name>SarStereoPointClouds</name>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="36"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="37"/>
         <source>Point clouds ({patterns});;All files (*.*)</source>
         <translation>Punktwolken ({patterns});;Alle Dateien (*.*)</translation>
     </message>
@@ -1719,12 +1719,237 @@ Bildausschnitt (WINDOW, col_off,row_off,width,height in Pixeln) passt nur einen 
         <translation>SGM-Punktwolke (dichte Bildzuordnung entlang der Epipolarkurven)</translation>
     </message>
     <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="178"/>
+        <source>Reference image (with RPC)</source>
+        <translation>Referenzbild (mit RPC)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="180"/>
+        <source>Target image (with RPC)</source>
+        <translation>Zielbild (mit RPC)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="181"/>
+        <source>Lowest height (m, ellipsoidal)</source>
+        <translation>Niedrigste Höhe (m, ellipsoidisch)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="183"/>
+        <source>Highest height (m, ellipsoidal)</source>
+        <translation>Größte Höhe (m, ellipsoidisch)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="185"/>
+        <source>DEM (instead of the heights)</source>
+        <translation>DGM (statt der Höhen)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="187"/>
+        <source>Vertical datum of the DEM</source>
+        <translation>Höhenbezug des DGM</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="188"/>
+        <source>DEM margin (+- m)</source>
+        <translation>Zuschlag zum DGM (+- m)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="190"/>
+        <source>Window (col_off,row_off,width,height in reference pixels)</source>
+        <translation>Bildausschnitt (col_off,row_off,width,height in Referenzpixeln)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="192"/>
+        <source>Area of interest</source>
+        <translation>Untersuchungsgebiet</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="193"/>
+        <source>Grid spacing (m; 0 = the reference&apos;s pixels)</source>
+        <translation>Gitterweite (m; 0 = die Pixel des Referenzbildes)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="195"/>
+        <source>Matching cost</source>
+        <translation>Zuordnungskosten</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="196"/>
+        <source>Weight of MI in the weighted cost (0..1)</source>
+        <translation>Gewicht von MI in den gewichteten Kosten (0..1)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="200"/>
+        <source>Aggregation paths</source>
+        <translation>Aggregationspfade</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="201"/>
+        <source>Hierarchy levels (1 = none)</source>
+        <translation>Hierarchiestufen (1 = keine)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="203"/>
+        <source>Small penalty P1 (cost units 0..63; empty = default)</source>
+        <translation>Kleiner Strafterm P1 (Kosteneinheiten 0..63; leer = Vorgabe)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="205"/>
+        <source>Large penalty P2 (cost units; empty = adaptive)</source>
+        <translation>Großer Strafterm P2 (Kosteneinheiten; leer = adaptiv)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="207"/>
+        <source>Left-right check</source>
+        <translation>Links-Rechts-Prüfung</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="209"/>
+        <source>Left-right threshold (height steps)</source>
+        <translation>Schwelle der Links-Rechts-Prüfung (Höhenschritte)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="211"/>
+        <source>Sub-pixel refinement</source>
+        <translation>Subpixel-Verfeinerung</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="212"/>
+        <source>Minimum region size (px; 0 = keep all)</source>
+        <translation>Mindestgröße der Regionen (px; 0 = alle behalten)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="214"/>
+        <source>Output CRS (empty = UTM zone)</source>
+        <translation>Ausgabe-KBS (leer = UTM-Zone)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="216"/>
+        <source>DSM resolution (CRS units; empty = grid spacing)</source>
+        <translation>DOM-Auflösung (KBS-Einheiten; leer = Gitterweite)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="218"/>
+        <source>Fill DSM holes up to (cells; 0 = none)</source>
+        <translation>DOM-Lücken füllen bis (Zellen; 0 = keine)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="220"/>
+        <source>Memory limit per tile (MB)</source>
+        <translation>Speichergrenze je Kachel (MB)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="222"/>
+        <source>Dask scheduler address (empty = run in QGIS)</source>
+        <translation>Adresse des Dask-Schedulers (leer = in QGIS ausführen)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="224"/>
+        <source>Point cloud (LAS)</source>
+        <translation>Punktwolke (LAS)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="224"/>
+        <source>LAS files (*.las)</source>
+        <translation>LAS-Dateien (*.las)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="227"/>
+        <source>DSM</source>
+        <translation>DOM</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="229"/>
+        <source>Height map in reference geometry</source>
+        <translation>Höhenkarte in Referenzgeometrie</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="231"/>
+        <source>Points (GeoPackage PointZ)</source>
+        <translation>Punkte (GeoPackage PointZ)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="234"/>
+        <source>Number of points</source>
+        <translation>Anzahl der Punkte</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="235"/>
+        <source>Fraction of reference pixels with a height</source>
+        <translation>Anteil der Referenzpixel mit Höhe</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="245"/>
+        <source>Give either a DEM (with DEM_MARGIN) or HEIGHT_MIN and HEIGHT_MAX, not both.</source>
+        <translation>Geben Sie entweder ein DGM (mit DEM_MARGIN) oder HEIGHT_MIN und HEIGHT_MAX an, nicht beides.</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="252"/>
+        <source>No height range: give HEIGHT_MIN and HEIGHT_MAX (m, ellipsoidal), or a DEM with DEM_MARGIN.</source>
+        <translation>Kein Höhenbereich: Geben Sie HEIGHT_MIN und HEIGHT_MAX (m, ellipsoidisch) oder ein DGM mit DEM_MARGIN an.</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="263"/>
+        <source>The area of interest (AOI) is empty.</source>
+        <translation>Das Untersuchungsgebiet (AOI) ist leer.</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="274"/>
+        <source>WINDOW = {w!r} is not col_off,row_off,width,height (four numbers in reference pixels).</source>
+        <translation>WINDOW = {w!r} hat nicht die Form col_off,row_off,width,height (vier Zahlen in Referenzpixeln).</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="307"/>
+        <source>OUTPUT_CRS {crs} is geographic; the point cloud needs a projected CRS in metres (leave it empty for the scene&apos;s UTM zone).</source>
+        <translation>OUTPUT_CRS {crs} ist geografisch; die Punktwolke braucht ein projiziertes KBS in Metern (leer lassen für die UTM-Zone der Szene).</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="317"/>
+        <source>Give both the reference and the target image.</source>
+        <translation>Geben Sie das Referenz- und das Zielbild an.</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="331"/>
+        <source>{name} = {path}: give a {kind} file name.</source>
+        <translation>{name} = {path}: Geben Sie einen Dateinamen mit der Endung {kind} an.</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="334"/>
+        <source>No output asked for: give OUTPUT_LAS, OUTPUT_DSM, OUTPUT_HEIGHT or OUTPUT_POINTS.</source>
+        <translation>Keine Ausgabe angefordert: Geben Sie OUTPUT_LAS, OUTPUT_DSM, OUTPUT_HEIGHT oder OUTPUT_POINTS an.</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="342"/>
+        <source>This QGIS has no PDAL provider, so the LAS cannot be shown as a point cloud layer; the points are also written as a GeoPackage layer ({path}) and added to the map.</source>
+        <translation>Dieses QGIS hat keinen PDAL-Provider, daher lässt sich die LAS-Datei nicht als Punktwolkenlayer anzeigen; die Punkte werden zusätzlich als GeoPackage-Layer ({path}) geschrieben und der Karte hinzugefügt.</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="353"/>
+        <source>Grid {w} x {h} (step {s:g} reference px) from ({c0:g}, {r0:g}); {n} heights {lo:.1f}..{hi:.1f} m every {dh:.3f} m; {t} tile(s) of at most {ts} px + {ov} px overlap, about {mb:.0f} MB each.</source>
+        <translation>Gitter {w} x {h} (Schritt {s:g} Referenzpixel) ab ({c0:g}, {r0:g}); {n} Höhen {lo:.1f}..{hi:.1f} m alle {dh:.3f} m; {t} Kachel(n) von höchstens {ts} px + {ov} px Überlappung, je etwa {mb:.0f} MB.</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="360"/>
+        <source>The reference carries a SAR RPC (sarstereo:sarrpc). Census compares SAR speckle with optical texture poorly: on the sample scene it gave a median height error of 14 m, mutual information (COST=mi LEVELS=3 P1=30 P2=192) 0.87 m. Consider those settings for SAR-optical pairs.</source>
+        <translation>Das Referenzbild trägt einen SAR-RPC (sarstereo:sarrpc). Census vergleicht SAR-Speckle nur schlecht mit optischer Textur: In der Beispielszene ergab es einen Median-Höhenfehler von 14 m, Transinformation (COST=mi LEVELS=3 P1=30 P2=192) 0,87 m. Erwägen Sie diese Einstellungen für SAR-Optik-Paare.</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="383"/>
+        <source>{n} points ({v:.1f} % of the reference pixels with data) in {crs}; heights {z1:.1f}..{z99:.1f} m (1..99 %); matching {tm:.1f} s, in all {tt:.1f} s; geometry interpolation within {e:.4f} px.</source>
+        <translation>{n} Punkte ({v:.1f} % der Referenzpixel mit Daten) in {crs}; Höhen {z1:.1f}..{z99:.1f} m (1..99 %); Zuordnung {tm:.1f} s, insgesamt {tt:.1f} s; Geometrie-Interpolation auf {e:.4f} px genau.</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="389"/>
+        <source>DSM: {res:g} m cells, {f:.1f} % of them with points.</source>
+        <translation>DOM: Zellen von {res:g} m, {f:.1f} % davon mit Punkten.</translation>
+    </message>
+    <message>
         <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="135"/>
         <source>Dense matching of a Reference image (REFERENCE_RASTER) against a Target image (TARGET_RASTER), both with RPCs (usually the SAR RPC VRT of sarstereo:sarrpc as the reference and the corrected optical VRT of sarstereo:blockadjustment as the target), without normal images: each reference pixel is matched over height hypotheses along its epipolar curve (the target position of every pixel and height comes from the RPC chain, interpolated to &lt;= 0.02 px), one target pixel apart, by semi-global matching; the winning hypothesis is the pixel&apos;s height.
 
 Heights: Lowest and Highest height (HEIGHT_MIN, HEIGHT_MAX; m, WGS84 ellipsoidal) for every pixel, or a DEM (DEM, its Vertical datum DEM_DATUM: auto, ellipsoid, egm96 or egm2008) +- DEM margin (DEM_MARGIN, m, default 20 as in the paper) per pixel. Both must lie inside both RPCs&apos; height validity. Where: the whole reference image, a Window (WINDOW: col_off,row_off,width,height in reference pixels) or an Area of interest (AOI, an extent in any CRS, mapped into the reference through its RPC). Grid spacing (GRID_SPACING, m; 0 = the reference&apos;s own pixels) matches on a coarser grid (the paper used 1 m); heights and points stay exact in the original geometry.
 
-Matching: Cost (COST): census (Census transform, Hamming distance; Census window CENSUS_WINDOW, px, odd, default 7), mi (hierarchical mutual information: for very different radiometry) or weighted (ALPHA x MI + (1 - ALPHA) x Census; ALPHA 0..1); Paths (PATHS: 16 or 8 aggregation directions); Hierarchy levels (LEVELS, 1 = none; each level halves the grid and narrows the next one&apos;s heights); Small and large penalty (P1, P2, on the cost scale 0..63, P2 at most 192; empty = the engine&apos;s defaults: census 30 and 120, mi and weighted 20 and 80, P2 adapted to the reference&apos;s gradient); Left-right check (LR_CHECK) with its threshold (LR_THRESHOLD, in height steps): the same sweep in the target&apos;s geometry must agree; Sub-pixel refinement (SUBPIXEL: parabola, equiangular or none); Minimum region size (MIN_REGION_SIZE, px; 0 = keep all) removes small islands of heights. For SAR-optical pairs use COST=mi with LEVELS=3, P1=30, P2=192 (on the sample scene: median height error 0.87 m, against 14 m with census, which suits optical pairs).
+Matching: Cost (COST): census (Census transform, Hamming distance; Census window CENSUS_WINDOW, px, 3, 5 or 7, default 7: the codes have 64 bits), mi (hierarchical mutual information: for very different radiometry) or weighted (ALPHA x MI + (1 - ALPHA) x Census; ALPHA 0..1); Paths (PATHS: 16 or 8 aggregation directions); Hierarchy levels (LEVELS, 1 = none; each level halves the grid and narrows the next one&apos;s heights); Small and large penalty (P1, P2, on the cost scale 0..63, P2 at most 192; empty = the engine&apos;s defaults: census 30 and 120, mi and weighted 20 and 80, P2 adapted to the reference&apos;s gradient); Left-right check (LR_CHECK) with its threshold (LR_THRESHOLD, in height steps): the same sweep in the target&apos;s geometry must agree; Sub-pixel refinement (SUBPIXEL: parabola, equiangular or none); Minimum region size (MIN_REGION_SIZE, px; 0 = keep all) removes small islands of heights. For SAR-optical pairs use COST=mi with LEVELS=3, P1=30, P2=192 (on the sample scene: median height error 0.87 m, against 14 m with census, which suits optical pairs).
 
 Running: tiles with an overlap, each at most Memory limit (MEMORY_LIMIT_MB, MB, default 2048) by estimate; progress per tile, cancel between and inside tiles. With a Dask scheduler address (DASK_SCHEDULER, e.g. tcp://host:8786) the tiles run on that cluster (the workers need this plugin on their PYTHONPATH and dask/distributed installed); empty: in QGIS.
 
@@ -1733,246 +1958,21 @@ Outputs: Point cloud (OUTPUT_LAS, LAS 1.4 in the Output CRS, OUTPUT_CRS, default
 
 Höhen: Niedrigste und Größte Höhe (HEIGHT_MIN, HEIGHT_MAX; m, ellipsoidisch über WGS84) für jedes Pixel oder ein DGM (DEM, sein Höhenbezug DEM_DATUM: auto, ellipsoid, egm96 oder egm2008) +- Zuschlag zum DGM (DEM_MARGIN, m, Vorgabe 20 wie im Artikel) je Pixel. Beides muss im Höhen-Gültigkeitsbereich beider RPCs liegen. Bereich: das ganze Referenzbild, ein Bildausschnitt (WINDOW: col_off,row_off,width,height in Referenzpixeln) oder ein Untersuchungsgebiet (AOI, eine Ausdehnung in einem beliebigen KBS, über seinen RPC ins Referenzbild abgebildet). Gitterweite (GRID_SPACING, m; 0 = die eigenen Pixel des Referenzbildes) ordnet auf einem gröberen Gitter zu (der Artikel verwendete 1 m); Höhen und Punkte bleiben in der Originalgeometrie exakt.
 
-Zuordnung: Zuordnungskosten (COST): census (Census-Transformation, Hamming-Distanz; Census-Fenster CENSUS_WINDOW, px, ungerade, Vorgabe 7), mi (hierarchische Transinformation: für sehr unterschiedliche Radiometrie) oder weighted (ALPHA x MI + (1 - ALPHA) x Census; ALPHA 0..1); Aggregationspfade (PATHS: 16 oder 8 Aggregationsrichtungen); Hierarchiestufen (LEVELS, 1 = keine; jede Stufe halbiert das Gitter und grenzt die Höhen der nächsten ein); Kleiner und Großer Strafterm (P1, P2, auf der Kostenskala 0..63, P2 höchstens 192; leer = die Vorgaben des Rechenkerns: census 30 und 120, mi und weighted 20 und 80, P2 an den Gradienten des Referenzbildes angepasst); Links-Rechts-Prüfung (LR_CHECK) mit ihrer Schwelle (LR_THRESHOLD, in Höhenschritten): Derselbe Durchlauf in der Geometrie des Zielbildes muss übereinstimmen; Subpixel-Verfeinerung (SUBPIXEL: parabola, equiangular oder none); Mindestgröße der Regionen (MIN_REGION_SIZE, px; 0 = alle behalten) entfernt kleine Höheninseln. Für SAR-Optik-Paare verwenden Sie COST=mi mit LEVELS=3, P1=30, P2=192 (in der Beispielszene: Median-Höhenfehler 0,87 m gegenüber 14 m mit census, das sich für optische Paare eignet).
+Zuordnung: Zuordnungskosten (COST): census (Census-Transformation, Hamming-Distanz; Census-Fenster CENSUS_WINDOW, px, 3, 5 oder 7, Vorgabe 7: die Codes haben 64 Bit), mi (hierarchische Transinformation: für sehr unterschiedliche Radiometrie) oder weighted (ALPHA x MI + (1 - ALPHA) x Census; ALPHA 0..1); Aggregationspfade (PATHS: 16 oder 8 Aggregationsrichtungen); Hierarchiestufen (LEVELS, 1 = keine; jede Stufe halbiert das Gitter und grenzt die Höhen der nächsten ein); Kleiner und Großer Strafterm (P1, P2, auf der Kostenskala 0..63, P2 höchstens 192; leer = die Vorgaben des Rechenkerns: census 30 und 120, mi und weighted 20 und 80, P2 an den Gradienten des Referenzbildes angepasst); Links-Rechts-Prüfung (LR_CHECK) mit ihrer Schwelle (LR_THRESHOLD, in Höhenschritten): Derselbe Durchlauf in der Geometrie des Zielbildes muss übereinstimmen; Subpixel-Verfeinerung (SUBPIXEL: parabola, equiangular oder none); Mindestgröße der Regionen (MIN_REGION_SIZE, px; 0 = alle behalten) entfernt kleine Höheninseln. Für SAR-Optik-Paare verwenden Sie COST=mi mit LEVELS=3, P1=30, P2=192 (in der Beispielszene: Median-Höhenfehler 0,87 m gegenüber 14 m mit census, das sich für optische Paare eignet).
 
 Ausführung: Kacheln mit Überlappung, jede nach Schätzung höchstens so groß wie die Speichergrenze je Kachel (MEMORY_LIMIT_MB, MB, Vorgabe 2048); Fortschritt je Kachel, Abbruch zwischen und innerhalb der Kacheln. Mit einer Adresse des Dask-Schedulers (DASK_SCHEDULER, z. B. tcp://host:8786) laufen die Kacheln auf diesem Cluster (die Worker brauchen dieses Plugin in ihrem PYTHONPATH und ein installiertes dask/distributed); leer: in QGIS.
 
 Ausgaben: Punktwolke (OUTPUT_LAS, LAS 1.4 im Ausgabe-KBS, OUTPUT_CRS, Vorgabe die UTM-Zone der Szene; z die ellipsoidische Höhe in m; Intensität aus dem Referenzbild; Zusatzdimensionen cost und target_intensity), DOM (OUTPUT_DSM, GeoTIFF, Median der Höhen je Zelle der DOM-Auflösung DSM_RESOLUTION in KBS-Einheiten, Vorgabe die Bodenweite des Zuordnungsgitters; NoData, wo kein Punkt hineinfällt; DSM_FILL_HOLES füllt Lücken von höchstens so vielen Zellen, Vorgabe 0), Höhenkarte (OUTPUT_HEIGHT, float32-GeoTIFF in der Geometrie des Referenzbildes mit dessen RPC, NoData, wo keine Höhe vorliegt) und optional Punkte (OUTPUT_POINTS, GeoPackage PointZ). Das DOM wird der Karte hinzugefügt; die LAS-Datei öffnet sich als Punktwolkenlayer, wenn QGIS einen PDAL-Provider hat, sonst wird der GeoPackage-Layer hinzugefügt. Ergebnisse: N_POINTS, VALID_FRACTION (Anteil an den Referenzpixeln, die Daten haben).</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="177"/>
-        <source>Reference image (with RPC)</source>
-        <translation>Referenzbild (mit RPC)</translation>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="198"/>
+        <source>Census window (px: 3, 5 or 7)</source>
+        <translation>Census-Fenster (px: 3, 5 oder 7)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="179"/>
-        <source>Target image (with RPC)</source>
-        <translation>Zielbild (mit RPC)</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="180"/>
-        <source>Lowest height (m, ellipsoidal)</source>
-        <translation>Niedrigste Höhe (m, ellipsoidisch)</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="182"/>
-        <source>Highest height (m, ellipsoidal)</source>
-        <translation>Größte Höhe (m, ellipsoidisch)</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="184"/>
-        <source>DEM (instead of the heights)</source>
-        <translation>DGM (statt der Höhen)</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="186"/>
-        <source>Vertical datum of the DEM</source>
-        <translation>Höhenbezug des DGM</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="187"/>
-        <source>DEM margin (+- m)</source>
-        <translation>Zuschlag zum DGM (+- m)</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="189"/>
-        <source>Window (col_off,row_off,width,height in reference pixels)</source>
-        <translation>Bildausschnitt (col_off,row_off,width,height in Referenzpixeln)</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="191"/>
-        <source>Area of interest</source>
-        <translation>Untersuchungsgebiet</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="192"/>
-        <source>Grid spacing (m; 0 = the reference&apos;s pixels)</source>
-        <translation>Gitterweite (m; 0 = die Pixel des Referenzbildes)</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="194"/>
-        <source>Matching cost</source>
-        <translation>Zuordnungskosten</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="195"/>
-        <source>Weight of MI in the weighted cost (0..1)</source>
-        <translation>Gewicht von MI in den gewichteten Kosten (0..1)</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="197"/>
-        <source>Census window (px, odd)</source>
-        <translation>Census-Fenster (px, ungerade)</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="199"/>
-        <source>Aggregation paths</source>
-        <translation>Aggregationspfade</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="200"/>
-        <source>Hierarchy levels (1 = none)</source>
-        <translation>Hierarchiestufen (1 = keine)</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="202"/>
-        <source>Small penalty P1 (cost units 0..63; empty = default)</source>
-        <translation>Kleiner Strafterm P1 (Kosteneinheiten 0..63; leer = Vorgabe)</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="204"/>
-        <source>Large penalty P2 (cost units; empty = adaptive)</source>
-        <translation>Großer Strafterm P2 (Kosteneinheiten; leer = adaptiv)</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="206"/>
-        <source>Left-right check</source>
-        <translation>Links-Rechts-Prüfung</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="208"/>
-        <source>Left-right threshold (height steps)</source>
-        <translation>Schwelle der Links-Rechts-Prüfung (Höhenschritte)</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="210"/>
-        <source>Sub-pixel refinement</source>
-        <translation>Subpixel-Verfeinerung</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="211"/>
-        <source>Minimum region size (px; 0 = keep all)</source>
-        <translation>Mindestgröße der Regionen (px; 0 = alle behalten)</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="213"/>
-        <source>Output CRS (empty = UTM zone)</source>
-        <translation>Ausgabe-KBS (leer = UTM-Zone)</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="215"/>
-        <source>DSM resolution (CRS units; empty = grid spacing)</source>
-        <translation>DOM-Auflösung (KBS-Einheiten; leer = Gitterweite)</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="217"/>
-        <source>Fill DSM holes up to (cells; 0 = none)</source>
-        <translation>DOM-Lücken füllen bis (Zellen; 0 = keine)</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="219"/>
-        <source>Memory limit per tile (MB)</source>
-        <translation>Speichergrenze je Kachel (MB)</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="221"/>
-        <source>Dask scheduler address (empty = run in QGIS)</source>
-        <translation>Adresse des Dask-Schedulers (leer = in QGIS ausführen)</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="223"/>
-        <source>Point cloud (LAS)</source>
-        <translation>Punktwolke (LAS)</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="223"/>
-        <source>LAS files (*.las)</source>
-        <translation>LAS-Dateien (*.las)</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="226"/>
-        <source>DSM</source>
-        <translation>DOM</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="228"/>
-        <source>Height map in reference geometry</source>
-        <translation>Höhenkarte in Referenzgeometrie</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="230"/>
-        <source>Points (GeoPackage PointZ)</source>
-        <translation>Punkte (GeoPackage PointZ)</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="233"/>
-        <source>Number of points</source>
-        <translation>Anzahl der Punkte</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="234"/>
-        <source>Fraction of reference pixels with a height</source>
-        <translation>Anteil der Referenzpixel mit Höhe</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="244"/>
-        <source>Give either a DEM (with DEM_MARGIN) or HEIGHT_MIN and HEIGHT_MAX, not both.</source>
-        <translation>Geben Sie entweder ein DGM (mit DEM_MARGIN) oder HEIGHT_MIN und HEIGHT_MAX an, nicht beides.</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="251"/>
-        <source>No height range: give HEIGHT_MIN and HEIGHT_MAX (m, ellipsoidal), or a DEM with DEM_MARGIN.</source>
-        <translation>Kein Höhenbereich: Geben Sie HEIGHT_MIN und HEIGHT_MAX (m, ellipsoidisch) oder ein DGM mit DEM_MARGIN an.</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="262"/>
-        <source>The area of interest (AOI) is empty.</source>
-        <translation>Das Untersuchungsgebiet (AOI) ist leer.</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="273"/>
-        <source>WINDOW = {w!r} is not col_off,row_off,width,height (four numbers in reference pixels).</source>
-        <translation>WINDOW = {w!r} hat nicht die Form col_off,row_off,width,height (vier Zahlen in Referenzpixeln).</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="281"/>
-        <source>CENSUS_WINDOW = {n} is even; give an odd size (e.g. 7).</source>
-        <translation>CENSUS_WINDOW = {n} ist gerade; geben Sie eine ungerade Größe an (z. B. 7).</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="304"/>
-        <source>OUTPUT_CRS {crs} is geographic; the point cloud needs a projected CRS in metres (leave it empty for the scene&apos;s UTM zone).</source>
-        <translation>OUTPUT_CRS {crs} ist geografisch; die Punktwolke braucht ein projiziertes KBS in Metern (leer lassen für die UTM-Zone der Szene).</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="314"/>
-        <source>Give both the reference and the target image.</source>
-        <translation>Geben Sie das Referenz- und das Zielbild an.</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="328"/>
-        <source>{name} = {path}: give a {kind} file name.</source>
-        <translation>{name} = {path}: Geben Sie einen Dateinamen mit der Endung {kind} an.</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="331"/>
-        <source>No output asked for: give OUTPUT_LAS, OUTPUT_DSM, OUTPUT_HEIGHT or OUTPUT_POINTS.</source>
-        <translation>Keine Ausgabe angefordert: Geben Sie OUTPUT_LAS, OUTPUT_DSM, OUTPUT_HEIGHT oder OUTPUT_POINTS an.</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="339"/>
-        <source>This QGIS has no PDAL provider, so the LAS cannot be shown as a point cloud layer; the points are also written as a GeoPackage layer ({path}) and added to the map.</source>
-        <translation>Dieses QGIS hat keinen PDAL-Provider, daher lässt sich die LAS-Datei nicht als Punktwolkenlayer anzeigen; die Punkte werden zusätzlich als GeoPackage-Layer ({path}) geschrieben und der Karte hinzugefügt.</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="350"/>
-        <source>Grid {w} x {h} (step {s:g} reference px) from ({c0:g}, {r0:g}); {n} heights {lo:.1f}..{hi:.1f} m every {dh:.3f} m; {t} tile(s) of at most {ts} px + {ov} px overlap, about {mb:.0f} MB each.</source>
-        <translation>Gitter {w} x {h} (Schritt {s:g} Referenzpixel) ab ({c0:g}, {r0:g}); {n} Höhen {lo:.1f}..{hi:.1f} m alle {dh:.3f} m; {t} Kachel(n) von höchstens {ts} px + {ov} px Überlappung, je etwa {mb:.0f} MB.</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="357"/>
-        <source>The reference carries a SAR RPC (sarstereo:sarrpc). Census compares SAR speckle with optical texture poorly: on the sample scene it gave a median height error of 14 m, mutual information (COST=mi LEVELS=3 P1=30 P2=192) 0.87 m. Consider those settings for SAR-optical pairs.</source>
-        <translation>Das Referenzbild trägt einen SAR-RPC (sarstereo:sarrpc). Census vergleicht SAR-Speckle nur schlecht mit optischer Textur: In der Beispielszene ergab es einen Median-Höhenfehler von 14 m, Transinformation (COST=mi LEVELS=3 P1=30 P2=192) 0,87 m. Erwägen Sie diese Einstellungen für SAR-Optik-Paare.</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="380"/>
-        <source>{n} points ({v:.1f} % of the reference pixels with data) in {crs}; heights {z1:.1f}..{z99:.1f} m (1..99 %); matching {tm:.1f} s, in all {tt:.1f} s; geometry interpolation within {e:.4f} px.</source>
-        <translation>{n} Punkte ({v:.1f} % der Referenzpixel mit Daten) in {crs}; Höhen {z1:.1f}..{z99:.1f} m (1..99 %); Zuordnung {tm:.1f} s, insgesamt {tt:.1f} s; Geometrie-Interpolation auf {e:.4f} px genau.</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="386"/>
-        <source>DSM: {res:g} m cells, {f:.1f} % of them with points.</source>
-        <translation>DOM: Zellen von {res:g} m, {f:.1f} % davon mit Punkten.</translation>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="283"/>
+        <source>CENSUS_WINDOW = {n}: the Census window is 3, 5 or 7 px (odd, and its n x n - 1 comparisons must fit 64 bits).</source>
+        <translation>CENSUS_WINDOW = {n}: Das Census-Fenster ist 3, 5 oder 7 px groß (ungerade, und seine n x n - 1 Vergleiche müssen in 64 Bit passen).</translation>
     </message>
 </context>
 <context>
@@ -2566,182 +2566,182 @@ Wahrheitsausgaben: das DOM, Verknüpfungspunkte an Dachecken (Rauschen der Verkn
         <translation>verwendet, verworfen (als Ausreißer) oder aus</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="205"/>
+        <location filename="../plugin/tiepoints/panel.py" line="206"/>
         <source>Accept (Enter)</source>
         <translation>Übernehmen (Enter)</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="206"/>
+        <location filename="../plugin/tiepoints/panel.py" line="207"/>
         <source>Accept the suggested conjugate of the point clicked in the source image (Enter on a map does the same)</source>
         <translation>Den vorgeschlagenen Gegenpunkt des im Quellbild angeklickten Punktes übernehmen (Enter in einer Kartenansicht tut dasselbe)</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="208"/>
+        <location filename="../plugin/tiepoints/panel.py" line="209"/>
         <source>Delete</source>
         <translation>Löschen</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="209"/>
+        <location filename="../plugin/tiepoints/panel.py" line="210"/>
         <source>Delete the selected tie points (Del)</source>
         <translation>Die ausgewählten Verknüpfungspunkte löschen (Entf)</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="210"/>
+        <location filename="../plugin/tiepoints/panel.py" line="211"/>
         <source>Load…</source>
         <translation>Laden…</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="211"/>
+        <location filename="../plugin/tiepoints/panel.py" line="212"/>
         <source>Load tie points from a GeoPackage or a CSV file (fields ref_col, ref_row, tgt_col, tgt_row; id, enabled, h); they take the place of the table&apos;s points</source>
         <translation>Verknüpfungspunkte aus einem GeoPackage oder einer CSV-Datei laden (Felder ref_col, ref_row, tgt_col, tgt_row; id, enabled, h); sie ersetzen die Punkte der Tabelle</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="214"/>
+        <location filename="../plugin/tiepoints/panel.py" line="215"/>
         <source>Save as…</source>
         <translation>Speichern unter…</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="215"/>
+        <location filename="../plugin/tiepoints/panel.py" line="216"/>
         <source>Write the tie points to another GeoPackage and go on writing there</source>
         <translation>Die Verknüpfungspunkte in ein anderes GeoPackage schreiben und dort weiterschreiben</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="217"/>
+        <location filename="../plugin/tiepoints/panel.py" line="218"/>
         <source>Export CSV…</source>
         <translation>CSV exportieren…</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="218"/>
+        <location filename="../plugin/tiepoints/panel.py" line="219"/>
         <source>Write the tie points to a CSV file (with their ground points)</source>
         <translation>Die Verknüpfungspunkte in eine CSV-Datei schreiben (mit ihren Bodenpunkten)</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="219"/>
+        <location filename="../plugin/tiepoints/panel.py" line="220"/>
         <source>Run adjustment…</source>
         <translation>Ausgleichung starten…</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="220"/>
+        <location filename="../plugin/tiepoints/panel.py" line="221"/>
         <source>Open the Processing algorithm Block adjustment with these images, tie points, model and heights of the points without h (DEM, constant height): it writes the target image with the corrected RPC</source>
         <translation>Den Processing-Algorithmus Blockausgleichung mit diesen Bildern, Verknüpfungspunkten, dem Modell und den Höhen der Punkte ohne h (DGM, konstante Höhe) öffnen: Er schreibt das Zielbild mit dem korrigierten RPC</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="265"/>
+        <location filename="../plugin/tiepoints/panel.py" line="267"/>
         <source>placed: {how}</source>
         <translation>gesetzt: {how}</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="267"/>
+        <location filename="../plugin/tiepoints/panel.py" line="269"/>
         <source>, score {score:.3f}</source>
         <translation>, Bewertung {score:.3f}</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="281"/>
+        <location filename="../plugin/tiepoints/panel.py" line="283"/>
         <source>used</source>
         <translation>verwendet</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="281"/>
+        <location filename="../plugin/tiepoints/panel.py" line="283"/>
         <source>✗ rejected</source>
         <translation>✗ verworfen</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="281"/>
+        <location filename="../plugin/tiepoints/panel.py" line="283"/>
         <source>off</source>
         <translation>aus</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="300"/>
+        <location filename="../plugin/tiepoints/panel.py" line="302"/>
         <source>Its own height: {h:.2f} m (ellipsoidal).</source>
         <translation>Eigene Höhe: {h:.2f} m (ellipsoidisch).</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="302"/>
+        <location filename="../plugin/tiepoints/panel.py" line="304"/>
         <source>No height of its own (double-click to type one): the adjustment takes the DEM&apos;s, {h:.2f} m.</source>
         <translation>Keine eigene Höhe (Doppelklick zum Eingeben): Die Ausgleichung verwendet die des DGM, {h:.2f} m.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="305"/>
+        <location filename="../plugin/tiepoints/panel.py" line="307"/>
         <source>No height of its own (double-click to type one): the adjustment takes the constant height, {h:.2f} m.</source>
         <translation>Keine eigene Höhe (Doppelklick zum Eingeben): Die Ausgleichung verwendet die konstante Höhe, {h:.2f} m.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="308"/>
+        <location filename="../plugin/tiepoints/panel.py" line="310"/>
         <source>No height of its own (double-click to type one).</source>
         <translation>Keine eigene Höhe (Doppelklick zum Eingeben).</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="310"/>
+        <location filename="../plugin/tiepoints/panel.py" line="312"/>
         <source>On its epipolar curve at {h:.2f} m: for information only, the adjustment never uses it.</source>
         <translation>Auf seiner Epipolarkurve in {h:.2f} m Höhe: nur zur Information, die Ausgleichung verwendet diesen Wert nie.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="315"/>
+        <location filename="../plugin/tiepoints/panel.py" line="317"/>
         <source>the suggestion accepted</source>
         <translation>Vorschlag übernommen</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="315"/>
+        <location filename="../plugin/tiepoints/panel.py" line="317"/>
         <source>by hand</source>
         <translation>von Hand</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="316"/>
+        <location filename="../plugin/tiepoints/panel.py" line="318"/>
         <source>loaded from a file</source>
         <translation>aus einer Datei geladen</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="316"/>
+        <location filename="../plugin/tiepoints/panel.py" line="318"/>
         <source>moved or typed in</source>
         <translation>verschoben oder eingegeben</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="321"/>
+        <location filename="../plugin/tiepoints/panel.py" line="323"/>
         <source>Adjustment ({model}): {error}</source>
         <translation>Ausgleichung ({model}): {error}</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="324"/>
+        <location filename="../plugin/tiepoints/panel.py" line="326"/>
         <source>No tie points yet: click a point of the source image on the map.</source>
         <translation>Noch keine Verknüpfungspunkte: Klicken Sie in der Karte auf einen Punkt des Quellbildes.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="328"/>
+        <location filename="../plugin/tiepoints/panel.py" line="330"/>
         <source>{model}: RMS {rms:.2f} px · {used} used, {n_rej} rejected{ids} · bias at the image centre {bc:+.2f}, {br:+.2f} px (col, row)</source>
         <translation>{model}: RMS {rms:.2f} px · {used} verwendet, {n_rej} verworfen{ids} · Bias in der Bildmitte {bc:+.2f}, {br:+.2f} px (Spalte, Zeile)</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="334"/>
+        <location filename="../plugin/tiepoints/panel.py" line="336"/>
         <source> · σ0 {s:.2f} px</source>
         <translation> · Sigma0 {s:.2f} px</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="336"/>
+        <location filename="../plugin/tiepoints/panel.py" line="338"/>
         <source>{n} own</source>
         <translation>{n} eigene</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="336"/>
+        <location filename="../plugin/tiepoints/panel.py" line="338"/>
         <source>{n} DEM</source>
         <translation>{n} aus DGM</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="337"/>
+        <location filename="../plugin/tiepoints/panel.py" line="339"/>
         <source>{n} constant</source>
         <translation>{n} konstant</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="340"/>
+        <location filename="../plugin/tiepoints/panel.py" line="342"/>
         <source> · heights: {parts}</source>
         <translation> · Höhen: {parts}</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="347"/>
+        <location filename="../plugin/tiepoints/panel.py" line="349"/>
         <source>Saved as they are made to: {path}</source>
         <translation>Wird laufend gespeichert in: {path}</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="347"/>
+        <location filename="../plugin/tiepoints/panel.py" line="349"/>
         <source>Not saved: no tie point table (choose two images).</source>
         <translation>Nicht gespeichert: keine Verknüpfungspunkttabelle (wählen Sie zwei Bilder).</translation>
     </message>
@@ -2749,97 +2749,97 @@ Wahrheitsausgaben: das DOM, Verknüpfungspunkte an Dachecken (Rauschen der Verkn
 <context>
     <name>TiePointStore</name>
     <message>
-        <location filename="../plugin/tiepoints/store.py" line="155"/>
+        <location filename="../plugin/tiepoints/store.py" line="170"/>
         <source>Cannot write the tie points to {path}: {message}</source>
         <translation>Die Verknüpfungspunkte lassen sich nicht nach {path} schreiben: {message}</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/store.py" line="191"/>
+        <location filename="../plugin/tiepoints/store.py" line="206"/>
         <source>Cannot create the folder {folder}: {error}</source>
         <translation>Der Ordner {folder} lässt sich nicht anlegen: {error}</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/store.py" line="196"/>
+        <location filename="../plugin/tiepoints/store.py" line="211"/>
         <source>QGIS cannot open the tie point table of {path}.</source>
         <translation>QGIS kann die Verknüpfungspunkttabelle von {path} nicht öffnen.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/store.py" line="213"/>
+        <location filename="../plugin/tiepoints/store.py" line="228"/>
         <source>Cannot add the fields {names} to the tie point table of {path}.</source>
         <translation>Die Felder {names} lassen sich nicht zur Verknüpfungspunkttabelle von {path} hinzufügen.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/store.py" line="241"/>
+        <location filename="../plugin/tiepoints/store.py" line="256"/>
         <source>add tie point {id}</source>
         <translation>Hinzufügen von Verknüpfungspunkt {id}</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/store.py" line="250"/>
+        <location filename="../plugin/tiepoints/store.py" line="265"/>
         <source>change tie point {id}</source>
         <translation>Ändern von Verknüpfungspunkt {id}</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/store.py" line="256"/>
+        <location filename="../plugin/tiepoints/store.py" line="271"/>
         <source>delete tie points {ids}</source>
         <translation>Löschen der Verknüpfungspunkte {ids}</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/store.py" line="272"/>
+        <location filename="../plugin/tiepoints/store.py" line="287"/>
         <source>write the loaded tie points</source>
         <translation>Schreiben der geladenen Verknüpfungspunkte</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/store.py" line="300"/>
+        <location filename="../plugin/tiepoints/store.py" line="315"/>
         <source>Cannot {what} in {path}{errors}.</source>
         <translation>Das {what} in {path} ist fehlgeschlagen{errors}.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/store.py" line="316"/>
+        <location filename="../plugin/tiepoints/store.py" line="331"/>
         <source>Row {row} of {where} has no {field}.</source>
         <translation>Zeile {row} von {where} hat keinen Wert im Feld {field}.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/store.py" line="322"/>
+        <location filename="../plugin/tiepoints/store.py" line="337"/>
         <source>Row {row} of {where}: {field} = {value!r} is not a number.</source>
         <translation>Zeile {row} von {where}: {field} = {value!r} ist keine Zahl.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/store.py" line="325"/>
+        <location filename="../plugin/tiepoints/store.py" line="340"/>
         <source>Row {row} of {where}: {field} is not a finite number.</source>
         <translation>Zeile {row} von {where}: {field} ist keine endliche Zahl.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/store.py" line="343"/>
+        <location filename="../plugin/tiepoints/store.py" line="358"/>
         <source>Row {row} of {where}: enabled = {value!r} is neither yes nor no.</source>
         <translation>Zeile {row} von {where}: enabled = {value!r} ist weder yes noch no.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/store.py" line="376"/>
+        <location filename="../plugin/tiepoints/store.py" line="391"/>
         <source>The tie point file {path} does not exist.</source>
         <translation>Die Verknüpfungspunktdatei {path} existiert nicht.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/store.py" line="395"/>
+        <location filename="../plugin/tiepoints/store.py" line="410"/>
         <source>The CSV file {path} lacks the field(s) {fields}; tie points need ref_col, ref_row, tgt_col and tgt_row (id, enabled and h are optional).</source>
         <translation>In der CSV-Datei {path} fehlen die Felder {fields}; Verknüpfungspunkte brauchen ref_col, ref_row, tgt_col und tgt_row (id, enabled und h sind optional).</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/store.py" line="401"/>
+        <location filename="../plugin/tiepoints/store.py" line="416"/>
         <source>Cannot read {path}: {error}</source>
         <translation>{path} lässt sich nicht lesen: {error}</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/store.py" line="410"/>
+        <location filename="../plugin/tiepoints/store.py" line="425"/>
         <source>GDAL cannot open {path} as a GeoPackage or vector file.</source>
         <translation>GDAL kann {path} nicht als GeoPackage oder Vektordatei öffnen.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/store.py" line="421"/>
+        <location filename="../plugin/tiepoints/store.py" line="436"/>
         <source>{path} has no table with the fields ref_col, ref_row, tgt_col and tgt_row.</source>
         <translation>{path} enthält keine Tabelle mit den Feldern ref_col, ref_row, tgt_col und tgt_row.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/store.py" line="457"/>
+        <location filename="../plugin/tiepoints/store.py" line="472"/>
         <source>Cannot write {path}: {error}</source>
         <translation>{path} lässt sich nicht schreiben: {error}</translation>
     </message>

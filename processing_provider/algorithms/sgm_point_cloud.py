@@ -147,7 +147,8 @@ class SgmPointCloudAlgorithm(SarStereoAlgorithm):
             "through its RPC). Grid spacing (GRID_SPACING, m; 0 = the reference's own pixels) matches on a "
             "coarser grid (the paper used 1 m); heights and points stay exact in the original geometry.\n\n"
             "Matching: Cost (COST): census (Census transform, Hamming distance; Census window CENSUS_WINDOW, px, "
-            "odd, default 7), mi (hierarchical mutual information: for very different radiometry) or weighted "
+            "3, 5 or 7, default 7: the codes have 64 bits), mi (hierarchical mutual information: for very "
+            "different radiometry) or weighted "
             "(ALPHA x MI + (1 - ALPHA) x Census; ALPHA 0..1); Paths (PATHS: 16 or 8 aggregation directions); "
             "Hierarchy levels (LEVELS, 1 = none; each level halves the grid and narrows the next one's heights); "
             "Small and large penalty (P1, P2, on the cost scale 0..63, P2 at most 192; empty = the engine's "
@@ -194,8 +195,8 @@ class SgmPointCloudAlgorithm(SarStereoAlgorithm):
         self.addParameter(enum_parameter(self.COST, self.tr("Matching cost"), COSTS, "census"))
         self.addParameter(num(self.ALPHA, self.tr("Weight of MI in the weighted cost (0..1)"), type=num.Double,
                               defaultValue=0.5, minValue=0.0, maxValue=1.0))
-        self.addParameter(num(self.CENSUS_WINDOW, self.tr("Census window (px, odd)"), type=num.Integer,
-                              defaultValue=7, minValue=3, maxValue=65))
+        self.addParameter(num(self.CENSUS_WINDOW, self.tr("Census window (px: 3, 5 or 7)"), type=num.Integer,
+                              defaultValue=7, minValue=3, maxValue=7))
         self.addParameter(enum_parameter(self.PATHS, self.tr("Aggregation paths"), PATHS, "16"))
         self.addParameter(num(self.LEVELS, self.tr("Hierarchy levels (1 = none)"), type=num.Integer,
                               defaultValue=1, minValue=1, maxValue=6))
@@ -277,9 +278,11 @@ class SgmPointCloudAlgorithm(SarStereoAlgorithm):
 
     def _params(self, parameters, context) -> SweepParams:
         n = self.parameterAsInt(parameters, self.CENSUS_WINDOW, context)
-        if n % 2 == 0:
-            raise QgsProcessingException(self.tr("CENSUS_WINDOW = {n} is even; give an odd size (e.g. 7).")
-                                         .format(n=n))
+        if n % 2 == 0 or not 3 <= n <= 7:
+            # n x n - 1 comparisons must fit the 64-bit codes: 7 x 7 (48) does, 9 x 9 (80) does not
+            raise QgsProcessingException(self.tr(
+                "CENSUS_WINDOW = {n}: the Census window is 3, 5 or 7 px (odd, and its n x n - 1 comparisons "
+                "must fit 64 bits).").format(n=n))
         p1 = optional_number(self, parameters, self.P1, context)
         p2 = optional_number(self, parameters, self.P2, context)
         sub = enum_value(self, parameters, self.SUBPIXEL, context)

@@ -257,3 +257,57 @@ def test_match_stack_bounds_and_validity():
         match_stack(ref, lambda k: stack[k])
     with pytest.raises(InputError, match="slice 0"):
         match_stack(ref, lambda k: stack[k][:-1], 3)
+
+
+def _small_regions_reference(values, min_size, max_diff=1.0):
+    """A plain breadth-first flood fill: 4-neighbours whose values differ by at most max_diff are connected;
+    regions of fewer than min_size pixels become NaN."""
+    from collections import deque
+
+    out = values.astype(np.float64).copy()
+    seen = ~np.isfinite(values)
+    rows, cols = values.shape
+    for r0 in range(rows):
+        for c0 in range(cols):
+            if seen[r0, c0]:
+                continue
+            region, todo = [], deque([(r0, c0)])
+            seen[r0, c0] = True
+            while todo:
+                r, c = todo.popleft()
+                region.append((r, c))
+                for rr, cc in ((r - 1, c), (r + 1, c), (r, c - 1), (r, c + 1)):
+                    if 0 <= rr < rows and 0 <= cc < cols and not seen[rr, cc] \
+                            and abs(values[rr, cc] - values[r, c]) <= max_diff:
+                        seen[rr, cc] = True
+                        todo.append((rr, cc))
+            if len(region) < min_size:
+                for r, c in region:
+                    out[r, c] = np.nan
+    return out
+
+
+@pytest.mark.parametrize("offset, spread", [(0.0, 40), (2030.0, 40), (2100.0, 40), (0.0, 3000)])
+def test_small_regions_are_removed_whatever_the_values(offset, spread):
+    """Hypothesis indices across and above 2047 (offset) and spans beyond int16 at 1/16 (3,000: spread)
+    filter as small ones do.  Before, index x 16 overflowed int16 (2100 x 16 -> -31936)."""
+    from sar_optical_stereo.core.matching.rectified import remove_small_regions
+
+    rng = np.random.default_rng(5)
+    values = offset + np.repeat(np.repeat(rng.integers(0, spread, (8, 8)), 5, axis=0), 5, axis=1).astype(np.float32)
+    values[rng.random(values.shape) < 0.08] = np.nan  # invalid pixels
+    speckles = rng.random(values.shape) < 0.05
+    values[speckles] = offset + spread + 500 + rng.integers(0, 3, speckles.sum())  # far off: small regions
+    got = remove_small_regions(values, 10)
+    expected = _small_regions_reference(values, 10)
+    np.testing.assert_array_equal(np.isnan(got), np.isnan(expected))
+    np.testing.assert_array_equal(got[np.isfinite(got)], values[np.isfinite(got)])  # kept values unchanged
+    assert np.isnan(got[speckles & np.isfinite(values)]).mean() > 0.9  # the speckles went
+
+
+def test_small_regions_refuse_a_span_int16_cannot_hold():
+    from sar_optical_stereo.core.errors import InputError
+    from sar_optical_stereo.core.matching.rectified import remove_small_regions
+
+    with pytest.raises(InputError, match="at most 32766"):
+        remove_small_regions(np.array([[0.0, 40000.0]], np.float32), 2)

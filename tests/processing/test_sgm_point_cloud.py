@@ -113,7 +113,8 @@ def test_dem_and_aoi_instead_of_heights_and_window(sarstereo_provider, pair, tmp
 @pytest.mark.parametrize("change, message", [
     ({"HEIGHT_MIN": None, "HEIGHT_MAX": None}, "No height range"),
     ({"DEM": "surface"}, "either a DEM"),
-    ({"CENSUS_WINDOW": 6}, "CENSUS_WINDOW = 6 is even"),
+    ({"CENSUS_WINDOW": 6}, "CENSUS_WINDOW = 6: the Census window is 3, 5 or 7"),
+    ({"CENSUS_WINDOW": 9}, "CENSUS_WINDOW"),  # 9 x 9 - 1 = 80 bits: QGIS's range check refuses it
     ({"WINDOW": "1,2,3"}, "is not col_off,row_off,width,height"),
     ({"WINDOW": "5000,5000,10,10"}, "outside the reference image"),
     ({"WINDOW": "300,300,0,10"}, "is empty"),
