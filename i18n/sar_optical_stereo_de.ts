@@ -1849,97 +1849,92 @@ Bildausschnitt (WINDOW, col_off,row_off,width,height in Pixeln) passt nur einen 
         <translation>Punktwolke (LAS)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="224"/>
-        <source>LAS files (*.las)</source>
-        <translation>LAS-Dateien (*.las)</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="227"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="228"/>
         <source>DSM</source>
         <translation>DOM</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="229"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="230"/>
         <source>Height map in reference geometry</source>
         <translation>Höhenkarte in Referenzgeometrie</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="231"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="232"/>
         <source>Points (GeoPackage PointZ)</source>
         <translation>Punkte (GeoPackage PointZ)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="234"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="235"/>
         <source>Number of points</source>
         <translation>Anzahl der Punkte</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="235"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="236"/>
         <source>Fraction of reference pixels with a height</source>
         <translation>Anteil der Referenzpixel mit Höhe</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="245"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="246"/>
         <source>Give either a DEM (with DEM_MARGIN) or HEIGHT_MIN and HEIGHT_MAX, not both.</source>
         <translation>Geben Sie entweder ein DGM (mit DEM_MARGIN) oder HEIGHT_MIN und HEIGHT_MAX an, nicht beides.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="252"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="253"/>
         <source>No height range: give HEIGHT_MIN and HEIGHT_MAX (m, ellipsoidal), or a DEM with DEM_MARGIN.</source>
         <translation>Kein Höhenbereich: Geben Sie HEIGHT_MIN und HEIGHT_MAX (m, ellipsoidisch) oder ein DGM mit DEM_MARGIN an.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="263"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="264"/>
         <source>The area of interest (AOI) is empty.</source>
         <translation>Das Untersuchungsgebiet (AOI) ist leer.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="274"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="275"/>
         <source>WINDOW = {w!r} is not col_off,row_off,width,height (four numbers in reference pixels).</source>
         <translation>WINDOW = {w!r} hat nicht die Form col_off,row_off,width,height (vier Zahlen in Referenzpixeln).</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="307"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="308"/>
         <source>OUTPUT_CRS {crs} is geographic; the point cloud needs a projected CRS in metres (leave it empty for the scene&apos;s UTM zone).</source>
         <translation>OUTPUT_CRS {crs} ist geografisch; die Punktwolke braucht ein projiziertes KBS in Metern (leer lassen für die UTM-Zone der Szene).</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="317"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="318"/>
         <source>Give both the reference and the target image.</source>
         <translation>Geben Sie das Referenz- und das Zielbild an.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="331"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="332"/>
         <source>{name} = {path}: give a {kind} file name.</source>
         <translation>{name} = {path}: Geben Sie einen Dateinamen mit der Endung {kind} an.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="334"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="335"/>
         <source>No output asked for: give OUTPUT_LAS, OUTPUT_DSM, OUTPUT_HEIGHT or OUTPUT_POINTS.</source>
         <translation>Keine Ausgabe angefordert: Geben Sie OUTPUT_LAS, OUTPUT_DSM, OUTPUT_HEIGHT oder OUTPUT_POINTS an.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="342"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="343"/>
         <source>This QGIS has no PDAL provider, so the LAS cannot be shown as a point cloud layer; the points are also written as a GeoPackage layer ({path}) and added to the map.</source>
         <translation>Dieses QGIS hat keinen PDAL-Provider, daher lässt sich die LAS-Datei nicht als Punktwolkenlayer anzeigen; die Punkte werden zusätzlich als GeoPackage-Layer ({path}) geschrieben und der Karte hinzugefügt.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="353"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="354"/>
         <source>Grid {w} x {h} (step {s:g} reference px) from ({c0:g}, {r0:g}); {n} heights {lo:.1f}..{hi:.1f} m every {dh:.3f} m; {t} tile(s) of at most {ts} px + {ov} px overlap, about {mb:.0f} MB each.</source>
         <translation>Gitter {w} x {h} (Schritt {s:g} Referenzpixel) ab ({c0:g}, {r0:g}); {n} Höhen {lo:.1f}..{hi:.1f} m alle {dh:.3f} m; {t} Kachel(n) von höchstens {ts} px + {ov} px Überlappung, je etwa {mb:.0f} MB.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="360"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="361"/>
         <source>The reference carries a SAR RPC (sarstereo:sarrpc). Census compares SAR speckle with optical texture poorly: on the sample scene it gave a median height error of 14 m, mutual information (COST=mi LEVELS=3 P1=30 P2=192) 0.87 m. Consider those settings for SAR-optical pairs.</source>
         <translation>Das Referenzbild trägt einen SAR-RPC (sarstereo:sarrpc). Census vergleicht SAR-Speckle nur schlecht mit optischer Textur: In der Beispielszene ergab es einen Median-Höhenfehler von 14 m, Transinformation (COST=mi LEVELS=3 P1=30 P2=192) 0,87 m. Erwägen Sie diese Einstellungen für SAR-Optik-Paare.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="383"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="384"/>
         <source>{n} points ({v:.1f} % of the reference pixels with data) in {crs}; heights {z1:.1f}..{z99:.1f} m (1..99 %); matching {tm:.1f} s, in all {tt:.1f} s; geometry interpolation within {e:.4f} px.</source>
         <translation>{n} Punkte ({v:.1f} % der Referenzpixel mit Daten) in {crs}; Höhen {z1:.1f}..{z99:.1f} m (1..99 %); Zuordnung {tm:.1f} s, insgesamt {tt:.1f} s; Geometrie-Interpolation auf {e:.4f} px genau.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="389"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="390"/>
         <source>DSM: {res:g} m cells, {f:.1f} % of them with points.</source>
         <translation>DOM: Zellen von {res:g} m, {f:.1f} % davon mit Punkten.</translation>
     </message>
@@ -1970,9 +1965,14 @@ Ausgaben: Punktwolke (OUTPUT_LAS, LAS 1.4 im Ausgabe-KBS, OUTPUT_CRS, Vorgabe di
         <translation>Census-Fenster (px: 3, 5 oder 7)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="283"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="284"/>
         <source>CENSUS_WINDOW = {n}: the Census window is 3, 5 or 7 px (odd, and its n x n - 1 comparisons must fit 64 bits).</source>
         <translation>CENSUS_WINDOW = {n}: Das Census-Fenster ist 3, 5 oder 7 px groß (ungerade, und seine n x n - 1 Vergleiche müssen in 64 Bit passen).</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="224"/>
+        <source>LAS files (*.las);;LAZ files (*.laz)</source>
+        <translation>LAS-Dateien (*.las);;LAZ-Dateien (*.laz)</translation>
     </message>
 </context>
 <context>

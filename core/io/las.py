@@ -1,4 +1,4 @@
-"""Write LAS 1.4 point clouds (laspy) atomically, with their CRS."""
+"""Write LAS 1.4 point clouds (laspy) atomically, with their CRS; LAZ where the name ends in .laz."""
 
 from __future__ import annotations
 
@@ -18,7 +18,9 @@ GROUND, HIGH_VEGETATION, BUILDING = 2, 5, 6
 
 def write_las(path: str | os.PathLike, x, y, z, crs, classification=None, intensity=None,
               extra: dict[str, np.ndarray] | None = None, scale_m: float = 0.001) -> Path:
-    """Write points to a LAS 1.4 file (point format 6) with the CRS as WKT.
+    """Write points to a LAS 1.4 file (point format 6) with the CRS as WKT, compressed (LAZ, lazrs) where
+    ``path`` ends in ``.laz``.  Every point is a single return: return number 1 of 1, as the LAS 1.4
+    specification wants for a point that is the only one of its pulse (a matched height is one).
 
     Args:
         x, y, z: coordinates in ``crs`` (metres for projected CRSs).
@@ -44,12 +46,15 @@ def write_las(path: str | os.PathLike, x, y, z, crs, classification=None, intens
         header.add_extra_dim(laspy.ExtraBytesParams(name=name, type=np.float32))
     las = laspy.LasData(header)
     las.x, las.y, las.z = x, y, z
+    las.return_number = np.ones(x.size, np.uint8)
+    las.number_of_returns = np.ones(x.size, np.uint8)
     if classification is not None:
         las.classification = np.asarray(classification, np.uint8)
     if intensity is not None:
         las.intensity = np.asarray(intensity, np.uint16)
     for name, values in (extra or {}).items():
         las[name] = np.asarray(values, np.float32)
+    compress = Path(path).suffix.lower() == ".laz"
     with atomic_output(path) as tmp:
-        las.write(str(tmp))
+        las.write(str(tmp), do_compress=compress)
     return Path(path)

@@ -222,7 +222,8 @@ class SgmPointCloudAlgorithm(SarStereoAlgorithm):
         self.addParameter(advanced(QgsProcessingParameterString(
             self.DASK_SCHEDULER, self.tr("Dask scheduler address (empty = run in QGIS)"), optional=True)))
         self.addParameter(QgsProcessingParameterFileDestination(
-            self.OUTPUT_LAS, self.tr("Point cloud (LAS)"), self.tr("LAS files (*.las)"), optional=True,
+            self.OUTPUT_LAS, self.tr("Point cloud (LAS)"), self.tr("LAS files (*.las);;LAZ files (*.laz)"),
+            optional=True,
             createByDefault=True))
         self.addParameter(QgsProcessingParameterRasterDestination(self.OUTPUT_DSM, self.tr("DSM"), optional=True,
                                                                   createByDefault=True))
@@ -323,7 +324,7 @@ class SgmPointCloudAlgorithm(SarStereoAlgorithm):
         dsm_out = self.parameterAsOutputLayer(parameters, self.OUTPUT_DSM, context)
         height_out = self.parameterAsOutputLayer(parameters, self.OUTPUT_HEIGHT, context)
         points_out = self.parameterAsOutputLayer(parameters, self.OUTPUT_POINTS, context)
-        for name, path, suffixes in ((self.OUTPUT_LAS, las_out, (".las",)),
+        for name, path, suffixes in ((self.OUTPUT_LAS, las_out, (".las", ".laz")),
                                      (self.OUTPUT_DSM, dsm_out, (".tif", ".tiff")),
                                      (self.OUTPUT_HEIGHT, height_out, (".tif", ".tiff")),
                                      (self.OUTPUT_POINTS, points_out, (".gpkg",))):

@@ -3,6 +3,8 @@ calls, plain numpy loops and what laspy, OGR and GDAL read back from the files."
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pyproj
 import pytest
@@ -203,6 +205,44 @@ def test_las_reads_back_with_laspy(tmp_path, find_leftovers):
     np.testing.assert_array_equal(np.asarray(las["cost"]), pts.attributes["cost"].astype(np.float32))
     np.testing.assert_array_equal(np.asarray(las["target_intensity"]), pts.attributes["target_intensity"])
     np.testing.assert_array_equal(np.asarray(las.intensity), stretch_to_uint16(pts.attributes["target_intensity"]))
+    assert find_leftovers(tmp_path) == []
+
+
+def _las_header_fields(path):
+    """The public header block's point counts as the LAS 1.4 specification lays them out (our reading of
+    the bytes, not laspy's): legacy count (offset 107), legacy counts by return (111, 5 x uint32), the
+    64-bit count (247) and the 64-bit counts by return (255, 15 x uint64)."""
+    import struct
+
+    raw = Path(path).read_bytes()[:375]
+    assert raw[:4] == b"LASF" and raw[24:26] == bytes([1, 4])  # signature, version 1.4
+    legacy = struct.unpack_from("<I", raw, 107)[0]
+    legacy_by_return = struct.unpack_from("<5I", raw, 111)
+    count = struct.unpack_from("<Q", raw, 247)[0]
+    by_return = struct.unpack_from("<15Q", raw, 255)
+    return legacy, legacy_by_return, count, by_return
+
+
+@pytest.mark.parametrize("suffix", [".las", ".laz"])
+def test_every_point_is_return_one_of_one_and_laz_is_compressed(tmp_path, suffix, find_leftovers):
+    """LAS 1.4: a point alone in its pulse has return number 1 of 1 (before: 0 of 0, which readers count
+    as no return at all); a .laz name gives a compressed file (before: refused) with the same points."""
+    import laspy
+
+    pts = _point_set()
+    path = write_las(tmp_path / f"cloud{suffix}", pts, intensity="target_intensity")
+    las = laspy.read(str(path))
+    n = len(pts)
+    assert np.all(np.asarray(las.return_number) == 1) and np.all(np.asarray(las.number_of_returns) == 1)
+    legacy, legacy_by_return, count, by_return = _las_header_fields(path)
+    assert count == n and by_return[0] == n and sum(by_return[1:]) == 0
+    assert legacy == 0 and legacy_by_return == (0,) * 5  # LAS 1.4: zero for point formats 6-10
+    compressed = any(v.record_id == 22204 for v in las.vlrs) or las.header.are_points_compressed
+    assert compressed == (suffix == ".laz")
+    if suffix == ".laz":
+        plain = laspy.read(str(write_las(tmp_path / "plain.las", pts, intensity="target_intensity")))
+        assert las.points.array.tobytes() == plain.points.array.tobytes()
+        assert path.stat().st_size < (tmp_path / "plain.las").stat().st_size
     assert find_leftovers(tmp_path) == []
 
 

@@ -69,22 +69,24 @@ def test_the_model_is_shipped_loaded_and_valid(sarstereo_provider):
 
 
 def _canonical_model(path, tmp_path) -> str:
-    """The model file as this QGIS reads and writes it back, canonicalised (Qt writes an element's attributes
-    in a different order in each process), without ``internal_version``.  On QGIS 3.22 that is the file
-    itself; QGIS 3.40 writes more elements (outputGroup, outputOrder, ...) and ``internal_version`` =
-    Version2, which makes it name an output's parameter "report" instead of "child:report".  A file without
-    it -- what QGIS 3.22 writes -- keeps the "child:output" names on 3.40 too (measured), so the shipped model
-    is written on 3.22 and its parameter names are the same on every QGIS."""
+    """The model file canonicalised (Qt writes an element's attributes in a different order in each
+    process), without ``internal_version``: on QGIS 3.22 the file itself, on 3.40 and later the file as that
+    QGIS reads and writes it back.  QGIS 3.40 writes more elements (outputGroup, outputOrder, ...) and
+    ``internal_version`` = Version2, which makes it name an output's parameter "report" instead of
+    "child:report".  A file without it -- what QGIS 3.22 writes -- keeps the "child:output" names on 3.40 too
+    (measured), so the shipped model is written on 3.22 and its parameter names are the same on every QGIS."""
     import re
     from xml.etree.ElementTree import canonicalize
 
-    from qgis.core import QgsProcessingModelAlgorithm
+    from qgis.core import Qgis, QgsProcessingModelAlgorithm
 
-    model = QgsProcessingModelAlgorithm()
-    assert model.fromFile(str(path)), path
-    again = tmp_path / f"again-{path.name}"
-    assert model.toFile(str(again))
-    text = canonicalize(from_file=str(again))
+    if Qgis.QGIS_VERSION_INT >= 34000:  # written back by this QGIS (it also refreshes outputs from children)
+        model = QgsProcessingModelAlgorithm()
+        assert model.fromFile(str(path)), path
+        again = tmp_path / f"again-{path.name}"
+        assert model.toFile(str(again))
+        path = again
+    text = canonicalize(from_file=str(path))
     return re.sub(r'\s*<Option name="internal_version" type="QString" value="Version\d+"></Option>', "", text)
 
 

@@ -121,7 +121,7 @@ def test_dem_and_aoi_instead_of_heights_and_window(sarstereo_provider, pair, tmp
     ({"HEIGHT_MIN": -3000, "HEIGHT_MAX": 9000}, "validity"),
     ({"MEMORY_LIMIT_MB": 50}, "memory limit of 50 MB"),
     ({"OUTPUT_CRS": "EPSG:4326"}, "is geographic"),
-    ({"OUTPUT_LAS": "pc.txt"}, "give a .las file name"),
+    ({"OUTPUT_LAS": "pc.txt"}, "give a .las or .laz file name"),
     ({"COST": "ssd"}, "COST"),
 ])
 def test_bad_requests_are_refused_before_any_work(sarstereo_provider, pair, tmp_path, change, message):
@@ -209,3 +209,19 @@ def test_sample_scene_sar_optical_accuracy(sarstereo_provider, default_scene_fol
     assert np.median(err) < 28.0  # m (measured 13.1; goal <= 1 m)
     assert np.percentile(err, 25) < 5.0  # m (measured 2.08; goal <= 0.3 m)
     assert census["VALID_FRACTION"] > 0.12  # (measured 0.176; goal >= 0.5 of the area both see)
+
+
+def test_a_laz_point_cloud(sarstereo_provider, pair, tmp_path, find_leftovers):
+    """OUTPUT_LAS = *.laz writes a compressed cloud (before: "give a .las file name"), every point return 1
+    of 1, as many as N_POINTS."""
+    import laspy
+
+    ref, tgt, _, _ = pair
+    out = tmp_path / "pc.laz"
+    result = processing.run("sarstereo:sgmpointcloud", {
+        "REFERENCE_RASTER": ref, "TARGET_RASTER": tgt, "HEIGHT_MIN": H_MIN, "HEIGHT_MAX": H_MAX,
+        "WINDOW": "300,300,60,60", "OUTPUT_LAS": str(out)})
+    las = laspy.read(str(out))
+    assert las.header.are_points_compressed and len(las.points) == result["N_POINTS"] > 0
+    assert np.all(np.asarray(las.return_number) == 1) and np.all(np.asarray(las.number_of_returns) == 1)
+    assert find_leftovers(tmp_path) == []
