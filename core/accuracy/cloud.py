@@ -135,7 +135,7 @@ def _read_las(p: Path):
         raise DependencyError("Reading LAS/LAZ files needs the Python package laspy.",
                               'Install it with pip install "laspy[lazrs]".') from err
     try:
-        las = laspy.read(str(p))
+        las = _read_las_bounded(laspy, p)
     except laspy.errors.LaspyException as err:
         msg = str(err)
         if "laz" in msg.lower() and "backend" in msg.lower():
@@ -154,6 +154,47 @@ def _read_las(p: Path):
     for name in las.point_format.extra_dimension_names:
         attrs[name] = np.asarray(las[name])
     return np.asarray(las.x), np.asarray(las.y), np.asarray(las.z), attrs, file_crs
+
+
+_LAS_CHUNK = 1_000_000  # points per chunk when a LAZ file is read
+
+
+def _read_las_bounded(laspy, p: Path):
+    """laspy's LasData of the file, with the header's point count checked against the file first: an
+    uncompressed file must hold count x record length bytes after its point offset; a LAZ file is read chunk
+    by chunk (memory grows with the points really there, not with what the header claims) and must hold as
+    many points as its header says."""
+    size = p.stat().st_size
+    with laspy.open(str(p)) as reader:
+        header = reader.header
+        count = int(header.point_count)
+        if not header.are_points_compressed:
+            need = int(header.offset_to_point_data) + count * int(header.point_format.size)
+            if need > size:
+                raise InputError(f"The LAS header of {p.name} announces {count} points, which need {need} bytes; "
+                                 f"the file has {size}.", "The file is truncated or its header is wrong; export "
+                                 "it again.")
+            return reader.read()
+        chunks, got = [], 0
+        try:
+            for chunk in reader.chunk_iterator(_LAS_CHUNK):
+                got += len(chunk)
+                if got > count:
+                    break
+                chunks.append(chunk)
+        except Exception as err:  # lazrs: "failed to fill whole buffer" where the points run out
+            raise InputError(f"The LAZ header of {p.name} announces {count} points; decompressing stopped "
+                             f"after at most {got} ({err}).", "The file is truncated or its header is wrong; "
+                             "export it again.") from err
+    if got != count:
+        raise InputError(f"The LAZ header of {p.name} announces {count} points; the file holds "
+                         f"{'more' if got > count else got}.", "The file is truncated or its header is wrong; "
+                         "export it again.")
+    las = laspy.LasData(header=header)
+    if chunks:
+        las.points = laspy.ScaleAwarePointRecord(np.concatenate([c.array for c in chunks]), header.point_format,
+                                                 header.scales, header.offsets)
+    return las
 
 
 _PLY_TYPES = {
@@ -185,7 +226,14 @@ def _read_ply(p: Path):
             elif words[0] in ("comment", "obj_info"):
                 comments.append(line.split(None, 1)[1] if len(words) > 1 else "")
             elif words[0] == "element" and len(words) == 3:
-                elements.append({"name": words[1], "count": int(words[2]), "props": [], "list": False})
+                try:
+                    count = int(words[2])
+                except ValueError:
+                    count = -1
+                if count < 0:
+                    raise InputError(f"The PLY header of {p.name} gives the element {words[1]!r} the count "
+                                     f"{words[2]!r}.", "Give a PLY file whose element counts are whole numbers.")
+                elements.append({"name": words[1], "count": count, "props": [], "list": False})
             elif words[0] == "property" and elements:
                 if words[1] == "list":
                     elements[-1]["list"] = True
@@ -217,6 +265,14 @@ def _read_ply(p: Path):
         skip = sum(e["count"] for e in before)
         if vertex["list"]:
             raise InputError(f"The PLY vertices of {p.name} carry list properties, which are not supported.")
+        # a vertex line holds at least one character and one separator per property: a header that claims
+        # more lines than the rest of the file can hold is refused before anything is allocated for them
+        room = p.stat().st_size - data_start
+        most = room // (2 * len(names))
+        if n + skip > most:
+            raise InputError(f"The PLY header of {p.name} announces {n + skip} lines of data, but the "
+                             f"{room} bytes after it hold at most {most}.", "The file is truncated or its "
+                             "header is wrong; export it again.")
         with open(p, "rb") as fh:
             fh.seek(data_start)
             try:

@@ -412,3 +412,42 @@ def test_points_outside_the_reference_area_are_left_out():
     # the offset 0.3 m along z on the plane z = 0.1 x: perpendicular distance 0.3 / sqrt(1.01)
     assert np.allclose(result.distances.distance[used], 0.3 / np.sqrt(1.01), atol=1e-9)
     assert any("outside the reference's area" in note for note in result.notes)
+
+
+def _set_las_point_count(path, count):
+    """Write another point count into a LAS 1.4 header (64-bit count at offset 247 and the count of first
+    returns at 255; the legacy fields stay 0, as for point format 6)."""
+    import struct
+
+    with open(path, "r+b") as fh:
+        fh.seek(247)
+        fh.write(struct.pack("<Q", count))
+        fh.seek(255)
+        fh.write(struct.pack("<Q", count))
+
+
+@pytest.mark.parametrize("ext", [".las", ".laz"])
+@pytest.mark.parametrize("claim", [2_000_000_000, "one more"])
+def test_a_las_header_that_claims_more_points_than_the_file_holds(tmp_path, ext, claim):
+    """Before: laspy allocated what the header said (2e9 points: a MemoryError, "This is a bug").  Now the
+    claim is checked against the file (uncompressed: its size; LAZ: the points decompressed chunk by chunk,
+    memory bounded by what is really there) and refused with the numbers."""
+    c = _sample_cloud()
+    path = write_cloud(tmp_path / f"c{ext}", c)
+    count = len(c) + 1 if claim == "one more" else claim
+    _set_las_point_count(path, count)
+    with pytest.raises(InputError, match=f"announces {count} points"):
+        read_cloud(path)
+
+
+def test_a_ply_header_that_claims_more_vertices_than_the_file_holds(tmp_path):
+    """The issue's file: an ASCII PLY whose header claims 2,000,000,000 vertices and holds one (before:
+    "Unexpected error (MemoryError: Unable to allocate 44.7 GiB ...)").  A binary one was already checked."""
+    path = tmp_path / "liar.ply"
+    path.write_text("ply\nformat ascii 1.0\nelement vertex 2000000000\nproperty double x\nproperty double y\n"
+                    "property double z\nend_header\n690000.0 5335000.0 500.0\n")
+    with pytest.raises(InputError, match="announces 2000000000 lines of data"):
+        read_cloud(path, crs="EPSG:32632")
+    path.write_text("ply\nformat ascii 1.0\nelement vertex -5\nproperty double x\nend_header\n")
+    with pytest.raises(InputError, match="count '-5'"):
+        read_cloud(path, crs="EPSG:32632")
