@@ -69,7 +69,7 @@ def test_constant_perpendicular_offset_is_recovered_exactly():
     np.testing.assert_allclose(dist.normal, np.broadcast_to(NORMAL, dist.normal.shape), rtol=0, atol=3e-10)
     s = accuracy_statistics(dist)
     assert (s.n_evaluated, s.n_excluded, s.excluded_by_reason) == (5000, 0, {})
-    for i in range(3):
+    for i in range(3):  # the statistics of those distances: the same 3e-10 m budget as above
         assert s.mean[i] == pytest.approx(d * NORMAL[i], abs=3e-10)
         assert s.rmse[i] == pytest.approx(abs(d * NORMAL[i]), abs=3e-10)
         assert s.std[i] == pytest.approx(0.0, abs=3e-10)

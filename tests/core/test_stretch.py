@@ -59,6 +59,8 @@ def test_no_data_zeros_and_nan_are_left_out(tmp_path):
     write_geotiff(tmp_path / "n.tif", amp, nodata=-9999.0)
     s = amplitude_stretch(tmp_path / "n.tif")
     valid = amp[5:, 20:][np.isfinite(amp[5:, 20:])]
+    # the same np.percentile over the same values (the order statistics are exact; the interpolation between
+    # two of them is one multiply-add, a few ulp with or without FMA): 1e-12 relative, far above that
     np.testing.assert_allclose([s.low, s.high], np.percentile(valid, [2, 98]), rtol=1e-12)
     assert s.samples == valid.size
     with_zeros = amplitude_stretch(tmp_path / "n.tif", ignore_zero=False)

@@ -182,6 +182,8 @@ def test_tiles_agree_with_one_tile(draped):
     assert plan.n_tiles == 9
     fractions = []
     tiled = run_sweep(plan, CallbackProgress(on_progress=fractions.append))
+    # progress never goes back: fractions are sums of tile shares in [0, 1], so round-off is a few ulp of 1
+    # (2e-16 each); -1e-12 allows that on any processor and still catches a real step back
     assert fractions[-1] == pytest.approx(1.0) and np.all(np.diff(fractions) >= -1e-12)
     both = np.isfinite(one.height) & np.isfinite(tiled.height)
     assert both.mean() > 0.999  # measured 99.957 % (both passes)
