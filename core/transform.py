@@ -19,7 +19,8 @@ def transform_arrays(transformer, *coords) -> tuple[np.ndarray, ...]:
     """``transformer.transform(*coords)`` as float64 arrays of the inputs' broadcast shape."""
     arrays = [np.asarray(c, np.float64) for c in coords]
     shape = np.broadcast_shapes(*(a.shape for a in arrays))
-    flat = [np.array(np.broadcast_to(a, shape), dtype=np.float64).ravel() for a in arrays]
+    # views where the shape is already the broadcast one (pyproj copies its inputs itself: inplace=False)
+    flat = [(a if a.shape == shape else np.broadcast_to(a, shape)).ravel() for a in arrays]
     n = flat[0].size
     if n == 1:  # two copies of the point: pyproj's array path (the one point, not float())
         flat = [np.repeat(f, 2) for f in flat]
