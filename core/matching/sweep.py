@@ -182,14 +182,22 @@ class SweepGeometry:
         grid, heights = self.grid, self.heights
         ni = -(-(grid.height - 1) // g) + 1 if grid.height > 1 else 2
         nj = -(-(grid.width - 1) // g) + 1 if grid.width > 1 else 2
-        nk = -(-(heights.n - 1) // m) + 1 if heights.n > 1 else 2
         i = np.arange(ni) * g
         j = np.arange(nj) * g
-        k = np.arange(nk) * m
+        # the hypothesis nodes end exactly on the last hypothesis (spacing (n - 1) / (nk - 1) <= m): a node past
+        # it would sit above the height range, where an RPC valid up to the range's top gives no position, and
+        # the NaN would spread to every hypothesis of the last lattice interval
+        if heights.n > 1:
+            nk = -(-(heights.n - 1) // m) + 1
+            spacing = (heights.n - 1) / (nk - 1)
+            k = np.arange(nk) * spacing
+            k[-1] = heights.n - 1
+        else:
+            spacing, k = 1.0, np.zeros(2)  # one hypothesis: the same node twice
         kk, ii, jj = np.meshgrid(k, i, j, indexing="ij")
         tc, tr = self.exact(grid.cols(jj), grid.rows(ii), heights.at(kk))
         self.lattice = np.stack([tc, tr], axis=-1)
-        self._g, self._m = g, m
+        self._g, self._m = g, spacing
 
     def _interpolate_points(self, i, j, k):
         g, m, lat = self._g, self._m, self.lattice
@@ -403,8 +411,12 @@ def _models(job: TileJob):
 
 
 def _level_heights(heights: Heights, factor: int) -> Heights:
+    """The coarser level's hypotheses: about ``factor`` x fewer, spanning exactly the same first and last
+    height (never past the range's top, which may be the RPCs' validity limit)."""
+    if factor <= 1 or heights.n <= 2:
+        return heights
     n = -(-(heights.n - 1) // factor) + 1
-    return Heights(heights.h0, heights.step * factor, n)
+    return Heights(heights.h0, heights.step * (heights.n - 1) / (n - 1), n)
 
 
 def _sweep_once(ref_model, tgt_model, ref_img, grid, heights, tgt_path, tgt_band, params, k_low, k_high, prior,
@@ -440,6 +452,37 @@ def _index_bounds(heights: Heights, h_low, h_high, shape):
     lo = np.clip(np.where(np.isfinite(h_low), lo, 0), 0, heights.n - 1).astype(np.int32)
     hi = np.clip(np.where(np.isfinite(h_high), hi, heights.n - 1), 0, heights.n - 1).astype(np.int32)
     return lo.reshape(shape), hi.reshape(shape)
+
+
+#: the ends of a pixel's height range: this share of its span at each end (at least one hypothesis step)
+END_BAND = 0.05
+
+
+def range_end_counts(h: np.ndarray, heights: Heights, h_low=None, h_high=None) -> tuple[int, float]:
+    """How many valid heights lie within one hypothesis step of an end of their pixel's range (the run's
+    range, or the DEM's +- margin per pixel where ``h_low``/``h_high`` are given), and how many would lie
+    there if the heights were spread evenly over each pixel's range (2 steps of its span).
+
+    The ends are the outer 5 % of the span (at least one step).  Where the terrain lies inside the range, they
+    hold far fewer heights than an even spread would put there; where the range misses part of the terrain,
+    the matching piles up at the end nearest to it (figures: ``tiles.RANGE_PILE_UP``).
+    """
+    ok = np.isfinite(h)
+    if not ok.any():
+        return 0, 0.0
+    top = float(heights.at(heights.n - 1))
+    lo = np.full(h.shape, heights.h0, np.float64)
+    hi = np.full(h.shape, top, np.float64)
+    if h_low is not None:
+        lo = np.clip(np.where(np.isfinite(h_low), h_low, heights.h0), heights.h0, top)
+        hi = np.clip(np.where(np.isfinite(h_high), h_high, top), heights.h0, top)
+    lo, hi, hv = lo[ok], hi[ok], h[ok].astype(np.float64)
+    step = float(heights.step) if heights.n > 1 else 1.0
+    span = hi - lo
+    band = np.maximum(step, END_BAND * span)
+    near = (hv - lo <= band) | (hi - hv <= band)
+    expected = np.where(span > 2.0 * band, 2.0 * band / np.maximum(span, 1e-12), 1.0)
+    return int(near.sum()), float(expected.sum())
 
 
 def _resize_nearest(a: np.ndarray, shape) -> np.ndarray:
@@ -512,6 +555,10 @@ def match_tile(job: TileJob, progress=None) -> TileResult:
     i0, j0, hh, ww = job.inner if job.inner is not None else (0, 0, grid.height, grid.width)
     cut = (slice(i0, i0 + hh), slice(j0, j0 + ww))
     stats["valid_fraction"] = float(np.isfinite(h[cut]).mean())
+    h_low = h_high = None
+    if job.h_low is not None:
+        h_low, h_high = _resize_nearest(job.h_low, grid.shape)[cut], _resize_nearest(job.h_high, grid.shape)[cut]
+    stats["range_end_count"], stats["range_end_expected"] = range_end_counts(h[cut], heights, h_low, h_high)
     stats["hypotheses"] = heights.n
     stats["height_step_m"] = heights.step
     stats["cells"] = int(grid.width * grid.height * heights.n)

@@ -103,6 +103,15 @@ class SweepPlan:
         return len(self.jobs)
 
 
+#: a height range that misses the terrain (:meth:`SweepResult.range_missed`), from the share of the heights in
+#: the outer 5 % of their pixel's range at each end, against the share an even spread would put there (10 %).
+#: Measured (ratios): terrain inside the range 0.00-0.35 (0.73 for census on a SAR-optical pair over a range
+#: three times the relief: its many wrong heights spread evenly); range over part of the terrain 1.3-6.6 (the
+#: matching piles up at the near end); range beside all of it 0.96-1.05 with 19-44 % of the pixels valid
+#: (heights as noise, most of them rejected by the left-right check), against 100 % with the right range.
+RANGE_PILE_UP, RANGE_NOISE, RANGE_NOISE_VALID, RANGE_END_FLOOR = 1.25, 0.9, 0.5, 0.02
+
+
 @dataclass
 class SweepResult:
     """The mosaic of the tiles' own parts on the run's grid: heights (m, NaN invalid), the winner's
@@ -119,6 +128,27 @@ class SweepResult:
     def valid_fraction(self) -> float:
         seen = np.isfinite(self.reference)
         return float(np.isfinite(self.height)[seen].mean()) if seen.any() else 0.0
+
+    def range_ends(self) -> tuple[float, float]:
+        """(share of the heights within one step of an end of their pixel's range, the share an even spread
+        over each range would put there): see :func:`.sweep.range_end_counts`."""
+        n = int(np.isfinite(self.height).sum())
+        if n == 0:
+            return 0.0, 0.0
+        near = sum(s.get("range_end_count", 0) for s in self.tile_stats)
+        expected = sum(s.get("range_end_expected", 0.0) for s in self.tile_stats)
+        return near / n, expected / n
+
+    def range_missed(self) -> bool:
+        """True where the heights say that the range misses the terrain: they pile up at the ends of their
+        ranges (more than 1.25 x an even spread's share there), or they spread over the range as evenly as
+        noise (0.9 x or more) while fewer than half of the pixels kept a height; and more than 2 % of them lie
+        at the ends.  See RANGE_PILE_UP for the measured figures."""
+        share, even = self.range_ends()
+        if share <= RANGE_END_FLOOR or even <= 0.0:
+            return False
+        return share > RANGE_PILE_UP * even or (share >= RANGE_NOISE * even
+                                                and self.valid_fraction < RANGE_NOISE_VALID)
 
     def pixel_positions(self) -> tuple[np.ndarray, np.ndarray]:
         """Reference image (col, row) of every grid pixel (GDAL pixel coordinates)."""

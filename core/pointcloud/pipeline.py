@@ -128,6 +128,8 @@ def sgm_point_cloud(plan, outputs: PointCloudOutputs, *, crs=None, dsm_resolutio
     summary = point_cloud_summary(points)
     summary.update({
         "valid_fraction": sweep.valid_fraction,
+        "range_end_fraction": sweep.range_ends()[0], "range_end_expected": sweep.range_ends()[1],
+        "range_missed": sweep.range_missed(),
         "grid": (plan.grid.width, plan.grid.height, plan.grid.step),
         "hypotheses": plan.heights.n, "height_step_m": plan.heights.step,
         "height_range_m": (plan.height_range.h_min, plan.height_range.h_max),

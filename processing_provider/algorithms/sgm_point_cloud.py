@@ -114,6 +114,7 @@ class SgmPointCloudAlgorithm(SarStereoAlgorithm):
     LEVELS = "LEVELS"
     P1 = "P1"
     P2 = "P2"
+    P2_GAMMA = "P2_GAMMA"
     LR_CHECK = "LR_CHECK"
     LR_THRESHOLD = "LR_THRESHOLD"
     SUBPIXEL = "SUBPIXEL"
@@ -152,9 +153,12 @@ class SgmPointCloudAlgorithm(SarStereoAlgorithm):
             "(ALPHA x MI + (1 - ALPHA) x Census; ALPHA 0..1); Paths (PATHS: 16 or 8 aggregation directions); "
             "Hierarchy levels (LEVELS, 1 = none; each level halves the grid and narrows the next one's heights); "
             "Small and large penalty (P1, P2, on the cost scale 0..63, P2 at most 192; empty = the engine's "
-            "defaults: census 30 and 120, mi and weighted 20 and 80, P2 adapted to the reference's gradient); "
-            "Left-right check (LR_CHECK) with its threshold (LR_THRESHOLD, in "
-            "height steps): the same sweep in the target's geometry must agree; Sub-pixel refinement (SUBPIXEL: "
+            "defaults: census 30 and 120, mi and weighted 20 and 80); P2 adaptation (P2_GAMMA, default 0.3, "
+            "a fraction of the reference's robust grey range): P2 is lowered across the reference's edges, "
+            "P2 / (1 + |dI| / P2_GAMMA), never below P1 + 1, whether P2 is given or not; 0 keeps P2 constant; "
+            "Left-right check (LR_CHECK) with its threshold (LR_THRESHOLD, in height steps; the log gives a "
+            "step in metres, the same over the whole window, and its length in target pixels): the same sweep "
+            "in the target's geometry must agree; Sub-pixel refinement (SUBPIXEL: "
             "parabola, equiangular or none); Minimum region size (MIN_REGION_SIZE, px; 0 = keep all) removes "
             "small islands of heights. For SAR-optical pairs use COST=mi with LEVELS=3, P1=30, P2=192 (on the sample "
             "scene: median height error 0.87 m, against 14 m with census, which suits optical pairs).\n\n"
@@ -170,7 +174,10 @@ class SgmPointCloudAlgorithm(SarStereoAlgorithm):
             "float32 GeoTIFF in the reference's geometry with its RPC, no-data where no height), and optionally "
             "Points (OUTPUT_POINTS, GeoPackage PointZ). The DSM is added to the map; the LAS opens as a point "
             "cloud layer where QGIS has a PDAL provider, otherwise the GeoPackage layer is added. Results: "
-            "N_POINTS, VALID_FRACTION (of the reference pixels that have data)."
+            "N_POINTS, VALID_FRACTION (of the reference pixels that have data), RANGE_END_FRACTION (of the "
+            "heights in the outer 5 % of their pixel's range at either end: where it exceeds 1.25 x an even "
+            "spread's 10 %, or the heights spread as evenly as noise while fewer than half of the pixels kept one, "
+            "the range probably misses the terrain and a warning says so)."
         )
 
     def initAlgorithm(self, config=None):  # noqa: N802
@@ -202,8 +209,11 @@ class SgmPointCloudAlgorithm(SarStereoAlgorithm):
                               defaultValue=1, minValue=1, maxValue=6))
         self.addParameter(advanced(num(self.P1, self.tr("Small penalty P1 (cost units 0..63; empty = default)"),
                                        type=num.Integer, optional=True, minValue=0, maxValue=192)))
-        self.addParameter(advanced(num(self.P2, self.tr("Large penalty P2 (cost units; empty = adaptive)"),
+        self.addParameter(advanced(num(self.P2, self.tr("Large penalty P2 (cost units 0..192; empty = default)"),
                                        type=num.Integer, optional=True, minValue=0, maxValue=192)))
+        self.addParameter(advanced(num(
+            self.P2_GAMMA, self.tr("P2 adaptation to the reference's gradient (0 = constant P2; empty = 0.3)"),
+            type=num.Double, optional=True, minValue=0.0)))
         self.addParameter(QgsProcessingParameterBoolean(self.LR_CHECK, self.tr("Left-right check"),
                                                         defaultValue=True))
         self.addParameter(num(self.LR_THRESHOLD, self.tr("Left-right threshold (height steps)"), type=num.Double,
@@ -235,6 +245,8 @@ class SgmPointCloudAlgorithm(SarStereoAlgorithm):
         self.addOutput(QgsProcessingOutputNumber("N_POINTS", self.tr("Number of points")))
         self.addOutput(QgsProcessingOutputNumber("VALID_FRACTION",
                                                  self.tr("Fraction of reference pixels with a height")))
+        self.addOutput(QgsProcessingOutputNumber(
+            "RANGE_END_FRACTION", self.tr("Fraction of the heights at the ends of their range (outer 5 % each)")))
 
     # -- mapping -----------------------------------------------------------------------------------------------
     def _heights(self, parameters, context, feedback):
@@ -286,12 +298,14 @@ class SgmPointCloudAlgorithm(SarStereoAlgorithm):
                 "must fit 64 bits).").format(n=n))
         p1 = optional_number(self, parameters, self.P1, context)
         p2 = optional_number(self, parameters, self.P2, context)
+        p2_gamma = optional_number(self, parameters, self.P2_GAMMA, context)
         sub = enum_value(self, parameters, self.SUBPIXEL, context)
         return SweepParams(
             cost=enum_value(self, parameters, self.COST, context), census_window=(n, n),
             alpha=self.parameterAsDouble(parameters, self.ALPHA, context),
             paths=int(enum_value(self, parameters, self.PATHS, context)),
             p1=None if p1 is None else int(p1), p2=None if p2 is None else int(p2),
+            p2_gamma=None if p2_gamma is None else float(p2_gamma),
             lr_check=self.parameterAsBool(parameters, self.LR_CHECK, context),
             lr_threshold=self.parameterAsDouble(parameters, self.LR_THRESHOLD, context),
             subpixel={"parabola": True, "none": False}.get(sub, sub),
@@ -357,6 +371,10 @@ class SgmPointCloudAlgorithm(SarStereoAlgorithm):
             w=plan.grid.width, h=plan.grid.height, s=plan.grid.step, c0=plan.grid.col0, r0=plan.grid.row0,
             n=plan.heights.n, lo=plan.height_range.h_min, hi=plan.height_range.h_max, dh=plan.heights.step,
             t=plan.n_tiles, ts=plan.tile_size, ov=plan.overlap, mb=plan.memory_mb))
+        if params.lr_check:
+            feedback.pushInfo(self.tr(
+                "Left-right check: LR_THRESHOLD {t:g} height step(s) = {m:.3f} m, the same everywhere in the "
+                "window.").format(t=params.lr_threshold, m=params.lr_threshold * plan.heights.step))
         if params.cost == "census" and _is_sar_rpc(ref_path):
             feedback.pushWarning(self.tr(
                 "The reference carries a SAR RPC (sarstereo:sarrpc). Census compares SAR speckle with optical texture "
@@ -386,6 +404,18 @@ class SgmPointCloudAlgorithm(SarStereoAlgorithm):
             "(1..99 %); matching {tm:.1f} s, in all {tt:.1f} s; geometry interpolation within {e:.4f} px.").format(
             n=s["count"], v=100 * s["valid_fraction"], crs=s["crs"], z1=s["z_quantiles"]["p1"],
             z99=s["z_quantiles"]["p99"], tm=s["match_seconds"], tt=s["total_seconds"], e=s["interpolation_error_px"]))
+        if s["range_missed"]:
+            span = (self.tr("the DEM +- DEM_MARGIN") if dem is not None else
+                    self.tr("HEIGHT_MIN..HEIGHT_MAX = {lo:g}..{hi:g} m").format(lo=h_min, hi=h_max))
+            feedback.pushWarning(self.tr(
+                "The heights suggest that the range misses the terrain: {share:.1f} % of them lie in the outer 5 % "
+                "of their pixel's height range at either end (an even spread would put {even:.1f} % there; with "
+                "the terrain inside the range it is far less), and {valid:.1f} % of the pixels kept a height. "
+                "These heights are probably wrong. Check {span}: widen it around the terrain (inside both RPCs' "
+                "validity), or give a DEM in the right vertical datum.").format(
+                share=100 * s["range_end_fraction"], even=100 * s["range_end_expected"],
+                valid=100 * s["valid_fraction"], span=span))
+        outputs["RANGE_END_FRACTION"] = float(s["range_end_fraction"])
         if dsm_out:
             feedback.pushInfo(self.tr("DSM: {res:g} m cells, {f:.1f} % of them with points.").format(
                 res=s["dsm_resolution"], f=100 * s["dsm_filled_fraction"]))

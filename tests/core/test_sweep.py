@@ -39,8 +39,9 @@ def _models(pair):
     return d1, d2, ref, tgt
 
 
-def _surface(ref) -> Dem:
-    """A smooth known surface over the scene: 2320 m +- 12 m of waves (180 m x 140 m) and a 5 % slope."""
+def _surface(ref, offset_m: float = 0.0) -> Dem:
+    """A smooth known surface over the scene: 2320 m +- 12 m of waves (180 m x 140 m) and a 5 % slope
+    (``offset_m`` higher: a DEM in the wrong datum)."""
     lon, lat = ref.localise(np.array([0.0, 1024, 0, 1024]), np.array([0.0, 0, 1024, 1024]), np.full(4, 2320.0))
     lo0, lo1 = lon.min() - 0.002, lon.max() + 0.002
     la0, la1 = lat.min() - 0.002, lat.max() + 0.002
@@ -48,7 +49,7 @@ def _surface(ref) -> Dem:
     xx, yy = np.meshgrid(np.arange(n) + 0.5, np.arange(n) + 0.5)
     mx = xx * (lo1 - lo0) / n * 103_000.0
     my = yy * (la1 - la0) / n * 111_000.0
-    z = 2320 + 12 * np.sin(2 * np.pi * mx / 180) * np.cos(2 * np.pi * my / 140) + 0.05 * (mx - mx.mean())
+    z = offset_m + 2320 + 12 * np.sin(2 * np.pi * mx / 180) * np.cos(2 * np.pi * my / 140) + 0.05 * (mx - mx.mean())
     return Dem.from_array(z, (lo0, (lo1 - lo0) / n, 0, la1, 0, -(la1 - la0) / n), "EPSG:4326", "ellipsoid")
 
 
@@ -118,6 +119,47 @@ def test_numba_interpolation_equals_numpy_reference(shared_data):
         assert np.all(np.abs(tr.ravel() - b) <= 2.0**-24 * np.abs(b) + 1e-9)
 
 
+def test_a_range_that_ends_at_the_rpc_validity_keeps_its_top_hypotheses(shared_data):
+    """HEIGHT_MAX at the RPCs' validity limit (a user's natural choice): the lattice's last hypothesis node used
+    to sit up to 7 steps above the range, where the RPC gives no position, and every hypothesis of the last
+    lattice interval came out NaN (here hypotheses 16..19 of 20: the top 7.6 m never matched)."""
+    d1, d2, ref, tgt = _models(shared_data / "s2p_pleiades_pair")
+    md1, md2 = d1.GetMetadata("RPC"), d2.GetMetadata("RPC")
+    top = min(float(m["HEIGHT_OFF"]) + float(m["HEIGHT_SCALE"]) for m in (md1, md2))
+    grid = Grid(300.0, 300.0, 1.0, 64, 64)
+    for n in (20, 7, 2, 1):  # 7: a coarse hierarchy level; 1: a range of one hypothesis
+        heights = Heights(top - (n - 1) * 1.9, 1.9, n)
+        geom = SweepGeometry(ref, tgt, grid, heights)
+        opts = ["METHOD=RPC", f"RPC_HEIGHT={heights.at(n - 1)}", "RPC_PIXEL_ERROR_THRESHOLD=1e-8",
+                "RPC_MAX_ITERATIONS=50"]
+        t1, t2 = gdal.Transformer(d1, None, opts), gdal.Transformer(d2, None, opts)
+        tc, tr = geom.positions(n - 1)
+        assert np.isfinite(tc).all() and np.isfinite(tr).all(), f"n={n}: positions at the top height are NaN"
+        worst = 0.0
+        for i, j in np.random.default_rng(2).integers(0, 64, (20, 2)):
+            ok, (lon, lat, _) = t1.TransformPoint(0, float(grid.cols(j)), float(grid.rows(i)))
+            ok2, (c, r, _) = t2.TransformPoint(1, lon, lat)
+            assert ok and ok2
+            worst = max(worst, math.hypot(c - tc[i, j], r - tr[i, j]))
+        # px: the same budget as test_sweep_positions_agree_with_gdal_rpc_chain (float32 positions, the lattice's
+        # interpolation, GDAL's inverse); measured 2.2e-5 px
+        assert worst < 1e-4, f"n={n}: {worst:.2e} px from GDAL's chain"
+
+
+def test_coarser_levels_span_the_same_heights():
+    from sar_optical_stereo.core.matching.sweep import _level_heights
+
+    for n, factor in ((22, 4), (21, 4), (2, 2), (1, 4), (100, 8), (9, 2)):
+        fine = Heights(600.0, 0.542, n)
+        coarse = _level_heights(fine, factor)
+        # the same first and last height (round-off of a product of two doubles: 1e-9 m), never above the top
+        assert coarse.h0 == fine.h0
+        assert abs(coarse.at(coarse.n - 1) - fine.at(n - 1)) <= 1e-9
+        # about factor x fewer hypotheses, never coarser than factor steps
+        assert coarse.n == (n if n <= 2 else -(-(n - 1) // factor) + 1)
+        assert coarse.step <= fine.step * factor + 1e-12
+
+
 def test_height_step_moves_the_target_position_by_one_pixel(shared_data):
     _, _, ref, tgt = _models(shared_data / "s2p_pleiades_pair")
     step = height_step(ref, tgt, 400.0, 400.0, 2320.0)
@@ -156,6 +198,27 @@ def test_sweep_recovers_the_draped_surface(draped, cost, levels, median_m, q90_m
     assert np.median(err) <= median_m
     assert np.percentile(err, 90) <= q90_m
     assert np.mean(err > 1.0) <= over_1m
+
+
+@pytest.mark.parametrize("h_min, h_max, dem_offset, missed", [
+    (H_MIN, H_MAX, None, False),      # the surface (2283-2357 m over the window) inside the range
+    (2330.0, 2400.0, None, True),     # its upper part only
+    (2370.0, 2420.0, None, True),     # above all of it
+    (None, None, 0.0, False),         # the DEM +- 8 m
+    (None, None, 25.0, True),         # a DEM 25 m too high (a geoid left in): every pixel's range misses
+])
+def test_a_height_range_that_misses_the_terrain_is_flagged(draped, h_min, h_max, dem_offset, missed):
+    """Measured (census; share of the heights in the outer 5 % of their range at each end / an even spread's
+    10 %): inside 0.000 (range), 0.000 (DEM); upper part 0.377 (3.8 x); above 0.106 (1.05 x) with 44 % of the
+    pixels valid; the DEM 25 m off 0.193 / 0.201 (0.96 x) with 19 % valid, against 100 % valid with the right
+    range or DEM.  Flagged: more than 1.25 x, or 0.9 x and under half valid (core.matching.tiles)."""
+    ref_path, target, dem, ref = draped
+    kw = dict(h_min=h_min, h_max=h_max) if dem_offset is None else dict(dem=_surface(ref, dem_offset),
+                                                                         dem_margin=8.0)
+    plan = plan_sweep(ref_path, str(target.path), window=WINDOW, **kw)
+    result = run_sweep(plan)
+    share, even = result.range_ends()
+    assert result.range_missed() is missed, (share, even, result.valid_fraction)
 
 
 def test_dem_range_narrows_each_pixel_and_keeps_the_truth(draped):

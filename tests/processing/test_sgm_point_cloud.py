@@ -225,3 +225,58 @@ def test_a_laz_point_cloud(sarstereo_provider, pair, tmp_path, find_leftovers):
     assert las.header.are_points_compressed and len(las.points) == result["N_POINTS"] > 0
     assert np.all(np.asarray(las.return_number) == 1) and np.all(np.asarray(las.number_of_returns) == 1)
     assert find_leftovers(tmp_path) == []
+
+
+def _logged_run(params):
+    from qgis.core import QgsProcessingFeedback
+
+    log = {"info": [], "warning": []}
+
+    class Log(QgsProcessingFeedback):
+        def pushInfo(self, info):
+            log["info"].append(info)
+            super().pushInfo(info)
+
+        def pushWarning(self, warning):
+            log["warning"].append(warning)
+            super().pushWarning(warning)
+
+    result = processing.run("sarstereo:sgmpointcloud", params, feedback=Log())
+    return result, log
+
+
+@pytest.mark.parametrize("h_min, h_max, warned", [(530, 612, False), (600, 612, True), (531, 548, True)])
+def test_a_height_range_that_misses_the_terrain_is_warned_about(sarstereo_provider, small_scene_folder, tmp_path,
+                                                               h_min, h_max, warned):
+    """The small scene's terrain is 547.6-593.2 m.  Before: 600..612 m "succeeded" with heights 600..612 m, all
+    wrong, no warning.  Measured (COST=mi LEVELS=3 P1=30 P2=192, the SAR-optical settings): RANGE_END_FRACTION
+    0.014 inside the terrain; 0.55 and 0.89 for the two ranges that miss most of it (an even spread: 0.10)."""
+    folder = small_scene_folder
+    result, log = _logged_run({
+        "REFERENCE_RASTER": str(folder / "sar_rpc.vrt"), "TARGET_RASTER": str(folder / "optical_true.vrt"),
+        "HEIGHT_MIN": h_min, "HEIGHT_MAX": h_max, "COST": "mi", "LEVELS": 3, "P1": 30, "P2": 192,
+        "OUTPUT_HEIGHT": str(tmp_path / "height.tif")})
+    warnings = [w for w in log["warning"] if "misses the terrain" in w]
+    assert bool(warnings) is warned, (result["RANGE_END_FRACTION"], log["warning"])
+    if warned:
+        assert f"HEIGHT_MIN..HEIGHT_MAX = {h_min:g}..{h_max:g} m" in warnings[0]
+        assert result["RANGE_END_FRACTION"] > 0.125
+    else:
+        assert result["RANGE_END_FRACTION"] < 0.05
+    # the left-right threshold in metres: one step of the run's uniform height step
+    step = [line for line in log["info"] if "LR_THRESHOLD 1 height step(s) = " in line]
+    assert len(step) == 1
+
+
+def test_p2_gamma_reaches_the_engine(sarstereo_provider):
+    from qgis.core import QgsProcessingContext
+
+    from sar_optical_stereo.processing_provider.algorithms.sgm_point_cloud import SgmPointCloudAlgorithm
+
+    alg = SgmPointCloudAlgorithm()
+    alg.initAlgorithm({})
+    ctx = QgsProcessingContext()
+    assert alg._params({"P2_GAMMA": 0.0}, ctx).p2_gamma == 0.0
+    assert alg._params({"P2_GAMMA": 0.7}, ctx).p2_gamma == 0.7
+    assert alg._params({}, ctx).p2_gamma is None  # the cost's default (0.3)
+    assert not alg.parameterDefinition("P2_GAMMA").checkValueIsAcceptable(-1.0)
