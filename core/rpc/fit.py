@@ -36,7 +36,8 @@ from ..progress import Progress, check_cancelled, ensure_progress
 from .model import Rpc, monomials
 
 __all__ = ["FitReport", "FitSet", "check_fit_accuracy", "fit_rpc_to_model", "fit_rpc_to_points",
-           "height_range_warning", "min_points", "n_terms", "parse_window_text", "residual_stats"]
+           "height_range_warning", "min_points", "n_terms", "parse_window_text", "residual_stats",
+           "whole_pixel_window"]
 
 #: how far (m) a fitted height range may reach beyond the terrain the metadata reports before a warning
 TERRAIN_SLACK_M = 1000.0
@@ -300,6 +301,27 @@ def parse_window_text(text: str | None) -> tuple[float, float, float, float] | N
         raise InputError(f"The window {text!r} has {len(values)} numbers, not four.",
                          "Write it as col_off,row_off,width,height in pixels, e.g. 0,0,2000,1500.")
     return values  # type: ignore[return-value]
+
+
+def whole_pixel_window(window, image_size) -> tuple[int, int, int, int] | None:
+    """``window`` (col_off, row_off, width, height; None: the whole image) widened to whole pixels (offsets
+    floored, far edges ceiled, to 1e-6 px of a whole number kept as they are) and checked against the image of
+    ``image_size`` (width, height); None stays None.
+
+    Raises:
+        InputError: empty, or leaving the image.
+    """
+    if window is None:
+        return None
+    col_off, row_off, w, h = _parse_window(window, image_size)
+
+    def snap(v, rounding):
+        return int(round(v)) if abs(v - round(v)) <= 1e-6 else int(rounding(v))
+
+    c0, r0 = snap(col_off, math.floor), snap(row_off, math.floor)
+    c1 = min(snap(col_off + w, math.ceil), int(image_size[0]))
+    r1 = min(snap(row_off + h, math.ceil), int(image_size[1]))
+    return c0, r0, c1 - c0, r1 - r0
 
 
 def _parse_window(window, image_size):

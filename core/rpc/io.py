@@ -67,6 +67,9 @@ from .readers import (
 )
 from .writers import (
     GCPS_DROPPED_KEY,
+    WINDOW_KEY,
+    WINDOW_SOURCE_KEY,
+    check_window,
     rpc_txt_sidecar_path,
     rpc_txt_text,
     write_rpc_raster,
@@ -77,6 +80,11 @@ from .writers import (
 __all__ = [
     "GCPS_DROPPED_KEY",
     "KNOWN_FORMATS",
+    "WINDOW_KEY",
+    "WINDOW_SOURCE_KEY",
+    "check_window",
+    "pixel_grid_note",
+    "read_raster_window",
     "read_dimap_rpc",
     "read_maxar_xml",
     "read_raster_rpc",
@@ -91,6 +99,34 @@ __all__ = [
     "write_rpc_vrt",
 ]
 
+
+def read_raster_window(path: str | os.PathLike) -> tuple[tuple[int, int, int, int], str] | None:
+    """``((col_off, row_off, width, height), source)`` where the raster is a window of another one (a VRT of
+    ``sarstereo:sarrpc`` with WINDOW, see :func:`write_rpc_vrt`): its pixel (0, 0) is the source's
+    (col_off, row_off).  None for any other raster, or one GDAL cannot open."""
+    ds, _ = _open_raster(str(path))
+    if ds is None:
+        return None
+    text = ds.GetMetadataItem(WINDOW_KEY) or ""
+    source = ds.GetMetadataItem(WINDOW_SOURCE_KEY) or ""
+    try:
+        values = tuple(int(v) for v in text.split(","))
+    except ValueError:
+        return None
+    return (values, source) if len(values) == 4 else None
+
+
+def pixel_grid_note(path: str | os.PathLike, role: str = "") -> str:
+    """A sentence saying which pixel grid the raster's pixel coordinates are in, where it is a window of another
+    raster (see :func:`read_raster_window`); "" otherwise."""
+    found = read_raster_window(path)
+    if found is None:
+        return ""
+    (c0, r0, w, h), source = found
+    who = f"the {role} image {Path(path).name}" if role else Path(path).name
+    return (f"Pixel coordinates of {who} are in its own grid, a {w} x {h} px window of "
+            f"{Path(source).name or 'its source raster'}: its pixel (0, 0) is pixel ({c0}, {r0}) there "
+            "(add the offsets for the source's pixel coordinates).")
 
 
 # ---------------------------------------------------------------------------------------

@@ -225,6 +225,25 @@ class Rpc:
         """A copy with some fields changed (e.g. ``rpc.copy(samp_off=rpc.samp_off + 2)``)."""
         return dataclasses.replace(self, **changes)
 
+    def in_window(self, col_off: int, row_off: int, width: int | None = None, height: int | None = None) -> Rpc:
+        """The same model in the pixel grid of a window of its image whose top-left corner is pixel
+        (``col_off``, ``row_off``): LINE_OFF and SAMP_OFF move by the offsets, nothing else changes, so
+        ``in_window(...).project(...)`` is ``project(...)`` minus the offsets to the last bit of a pixel count
+        (the offsets are whole pixels)."""
+        if int(col_off) != col_off or int(row_off) != row_off:
+            raise RpcError(f"A window's offsets are whole pixels, not {col_off:g}, {row_off:g}.")
+        size = (int(width), int(height)) if width is not None and height is not None else None
+        return self.copy(samp_off=self.samp_off - int(col_off), line_off=self.line_off - int(row_off),
+                         image_size=size)
+
+    def domain_box(self) -> tuple[float, float, float, float]:
+        """(col_min, row_min, col_max, row_max): the image box the RPC is normalised over, SAMP_OFF ± SAMP_SCALE
+        and LINE_OFF ± LINE_SCALE, in GDAL pixel coordinates (corner based).  A fitted RPC is valid about there;
+        nothing in GDAL's RPC metadata says more."""
+        sx, sy = abs(self.samp_scale), abs(self.line_scale)
+        return (self.samp_off - sx + 0.5, self.line_off - sy + 0.5, self.samp_off + sx + 0.5,
+                self.line_off + sy + 0.5)
+
     # -- validity ------------------------------------------------------------------------
     @property
     def height_range(self) -> tuple[float, float]:

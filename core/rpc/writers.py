@@ -23,6 +23,10 @@ from .model import Rpc
 
 #: default-domain metadata item of a VRT written by write_rpc_vrt from a raster with GCPs
 GCPS_DROPPED_KEY = "SARSTEREO_GCPS_DROPPED"
+#: default-domain metadata items of a VRT of a window of a raster: ``col_off,row_off,width,height`` (px of the
+#: source raster) and the source raster's path; the VRT's pixel (0, 0) is the source's (col_off, row_off)
+WINDOW_KEY = "SARSTEREO_WINDOW"
+WINDOW_SOURCE_KEY = "SARSTEREO_WINDOW_SOURCE"
 
 # ---------------------------------------------------------------------------------------
 # writers
@@ -89,27 +93,56 @@ def _gdal_number(value: float, data_type: int) -> str:
     return repr(float(value))
 
 
-def _source_element(parent: ET.Element, tag: str, filename: str, relative: bool, band: str, ds, block) -> None:
+def _source_element(parent: ET.Element, tag: str, filename: str, relative: bool, band: str, ds, block,
+                    window) -> None:
     src = ET.SubElement(parent, tag)
     ET.SubElement(src, "SourceFilename", relativeToVRT="1" if relative else "0").text = filename
     ET.SubElement(src, "SourceBand").text = band
-    w, h = str(ds.RasterXSize), str(ds.RasterYSize)
-    ET.SubElement(src, "SourceProperties", RasterXSize=w, RasterYSize=h, DataType=block[0],
-                  BlockXSize=str(block[1]), BlockYSize=str(block[2]))
-    ET.SubElement(src, "SrcRect", xOff="0", yOff="0", xSize=w, ySize=h)
+    ET.SubElement(src, "SourceProperties", RasterXSize=str(ds.RasterXSize), RasterYSize=str(ds.RasterYSize),
+                  DataType=block[0], BlockXSize=str(block[1]), BlockYSize=str(block[2]))
+    x0, y0, w, h = (str(v) for v in window)
+    ET.SubElement(src, "SrcRect", xOff=x0, yOff=y0, xSize=w, ySize=h)
     ET.SubElement(src, "DstRect", xOff="0", yOff="0", xSize=w, ySize=h)
 
 
-def _vrt_xml(ds, filename: str, relative: bool, rpc: Rpc, metadata: dict[str, str] | None = None) -> bytes:
-    """The VRT document wrapping ``ds`` (referenced as ``filename``) with ``rpc`` in its RPC domain."""
-    root = ET.Element("VRTDataset", rasterXSize=str(ds.RasterXSize), rasterYSize=str(ds.RasterYSize))
+def check_window(window, size: tuple[int, int]) -> tuple[int, int, int, int]:
+    """``window`` (col_off, row_off, width, height) as whole pixels inside a raster of ``size`` (width, height).
+
+    Raises:
+        InputError: not four whole numbers, empty, or leaving the raster.
+    """
+    try:
+        values = [float(v) for v in window]
+    except (TypeError, ValueError) as err:
+        raise InputError(f"The window {window!r} is not four numbers.", "Give col_off,row_off,width,height.") \
+            from err
+    if len(values) != 4 or not all(math.isfinite(v) and v == int(v) for v in values):
+        raise InputError(f"The window {window!r} is not four whole numbers of pixels.",
+                         "Give col_off,row_off,width,height in whole pixels.")
+    c0, r0, w, h = (int(v) for v in values)
+    if w <= 0 or h <= 0 or c0 < 0 or r0 < 0 or c0 + w > size[0] or r0 + h > size[1]:
+        raise InputError(f"The window {c0},{r0},{w},{h} is empty or leaves the raster of {size[0]} x {size[1]} "
+                         "pixels.", "Give a window inside the raster.")
+    return c0, r0, w, h
+
+
+def _window_geotransform(gt, c0: int, r0: int):
+    return (gt[0] + c0 * gt[1] + r0 * gt[2], gt[1], gt[2], gt[3] + c0 * gt[4] + r0 * gt[5], gt[4], gt[5])
+
+
+def _vrt_xml(ds, filename: str, relative: bool, rpc: Rpc, metadata: dict[str, str] | None = None,
+             window=None) -> bytes:
+    """The VRT document wrapping ``ds`` (referenced as ``filename``), or the ``window`` (whole pixels) of it,
+    with ``rpc`` in its RPC domain."""
+    window = (0, 0, ds.RasterXSize, ds.RasterYSize) if window is None else window
+    root = ET.Element("VRTDataset", rasterXSize=str(window[2]), rasterYSize=str(window[3]))
     srs = ds.GetSpatialRef()
     if srs is not None:
         mapping = ",".join(str(v) for v in srs.GetDataAxisToSRSAxisMapping())
         ET.SubElement(root, "SRS", dataAxisToSRSAxisMapping=mapping).text = srs.ExportToWkt()
     gt = ds.GetGeoTransform(can_return_null=True)
     if gt is not None:
-        ET.SubElement(root, "GeoTransform").text = ", ".join(_fmt(v) for v in gt)
+        ET.SubElement(root, "GeoTransform").text = ", ".join(_fmt(v) for v in _window_geotransform(gt, *window[:2]))
     # GCPs (a Sentinel-1 measurement raster carries its geolocation grid so) are not copied: GDAL's default
     # transformer, and with it QGIS's display and gdalwarp without -rpc, takes GCPs before an RPC, so a VRT
     # with both would be shown through the GCPs' polynomial instead of the RPC it was written to carry.  The
@@ -150,26 +183,27 @@ def _vrt_xml(ds, filename: str, relative: bool, rpc: Rpc, metadata: dict[str, st
         if band.GetUnitType():
             ET.SubElement(el, "UnitType").text = band.GetUnitType()
         bx, by = band.GetBlockSize()
-        _source_element(el, "SimpleSource", filename, relative, str(i), ds, (gdal.GetDataTypeName(dt), bx, by))
+        _source_element(el, "SimpleSource", filename, relative, str(i), ds, (gdal.GetDataTypeName(dt), bx, by),
+                        window)
     if first_band is not None and first_band.GetMaskFlags() == gdal.GMF_PER_DATASET:
         mask = first_band.GetMaskBand()
         mb = ET.SubElement(ET.SubElement(root, "MaskBand"), "VRTRasterBand", dataType="Byte")
         bx, by = mask.GetBlockSize()
-        _source_element(mb, "SimpleSource", filename, relative, "mask,1", ds, ("Byte", bx, by))
+        _source_element(mb, "SimpleSource", filename, relative, "mask,1", ds, ("Byte", bx, by), window)
     ET.indent(root, space="  ")
     return ET.tostring(root, encoding="utf-8") + b"\n"
 
 
-def _check_vrt(tmp: Path, ds, rpc: Rpc) -> None:
-    """Open the written VRT with GDAL and confirm it shows the raster and exactly our RPC."""
+def _check_vrt(tmp: Path, ds, rpc: Rpc, size: tuple[int, int]) -> None:
+    """Open the written VRT with GDAL and confirm it shows the raster (or its window, of ``size``) and exactly
+    our RPC."""
     vrt, msg = _open_raster(str(tmp))
     if vrt is None:
         raise OutputError(f"GDAL cannot read back the VRT it was given: {msg.strip()}.",
                           "This is a bug: please report it with the raster's gdalinfo.")
     try:
         with _QuietGdal():
-            same = (vrt.RasterXSize, vrt.RasterYSize, vrt.RasterCount) == (ds.RasterXSize, ds.RasterYSize,
-                                                                         ds.RasterCount)
+            same = (vrt.RasterXSize, vrt.RasterYSize, vrt.RasterCount) == (*size, ds.RasterCount)
             md = vrt.GetMetadata("RPC") or {}
             same = same and vrt.GetGCPCount() == 0
         if not same or md != rpc.to_gdal_metadata():
@@ -200,9 +234,24 @@ def _refuse_overwrite(ds, src: Path, final: Path) -> None:
                           "Choose another output name; the input is never modified.")
 
 
+def _window_metadata(window, src, metadata):
+    if window is None:
+        return metadata
+    out = dict(metadata or {})
+    out[WINDOW_KEY] = ",".join(str(v) for v in window)
+    out[WINDOW_SOURCE_KEY] = str(src)
+    return out
+
+
 def write_rpc_vrt(raster_path: str | os.PathLike, rpc: Rpc, vrt_path: str | os.PathLike,
-                  metadata: dict[str, str] | None = None) -> Path:
+                  metadata: dict[str, str] | None = None, window=None) -> Path:
     """Write a VRT that shows ``raster_path`` unchanged and carries ``rpc`` in its RPC domain.
+
+    With ``window`` (col_off, row_off, width, height; whole pixels inside the raster) the VRT shows that
+    window only: it is width x height pixels, its pixel (0, 0) is the raster's (col_off, row_off), its
+    geotransform (if any) is moved accordingly, and its default-domain metadata records the window
+    (:data:`WINDOW_KEY`) and the raster's path (:data:`WINDOW_SOURCE_KEY`).  ``rpc`` must then be in the
+    window's pixel grid (:meth:`Rpc.in_window`).
 
     The VRT keeps the raster's size, bands, data types, nodata values, colour
     interpretation (and tables), scale/offset, geotransform, default-domain
@@ -222,24 +271,27 @@ def write_rpc_vrt(raster_path: str | os.PathLike, rpc: Rpc, vrt_path: str | os.P
     src_abs, is_file, ds = _open_source(raster_path)
     final = Path(vrt_path).absolute()
     _refuse_overwrite(ds, src_abs, final)
+    if window is not None:
+        window = check_window(window, (ds.RasterXSize, ds.RasterYSize))
     relative = is_file and os.path.realpath(src_abs.parent) == os.path.realpath(final.parent)
     filename = src_abs.name if relative else str(src_abs)
-    data = _vrt_xml(ds, filename, relative, rpc, metadata)
+    data = _vrt_xml(ds, filename, relative, rpc, _window_metadata(window, src_abs, metadata), window)
     parse_xml_bytes(data, str(final))  # our own document must parse safely too
     with atomic_output(final) as tmp:
         tmp.write_bytes(data)
-        _check_vrt(tmp, ds, rpc)
+        _check_vrt(tmp, ds, rpc, (ds.RasterXSize, ds.RasterYSize) if window is None else window[2:])
     return final
 
 
 def write_rpc_raster(raster_path: str | os.PathLike, rpc: Rpc, out_path: str | os.PathLike,
-                     metadata: dict[str, str] | None = None) -> Path:
+                     metadata: dict[str, str] | None = None, window=None) -> Path:
     """Make ``rpc`` the RPC of a raster for GDAL, QGIS and gdalwarp, never touching the input.
 
     ``out_path`` ending in ``.vrt``: :func:`write_rpc_vrt` (light, exact to the
     last digit).  Ending in ``.tif``/``.tiff``: a GeoTIFF copy of the raster
     with ``rpc`` in its RPC tag (GDAL reads that tag back with 15 significant
-    digits, i.e. to about 1e-15 relative).  The write is atomic.
+    digits, i.e. to about 1e-15 relative).  ``window``: that window of the raster only, ``rpc`` in its
+    pixel grid (see :func:`write_rpc_vrt`).  The write is atomic.
 
     Raises:
         OutputError: another extension, or ``out_path`` is the input.
@@ -247,14 +299,17 @@ def write_rpc_raster(raster_path: str | os.PathLike, rpc: Rpc, out_path: str | o
     final = Path(out_path).absolute()
     suffix = final.suffix.lower()
     if suffix == ".vrt":
-        return write_rpc_vrt(raster_path, rpc, final, metadata)
+        return write_rpc_vrt(raster_path, rpc, final, metadata, window)
     if suffix not in (".tif", ".tiff"):
         raise OutputError(f"Cannot write a raster with RPC as {final.name}: the name must end in .vrt or .tif.",
                           "Use .vrt (a light wrapper of the raster) or .tif (a GeoTIFF copy).")
     src_abs, _, ds = _open_source(raster_path)
     _refuse_overwrite(ds, src_abs, final)
+    if window is not None:
+        window = check_window(window, (ds.RasterXSize, ds.RasterYSize))
     mem = f"/vsimem/sarstereo_rpc_{os.getpid()}_{id(rpc)}.vrt"
-    gdal.FileFromMemBuffer(mem, _vrt_xml(ds, str(src_abs), False, rpc, metadata))
+    gdal.FileFromMemBuffer(mem, _vrt_xml(ds, str(src_abs), False, rpc, _window_metadata(window, src_abs, metadata),
+                                         window))
     try:
         with atomic_output(final) as tmp:
             with _QuietGdal():
@@ -267,21 +322,20 @@ def write_rpc_raster(raster_path: str | os.PathLike, rpc: Rpc, out_path: str | o
             if not ok:
                 raise OutputError(f"GDAL could not write the GeoTIFF {final.name}: {err.strip() or 'unknown error'}.",
                                   "Check the free disk space and the folder's permissions.")
-            _check_geotiff(tmp, ds, rpc)
+            _check_geotiff(tmp, ds, rpc, (ds.RasterXSize, ds.RasterYSize) if window is None else window[2:])
     finally:
         gdal.Unlink(mem)
     return final
 
 
-def _check_geotiff(tmp: Path, ds, rpc: Rpc) -> None:
+def _check_geotiff(tmp: Path, ds, rpc: Rpc, size: tuple[int, int]) -> None:
     back, msg = _open_raster(str(tmp))
     if back is None:
         raise OutputError(f"GDAL cannot read back the GeoTIFF it wrote: {msg.strip()}.")
     try:
         with _QuietGdal():
             md = back.GetMetadata("RPC") or {}
-            same = (back.RasterXSize, back.RasterYSize, back.RasterCount) == (ds.RasterXSize, ds.RasterYSize,
-                                                                           ds.RasterCount)
+            same = (back.RasterXSize, back.RasterYSize, back.RasterCount) == (*size, ds.RasterCount)
         ours = rpc.to_gdal_metadata()
         good = same and all(k in md for k in _SCALARS + _COEFFS)
         for k in _SCALARS + _COEFFS if good else ():

@@ -23,7 +23,7 @@ from ...core.adjustment.report import adjustment_report
 from ...core.io.dem import Dem
 from ...core.io.outputs import OutputSet, refuse_overwrite
 from ...core.progress import SubProgress, check_cancelled
-from ...core.rpc.io import read_raster_rpc, write_rpc_raster, write_rpc_txt
+from ...core.rpc.io import pixel_grid_note, read_raster_rpc, write_rpc_raster, write_rpc_txt
 from ..layers import raster_parameter_source
 from ..qgis_compat import NUMBER_DOUBLE, SOURCE_VECTOR, SOURCE_VECTOR_POINT, WKB_NO_GEOMETRY, new_field
 from .base import SarStereoAlgorithm
@@ -176,6 +176,12 @@ class BlockAdjustmentAlgorithm(SarStereoAlgorithm):
         rpc_out = self.parameterAsFileOutput(parameters, self.OUTPUT_RPC, context)
         report_out = self.parameterAsFileOutput(parameters, self.OUTPUT_REPORT, context)
         refuse_overwrite([ref_path, tgt_path], [raster_out, rpc_out, report_out])
+        info = {"Reference": ref_path, "Target": tgt_path}
+        for role, path in ((self.tr("reference"), ref_path), (self.tr("target"), tgt_path)):
+            note = pixel_grid_note(path, role)
+            if note:  # a window of another raster (sarrpc WINDOW): tie points and residuals are in its own grid
+                feedback.pushInfo(note)
+                info[f"Pixel grid ({role})"] = note
         outputs = {}
         with OutputSet() as outs:
             if raster_out:
@@ -186,7 +192,7 @@ class BlockAdjustmentAlgorithm(SarStereoAlgorithm):
                 outputs[self.OUTPUT_RPC] = rpc_out
             if report_out:
                 adjustment_report(result, self.tr("Block adjustment"), subtitle=f"{ref_path} -> {tgt_path}",
-                                  info={"Reference": ref_path, "Target": tgt_path}, refit=refit_stats,
+                                  info=info, refit=refit_stats,
                                   ref_name=self.tr("reference ({})").format(Path(ref_path).stem),
                                   tgt_name=self.tr("target ({})").format(Path(tgt_path).stem)).write(
                     outs.add(report_out))

@@ -30,7 +30,7 @@ from ...core.epipolar.report import epipolar_report
 from ...core.io.display import DisplayMapping, sensor_raster
 from ...core.io.outputs import OutputSet
 from ...core.progress import check_cancelled
-from ...core.rpc.io import read_raster_rpc
+from ...core.rpc.io import pixel_grid_note, read_raster_rpc
 from ...core.sensor import common_height_range
 from ..layers import raster_parameter_source
 from ..qgis_compat import (
@@ -195,6 +195,10 @@ class EpipolarCurvesAlgorithm(SarStereoAlgorithm):
             raise QgsProcessingException(self.tr("Give both the source and the target image."))
         src_rpc = read_raster_rpc(sensor_raster(src_path))  # a pixel-space display copy works too
         tgt_rpc = read_raster_rpc(sensor_raster(tgt_path))
+        for role, path in ((self.tr("source"), src_path), (self.tr("target"), tgt_path)):
+            note = pixel_grid_note(sensor_raster(path), role)  # src_col/src_row, col/row: a window's own grid
+            if note:
+                feedback.pushInfo(note)
         src_map = DisplayMapping.for_raster(src_path)
         tgt_map = DisplayMapping.for_raster(tgt_path)
         lo, hi = common_height_range(src_rpc, tgt_rpc)

@@ -24,6 +24,7 @@ from ...core.rpc.fit import (
     height_range_warning,
     parse_window_text,
     scene_height_range,
+    whole_pixel_window,
 )
 from ...core.rpc.io import write_rpc_raster, write_rpc_txt
 from ...core.rpc.report import fit_report
@@ -56,7 +57,8 @@ class SarRpcAlgorithm(SarStereoAlgorithm):
     OUTPUT_RASTER = "OUTPUT_RASTER"
     OUTPUT_REPORT = "OUTPUT_REPORT"
     RESULTS = ("CHECK_RMS_ROW_PX", "CHECK_RMS_COL_PX", "CHECK_MAX_PX", "FIT_RMS_ROW_PX", "FIT_RMS_COL_PX",
-               "FIT_MAX_PX", "CHECK_RMS_ROW_M", "CHECK_RMS_COL_M", "HEIGHT_MIN_USED", "HEIGHT_MAX_USED")
+               "FIT_MAX_PX", "CHECK_RMS_ROW_M", "CHECK_RMS_COL_M", "HEIGHT_MIN_USED", "HEIGHT_MAX_USED",
+               "WINDOW_COL_OFF", "WINDOW_ROW_OFF")
 
     def displayName(self):  # noqa: N802
         return self.tr("SAR RPC from product metadata")
@@ -80,12 +82,19 @@ class SarRpcAlgorithm(SarStereoAlgorithm):
             "a DEM whose heights under the image, plus Margin around the DEM's heights (DEM_MARGIN), set the "
             "range. Vertical datum of the DEM (DEM_DATUM): auto (what the file declares; a DEM that declares "
             "nothing is taken as EGM96, as SRTM), ellipsoid, egm96, egm2008 (the Copernicus DEM).\n\n"
-            "Image window (WINDOW, col_off,row_off,width,height in pixels) fits part of the scene only; the RPC "
-            "keeps the full image's pixel coordinates. With the SAR image (SAR_RASTER: the measurement raster "
-            "of the product, whose size must match the metadata), SAR image with the RPC (OUTPUT_RASTER) is a "
-            "VRT of the image carrying the RPC, which GDAL, gdalwarp -rpc and QGIS use directly (GCPs of the "
-            "raster, such as a Sentinel-1 geolocation grid, are left out of the VRT so that the RPC is what "
-            "GDAL and QGIS use)."
+            "Image window (WINDOW, col_off,row_off,width,height in pixels of the product; a fractional window is "
+            "widened to whole pixels) fits part of the scene only, e.g. one polynomial set of an IW GRD. The "
+            "window then becomes the image: every output is in the window's own pixel grid, whose pixel (0, 0) "
+            "is the product's pixel (col_off, row_off). The RPC file has its LINE_OFF and SAMP_OFF moved by "
+            "the window's offsets, and SAR image with the RPC (OUTPUT_RASTER) is a VRT of the window only "
+            "(width x height pixels), its metadata recording the window (SARSTEREO_WINDOW) and the source "
+            "raster (SARSTEREO_WINDOW_SOURCE); the block adjustment, epipolar curves, the point cloud and the "
+            "plugin's tools take it as the image, and pixel coordinates read in it (tie points, residuals) are "
+            "the window's. Results WINDOW_COL_OFF and WINDOW_ROW_OFF give the offsets (0 without a window). "
+            "With the SAR image (SAR_RASTER: the measurement raster of the product, whose size must match the "
+            "metadata), SAR image with the RPC (OUTPUT_RASTER) is a VRT of the image (or its window) carrying "
+            "the RPC, which GDAL, gdalwarp -rpc and QGIS use directly (GCPs of the raster, such as a Sentinel-1 "
+            "geolocation grid, are left out of the VRT so that the RPC is what GDAL and QGIS use)."
         )
 
     def initAlgorithm(self, config=None):  # noqa: N802
@@ -140,6 +149,8 @@ class SarRpcAlgorithm(SarStereoAlgorithm):
             "CHECK_RMS_COL_M": self.tr("Check grid: RMS of column residuals (m)"),
             "HEIGHT_MIN_USED": self.tr("Lowest height fitted (m)"),
             "HEIGHT_MAX_USED": self.tr("Highest height fitted (m)"),
+            "WINDOW_COL_OFF": self.tr("Column of the product where the outputs' pixel grid starts (px)"),
+            "WINDOW_ROW_OFF": self.tr("Row of the product where the outputs' pixel grid starts (px)"),
         }
         for key in self.RESULTS:
             self.addOutput(QgsProcessingOutputNumber(key, descriptions[key]))
@@ -174,7 +185,8 @@ class SarRpcAlgorithm(SarStereoAlgorithm):
         polarisation = self.parameterAsString(parameters, self.POLARISATION, context) or None
         geometry = read_sar_metadata(meta_path, polarisation=polarisation)
         feedback.pushInfo(self.tr("Rigorous model: {}").format(geometry.describe()))
-        window = parse_window_text(self.parameterAsString(parameters, self.WINDOW, context))
+        window = whole_pixel_window(parse_window_text(self.parameterAsString(parameters, self.WINDOW, context)),
+                                    geometry.image_size)
 
         raster = raster_parameter_source(self, parameters, self.SAR_RASTER, context)
         if raster is not None:
@@ -198,6 +210,13 @@ class SarRpcAlgorithm(SarStereoAlgorithm):
             height_layers=self.parameterAsInt(parameters, self.HEIGHT_LAYERS, context),
             window=window, progress=progress)
         rpc.source = f"sarstereo:sarrpc from {Path(meta_path).name}"
+        grid_note = self.tr("the product's")
+        if window is not None:  # the window is the image: its pixel (0, 0) is the product's (col_off, row_off)
+            rpc = rpc.in_window(window[0], window[1], window[2], window[3])
+            rpc.source = f"sarstereo:sarrpc from {Path(meta_path).name}, window {','.join(map(str, window))}"
+            grid_note = self.tr("the window's: its pixel (0, 0) is the product's pixel ({c}, {r}); {w} x {h} px"
+                                ).format(c=window[0], r=window[1], w=window[2], h=window[3])
+        feedback.pushInfo(self.tr("Pixel grid of the RPC and the VRT: {}").format(grid_note))
         for note in geometry.fit_notes(window):
             result.notes.append(note)
         check_fit_accuracy(result, self.parameterAsDouble(parameters, self.MAX_CHECK_ERROR_PX, context), geometry)
@@ -214,11 +233,13 @@ class SarRpcAlgorithm(SarStereoAlgorithm):
             write_rpc_txt(rpc, outs.add(rpc_path))
             outputs[self.OUTPUT_RPC] = rpc_path
             if raster_out:
-                write_rpc_raster(raster, rpc, outs.add(raster_out), metadata={"SARSTEREO_RPC": rpc.source})
+                write_rpc_raster(raster, rpc, outs.add(raster_out), metadata={"SARSTEREO_RPC": rpc.source},
+                                 window=window)
                 outputs[self.OUTPUT_RASTER] = raster_out
             if report_path:
                 fit_report(result, rpc, self.tr("SAR RPC fit"), subtitle=str(meta_path), info={
-                    "Sensor model": geometry.describe(), "Heights": datum_note}).write(outs.add(report_path))
+                    "Sensor model": geometry.describe(), "Heights": datum_note,
+                    "Pixel grid of the RPC": grid_note}).write(outs.add(report_path))
                 outputs[self.OUTPUT_REPORT] = report_path
             check_cancelled(progress)  # the last moment a cancel is honoured: nothing is committed yet
 
@@ -227,7 +248,9 @@ class SarRpcAlgorithm(SarStereoAlgorithm):
                            ("CHECK_MAX_PX", chk["max_px"]), ("FIT_RMS_ROW_PX", fit["rms_row_px"]),
                            ("FIT_RMS_COL_PX", fit["rms_col_px"]), ("FIT_MAX_PX", fit["max_px"]),
                            ("CHECK_RMS_ROW_M", chk["rms_row_m"]), ("CHECK_RMS_COL_M", chk["rms_col_m"]),
-                           ("HEIGHT_MIN_USED", float(h_min)), ("HEIGHT_MAX_USED", float(h_max))):
+                           ("HEIGHT_MIN_USED", float(h_min)), ("HEIGHT_MAX_USED", float(h_max)),
+                           ("WINDOW_COL_OFF", window[0] if window else 0),
+                           ("WINDOW_ROW_OFF", window[1] if window else 0)):
             outputs[key] = value
         for note in result.notes:
             feedback.pushWarning(note)

@@ -34,6 +34,7 @@ from ...core.matching.sweep import SweepParams
 from ...core.matching.tiles import DEFAULT_MEMORY_MB, plan_sweep
 from ...core.pointcloud.pipeline import PointCloudOutputs, sgm_point_cloud
 from ...core.progress import SubProgress, check_cancelled
+from ...core.rpc.io import pixel_grid_note
 from ..layers import raster_parameter_source
 from ..qgis_compat import SOURCE_VECTOR_POINT, WKT_PREFERRED
 from .base import SarStereoAlgorithm
@@ -316,6 +317,10 @@ class SgmPointCloudAlgorithm(SarStereoAlgorithm):
         tgt_path = raster_parameter_source(self, parameters, self.TARGET_RASTER, context)
         if ref_path is None or tgt_path is None:
             raise QgsProcessingException(self.tr("Give both the reference and the target image."))
+        for role, path in ((self.tr("reference"), ref_path), (self.tr("target"), tgt_path)):
+            note = pixel_grid_note(path, role)  # WINDOW and the height map are in a windowed image's own grid
+            if note:
+                feedback.pushInfo(note)
         h_min, h_max, dem = self._heights(parameters, context, feedback)
         window, box = self._area(parameters, context)
         params = self._params(parameters, context)

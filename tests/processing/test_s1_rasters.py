@@ -18,7 +18,7 @@ from qgis.core import QgsProcessingException, QgsRasterLayer, QgsVectorLayer
 
 from sar_optical_stereo.core.io.display import DisplayMapping
 from sar_optical_stereo.core.rpc.fit import fit_rpc_to_model
-from sar_optical_stereo.core.rpc.io import GCPS_DROPPED_KEY, read_raster_rpc, write_rpc_txt
+from sar_optical_stereo.core.rpc.io import GCPS_DROPPED_KEY, WINDOW_KEY, read_raster_rpc, write_rpc_txt
 from sar_optical_stereo.core.sar import read_sentinel1_product
 from sar_optical_stereo.core.simulation.sensors import build_pushbroom
 
@@ -64,7 +64,13 @@ def test_grd_measurement_raster_with_a_window(sarstereo_provider, s1_measurement
     assert result["CHECK_MAX_PX"] < 3e-4  # px; measured 1.35e-4 in both passes (issue goal: < 1e-3)
     vrt = gdal.Open(str(tmp_path / "grd_rpc.vrt"))
     assert vrt.GetRasterBand(1).DataType == gdal.GDT_UInt16 and vrt.GetGCPCount() == 0
-    assert (vrt.RasterXSize, vrt.RasterYSize) == (25788, 16685)
+    # before: the VRT was the whole 25788 x 16685 raster with an RPC valid in the window only; now it is the
+    # window, its RPC in the window's grid (tests/plugin/test_window_chain.py runs the whole chain on one)
+    assert (vrt.RasterXSize, vrt.RasterYSize) == (25788, 600)
+    assert vrt.GetMetadataItem(WINDOW_KEY) == "0,5100,25788,600"
+    assert (result["WINDOW_COL_OFF"], result["WINDOW_ROW_OFF"]) == (0, 5100)
+    rpc = read_raster_rpc(tmp_path / "grd_rpc.vrt")
+    assert abs(rpc.line_off - 299.5) < 1e-9  # px: the window's centre row, in the window's grid
 
 
 def test_a_raster_of_another_size_is_refused(sarstereo_provider, s1_measurement, tmp_path):

@@ -58,9 +58,15 @@ def test_sarrpc_with_raster_writes_vrt_gdal_uses(sarstereo_provider, s1_slc, tmp
     pix = np.array(tr.TransformPoints(1, np.column_stack([lon, lat, [500.0, 1500.0]]).tolist())[0])
     # px: GDAL through the RPC vs rigorous model, the fit's error: measured 2.5e-7 (columns), 1.0e-9 (rows) in
     # both passes (the fit's check-grid maximum 1.1e-6); allowed 1e-6 px, physically negligible
-    np.testing.assert_allclose(pix[:, 0], col, atol=1e-6)
-    np.testing.assert_allclose(pix[:, 1], row, atol=1e-6)
-    assert rpc.samp_off > 2000 and rpc.line_off > 3000  # full-image coordinates
+    # the VRT is the window (before: the whole image), its RPC in the window's grid: pixel (0, 0) is the
+    # image's (2000, 3000)
+    assert (vrt.RasterXSize, vrt.RasterYSize) == (8000, 10000)
+    np.testing.assert_allclose(pix[:, 0], col - 2000, atol=1e-6)
+    np.testing.assert_allclose(pix[:, 1], row - 3000, atol=1e-6)
+    assert abs(rpc.samp_off - 3999.5) < 1e-9 and abs(rpc.line_off - 4999.5) < 1e-9  # px: the window's centre
+    assert Rpc.from_gdal_metadata(gdal.Open(str(tmp_path / "sar_rpc.vrt")).GetMetadata("RPC")).to_gdal_metadata(
+    ) == read_rpc(tmp_path / "w_RPC.TXT").copy(min_lon=rpc.min_lon, min_lat=rpc.min_lat, max_lon=rpc.max_lon,
+                                               max_lat=rpc.max_lat).to_gdal_metadata()  # the file: the same RPC
 
 
 def test_sarrpc_needs_a_height_range(sarstereo_provider, s1_slc, tmp_path):
