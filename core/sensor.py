@@ -52,6 +52,7 @@ __all__ = [
     "check_height_range",
     "check_on_failure",
     "common_height_range",
+    "domain_note",
     "footprint_overlap",
     "in_image",
     "localise_on_dem",
@@ -250,15 +251,37 @@ def footprint_overlap(source, target, h_min: float, h_max: float, n: int = 21) -
     return float(np.mean(seen))
 
 
+def domain_note(model, role: str) -> str:
+    """A sentence for an error message where ``model`` is an RPC normalised over a box inside its raster that
+    covers under half of it (an RPC fitted over a window of a larger image, attached to the whole image): the
+    box, and how to make the raster that window.  "" for other models, where the box covers the raster, or where
+    it lies outside (a crop's RPC keeps the full scene's offsets)."""
+    box = getattr(model, "domain_box", None)
+    size = getattr(model, "image_size", None)
+    if box is None or size is None or type(model).__name__ != "Rpc":
+        return ""
+    c0, r0, c1, r1 = box()
+    w, h = size
+    inside = max(0.0, min(c1, w) - max(c0, 0.0)) * max(0.0, min(r1, h) - max(r0, 0.0))
+    if w <= 0 or h <= 0 or inside >= 0.5 * w * h or inside < 0.9 * (c1 - c0) * (r1 - r0):
+        return ""  # the box covers the raster, or lies (mostly) outside it: a crop's RPC, as Pleiades crops have
+    return (f" The {role} image's RPC is normalised over columns {c0:.0f}..{c1:.0f}, rows {r0:.0f}..{r1:.0f} "
+            f"(SAMP_OFF ± SAMP_SCALE, LINE_OFF ± LINE_SCALE) of its {w} x {h} px raster: if it holds only there, "
+            "use a raster of that window with the RPC in the window's grid (sarstereo:sarrpc with WINDOW writes "
+            "one).")
+
+
 def require_overlap(source, target, h_min: float, h_max: float, names: tuple[str, str] = ("source", "target"),
                     ) -> float:
-    """:func:`footprint_overlap`, raising NoOverlapError where it is zero."""
+    """:func:`footprint_overlap`, raising NoOverlapError where it is zero (naming an RPC's box where it covers
+    only part of its raster, see :func:`domain_note`)."""
     fraction = footprint_overlap(source, target, h_min, h_max)
     if fraction <= 0.0:
+        notes = domain_note(source, names[0]) + domain_note(target, names[1])
         raise NoOverlapError(
             f"The {names[0]} and {names[1]} images do not overlap over the heights {h_min:g}..{h_max:g} m: no "
-            f"pixel of the {names[0]} image, localised at those heights, projects into the {names[1]} image.",
-            "Check that the two images (and their RPCs) show the same area.")
+            f"pixel of the {names[0]} image, localised at those heights, projects into the {names[1]} image."
+            + notes, "Check that the two images (and their RPCs) show the same area.")
     return fraction
 
 

@@ -23,6 +23,7 @@ from osgeo import gdal
 
 from ..errors import InputError, NoOverlapError, ValidityError
 from ..progress import SubProgress, check_cancelled, ensure_progress
+from ..sensor import domain_note
 from .sweep import Grid, Heights, SweepParams, TileJob, height_step, match_tile
 
 __all__ = ["BASE_MB", "BYTES_PER_CELL", "DEFAULT_MEMORY_MB", "HeightRange", "SweepPlan", "SweepResult",
@@ -340,7 +341,8 @@ def plan_sweep(reference_path: str, target_path: str, *, h_min: float | None = N
     frac = _overlap_fraction(ref, tgt, grid, hr.h_min, hr.h_max)
     if frac == 0.0:
         raise NoOverlapError(f"No pixel of the reference window projects into the target image at heights "
-                             f"{hr.h_min:.1f}..{hr.h_max:.1f} m: the images do not overlap there.",
+                             f"{hr.h_min:.1f}..{hr.h_max:.1f} m: the images do not overlap there."
+                             + domain_note(ref, "reference") + domain_note(tgt, "target"),
                              "Check the window or area, the height range and that the two images show the same "
                              "area.")
     if frac < 0.999:

@@ -560,3 +560,60 @@ def test_write_rpc_raster_geotiff_and_vrt(tmp_path, find_leftovers):
     with pytest.raises(OutputError, match="must end in .vrt or .tif"):
         write_rpc_raster(src, rpc, tmp_path / "a_rpc.img")
     assert find_leftovers(tmp_path) == []
+
+
+def test_vrt_of_a_window(tmp_path, find_leftovers):
+    """write_rpc_vrt/write_rpc_raster with a window: the window's pixels, its own grid (geotransform moved, the
+    RPC given in it), the mask windowed, the window and the source recorded; GDAL is the truth for the pixels."""
+    from sar_optical_stereo.core.rpc.io import WINDOW_KEY, WINDOW_SOURCE_KEY, pixel_grid_note, read_raster_window
+
+    src = make_raster(tmp_path / "a.tif", 60, 45, bands=2, nodata=7)
+    ds = gdal.Open(str(src), gdal.GA_Update)
+    ds.SetGeoTransform((500000.0, 2.0, 0.5, 4000000.0, 0.25, -2.0))
+    ds.CreateMaskBand(gdal.GMF_PER_DATASET)
+    mask = (np.arange(60 * 45).reshape(45, 60) % 3 != 0).astype(np.uint8) * 255
+    ds.GetRasterBand(1).GetMaskBand().WriteArray(mask)
+    ds = None
+    rpc = synthetic_rpc()
+    window = (11, 7, 30, 20)
+    local = rpc.in_window(11, 7, 30, 20)
+    lon, lat = rpc.localise(np.array([15.2, 38.9]), np.array([9.1, 25.7]), np.array([100.0, 200.0]))
+    col, row = local.project(lon, lat, np.array([100.0, 200.0]))
+    np.testing.assert_allclose(col, [15.2 - 11, 38.9 - 11], rtol=0, atol=1e-9)  # px: the same model, moved
+    np.testing.assert_allclose(row, [9.1 - 7, 25.7 - 7], rtol=0, atol=1e-9)
+    assert local.image_size == (30, 20) and local.samp_off == rpc.samp_off - 11
+    for out in (tmp_path / "w.vrt", tmp_path / "w.tif"):
+        write_rpc_raster(src, local, out, window=window)
+        got, orig = gdal.Open(str(out)), gdal.Open(str(src))
+        assert (got.RasterXSize, got.RasterYSize, got.RasterCount) == (30, 20, 2)
+        np.testing.assert_array_equal(got.ReadAsArray(), orig.ReadAsArray(11, 7, 30, 20))
+        np.testing.assert_array_equal(got.GetRasterBand(1).GetMaskBand().ReadAsArray(), mask[7:27, 11:41])
+        assert got.GetRasterBand(2).GetNoDataValue() == 7
+        # the geotransform: the window's pixel (0, 0) lies where the source's (11, 7) does
+        gt = got.GetGeoTransform()
+        assert gt == pytest.approx((500000.0 + 11 * 2.0 + 7 * 0.5, 2.0, 0.5, 4000000.0 + 11 * 0.25 - 7 * 2.0,
+                                    0.25, -2.0), rel=0, abs=1e-9)  # m
+        assert got.GetMetadataItem(WINDOW_KEY) == "11,7,30,20"
+        assert Path(got.GetMetadataItem(WINDOW_SOURCE_KEY)) == src.absolute()
+        assert read_raster_window(out) == (window, str(src.absolute()))
+        assert "pixel (0, 0) is pixel (11, 7) there" in pixel_grid_note(out, "reference")
+    assert gdal.Open(str(tmp_path / "w.vrt")).GetMetadata("RPC") == local.to_gdal_metadata()  # every digit
+    assert read_raster_window(src) is None and pixel_grid_note(src) == ""
+    for bad, message in (((11.5, 7, 30, 20), "whole numbers"), ((40, 7, 30, 20), "leaves the raster"),
+                         ((0, 0, 0, 5), "empty"), ((1, 2, 3), "whole numbers")):
+        with pytest.raises(InputError, match=message):
+            write_rpc_vrt(src, local, tmp_path / "bad.vrt", window=bad)
+    with pytest.raises(RpcError, match="whole pixels"):
+        rpc.in_window(0.5, 0)
+    assert find_leftovers(tmp_path) == []
+
+
+def test_whole_pixel_window():
+    from sar_optical_stereo.core.rpc.fit import whole_pixel_window
+
+    assert whole_pixel_window(None, (100, 80)) is None
+    assert whole_pixel_window((10, 20, 30, 40), (100, 80)) == (10, 20, 30, 40)
+    assert whole_pixel_window((10.4, 20.0000000001, 30.2, 40), (100, 80)) == (10, 20, 31, 40)  # widened
+    assert whole_pixel_window((90.5, 0, 9.5, 80), (100, 80)) == (90, 0, 10, 80)
+    with pytest.raises(InputError, match="leaves the image"):
+        whole_pixel_window((90, 0, 20, 10), (100, 80))

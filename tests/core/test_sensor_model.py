@@ -129,3 +129,21 @@ def test_vertices_outside_the_target_image_are_flagged(pair):
     expected = (d.col >= -10.3) & (d.col <= 113.3) & (d.row >= -11.0) & (d.row <= 121.0)
     np.testing.assert_array_equal(d.inside, expected)
     assert all("outside the target image (103 x 110 px)" in p for p, e in zip(d.problems, expected) if not e.any())
+
+
+def test_no_overlap_names_an_rpc_box_inside_a_larger_raster(pair):
+    """An RPC normalised over a small box of a large raster (fitted over a window, attached to the whole image):
+    the no-overlap error names the box.  Crop RPCs (the Pleiades pair: their box lies far outside the 1024 px
+    crops) and RPCs whose box is their raster say nothing more."""
+    from sar_optical_stereo.core.sensor import domain_note
+
+    a, b = pair
+    assert domain_note(a, "source") == "" and domain_note(b, "target") == ""  # crops: the box is elsewhere
+    whole = a.copy(samp_off=1999.5, line_off=2999.5, samp_scale=500.0, line_scale=250.0, image_size=(10000, 8000))
+    note = domain_note(whole, "source")
+    assert "columns 1500..2500, rows 2750..3250" in note and "of its 10000 x 8000 px raster" in note
+    assert domain_note(whole.copy(samp_off=4999.5, samp_scale=5000.0, line_off=3999.5, line_scale=4000.0),
+                       "source") == ""  # the box is the raster
+    moved = b.copy(lon_off=b.lon_off + 90.0)
+    with pytest.raises(NoOverlapError, match="The source image's RPC is normalised over columns 1500..2500"):
+        require_overlap(whole, moved, 2270.0, 2380.0)

@@ -296,3 +296,27 @@ def test_live_epipolar_tool_on_the_window(window_dock, chain_scene, chain_run):
     # px: measured 7.9e-4 (the dock's heights have 2 decimals: up to 0.005 m off the point's height, and the
     # display mapping's round trip through the RPC-warped canvas)
     assert max(errors) < 2e-3, errors
+
+
+def test_an_rpc_valid_in_part_of_its_raster_is_named(sarstereo_provider, chain_scene, tmp_path):
+    """The layout sarrpc wrote before (the whole raster, the window's RPC in the product's grid; a user's own
+    RPC can look so too): blockadjustment still finds no overlap, but the message now names the RPC's box (before:
+    only 'no pixel of the reference image, localised at those heights, projects into the target image')."""
+    import processing
+    from qgis.core import QgsProcessingException
+
+    from sar_optical_stereo.core.rpc.fit import fit_rpc_to_model
+    from sar_optical_stereo.core.rpc.io import write_rpc_vrt
+
+    s = chain_scene
+    rpc, _ = fit_rpc_to_model(s.geometry, H_LO, H_HI, window=WINDOW)
+    write_rpc_vrt(s.raster, rpc, tmp_path / "whole.vrt")
+    with pytest.raises(QgsProcessingException) as err:
+        processing.run("sarstereo:blockadjustment", {
+            "REFERENCE_RASTER": str(tmp_path / "whole.vrt"), "TARGET_RASTER": str(s.optical),
+            "TIE_POINTS": str(s.tie_points), "OUTPUT_RASTER": str(tmp_path / "o.vrt")})
+    text = str(err.value)
+    assert "no pixel of the reference image, localised at those heights, projects into the target image" in text
+    assert ("The reference image's RPC is normalised over columns 12000..12640, rows 560..885 (SAMP_OFF ± "
+            "SAMP_SCALE, LINE_OFF ± LINE_SCALE) of its 25788 x 16685 px raster") in text
+    assert "sarstereo:sarrpc with WINDOW" in text and not (tmp_path / "o.vrt").exists()
