@@ -241,61 +241,122 @@ def test_block_adjustment_and_point_cloud_on_the_window(chain_scene, chain_run):
     assert run.pc["VALID_FRACTION"] > 0.1
 
 
-@pytest.fixture
-def window_dock(qgis_iface, qgis_canvas, chain_run, qgis_app):
-    from qgis.core import QgsCoordinateReferenceSystem, QgsProject, QgsRasterLayer, QgsSettings
+def _open_dock(qgis_iface, qgis_canvas, sar_path, optical_path, mode):
+    from qgis.core import QgsCoordinateReferenceSystem, QgsProject, QgsRasterLayer
 
-    from sar_optical_stereo.plugin.epipolar import dock as dock_module
     from sar_optical_stereo.plugin.epipolar.dock import EpipolarDock
 
-    QgsSettings().setValue(dock_module.MODE_SETTING, dock_module.MODE_CURVES)
-    sar, optical = QgsRasterLayer(str(chain_run.sar), "sar_window"), QgsRasterLayer(str(chain_run.optical), "optical")
+    sar, optical = QgsRasterLayer(str(sar_path), "sar_window"), QgsRasterLayer(str(optical_path), "optical")
     assert sar.isValid() and optical.isValid()
     QgsProject.instance().addMapLayers([sar, optical])
     qgis_canvas.setDestinationCrs(QgsCoordinateReferenceSystem("EPSG:4326"))
     qgis_canvas.setExtent(sar.extent())
     dock = EpipolarDock(qgis_iface)
+    dock.set_mode(mode)
     dock.source_combo.setLayer(sar)
     dock.target_combo.setLayer(optical)
     dock.canvas.setExtent(optical.extent())
     dock.activate_tool()
-    yield dock
+    return dock, [sar.id(), optical.id()]
+
+
+def _close_dock(dock, ids):
+    from qgis.core import QgsProject
+    from qgis.PyQt.QtCore import QCoreApplication, QEvent
+
     dock.cleanup()
     dock.deleteLater()
-    QgsProject.instance().removeMapLayers([sar.id(), optical.id()])
+    QCoreApplication.sendPostedEvents(None, QEvent.Type.DeferredDelete)
+    QgsProject.instance().removeMapLayers(ids)
+
+
+def _mouse(canvas, kind, x, y, button):
+    from qgis.core import QgsPointXY
+    from qgis.gui import QgsMapMouseEvent
+    from qgis.PyQt.QtCore import QPoint, Qt
+
+    event = QgsMapMouseEvent(canvas, kind, QPoint(0, 0), button, Qt.MouseButton.NoButton,
+                             Qt.KeyboardModifier.NoModifier)
+    event.mapPoint = lambda p=QgsPointXY(float(x), float(y)): p
+    return event
+
+
+def _tie_points(scene):
+    with open(scene.tie_points, newline="") as fh:
+        return [{k: (v if k == "id" else float(v)) for k, v in row.items()} for row in csv.DictReader(fh)]
+
+
+@pytest.fixture
+def window_dock(qgis_iface, qgis_canvas, chain_run, qgis_app):
+    from sar_optical_stereo.plugin.epipolar import dock as dock_module
+
+    dock, ids = _open_dock(qgis_iface, qgis_canvas, chain_run.sar, chain_run.optical, dock_module.MODE_CURVES)
+    yield dock
+    _close_dock(dock, ids)
 
 
 def test_live_epipolar_tool_on_the_window(window_dock, chain_scene, chain_run):
     """The live tool with the window VRT as the source: for every tie point the curve's vertex at the point's
     height is its true optical pixel (the corrected RPC)."""
-    from qgis.core import QgsPointXY
-    from qgis.gui import QgsMapMouseEvent
-    from qgis.PyQt.QtCore import QEvent, QPoint, Qt
+    from qgis.PyQt.QtCore import QEvent, Qt
 
     from sar_optical_stereo.core.io.display import DisplayMapping
 
     dock = window_dock
     source, target = DisplayMapping.for_raster(chain_run.sar), DisplayMapping.for_raster(chain_run.optical)
     assert source.kind == target.kind == "rpc"
-    with open(chain_scene.tie_points, newline="") as fh:
-        tie_points = list(csv.DictReader(fh))
     errors = []
-    for tp in tie_points:
-        h = float(tp["h"])
-        dock.set_heights(h - 20.0, h + 20.0, 0.5)  # the point's height is vertex 40
-        x, y = source.to_display(float(tp["ref_col"]), float(tp["ref_row"]))
-        event = QgsMapMouseEvent(dock.main_canvas, QEvent.Type.MouseMove, QPoint(0, 0), Qt.MouseButton.NoButton,
-                                 Qt.MouseButton.NoButton, Qt.KeyboardModifier.NoModifier)
-        event.mapPoint = lambda p=QgsPointXY(float(x), float(y)): p
-        dock.source_tool.canvasMoveEvent(event)
+    for tp in _tie_points(chain_scene):
+        dock.set_heights(tp["h"] - 20.0, tp["h"] + 20.0, 0.5)  # the point's height is vertex 40
+        x, y = source.to_display(tp["ref_col"], tp["ref_row"])
+        dock.source_tool.canvasMoveEvent(_mouse(dock.main_canvas, QEvent.Type.MouseMove, x, y,
+                                                Qt.MouseButton.NoButton))
         got = np.array([[p.x(), p.y()] for p in dock.controller.live_band().asGeometry().asPolyline()])
         assert got.shape == (81, 2)
         col, row = target.to_pixel(got[40, 0], got[40, 1])
-        errors.append(float(np.hypot(col - float(tp["tgt_col"]), row - float(tp["tgt_row"]))))
+        errors.append(float(np.hypot(col - tp["tgt_col"], row - tp["tgt_row"])))
     assert len(errors) == chain_scene.n_tie_points
     # px: measured 7.9e-4 (the dock's heights have 2 decimals: up to 0.005 m off the point's height, and the
     # display mapping's round trip through the RPC-warped canvas)
     assert max(errors) < 2e-3, errors
+
+
+def test_tie_point_dock_on_the_window(qgis_iface, qgis_canvas, qgis_app, chain_scene, chain_run):
+    """The tie-point dock on the window VRT and the delivered (biased) optical image: points placed by hand at
+    the truth's pixels, their heights typed, give the injected bias; the table keeps the window's pixels."""
+    from qgis.PyQt.QtCore import QEvent, Qt
+
+    from sar_optical_stereo.core.io.display import DisplayMapping
+    from sar_optical_stereo.plugin.epipolar import dock as dock_module
+    from sar_optical_stereo.plugin.tiepoints.panel import COLUMN
+
+    dock, ids = _open_dock(qgis_iface, qgis_canvas, chain_run.sar, chain_scene.optical, dock_module.MODE_TIE_POINTS)
+    try:
+        source, target = DisplayMapping.for_raster(chain_run.sar), DisplayMapping.for_raster(chain_scene.optical)
+        points = _tie_points(chain_scene)[:6]
+        for tp in points:
+            x, y = source.to_display(tp["ref_col"], tp["ref_row"])
+            for kind in (QEvent.Type.MouseButtonPress, QEvent.Type.MouseButtonRelease):
+                getattr(dock.source_tool, "canvasPressEvent" if kind == QEvent.Type.MouseButtonPress else
+                        "canvasReleaseEvent")(_mouse(dock.main_canvas, kind, x, y, Qt.MouseButton.LeftButton))
+            x, y = target.to_display(tp["tgt_col"], tp["tgt_row"])
+            for kind in (QEvent.Type.MouseButtonPress, QEvent.Type.MouseButtonRelease):
+                getattr(dock.target_tool, "canvasPressEvent" if kind == QEvent.Type.MouseButtonPress else
+                        "canvasReleaseEvent")(_mouse(dock.canvas, kind, x, y, Qt.MouseButton.LeftButton))
+        table = dock.panel.table
+        assert table.rowCount() == 6
+        for r, tp in enumerate(points):
+            table.item(r, COLUMN["h"]).setText(f"{tp['h']:.6f}")
+        got = dock.tiepoints.points
+        # px: the window's pixels, through the display mapping and back; measured 2.7e-10 px (the RPC's Newton
+        # solve, tolerance 1e-9 px); bounded at 1e-6 px
+        np.testing.assert_allclose([p.ref_col for p in got], [tp["ref_col"] for tp in points], rtol=0, atol=1e-6)
+        np.testing.assert_allclose([p.ref_row for p in got], [tp["ref_row"] for tp in points], rtol=0, atol=1e-6)
+        bias = dock.tiepoints.result.bias_at_centre()
+        # px: heights typed to 6 decimals (5e-7 m); measured off by 6.0e-9, 1.0e-9 px; bounded at 1e-6 px
+        assert abs(bias[0] - BIAS[0]) < 1e-6 and abs(bias[1] - BIAS[1]) < 1e-6, bias
+    finally:
+        _close_dock(dock, ids)
 
 
 def test_an_rpc_valid_in_part_of_its_raster_is_named(sarstereo_provider, chain_scene, tmp_path):
