@@ -71,6 +71,16 @@ def test_grd_measurement_raster_with_a_window(sarstereo_provider, s1_measurement
     assert (result["WINDOW_COL_OFF"], result["WINDOW_ROW_OFF"]) == (0, 5100)
     rpc = read_raster_rpc(tmp_path / "grd_rpc.vrt")
     assert abs(rpc.line_off - 299.5) < 1e-9  # px: the window's centre row, in the window's grid
+    # GDAL's RPC transformer on the VRT against the rigorous model at independent pixels of the window
+    geom = read_sentinel1_product(safe).geometry
+    rng = np.random.default_rng(5)
+    col, row, h = rng.uniform(0, 25788, 300), rng.uniform(0, 600, 300), rng.uniform(0, 2900, 300)
+    lon, lat = geom.localise(col, row + 5100, h)
+    pix, ok = gdal.Transformer(vrt, None, ["METHOD=RPC"]).TransformPoints(1, np.column_stack([lon, lat, h]).tolist())
+    miss = np.hypot(np.asarray(pix)[:, 0] - col, np.asarray(pix)[:, 1] - row)
+    # px: measured 1.74e-4, the fit's own error (its check grid's largest residual is 1.35e-4; these points reach
+    # the window's edges, which the check grid, half a cell inside, does not)
+    assert all(ok) and miss.max() < 4e-4
 
 
 def test_a_raster_of_another_size_is_refused(sarstereo_provider, s1_measurement, tmp_path):
