@@ -381,3 +381,10 @@ def test_an_rpc_valid_in_part_of_its_raster_is_named(sarstereo_provider, chain_s
     assert ("The reference image's RPC is normalised over columns 12000..12640, rows 560..885 (SAMP_OFF ± "
             "SAMP_SCALE, LINE_OFF ± LINE_SCALE) of its 25788 x 16685 px raster") in text
     assert "sarstereo:sarrpc with WINDOW" in text and not (tmp_path / "o.vrt").exists()
+    with pytest.raises(QgsProcessingException) as err:  # the point cloud on a part of the raster outside the box
+        processing.run("sarstereo:sgmpointcloud", {
+            "REFERENCE_RASTER": str(tmp_path / "whole.vrt"), "TARGET_RASTER": str(s.optical), "HEIGHT_MIN": 600,
+            "HEIGHT_MAX": 800, "WINDOW": "1000,1000,200,200", "OUTPUT_LAS": str(tmp_path / "c.las")})
+    assert "No pixel of the reference window projects into the target image" in str(err.value)
+    assert "The reference image's RPC is normalised over columns 12000..12640, rows 560..885" in str(err.value)
+    assert not (tmp_path / "c.las").exists()
