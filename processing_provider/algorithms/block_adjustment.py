@@ -177,7 +177,7 @@ class BlockAdjustmentAlgorithm(SarStereoAlgorithm):
         report_out = self.parameterAsFileOutput(parameters, self.OUTPUT_REPORT, context)
         refuse_overwrite([ref_path, tgt_path], [raster_out, rpc_out, report_out])
         info = {"Reference": ref_path, "Target": tgt_path}
-        for role, path in ((self.tr("reference"), ref_path), (self.tr("target"), tgt_path)):
+        for role, path in (("reference", ref_path), ("target", tgt_path)):
             note = pixel_grid_note(path, role)
             if note:  # a window of another raster (sarrpc WINDOW): tie points and residuals are in its own grid
                 feedback.pushInfo(note)

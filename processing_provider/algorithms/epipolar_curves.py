@@ -195,7 +195,7 @@ class EpipolarCurvesAlgorithm(SarStereoAlgorithm):
             raise QgsProcessingException(self.tr("Give both the source and the target image."))
         src_rpc = read_raster_rpc(sensor_raster(src_path))  # a pixel-space display copy works too
         tgt_rpc = read_raster_rpc(sensor_raster(tgt_path))
-        for role, path in ((self.tr("source"), src_path), (self.tr("target"), tgt_path)):
+        for role, path in (("source", src_path), ("target", tgt_path)):
             note = pixel_grid_note(sensor_raster(path), role)  # src_col/src_row, col/row: a window's own grid
             if note:
                 feedback.pushInfo(note)

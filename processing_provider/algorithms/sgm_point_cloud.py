@@ -317,7 +317,7 @@ class SgmPointCloudAlgorithm(SarStereoAlgorithm):
         tgt_path = raster_parameter_source(self, parameters, self.TARGET_RASTER, context)
         if ref_path is None or tgt_path is None:
             raise QgsProcessingException(self.tr("Give both the reference and the target image."))
-        for role, path in ((self.tr("reference"), ref_path), (self.tr("target"), tgt_path)):
+        for role, path in (("reference", ref_path), ("target", tgt_path)):
             note = pixel_grid_note(path, role)  # WINDOW and the height map are in a windowed image's own grid
             if note:
                 feedback.pushInfo(note)

@@ -286,6 +286,41 @@ def _tie_points(scene):
         return [{k: (v if k == "id" else float(v)) for k, v in row.items()} for row in csv.DictReader(fh)]
 
 
+def test_epipolar_curves_on_the_window(chain_scene, chain_run, tmp_path):
+    """sarstereo:epipolarcurves from the window VRT: the vertex at each tie point's height is its true optical
+    pixel, and the log says which pixel grid the source's coordinates are in."""
+    import processing
+    from qgis.core import QgsProcessingFeedback
+
+    class Log(QgsProcessingFeedback):
+        def __init__(self):
+            super().__init__()
+            self.infos = []
+
+        def pushInfo(self, info):
+            self.infos.append(info)
+
+    points = _tie_points(chain_scene)
+    with open(tmp_path / "p.csv", "w", newline="") as fh:
+        csv.writer(fh).writerows([("id", "col", "row")] + [(i + 1, repr(tp["ref_col"]), repr(tp["ref_row"]))
+                                                           for i, tp in enumerate(points)])
+    log = Log()
+    result = processing.run("sarstereo:epipolarcurves", {
+        "SOURCE_RASTER": str(chain_run.sar), "TARGET_RASTER": str(chain_run.optical), "POINTS": str(tmp_path / "p.csv"),
+        "HEIGHT_MIN": 580, "HEIGHT_MAX": 840, "HEIGHT_STEP": 65, "OUTPUT": "memory:", "OUTPUT_POINTS": "memory:"},
+        feedback=log)
+    assert result["N_CURVES"] == len(points) and result["N_SKIPPED"] == 0
+    assert any("a 640 x 325 px window of s1b-iw-grd-vv.tiff: its pixel (0, 0) is pixel (12000, 560) there" in text
+               for text in log.infos), log.infos
+    worst = 0.0
+    for f in result["OUTPUT_POINTS"].getFeatures():  # truth: the rigorous SAR model and the camera
+        lon, lat = chain_scene.sar.localise(np.array([f["src_col"]]), np.array([f["src_row"]]), np.array([f["h"]]))
+        c, r = chain_scene.camera.project(lon, lat, np.array([f["h"]]))
+        worst = max(worst, float(np.hypot(c[0] - f["col"], r[0] - f["row"])))
+    # px: the two RPC fits and the bias correction, all at round-off level: measured 9.8e-10; bounded at 1e-6 px
+    assert worst < 1e-6
+
+
 @pytest.fixture
 def window_dock(qgis_iface, qgis_canvas, chain_run, qgis_app):
     from sar_optical_stereo.plugin.epipolar import dock as dock_module
