@@ -8,7 +8,8 @@ import numpy as np
 
 from ..errors import InputError, NoOverlapError
 from ..progress import SubProgress, check_cancelled, ensure_progress
-from .cloud import _crs_label, _same_crs, is_projected_metres, reproject
+from ..vertical import DATUM_NAMES, check_datum, horizontal_crs
+from .cloud import _crs_label, _same_crs, in_datum, is_projected_metres, reproject
 from .dem_filter import dem_outlier_filter
 from .distance import plane_distances
 from .stats import accuracy_statistics
@@ -94,7 +95,7 @@ def _outside_footprint(cloud: Cloud, reference: Cloud, radius: float, tree=None)
 
 
 def assess(cloud: Cloud, reference: Cloud, k: int = 6, max_distance: float | None = None, dem=None,
-           dem_threshold: float = 5.0, progress=None, cloud_vertical: str = "ellipsoid",
+           dem_threshold: float = 5.0, progress=None, cloud_vertical: str | None = None,
            footprint_radius: float | str | None = "auto") -> AccuracyResult:
     """Assess ``cloud`` against ``reference`` (the paper's step 5).
 
@@ -103,6 +104,11 @@ def assess(cloud: Cloud, reference: Cloud, k: int = 6, max_distance: float | Non
     :class:`~..io.dem.Dem`, or a path opened with its vertical datum read from the file, else EGM96),
     points more than ``dem_threshold`` m off it are removed (``keep``), ``after`` covers those kept, and the
     removed points that were used before get reason 4 in ``distances.reason`` (their distances stay).
+
+    Heights are compared in the reference's vertical datum (:attr:`Cloud.vertical_datum`: what its CRS declares,
+    else ellipsoidal): the cloud's heights are converted into it through PROJ's geoid grids where the two differ
+    (:func:`.cloud.in_datum`; noted).  ``cloud_vertical`` (``"ellipsoid"``, ``"egm96"``, ``"egm2008"``) states
+    the cloud's datum instead of its own; None (default): the cloud's.
 
     Points outside the reference's area are left out (reason 5): those with no reference point within
     ``footprint_radius`` m in plan view ("auto": :data:`FOOTPRINT_SPACINGS` times the reference's typical
@@ -121,10 +127,24 @@ def assess(cloud: Cloud, reference: Cloud, k: int = 6, max_distance: float | Non
         raise InputError(f"The accuracy assessment needs a projected CRS in metres; the reference cloud is in "
                          f"{_crs_label(reference.crs)}.",
                          "Reproject the reference cloud to a projected CRS such as UTM (e.g. EPSG:32632).")
-    if not _same_crs(cloud.crs, reference.crs):
+    if cloud_vertical is not None:  # the caller states the cloud's datum (overrides the cloud's own)
+        cloud = Cloud(cloud.x, cloud.y, cloud.z, cloud.crs, cloud.attributes, cloud.source,
+                      check_datum(cloud_vertical, "the evaluated cloud"))
+    datum, from_datum = reference.vertical_datum, cloud.vertical_datum
+    if from_datum != datum:
+        before_z = cloud.z
+        cloud = in_datum(cloud, datum)
+        shift = cloud.z - before_z
+        shift = float(np.nanmean(shift)) if np.isfinite(shift).any() else float("nan")
+        notes.append(f"Heights compared in {DATUM_NAMES[datum]} (the reference's): the evaluated cloud's "
+                     f"{DATUM_NAMES[from_datum]} were converted through PROJ's geoid grid ({shift:+.3f} m on "
+                     "average).")
+    else:
+        notes.append(f"Heights compared in {DATUM_NAMES[datum]} (both clouds').")
+    if not _same_crs(horizontal_crs(cloud.crs), horizontal_crs(reference.crs)):
         notes.append(f"The evaluated cloud was reprojected from {_crs_label(cloud.crs)} to the reference's CRS "
                      f"{_crs_label(reference.crs)} (horizontal only; heights unchanged).")
-        cloud = reproject(cloud, reference.crs)
+    cloud = reproject(cloud, reference.crs)
     cb, rb = _bounds(cloud), _bounds(reference)
     if cb is None or rb is None:
         which = "evaluated" if cb is None else "reference"
@@ -185,7 +205,7 @@ def assess(cloud: Cloud, reference: Cloud, k: int = 6, max_distance: float | Non
             dem = Dem.open(dem)
         if getattr(dem, "datum_note", ""):
             notes.append(dem.datum_note)
-        keep, info = dem_outlier_filter(cloud, dem, dem_threshold, cloud_vertical)
+        keep, info = dem_outlier_filter(cloud, dem, dem_threshold)
         notes.append(info["note"])
         result.keep = keep
         result.dem_threshold = float(dem_threshold)

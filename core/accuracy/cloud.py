@@ -15,8 +15,10 @@ Formats (chosen by the file's extension):
 A cloud whose file declares no CRS needs ``crs``; a ``crs`` given for a file that declares another overrides
 it (that is what an override is for); :func:`read_cloud_with_notes` returns a note saying so, for the log.
 
-Heights are left as the file holds them; the assessment assumes ellipsoidal heights (what the plugin's
-point clouds hold) unless told otherwise (:mod:`.dem_filter`).
+Heights are left as the file holds them, in the vertical datum its CRS declares (a compound CRS such as
+EPSG:32632+5773 for EGM96 heights, a 3-D CRS for ellipsoidal heights; :mod:`core.vertical`), else in WGS84
+ellipsoidal heights (what the plugin's point clouds hold), or in the datum stated (``vertical_datum``);
+:attr:`Cloud.vertical_datum` says which, and :func:`in_datum` converts them through PROJ's geoid grids.
 """
 
 from __future__ import annotations
@@ -32,10 +34,19 @@ from pyproj.exceptions import CRSError
 from ..errors import DependencyError, InputError, OutputError
 from ..io.outputs import atomic_output
 from ..transform import transform_arrays
+from ..vertical import (
+    DATUM_NAMES,
+    VERTICAL_DATUMS,
+    check_datum,
+    convert_heights,
+    crs_with_datum,
+    declared_datum,
+    horizontal_crs,
+)
 from .types import Cloud
 
-__all__ = ["CLOUD_EXTENSIONS", "is_projected_metres", "read_cloud", "read_cloud_with_notes", "reproject",
-           "write_cloud"]
+__all__ = ["CLOUD_EXTENSIONS", "VERTICAL_DATUM_CHOICES", "in_datum", "is_projected_metres", "read_cloud",
+           "read_cloud_with_notes", "reproject", "write_cloud"]
 
 LAS_EXTENSIONS = (".las", ".laz")
 PLY_EXTENSIONS = (".ply",)
@@ -65,7 +76,7 @@ def _crs_label(crs: pyproj.CRS) -> str:
 
 
 def _horizontal(crs: pyproj.CRS) -> pyproj.CRS:
-    return crs.sub_crs_list[0] if crs.is_compound else crs
+    return horizontal_crs(crs)
 
 
 def is_projected_metres(crs: pyproj.CRS) -> bool:
@@ -85,7 +96,8 @@ def _same_crs(a: pyproj.CRS, b: pyproj.CRS) -> bool:
 
 
 # -- reading ----------------------------------------------------------------------------------------------
-def read_cloud(path: str | os.PathLike, crs=None, layer: str | None = None) -> Cloud:
+def read_cloud(path: str | os.PathLike, crs=None, layer: str | None = None, vertical_datum: str = "auto",
+               crs_default=None) -> Cloud:
     """Read a point cloud (LAS/LAZ, PLY, CSV/XYZ text, GeoPackage/OGR point layer with Z).
 
     Args:
@@ -93,17 +105,28 @@ def read_cloud(path: str | os.PathLike, crs=None, layer: str | None = None) -> C
         crs: its CRS (anything pyproj takes: "EPSG:32632", WKT); needed where the file declares none
             (text, most PLY); where the file declares one, ``crs`` overrides it (noted in ``cloud.source``).
         layer: the layer of a multi-layer vector file (default: the first).
+        vertical_datum: the datum of the heights (:data:`VERTICAL_DATUM_CHOICES`): ``"auto"`` (default) takes
+            the one the CRS declares (compound or 3-D), else WGS84 ellipsoidal heights; ``"ellipsoid"``,
+            ``"egm96"``, ``"egm2008"`` state it (overriding what the file declares; the cloud's CRS then says
+            the datum given).
+        crs_default: the CRS of a file that declares none (unlike ``crs``, it never overrides the file's).
 
     Raises:
-        InputError: unreadable file, no x/y/z, no CRS known.
+        InputError: unreadable file, no x/y/z, no CRS known, a vertical datum the plugin does not convert.
         DependencyError: LAZ without the lazrs/laszip backend, LAS without laspy.
     """
-    return read_cloud_with_notes(path, crs, layer)[0]
+    return read_cloud_with_notes(path, crs, layer, vertical_datum, crs_default)[0]
 
 
-def read_cloud_with_notes(path: str | os.PathLike, crs=None, layer: str | None = None) -> tuple[Cloud, list[str]]:
-    """:func:`read_cloud`, also returning notes for the log (a CRS override, points dropped)."""
+#: the values of ``vertical_datum`` in :func:`read_cloud`
+VERTICAL_DATUM_CHOICES = ("auto",) + tuple(VERTICAL_DATUMS)
+
+
+def read_cloud_with_notes(path: str | os.PathLike, crs=None, layer: str | None = None,
+                          vertical_datum: str = "auto", crs_default=None) -> tuple[Cloud, list[str]]:
+    """:func:`read_cloud`, also returning notes for the log (a CRS override, the vertical datum taken)."""
     p = Path(path)
+    datum = check_datum(vertical_datum, f"the point cloud {p.name}", auto=True)
     if not p.exists():
         raise InputError(f"The point cloud {p} does not exist.", "Check the path.")
     ext = p.suffix.lower()
@@ -117,6 +140,8 @@ def read_cloud_with_notes(path: str | os.PathLike, crs=None, layer: str | None =
     else:
         x, y, z, attrs, file_crs = _read_ogr(p, layer)
     user_crs = _parse_crs(crs, str(p)) if crs not in (None, "") else None
+    if user_crs is None and file_crs is None and crs_default not in (None, ""):
+        user_crs = _parse_crs(crs_default, str(p))
     if user_crs is None and file_crs is None:
         raise InputError(f"The point cloud {p.name} does not say which CRS its coordinates are in.",
                          "State its CRS (the CRS parameter, e.g. EPSG:32632).")
@@ -124,8 +149,32 @@ def read_cloud_with_notes(path: str | os.PathLike, crs=None, layer: str | None =
         notes.append(f"{p.name} declares the CRS {_crs_label(file_crs)}; the CRS given, {_crs_label(user_crs)}, "
                      "overrides it.")
     use = user_crs if user_crs is not None else file_crs
-    cloud = Cloud(x, y, z, use, attrs, str(p))
+    datum, use, note = _resolve_datum(p.name, use, datum)
+    notes.append(note)
+    cloud = Cloud(x, y, z, use, attrs, str(p), datum)
     return cloud, notes
+
+
+def _resolve_datum(name: str, crs: pyproj.CRS, datum: str) -> tuple[str, pyproj.CRS, str]:
+    """(datum, CRS, note): the vertical datum of a cloud's heights from what its CRS declares and what was
+    asked; the CRS says the datum taken where it declared another."""
+    try:
+        declared, unsupported = declared_datum(crs, f"the point cloud {name}"), None
+    except InputError as err:
+        declared, unsupported = None, err
+    if datum == "auto":
+        if unsupported is not None:
+            raise unsupported
+        if declared is None:
+            return "ellipsoid", crs, (f"{name} declares no vertical datum (a 2-D CRS or none); its heights are taken "
+                                      f"as {DATUM_NAMES['ellipsoid']} (what the plugin's clouds hold; state the "
+                                      "vertical datum if they are geoid heights).")
+        return declared, crs, f"{name} declares {DATUM_NAMES[declared]} ({_crs_label(crs)}); they are taken as such."
+    if unsupported is not None or (declared is not None and declared != datum):
+        what = DATUM_NAMES[declared] if declared else f"another vertical datum ({_crs_label(crs)})"
+        return datum, crs_with_datum(crs, datum), (f"{name} declares {what}; the vertical datum given, "
+                                                   f"{DATUM_NAMES[datum]}, is used instead.")
+    return datum, crs, f"The heights of {name} are taken as {DATUM_NAMES[datum]}, as given."
 
 
 def _read_las(p: Path):
@@ -421,8 +470,14 @@ def reproject(cloud: Cloud, crs) -> Cloud:
         raise InputError(f"The accuracy assessment needs a projected CRS in metres; {_crs_label(target)} is "
                          f"{'geographic (degrees)' if _horizontal(target).is_geographic else 'not in metres'}.",
                          "Give the reference cloud in a projected CRS such as UTM (e.g. EPSG:32632).")
-    if _same_crs(cloud.crs, target):
-        return Cloud(cloud.x, cloud.y, cloud.z, target, dict(cloud.attributes), cloud.source)
+    try:
+        keeps_datum = declared_datum(target) in (None, cloud.vertical_datum)
+    except InputError:
+        keeps_datum = False
+    if not keeps_datum:  # the heights stay in the cloud's datum: the CRS must say so
+        target = crs_with_datum(target, cloud.vertical_datum)
+    if _same_crs(_horizontal(cloud.crs), _horizontal(target)):
+        return Cloud(cloud.x, cloud.y, cloud.z, target, dict(cloud.attributes), cloud.source, cloud.vertical_datum)
     tr = pyproj.Transformer.from_crs(_horizontal(cloud.crs), _horizontal(target), always_xy=True)
     x, y = transform_arrays(tr, cloud.x, cloud.y)
     bad = ~(np.isfinite(x) & np.isfinite(y))
@@ -431,7 +486,26 @@ def reproject(cloud: Cloud, crs) -> Cloud:
     if len(cloud) and bad.all() and np.isfinite(cloud.x).any():
         raise InputError(f"No point of {cloud.source or 'the cloud'} can be transformed from "
                          f"{_crs_label(cloud.crs)} to {_crs_label(target)}.", "Check the CRS of the cloud.")
-    return Cloud(x, y, cloud.z, target, dict(cloud.attributes), cloud.source)
+    return Cloud(x, y, cloud.z, target, dict(cloud.attributes), cloud.source, cloud.vertical_datum)
+
+
+def in_datum(cloud: Cloud, datum: str) -> Cloud:
+    """The cloud with its heights in another vertical datum (PROJ's geoid grids, point by point at each
+    point's lon/lat: ``h = H + N``); its CRS then says the new datum (:func:`core.vertical.crs_with_datum`).
+    The same datum: the cloud itself.
+
+    Raises:
+        DependencyError: the geoid grid PROJ needs is not installed (named, with where to get it).
+    """
+    datum = check_datum(datum, "the target heights")
+    if datum == cloud.vertical_datum:
+        return cloud
+    z = cloud.z
+    if len(cloud):
+        to_ll = pyproj.Transformer.from_crs(_horizontal(cloud.crs), "EPSG:4326", always_xy=True)
+        lon, lat = transform_arrays(to_ll, cloud.x, cloud.y)
+        z = convert_heights(lon, lat, cloud.z, cloud.vertical_datum, datum)
+    return Cloud(cloud.x, cloud.y, z, crs_with_datum(cloud.crs, datum), dict(cloud.attributes), cloud.source, datum)
 
 
 # -- writing ----------------------------------------------------------------------------------------------

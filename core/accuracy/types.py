@@ -26,8 +26,12 @@ EXCLUSION_REASONS = {
 
 @dataclass
 class Cloud:
-    """Points in one CRS: x, y (CRS units), z (m; ellipsoidal or as the file says), optional per-point
-    attributes, where they came from."""
+    """Points in one CRS: x, y (CRS units), z (m, in :attr:`vertical_datum`), optional per-point attributes,
+    where they came from.
+
+    ``vertical_datum`` is ``"ellipsoid"`` (WGS84 ellipsoidal heights), ``"egm96"`` or ``"egm2008"`` (geoid
+    heights); None (the default) takes the datum ``crs`` declares (:func:`core.vertical.declared_datum`: a
+    compound or 3-D CRS), else ellipsoidal heights (what the plugin's clouds hold)."""
 
     x: np.ndarray
     y: np.ndarray
@@ -35,14 +39,21 @@ class Cloud:
     crs: pyproj.CRS
     attributes: dict[str, np.ndarray] = field(default_factory=dict)
     source: str = ""
+    vertical_datum: str | None = None
 
     def __post_init__(self):
+        from ..vertical import check_datum, declared_datum
+
         self.x = np.asarray(self.x, np.float64).ravel()
         self.y = np.asarray(self.y, np.float64).ravel()
         self.z = np.asarray(self.z, np.float64).ravel()
         if not (self.x.size == self.y.size == self.z.size):
             raise ValueError("x, y and z of a cloud must have the same length")
         self.crs = pyproj.CRS.from_user_input(self.crs)
+        if self.vertical_datum is None:
+            self.vertical_datum = declared_datum(self.crs, f"the cloud {self.source}".strip()) or "ellipsoid"
+        else:
+            self.vertical_datum = check_datum(self.vertical_datum, f"the cloud {self.source}".strip())
 
     def __len__(self) -> int:
         return int(self.x.size)
@@ -53,7 +64,8 @@ class Cloud:
 
     def select(self, which) -> Cloud:
         return Cloud(self.x[which], self.y[which], self.z[which], self.crs,
-                     {k: np.asarray(v)[which] for k, v in self.attributes.items()}, self.source)
+                     {k: np.asarray(v)[which] for k, v in self.attributes.items()}, self.source,
+                     self.vertical_datum)
 
 
 @dataclass

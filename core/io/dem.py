@@ -22,25 +22,23 @@ from __future__ import annotations
 
 import math
 import os
-import warnings
 from pathlib import Path
 
 import numpy as np
 from osgeo import gdal
 from pyproj import CRS, Transformer
 from pyproj.exceptions import CRSError
-from pyproj.transformer import TransformerGroup
 
-from ..errors import DependencyError, InputError
+from .. import vertical as _vertical
+from ..errors import InputError
 from ..transform import transform_arrays
 from .raster import is_gdal_connection
 
 __all__ = ["VERTICAL_DATUMS", "Dem"]
 
 #: vertical datums a DEM may be in, and the compound CRS of its geoid heights (None: ellipsoidal)
-VERTICAL_DATUMS = {"ellipsoid": None, "egm96": "EPSG:4326+5773", "egm2008": "EPSG:4326+3855"}
-_DATUM_NAMES = {"ellipsoid": "WGS84 ellipsoidal heights", "egm96": "EGM96 geoid heights",
-                "egm2008": "EGM2008 geoid heights"}
+VERTICAL_DATUMS = _vertical.VERTICAL_DATUMS
+_DATUM_NAMES = _vertical.DATUM_NAMES
 _WGS84 = CRS.from_epsg(4326)
 _EXACT_RANGE_CELLS = 4_000_000
 _NEGLIGIBLE_WEIGHT = 1e-9  # bilinear weights below this are round-off (points on a cell centre or edge)
@@ -49,46 +47,13 @@ _LOSSLESS_FLOAT32 = (gdal.GDT_Byte, gdal.GDT_Int16, gdal.GDT_UInt16, gdal.GDT_Fl
 
 def _geoid_transformer(vertical_datum: str) -> Transformer | None:
     """The geoid-height -> ellipsoidal-height transformer, or a clear error naming the missing grid."""
-    src = VERTICAL_DATUMS[vertical_datum]
-    if src is None:
-        return None
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")  # pyproj warns about the missing grid; we raise instead
-        group = TransformerGroup(src, "EPSG:4979", always_xy=True)
-    if not group.best_available or not group.transformers:
-        grids = []
-        for op in group.unavailable_operations:
-            grids += [g.short_name for g in op.grids if not g.available and g.short_name]
-        grid = grids[0] if grids else "the geoid grid"
-        folder = os.environ.get("PROJ_DATA") or os.environ.get("PROJ_LIB") or "PROJ's data folder"
-        raise DependencyError(
-            f"The {vertical_datum.upper()} geoid grid {grid} is not installed, so {_DATUM_NAMES[vertical_datum]} "
-            "cannot be converted to ellipsoidal heights (PROJ would silently apply no correction).",
-            f"Download {grid} from https://cdn.proj.org/{grid} into {folder} (or install PROJ's proj-data "
-            "package), or give the DEM's true vertical datum.",
-        )
-    return group.transformers[0]
+    return _vertical.geoid_transformer(vertical_datum)
 
 
 def _declared_datum(crs: CRS, source: str) -> str | None:
-    """The vertical datum a CRS declares: "egm96"/"egm2008" (compound CRS with that geoid), "ellipsoid" (a 3-D
-    geographic CRS such as EPSG:4979), or None where it declares none."""
-    if crs.is_compound:
-        names = []
-        for sub in crs.sub_crs_list[1:]:
-            names.append(sub.name or "")
-            if sub.datum is not None:
-                names.append(sub.datum.name or "")
-        vertical = " ".join(names).upper()
-        for name, token in (("egm2008", "EGM2008"), ("egm96", "EGM96")):
-            if token in vertical:
-                return name
-        raise InputError(f"The DEM {source} declares the vertical datum {vertical.title() or 'of its compound CRS'}, "
-                         "which the plugin does not convert.",
-                         "Give a DEM in ellipsoidal, EGM96 or EGM2008 heights.")
-    if crs.is_geographic and len(crs.axis_info) == 3:
-        return "ellipsoid"
-    return None
+    """The vertical datum a CRS declares (:func:`core.vertical.declared_datum`): "egm96"/"egm2008" (compound
+    CRS with that geoid), "ellipsoid" (a 3-D geographic or projected CRS), or None where it declares none."""
+    return _vertical.declared_datum(crs, f"the DEM {source}")
 
 
 class Dem:

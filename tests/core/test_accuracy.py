@@ -257,6 +257,80 @@ def test_dem_filter_converts_geoid_heights_of_the_cloud():
     assert not dem_outlier_mask(cloud, _plane_dem(), 5.0).any()  # taken as ellipsoidal: all 47 m off
 
 
+def _egm96(x, y, h):
+    """EGM96 heights of ellipsoidal heights h at UTM 32N x, y (PROJ's egm96_15 grid, applied here directly)."""
+    lon, lat = pyproj.Transformer.from_crs("EPSG:32632", "EPSG:4326", always_xy=True).transform(x, y)
+    _, _, geoid = pyproj.Transformer.from_crs("EPSG:4979", "EPSG:4326+5773", always_xy=True).transform(lon, lat, h)
+    return np.asarray(geoid)
+
+
+@pytest.mark.parametrize("geoid_side", ["reference", "cloud"])
+def test_clouds_in_different_vertical_datums_are_compared_in_one(geoid_side):
+    """The issue's case: the same plane in EGM96 heights (compound CRS EPSG:32632+5773) and in ellipsoidal heights
+    (2-D CRS: taken as ellipsoidal).  Without the conversion MEAN_Z is the geoid undulation (~ +-47 m here)."""
+    ref = _reference(n=20_000)
+    q = _on_plane(3000, 9)
+    if geoid_side == "reference":
+        reference = Cloud(ref[:, 0], ref[:, 1], _egm96(ref[:, 0], ref[:, 1], ref[:, 2]), "EPSG:32632+5773")
+        cloud = Cloud(q[:, 0], q[:, 1], q[:, 2], "EPSG:32632")
+    else:
+        reference = Cloud(ref[:, 0], ref[:, 1], ref[:, 2], "EPSG:32632")
+        cloud = Cloud(q[:, 0], q[:, 1], _egm96(q[:, 0], q[:, 1], q[:, 2]), "EPSG:32632+5773")
+    assert reference.vertical_datum == ("egm96" if geoid_side == "reference" else "ellipsoid")
+    assert abs(float(np.mean(reference.z)) - float(np.mean(ref[:, 2]))) > 40 or geoid_side == "cloud"
+    result = assess(cloud, reference)
+    # the issue's bound is 1 cm.  Measured |MEAN_Z| 5e-12 m, RMSE_Z 6e-11 m (without the conversion 40.3 m: the
+    # 45.5 m undulation along the plane's normal): the cloud lies on the plane and N is interpolated alike at each
+    # point, the grid's bilinear curvature over a 1.5 m neighbourhood is ~1e-9 m; 1e-6 m holds on any CPU
+    assert abs(result.before.mean[2]) <= 0.01 and abs(result.before.mean[2]) <= 1e-6
+    assert result.before.rmse[2] <= 1e-6
+    assert result.cloud.vertical_datum == reference.vertical_datum
+    assert any("Heights compared in" in n and "converted through PROJ's geoid grid" in n for n in result.notes)
+    # stated instead of declared: the cloud's heights taken as what the caller says (here wrongly: 47 m off)
+    wrong = "egm96" if geoid_side == "reference" else "ellipsoid"
+    off = assess(Cloud(cloud.x, cloud.y, cloud.z, cloud.crs, vertical_datum=wrong), reference)
+    assert abs(off.before.mean[2]) > 40
+
+
+def test_the_vertical_datum_is_read_from_the_crs_or_stated(tmp_path):
+    c = _sample_cloud()
+    crs3d = pyproj.CRS("EPSG:32632").to_3d()
+    for crs, datum in (("EPSG:32632", "ellipsoid"), (crs3d, "ellipsoid"), ("EPSG:32632+5773", "egm96"),
+                       ("EPSG:32632+3855", "egm2008")):
+        path = write_cloud(tmp_path / f"c{datum}{len(tmp_path.name)}.las",
+                           Cloud(c.x, c.y, c.z, crs, vertical_datum=datum))
+        back, notes = read_cloud_with_notes(path)
+        assert back.vertical_datum == datum and pyproj.CRS(crs).equals(back.crs)
+        declared = "declares no vertical datum" if crs == "EPSG:32632" else "declares"
+        assert any(declared in n for n in notes), notes
+        path.unlink()
+    path = write_cloud(tmp_path / "g.las", Cloud(c.x, c.y, c.z, "EPSG:32632+5773"))
+    over, notes = read_cloud_with_notes(path, vertical_datum="ellipsoid")
+    assert over.vertical_datum == "ellipsoid" and len(over.crs.axis_info) == 3 and not over.crs.is_compound
+    assert any("declares EGM96 geoid heights; the vertical datum given" in n for n in notes)
+    np.testing.assert_array_equal(over.z, read_cloud(path).z)  # stated, not converted
+    navd = write_cloud(tmp_path / "navd.las", Cloud(c.x, c.y, c.z, "EPSG:26915+5703", vertical_datum="ellipsoid"))
+    with pytest.raises(InputError, match="North American Vertical Datum 1988.*does not convert"):
+        read_cloud(navd)
+    assert read_cloud(navd, vertical_datum="egm96").vertical_datum == "egm96"  # stated: taken so
+    with pytest.raises(InputError, match="Unknown vertical datum 'navd88'"):
+        read_cloud(path, vertical_datum="navd88")
+
+
+def test_heights_between_datums_follow_the_geoid():
+    from sar_optical_stereo.core.vertical import convert_heights
+
+    lon, lat = np.array([9.0, 11.5, -70.0]), np.array([48.0, 48.1, -20.0])
+    h = np.array([500.0, 520.0, 3000.0])
+    _, _, truth = pyproj.Transformer.from_crs("EPSG:4979", "EPSG:4326+5773", always_xy=True).transform(lon, lat, h)
+    got = convert_heights(lon, lat, h, "ellipsoid", "egm96")
+    # the same grid through another PROJ pipeline object: round-off only (measured 0); 1e-9 m
+    np.testing.assert_allclose(got, truth, rtol=0, atol=1e-9)
+    back = convert_heights(lon, lat, got, "egm96", "ellipsoid")
+    np.testing.assert_allclose(back, h, rtol=0, atol=1e-9)  # h = H + N exactly reversed (measured 0)
+    assert np.all(np.abs(got - h) > 20)  # N is tens of metres at these points
+
+
 # -- readers and writers ------------------------------------------------------------------------------------
 def _sample_cloud(n=500, seed=21):
     rng = np.random.default_rng(seed)
