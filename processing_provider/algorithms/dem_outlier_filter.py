@@ -17,7 +17,7 @@ from ...core.io.outputs import OutputSet, refuse_overwrite
 from ...core.progress import check_cancelled
 from ..qgis_compat import NUMBER_DOUBLE
 from .base import SarStereoAlgorithm
-from .params import advanced, enum_parameter
+from .params import advanced, enum_parameter, enum_value
 from .point_cloud_accuracy import DATUMS, cloud_parameter, cloud_source, crs_override, load_cloud, open_dem
 
 #: the formats OUTPUT may have (the first is the default)
@@ -32,6 +32,7 @@ class DemOutlierFilterAlgorithm(SarStereoAlgorithm):
     DEM = "DEM"
     DEM_DATUM = "DEM_DATUM"
     THRESHOLD = "THRESHOLD"
+    CLOUD_VERTICAL_DATUM = "CLOUD_VERTICAL_DATUM"
     CRS = "CRS"
     OUTPUT = "OUTPUT"
     N_IN = "N_IN"
@@ -45,12 +46,15 @@ class DemOutlierFilterAlgorithm(SarStereoAlgorithm):
             "Removes the points of a Point cloud (POINT_CLOUD: LAS/LAZ, PLY, CSV or XYZ/TXT with x, y, z columns, "
             "or a GeoPackage point layer) whose height differs from a DEM (DEM, e.g. SRTM; its Vertical datum "
             "DEM_DATUM: auto, ellipsoid, egm96 or egm2008) by more than the Threshold (THRESHOLD, m, default 5 "
-            "as in the paper). The cloud's heights are taken as ellipsoidal (what sarstereo:sgmpointcloud "
-            "writes); the DEM's are converted to ellipsoidal heights, bilinear at each point. Points where the "
+            "as in the paper). The cloud's Vertical datum (CLOUD_VERTICAL_DATUM: auto, ellipsoid, egm96 or "
+            "egm2008; auto: what the file's CRS declares, compound or 3-D, else ellipsoidal heights as "
+            "sarstereo:sgmpointcloud writes them; a datum chosen overrides the file's, logged) and the DEM's are "
+            "both converted to ellipsoidal heights through PROJ's geoid grids, the DEM bilinear at each point. "
+            "Points where the "
             "DEM has no height (outside it, no-data) are kept and counted in the log. A cloud without a CRS "
             "(CSV, XYZ, PLY) takes the CRS given (CRS).\n\n"
-            "Output: the cleaned cloud (OUTPUT) in the input's CRS with its attributes, in the format of its "
-            "extension: .las (default; LAS 1.4, the input's coordinate scales where it is a LAS), .laz, .ply, "
+            "Output: the cleaned cloud (OUTPUT) in the input's CRS and heights with its attributes, in the format "
+            "of its extension: .las (default; LAS 1.4, the input's coordinate scales where it is a LAS), .laz, .ply, "
             ".csv, .xyz, .txt or .gpkg. Results: N_IN (points read), N_REMOVED (points removed)."
         )
 
@@ -62,13 +66,17 @@ class DemOutlierFilterAlgorithm(SarStereoAlgorithm):
         self.addParameter(cloud_parameter(
             self.POINT_CLOUD, self.tr("Point cloud"),
             self.tr("The cloud to clean: LAS/LAZ, PLY, CSV or XYZ (x, y, z; m) or a GeoPackage point layer; "
-                    "heights ellipsoidal.")))
+                    "its heights' datum: CLOUD_VERTICAL_DATUM.")))
         self.addParameter(helped(QgsProcessingParameterRasterLayer(self.DEM, self.tr("DEM (e.g. SRTM)")),
                                  self.tr("The DEM the points are compared with (heights in m).")))
         self.addParameter(helped(enum_parameter(self.DEM_DATUM, self.tr("Vertical datum of the DEM"), DATUMS,
                                                 "auto"),
                                  self.tr("auto: as the DEM declares (EGM96 where it declares none); ellipsoid, "
                                          "egm96 or egm2008: the DEM's heights are of that datum.")))
+        self.addParameter(helped(enum_parameter(
+            self.CLOUD_VERTICAL_DATUM, self.tr("Vertical datum of the point cloud"), DATUMS, "auto"),
+            self.tr("auto: as the file's CRS declares (compound or 3-D), else ellipsoidal heights; ellipsoid, egm96 or "
+                    "egm2008: the cloud's heights are of that datum.")))
         self.addParameter(helped(QgsProcessingParameterNumber(
             self.THRESHOLD, self.tr("Threshold (m)"), type=NUMBER_DOUBLE, defaultValue=5.0,
             minValue=0.0),
@@ -101,7 +109,8 @@ class DemOutlierFilterAlgorithm(SarStereoAlgorithm):
         if dem is None:
             raise QgsProcessingException(self.tr("Give the DEM."))
         refuse_overwrite([path, dem_path], [out])
-        cloud = load_cloud(path, layer, crs_override(self, parameters, self.CRS, context), feedback)
+        cloud = load_cloud(path, layer, crs_override(self, parameters, self.CRS, context), feedback,
+                           enum_value(self, parameters, self.CLOUD_VERTICAL_DATUM, context), self.tr("Point cloud"))
         progress(0.3)
         check_cancelled(progress)
         keep, info = dem_outlier_filter(cloud, dem, self.parameterAsDouble(parameters, self.THRESHOLD, context))

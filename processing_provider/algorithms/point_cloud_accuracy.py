@@ -72,16 +72,16 @@ def crs_override(algorithm, parameters, name: str, context) -> str | None:
     return crs.toWkt(crs.WKT2_2018) if crs.isValid() else None
 
 
-def load_cloud(path: str, layer: str | None, crs: str | None, feedback):
+def load_cloud(path: str, layer: str | None, crs: str | None, feedback, vertical_datum: str = "auto",
+               role: str = ""):
     """Read a cloud; ``crs`` (the CRS parameter) applies to a cloud whose file declares none, a file's own CRS is
-    kept.  The reader's notes go to the log."""
-    from ...core.accuracy.cloud import read_cloud, read_cloud_with_notes
+    kept; ``vertical_datum`` (auto: the file's, else ellipsoidal) as :func:`core.accuracy.cloud.read_cloud`.
+    The reader's notes (the CRS, the vertical datum taken) go to the log, after ``role``."""
+    from ...core.accuracy.cloud import read_cloud_with_notes
 
-    cloud, notes = read_cloud_with_notes(path, crs, layer)
-    if crs is not None and any("overrides" in note for note in notes):
-        cloud, notes = read_cloud(path, None, layer), []  # the file says its CRS: the parameter is not for it
+    cloud, notes = read_cloud_with_notes(path, None, layer, vertical_datum=vertical_datum, crs_default=crs)
     for note in notes:
-        feedback.pushInfo(note)
+        feedback.pushInfo(f"{role}: {note}" if role else note)
     return cloud
 
 
@@ -107,6 +107,8 @@ class PointCloudAccuracyAlgorithm(SarStereoAlgorithm):
     DEM = "DEM"
     DEM_DATUM = "DEM_DATUM"
     DEM_THRESHOLD = "DEM_THRESHOLD"
+    CLOUD_VERTICAL_DATUM = "CLOUD_VERTICAL_DATUM"
+    REFERENCE_VERTICAL_DATUM = "REFERENCE_VERTICAL_DATUM"
     CRS = "CRS"
     OUTPUT_REPORT = "OUTPUT_REPORT"
     OUTPUT_TABLE = "OUTPUT_TABLE"
@@ -132,10 +134,17 @@ class PointCloudAccuracyAlgorithm(SarStereoAlgorithm):
             "reference's typical point spacing in plan view) are left out and counted. The cloud is taken into the "
             "reference's CRS; a cloud without a CRS (CSV, XYZ, PLY) takes the CRS given (CRS); projected CRSs in "
             "metres suit best.\n\n"
+            "Vertical datums: heights are compared in the reference's datum. The Vertical datum of the cloud "
+            "(CLOUD_VERTICAL_DATUM) and of the reference (REFERENCE_VERTICAL_DATUM) are auto, ellipsoid, egm96 or "
+            "egm2008: auto takes what the file's CRS declares (a compound CRS such as EPSG:32632+5773 for EGM96 "
+            "heights, a 3-D CRS for ellipsoidal heights), else WGS84 ellipsoidal heights (what "
+            "sarstereo:sgmpointcloud writes), as the log says; a datum chosen overrides the file's (logged). Where "
+            "the two differ the cloud's heights are converted through PROJ's geoid grid (egm2008 needs "
+            "us_nga_egm08_25.tif in PROJ's data folder).\n\n"
             "DEM outlier removal as in the paper (SRTM, 5 m): with a DEM (DEM, its Vertical datum DEM_DATUM: "
-            "auto, ellipsoid, egm96 or egm2008; the clouds' heights are taken as ellipsoidal, as "
-            "sarstereo:sgmpointcloud writes them), the statistics are also given for the points within the "
-            "DEM threshold (DEM_THRESHOLD, m, default 5) of the DEM.\n\n"
+            "auto, ellipsoid, egm96 or egm2008; both converted to ellipsoidal heights for the comparison), the "
+            "statistics are also given for the points within the DEM threshold (DEM_THRESHOLD, m, default 5) of "
+            "the DEM.\n\n"
             "Outputs: an HTML report (OUTPUT_REPORT) with the paper's two tables (mean, STD and RMSE of the X, "
             "Y, Z components; 25/50/75 % quantiles and mean of the absolute distance) next to the paper's "
             "Munich and Berlin figures, the exclusions, histograms of the distances before and after the DEM "
@@ -173,6 +182,14 @@ class PointCloudAccuracyAlgorithm(SarStereoAlgorithm):
             optional=True, minValue=0.0),
             self.tr("Points whose k nearest reference points are not all within this 3-D distance (m) are "
                     "excluded (also points far above or below the reference); empty: no limit."))))
+        self.addParameter(helped(enum_parameter(
+            self.CLOUD_VERTICAL_DATUM, self.tr("Vertical datum of the point cloud"), DATUMS, "auto"),
+            self.tr("auto: as the file's CRS declares (compound or 3-D), else ellipsoidal heights; ellipsoid, egm96 or "
+                    "egm2008: the cloud's heights are of that datum.")))
+        self.addParameter(helped(enum_parameter(
+            self.REFERENCE_VERTICAL_DATUM, self.tr("Vertical datum of the reference"), DATUMS, "auto"),
+            self.tr("auto: as the file's CRS declares (compound or 3-D), else ellipsoidal heights; ellipsoid, egm96 or "
+                    "egm2008: the reference's heights are of that datum (LiDAR often comes in geoid heights).")))
         self.addParameter(helped(QgsProcessingParameterRasterLayer(
             self.DEM, self.tr("DEM for the outlier filter (e.g. SRTM)"), optional=True),
             self.tr("A DEM: points farther than the DEM threshold from it (in height) are removed for the second "
@@ -239,10 +256,13 @@ class PointCloudAccuracyAlgorithm(SarStereoAlgorithm):
         dem, dem_path = open_dem(self, parameters, self.DEM, self.DEM_DATUM, context, feedback)
         refuse_overwrite([cloud_path, ref_path, dem_path], [report_out, table_out, points_out])
 
-        cloud = load_cloud(cloud_path, cloud_layer, crs, feedback)
+        cloud = load_cloud(cloud_path, cloud_layer, crs, feedback,
+                           enum_value(self, parameters, self.CLOUD_VERTICAL_DATUM, context), self.tr("Point cloud"))
         progress(0.05)
         check_cancelled(progress)
-        reference = load_cloud(ref_path, ref_layer, crs, feedback)
+        reference = load_cloud(ref_path, ref_layer, crs, feedback,
+                               enum_value(self, parameters, self.REFERENCE_VERTICAL_DATUM, context),
+                               self.tr("Reference"))
         progress(0.15)
         check_cancelled(progress)
         k = self.parameterAsInt(parameters, self.K_NEIGHBOURS, context)
@@ -258,7 +278,8 @@ class PointCloudAccuracyAlgorithm(SarStereoAlgorithm):
             if report_out:
                 info = {"Point cloud": cloud_path + (f" ({cloud_layer})" if cloud_layer else ""),
                         "Reference point cloud": ref_path + (f" ({ref_layer})" if ref_layer else ""),
-                        "CRS of the comparison": result.cloud.crs.name}
+                        "CRS of the comparison": result.cloud.crs.name,
+                        "Heights compared in": self._datum_line(cloud, reference)}
                 if dem is not None:
                     info["DEM"] = f"{dem.description}, threshold {threshold:g} m"
                 accuracy_report(result, self.tr("Point cloud accuracy"), subtitle=f"{cloud_path} -> {ref_path}",
@@ -298,6 +319,14 @@ class PointCloudAccuracyAlgorithm(SarStereoAlgorithm):
             mz=row["MEAN_Z"], sx=row["STD_X"], sy=row["STD_Y"], sz=row["STD_Z"], rx=row["RMSE_X"], ry=row["RMSE_Y"],
             rz=row["RMSE_Z"], q25=row["Q25"], q50=row["Q50"], q75=row["Q75"], md=row["MEAN_DIST"])
 
+    def _datum_line(self, cloud, reference) -> str:
+        from ...core.vertical import DATUM_NAMES
+
+        if cloud.vertical_datum == reference.vertical_datum:
+            return self.tr("{datum} (both clouds)").format(datum=DATUM_NAMES[reference.vertical_datum])
+        return self.tr("{datum} (the reference's); the point cloud's {other} converted").format(
+            datum=DATUM_NAMES[reference.vertical_datum], other=DATUM_NAMES[cloud.vertical_datum])
+
     @staticmethod
     def _with_distances(result):
         """The assessed cloud with its per-point distance fields (mapping only: the values are the result's)."""
@@ -307,4 +336,4 @@ class PointCloudAccuracyAlgorithm(SarStereoAlgorithm):
         attributes = dict(result.cloud.attributes)
         attributes.update({"distance": d.distance, "dx": d.dx, "dy": d.dy, "dz": d.dz, "reason": d.reason})
         c = result.cloud
-        return Cloud(c.x, c.y, c.z, c.crs, attributes, c.source)
+        return Cloud(c.x, c.y, c.z, c.crs, attributes, c.source, c.vertical_datum)

@@ -30,14 +30,14 @@ def plane(x, y):
     return Z0 + SLOPE_X * (x - X0) + SLOPE_Y * (y - Y0)
 
 
-def write_las(path, x, y, z, scale=1e-6):
+def write_las(path, x, y, z, scale=1e-6, crs="EPSG:32632"):
     import laspy
     from pyproj import CRS
 
     header = laspy.LasHeader(point_format=6, version="1.4")
     header.scales = np.array([scale, scale, scale])
     header.offsets = np.array([X0, Y0, Z0])
-    header.add_crs(CRS.from_epsg(32632))
+    header.add_crs(CRS.from_user_input(crs))
     las = laspy.LasData(header)
     las.x, las.y, las.z = x, y, z
     las.write(str(path))
@@ -162,6 +162,78 @@ def test_dem_filter_removes_the_known_outliers(sarstereo_provider, clouds, tmp_p
     assert len(las.x) == N_GOOD
     assert np.abs(np.asarray(las.z) - plane(np.asarray(las.x), np.asarray(las.y))).max() < 1.0
     assert las.header.parse_crs().to_epsg() == 32632
+
+
+class _Log(__import__("qgis.core", fromlist=["QgsProcessingFeedback"]).QgsProcessingFeedback):
+    def __init__(self):
+        super().__init__()
+        self.lines = []
+
+    def pushInfo(self, info):
+        self.lines.append(info)
+
+    def pushWarning(self, info):
+        self.lines.append(info)
+
+
+def _egm96(x, y, h):
+    """EGM96 heights of ellipsoidal heights h at UTM 32N x, y (PROJ's egm96_15 grid, applied here directly)."""
+    from pyproj import Transformer
+
+    lon, lat = Transformer.from_crs("EPSG:32632", "EPSG:4326", always_xy=True).transform(x, y)
+    return np.asarray(Transformer.from_crs("EPSG:4979", "EPSG:4326+5773", always_xy=True).transform(lon, lat, h)[2])
+
+
+def test_a_reference_in_geoid_heights_is_compared_in_one_datum(sarstereo_provider, clouds, tmp_path):
+    """The issue's case: a reference LAS in EGM96 heights (EPSG:32632+5773) against the same surface in ellipsoidal
+    heights gave MEAN_Z +45.541 m (the geoid)."""
+    gx, gy = np.meshgrid(np.arange(101.0), np.arange(101.0))
+    gx, gy = X0 + gx.ravel(), Y0 + gy.ravel()
+    ref = write_las(tmp_path / "ref_egm96.las", gx, gy, _egm96(gx, gy, plane(gx, gy)), crs="EPSG:32632+5773")
+    rng = np.random.default_rng(11)
+    fx, fy = X0 + rng.uniform(10, 90, N_GOOD), Y0 + rng.uniform(10, 90, N_GOOD)
+    cloud = write_las(tmp_path / "on_plane.las", fx, fy, plane(fx, fy))  # 2-D CRS: ellipsoidal, as ours
+    log = _Log()
+    params = {"POINT_CLOUD": str(cloud), "REFERENCE": str(ref), "OUTPUT_TABLE": str(tmp_path / "t.csv"),
+              "OUTPUT_REPORT": str(tmp_path / "r.html")}
+    result = processing.run("sarstereo:pointcloudaccuracy", params, feedback=log)
+    # the issue's bound, 1 cm (before: MEAN_Z +44.989 m, the 45.5 m undulation along this plane's normal).
+    # Measured MEAN_Z 1.7e-8 m, RMSE_Z 3.4e-7 m: LAS at 1 um rounds both clouds' coordinates by up to 0.5 um;
+    # 1e-5 m as in _check_exact
+    assert abs(result["MEAN_Z"]) <= 0.01 and abs(result["MEAN_Z"]) <= 1e-5 and result["RMSE_Z"] <= 1e-5
+    text = "\n".join(log.lines)
+    assert "on_plane.las declares no vertical datum" in text and "taken as WGS84 ellipsoidal heights" in text
+    assert "ref_egm96.las declares EGM96 geoid heights" in text
+    assert "Heights compared in EGM96 geoid heights (the reference's)" in text
+    html = (tmp_path / "r.html").read_text(encoding="utf-8")
+    assert "EGM96 geoid heights (the reference&#x27;s)" in html or "EGM96 geoid heights (the reference's)" in html
+    # a datum chosen overrides the file's, and the log says so: the reference taken as ellipsoidal is 45 m off
+    log = _Log()
+    wrong = processing.run("sarstereo:pointcloudaccuracy", dict(params, REFERENCE_VERTICAL_DATUM="ellipsoid",
+                                                                OUTPUT_TABLE=str(tmp_path / "t2.csv"),
+                                                                OUTPUT_REPORT=str(tmp_path / "r2.html")), feedback=log)
+    assert abs(wrong["MEAN_Z"]) > 40
+    assert any("declares EGM96 geoid heights; the vertical datum given, WGS84 ellipsoidal heights, is used instead"
+               in line for line in log.lines)
+    # the cloud stated in EGM96 too: both in one datum, nothing converted, the plane 45 m apart again
+    both = processing.run("sarstereo:pointcloudaccuracy", dict(params, CLOUD_VERTICAL_DATUM="egm96",
+                                                               OUTPUT_TABLE=str(tmp_path / "t3.csv"),
+                                                               OUTPUT_REPORT=str(tmp_path / "r3.html")))
+    assert abs(both["MEAN_Z"]) > 40
+
+    # demoutlierfilter: the reference cloud (EGM96, declared) against the ellipsoidal DEM of the plane: all kept;
+    # stated ellipsoidal, every point is 45 m off the DEM
+    out = tmp_path / "clean.las"
+    kept = processing.run("sarstereo:demoutlierfilter", {"POINT_CLOUD": str(ref), "DEM": str(clouds / "dem.tif"),
+                                                         "DEM_DATUM": "ellipsoid", "OUTPUT": str(out)})
+    assert kept["N_REMOVED"] == 0 and kept["N_IN"] == gx.size
+    import laspy
+
+    assert laspy.read(str(out)).header.parse_crs().is_compound  # the heights stay EGM96, and the file says so
+    gone = processing.run("sarstereo:demoutlierfilter", {
+        "POINT_CLOUD": str(ref), "DEM": str(clouds / "dem.tif"), "DEM_DATUM": "ellipsoid",
+        "CLOUD_VERTICAL_DATUM": "ellipsoid", "OUTPUT": str(tmp_path / "clean2.las")})
+    assert gone["N_REMOVED"] == gx.size
 
 
 def test_a_cloud_without_crs_needs_the_crs_parameter(sarstereo_provider, clouds, tmp_path):
