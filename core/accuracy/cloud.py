@@ -32,6 +32,7 @@ import pyproj
 from pyproj.exceptions import CRSError
 
 from ..errors import DependencyError, InputError, OutputError
+from ..io.las import _laspy, write_las
 from ..io.outputs import atomic_output
 from ..transform import transform_arrays
 from ..vertical import (
@@ -528,11 +529,11 @@ def write_cloud(path: str | os.PathLike, cloud: Cloud, template: str | os.PathLi
     if ext not in writers:
         raise OutputError(f"Cannot write a point cloud as {p.name}: unknown extension {ext or '(none)'}.",
                           "Use .las, .laz, .ply, .csv, .xyz or .gpkg.")
+    if ext in LAS_EXTENSIONS:
+        _write_las(p, cloud, template)  # atomic itself
+        return p
     with atomic_output(p) as tmp:
-        if ext in LAS_EXTENSIONS:
-            _write_las(tmp, cloud, template)
-        else:
-            writers[ext](tmp, cloud)
+        writers[ext](tmp, cloud)
     return p
 
 
@@ -545,39 +546,17 @@ def _numeric_attributes(cloud: Cloud) -> dict[str, np.ndarray]:
     return out
 
 
-def _write_las(tmp: Path, cloud: Cloud, template) -> None:
-    try:
-        import laspy
-    except ImportError as err:  # pragma: no cover
-        raise DependencyError("Writing LAS/LAZ files needs the Python package laspy.",
-                              'Install it with pip install "laspy[lazrs]".') from err
+def _write_las(path: Path, cloud: Cloud, template) -> None:
+    """LAS/LAZ through the plugin's one writer (:func:`core.io.las.write_las`): standard attributes to their
+    dimensions (format 7 with red/green/blue), the other numeric ones as float64 extra bytes."""
+    laspy = _laspy()
     attrs = _numeric_attributes(cloud)
     rgb = all(c in attrs for c in ("red", "green", "blue"))
-    fmt = laspy.PointFormat(7 if rgb else 6)
-    standard = set(fmt.dimension_names)
-    scales = np.array([0.001, 0.001, 0.001])
-    if template is not None and Path(template).suffix.lower() in LAS_EXTENSIONS:
-        with laspy.open(str(template)) as reader:
-            scales = np.asarray(reader.header.scales, np.float64)
-    header = laspy.LasHeader(point_format=fmt, version="1.4")
-    header.scales = scales
-    finite = np.isfinite(cloud.x) & np.isfinite(cloud.y) & np.isfinite(cloud.z)
-    if not finite.all():
-        raise OutputError(f"{int((~finite).sum())} point(s) have non-finite coordinates; LAS cannot hold them.",
-                          "Remove them first (cloud.select).")
-    header.offsets = np.array([np.floor(v.min()) if v.size else 0.0 for v in (cloud.x, cloud.y, cloud.z)])
-    header.add_crs(cloud.crs)
-    extras = [n for n in attrs if n not in standard]
-    for name in extras:
-        header.add_extra_dim(laspy.ExtraBytesParams(name=name, type=np.float64))
-    las = laspy.LasData(header)
-    las.x, las.y, las.z = cloud.x, cloud.y, cloud.z
-    for name, values in attrs.items():
-        if name in standard:
-            las[name] = values.astype(las[name].dtype)
-        else:
-            las[name] = values.astype(np.float64)
-    las.write(str(tmp))
+    standard = set(laspy.PointFormat(7 if rgb else 6).dimension_names) - {"X", "Y", "Z", "x", "y", "z"}
+    write_las(path, cloud.x, cloud.y, cloud.z, cloud.crs,
+              dimensions={k: v for k, v in attrs.items() if k in standard},
+              extra={k: v for k, v in attrs.items() if k not in standard}, extra_dtype=np.float64,
+              template=template)
 
 
 def _ply_crs_comment(crs: pyproj.CRS) -> str:

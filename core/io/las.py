@@ -1,59 +1,108 @@
-"""Write LAS 1.4 point clouds (laspy) atomically, with their CRS; LAZ where the name ends in .laz."""
+"""The plugin's one LAS writer: LAS 1.4 point clouds (laspy) written atomically, with their CRS as a WKT VLR;
+LAZ (lazrs) where the name ends in .laz.
+
+Used by :func:`core.pointcloud.export.write_las` (the matcher's clouds), :func:`core.accuracy.cloud.write_cloud`
+(the accuracy tools' clouds) and the simulator (the LiDAR reference).
+"""
 
 from __future__ import annotations
 
 import os
+from collections.abc import Mapping
 from pathlib import Path
 
 import numpy as np
 
-from ..errors import DependencyError
+from ..errors import DependencyError, InputError, OutputError
 from .outputs import atomic_output
 
-__all__ = ["write_las"]
+__all__ = ["LAS_EXTENSIONS", "write_las"]
 
 #: ASPRS classification codes used here
 GROUND, HIGH_VEGETATION, BUILDING = 2, 5, 6
+LAS_EXTENSIONS = (".las", ".laz")
+_RGB = ("red", "green", "blue")
+
+
+def _laspy():
+    try:
+        import laspy
+    except ImportError as err:  # pragma: no cover - the algorithms' canExecute says so first
+        raise DependencyError("Writing LAS files needs the Python package laspy.",
+                              'Install it with pip install "laspy[lazrs]".') from err
+    return laspy
 
 
 def write_las(path: str | os.PathLike, x, y, z, crs, classification=None, intensity=None,
-              extra: dict[str, np.ndarray] | None = None, scale_m: float = 0.001) -> Path:
-    """Write points to a LAS 1.4 file (point format 6) with the CRS as WKT, compressed (LAZ, lazrs) where
-    ``path`` ends in ``.laz``.  Every point is a single return: return number 1 of 1, as the LAS 1.4
-    specification wants for a point that is the only one of its pulse (a matched height is one).
+              extra: Mapping[str, np.ndarray] | None = None, scale_m: float = 0.001,
+              dimensions: Mapping[str, np.ndarray] | None = None, extra_dtype=np.float32,
+              template: str | os.PathLike | None = None) -> Path:
+    """Write points to a LAS 1.4 file, compressed (LAZ, lazrs) where ``path`` ends in ``.laz``, atomically.
+
+    Point data format 6, or 7 where ``dimensions`` hold red, green and blue.  The CRS goes into the WKT VLR
+    (LASF_Projection, record 2112; the global-encoding WKT bit set): give the CRS that says what the heights
+    are (a 3-D or compound CRS, :func:`core.vertical.crs_with_datum`).  Every point is a single return (return
+    number 1 of 1, as the LAS 1.4 specification wants for the only return of its pulse, which a matched height
+    is) unless ``dimensions`` give ``return_number`` / ``number_of_returns``.
 
     Args:
-        x, y, z: coordinates in ``crs`` (metres for projected CRSs).
+        x, y, z: coordinates in ``crs`` (metres for projected CRSs); all finite.
         crs: a pyproj CRS or anything pyproj.CRS() takes (e.g. "EPSG:32632").
-        classification, intensity: optional per-point arrays.
-        extra: optional extra dimensions (float32), name -> array.
-        scale_m: coordinate resolution (m).
+        classification, intensity: optional per-point arrays (ASPRS classes; 0 .. 65535).
+        extra: extra dimensions (extra bytes of ``extra_dtype``), name -> per-point array.
+        scale_m: coordinate resolution (m), unless ``template`` gives one.
+        dimensions: standard LAS dimensions by laspy's names (``intensity``, ``gps_time``, ``red`` ...), each cast
+            to the dimension's type.
+        extra_dtype: the type of the extra dimensions (float32 default; float64 where values need it).
+        template: a LAS/LAZ file whose coordinate scales are kept (e.g. the cloud's input).
     """
-    try:
-        import laspy
-    except ImportError as err:  # pragma: no cover - the algorithm's canExecute says so first
-        raise DependencyError("Writing LAS files needs the Python package laspy.",
-                              'Install it with pip install "laspy[lazrs]".') from err
+    laspy = _laspy()
     import pyproj
 
-    x, y, z = (np.asarray(v, np.float64) for v in (x, y, z))
-    header = laspy.LasHeader(point_format=6, version="1.4")
-    header.scales = np.array([scale_m, scale_m, scale_m])
-    header.offsets = np.array([np.floor(x.min()) if x.size else 0.0, np.floor(y.min()) if y.size else 0.0,
-                               np.floor(z.min()) if z.size else 0.0])
-    header.add_crs(pyproj.CRS(crs))
-    for name in (extra or {}):
-        header.add_extra_dim(laspy.ExtraBytesParams(name=name, type=np.float32))
+    x, y, z = (np.asarray(v, np.float64).ravel() for v in (x, y, z))
+    n = x.size
+    if y.size != n or z.size != n:
+        raise InputError(f"x, y and z have {n}, {y.size} and {z.size} values.")
+    finite = np.isfinite(x) & np.isfinite(y) & np.isfinite(z)
+    if not finite.all():
+        raise OutputError(f"{int((~finite).sum())} point(s) have non-finite coordinates; LAS cannot hold them.",
+                          "Remove them first.")
+    dims = dict(dimensions or {})
+    if classification is not None:
+        dims["classification"] = classification
+    if intensity is not None:
+        dims["intensity"] = intensity
+    fmt = laspy.PointFormat(7 if all(c in dims for c in _RGB) else 6)
+    standard = set(fmt.dimension_names)
+    unknown = [k for k in dims if k not in standard]
+    if unknown:
+        raise InputError(f"{', '.join(map(repr, unknown))} are no dimensions of LAS point format {fmt.id}.",
+                         "Give them as extra dimensions.")
+    scales = np.array([scale_m, scale_m, scale_m], np.float64)
+    if template is not None and Path(template).suffix.lower() in LAS_EXTENSIONS:
+        with laspy.open(str(template)) as reader:
+            scales = np.asarray(reader.header.scales, np.float64)
+    header = laspy.LasHeader(point_format=fmt, version="1.4")
+    header.scales = scales
+    header.offsets = np.array([np.floor(v.min()) if n else 0.0 for v in (x, y, z)])
+    header.add_crs(crs if isinstance(crs, pyproj.CRS) else pyproj.CRS(crs))
+    extra = dict(extra or {})
+    for name in extra:
+        header.add_extra_dim(laspy.ExtraBytesParams(name=name, type=np.dtype(extra_dtype)))
     las = laspy.LasData(header)
     las.x, las.y, las.z = x, y, z
-    las.return_number = np.ones(x.size, np.uint8)
-    las.number_of_returns = np.ones(x.size, np.uint8)
-    if classification is not None:
-        las.classification = np.asarray(classification, np.uint8)
-    if intensity is not None:
-        las.intensity = np.asarray(intensity, np.uint16)
-    for name, values in (extra or {}).items():
-        las[name] = np.asarray(values, np.float32)
+    las.return_number = np.ones(n, np.uint8)
+    las.number_of_returns = np.ones(n, np.uint8)
+    for name, values in dims.items():
+        values = np.asarray(values).ravel()
+        if values.size != n:
+            raise InputError(f"The dimension {name!r} has {values.size} values for {n} points.")
+        las[name] = values.astype(las[name].dtype)
+    for name, values in extra.items():
+        values = np.asarray(values).ravel()
+        if values.size != n:
+            raise InputError(f"The extra dimension {name!r} has {values.size} values for {n} points.")
+        las[name] = values.astype(extra_dtype)
     compress = Path(path).suffix.lower() == ".laz"
     with atomic_output(path) as tmp:
         las.write(str(tmp), do_compress=compress)

@@ -357,6 +357,34 @@ def test_las_round_trip(tmp_path, ext, find_leftovers):
     assert over.crs.to_epsg() == 25832 and "overrides" in notes[0]
 
 
+def test_write_cloud_las_returns_rgb_and_extra_dimensions(tmp_path):
+    """write_cloud's LAS goes through the one LAS writer (core.io.las): return 1 of 1 on every point unless the
+    cloud carries its returns (a LiDAR cloud read from a LAS keeps them), red/green/blue as point format 7, other
+    attributes as float64 extra bytes (exact)."""
+    import laspy
+
+    c = _sample_cloud()
+    las = laspy.read(str(write_cloud(tmp_path / "plain.las", c)))
+    assert las.header.point_format.id == 6
+    assert np.all(np.asarray(las.return_number) == 1) and np.all(np.asarray(las.number_of_returns) == 1)
+    n = len(c)
+    returns = np.where(np.arange(n) % 2 == 0, 1, 2).astype(np.uint8)
+    rgb = {k: (np.arange(n) * (i + 7) % 65536).astype(np.uint16) for i, k in enumerate(("red", "green", "blue"))}
+    fine = np.linspace(0.0, 1.0, n) * (1 + 1e-12)  # not representable in float32
+    lidar = Cloud(c.x, c.y, c.z, c.crs, {"return_number": returns, "number_of_returns": np.full(n, 2, np.uint8),
+                                         "fine": fine, **rgb})
+    path = write_cloud(tmp_path / "lidar.laz", lidar)
+    with laspy.open(str(path)) as reader:
+        assert reader.header.are_points_compressed
+    las = laspy.read(str(path))
+    assert las.header.point_format.id == 7
+    np.testing.assert_array_equal(np.asarray(las.return_number), returns)
+    np.testing.assert_array_equal(np.asarray(las.number_of_returns), 2)
+    for k, v in rgb.items():
+        np.testing.assert_array_equal(np.asarray(las[k]), v)
+    np.testing.assert_array_equal(np.asarray(las["fine"]), fine)
+
+
 def test_ply_round_trips(tmp_path):
     c = _sample_cloud()
     path = write_cloud(tmp_path / "c.ply", c)
