@@ -11,9 +11,12 @@ pixel, so the centre of pixel ``(i, j)`` of the window is at
 * :func:`points_from_heights` localises every finite height through the
   reference sensor model (``localise(col, row, h) -> lon, lat``) and
   transforms lon/lat (WGS84 degrees) to a projected CRS, by default the UTM
-  zone of the median point (:func:`utm_crs`).  ``z`` stays the *ellipsoidal*
-  height (WGS84, m): no geoid is applied anywhere in this module.
-* :func:`write_las` (LAS 1.4), :func:`write_points_gpkg` (GeoPackage PointZ)
+  zone of the median point (:func:`utm_crs`).  ``z`` is the *ellipsoidal*
+  height (WGS84, m), or the EGM96 / EGM2008 geoid height where asked
+  (``vertical``: PROJ's geoid grid, :mod:`core.vertical`); ``h`` always stays
+  the ellipsoidal height.
+* :func:`write_las` (LAS 1.4; its CRS says what z is: 3-D for ellipsoidal
+  heights, compound for geoid heights), :func:`write_points_gpkg` (GeoPackage PointZ)
   write a :class:`PointSet`; :func:`rasterise_dsm` grids it into a
   :class:`Dsm` (median height per cell), :func:`write_dsm` writes that;
   :func:`write_height_map` writes the height map itself in image geometry,
@@ -39,6 +42,7 @@ from ..io import las as _las
 from ..io.outputs import atomic_output
 from ..io.raster import write_geotiff
 from ..transform import transform_arrays
+from ..vertical import DATUM_NAMES, check_datum, convert_heights, crs_with_datum
 
 __all__ = [
     "DSM_NODATA",
@@ -63,8 +67,8 @@ INTENSITY_PERCENTILES = (0.5, 99.5)
 _LOCALISE_CHUNK = 500_000
 #: a DSM grid may have this many cells at most (float32 + int32 counts: ~3.2 GB)
 MAX_DSM_CELLS = 400_000_000
-#: the only vertical reference supported: WGS84 ellipsoidal heights
-VERTICAL = ("ellipsoid",)
+#: the vertical datums z may be in: WGS84 ellipsoidal heights, EGM96 or EGM2008 geoid heights
+VERTICAL = ("ellipsoid", "egm96", "egm2008")
 _WGS84 = pyproj.CRS.from_epsg(4326)
 
 
@@ -97,13 +101,13 @@ def _as_crs(crs) -> pyproj.CRS:
                          'Give an EPSG code ("EPSG:32632"), a WKT or a pyproj CRS.') from err
 
 
-def _check_vertical(vertical: str, crs: pyproj.CRS) -> None:
-    if vertical not in VERTICAL:
-        raise InputError(f"Vertical reference {vertical!r} is not supported.",
-                         "Heights are WGS84 ellipsoidal heights (vertical='ellipsoid'); convert them afterwards.")
-    if crs.is_vertical or crs.is_compound:
-        raise InputError(f"The CRS {crs.name} has a vertical datum; the heights here are WGS84 ellipsoidal.",
-                         "Give a horizontal CRS (e.g. the UTM zone, EPSG:326xx); z stays the ellipsoidal height.")
+def _check_vertical(vertical: str, crs: pyproj.CRS) -> str:
+    vertical = check_datum(vertical, "the points")
+    if crs.is_vertical or crs.is_compound or len(crs.axis_info) > 2:
+        raise InputError(f"The CRS {crs.name} has a vertical datum of its own; here that is the heights' datum.",
+                         "Give a horizontal CRS (e.g. the UTM zone, EPSG:326xx) and the vertical datum apart "
+                         "(ellipsoid, egm96 or egm2008).")
+    return vertical
 
 
 # --- points -----------------------------------------------------------------------------------------------
@@ -113,11 +117,12 @@ class PointSet:
 
     Attributes:
         x, y: horizontal coordinates in ``crs`` (metres for a projected CRS), float64.
-        z: the WGS84 *ellipsoidal* height (m), float64 (equal to ``h``; no geoid is applied).
+        z: the height (m) in ``vertical_datum``, float64 (equal to ``h`` for ellipsoidal heights).
         lon, lat: WGS84 degrees; h: ellipsoidal height (m).
         col, row: the reference image position (GDAL pixel coordinates: pixel centres at ``j + 0.5``).
-        crs: the CRS of x, y.
+        crs: the CRS of x, y (horizontal).
         attributes: per-point arrays (e.g. "cost", "reference_intensity", "target_intensity").
+        vertical_datum: the datum of z: "ellipsoid" (default), "egm96" or "egm2008".
     """
 
     x: np.ndarray
@@ -130,8 +135,10 @@ class PointSet:
     row: np.ndarray
     crs: pyproj.CRS
     attributes: dict[str, np.ndarray] = field(default_factory=dict)
+    vertical_datum: str = "ellipsoid"
 
     def __post_init__(self):
+        self.vertical_datum = check_datum(self.vertical_datum, "the points")
         for name in ("x", "y", "z", "lon", "lat", "h", "col", "row"):
             setattr(self, name, np.asarray(getattr(self, name), np.float64).ravel())
         n = self.x.size
@@ -149,7 +156,13 @@ class PointSet:
         """The points a boolean mask or an index array selects (attributes too)."""
         return PointSet(self.x[which], self.y[which], self.z[which], self.lon[which], self.lat[which],
                         self.h[which], self.col[which], self.row[which], self.crs,
-                        {k: v[which] for k, v in self.attributes.items()})
+                        {k: v[which] for k, v in self.attributes.items()}, self.vertical_datum)
+
+    @property
+    def crs_with_heights(self) -> pyproj.CRS:
+        """The CRS that says what z is: ``crs`` made 3-D (ellipsoidal heights) or compound with the geoid's
+        vertical CRS (:func:`core.vertical.crs_with_datum`)."""
+        return crs_with_datum(self.crs, self.vertical_datum)
 
 
 def _median_lonlat(lon: np.ndarray, lat: np.ndarray) -> tuple[float, float]:
@@ -178,7 +191,9 @@ def points_from_heights(model, height_map, window=(0, 0), crs=None, attributes: 
         pixel_cols, pixel_rows: arrays of ``height_map``'s shape giving each pixel's reference position in
             GDAL pixel coordinates of the whole image (the window offset is *not* added): for a height map on
             a resampled grid.  Pixels where they are not finite are skipped.
-        vertical: "ellipsoid" (the only one for now): z is the WGS84 ellipsoidal height, as given.
+        vertical: the datum of z: "ellipsoid" (default: the WGS84 ellipsoidal height, as given), "egm96" or
+            "egm2008" (geoid heights, ``z = h - N`` through PROJ's geoid grid; DependencyError naming the grid
+            where it is missing).  ``h`` stays the ellipsoidal height.
         on_failure: "raise": a pixel the model cannot localise raises its typed error (see
             :mod:`core.sensor`); "drop": such pixels are left out.
     Returns:
@@ -227,13 +242,14 @@ def points_from_heights(model, height_map, window=(0, 0), crs=None, attributes: 
             raise InputError("No valid height of the height map could be localised by the sensor model.",
                              "Check that the heights lie in the model's height range and the window in its image.")
     target = utm_crs(*_median_lonlat(lon, lat)) if crs is None else _as_crs(crs)
-    _check_vertical(vertical, target)
+    vertical = _check_vertical(vertical, target)
     x, y = transform_arrays(pyproj.Transformer.from_crs(_WGS84, target, always_xy=True), lon, lat)
     if not (np.isfinite(x).all() and np.isfinite(y).all()):
         raise InputError(f"Some points lie outside the domain of the CRS {target.name}.",
                          "Choose a CRS that covers the area (the default UTM zone does).")
-    return PointSet(x, y, h.copy(), lon, lat, h, col, row, target,
-                    {k: v[rows_i, cols_j] for k, v in attrs.items()})
+    z = convert_heights(lon, lat, h, "ellipsoid", vertical)
+    return PointSet(x, y, z, lon, lat, h, col, row, target,
+                    {k: v[rows_i, cols_j] for k, v in attrs.items()}, vertical)
 
 
 # --- LAS --------------------------------------------------------------------------------------------------
@@ -258,11 +274,13 @@ def stretch_to_uint16(values, percentiles: tuple[float, float] = INTENSITY_PERCE
 
 def write_las(path: str | os.PathLike, points: PointSet, intensity=None,
               extra: Sequence[str] | Mapping[str, np.ndarray] | None = None, classification=None) -> Path:
-    """Write points to a LAS 1.4 file (point format 6, coordinates to 1 mm, the CRS as a WKT VLR).
+    """Write points to a LAS 1.4 file (point format 6, coordinates to 1 mm, the CRS as a WKT VLR), LAZ where
+    ``path`` ends in ``.laz``.  The CRS says what z is (:attr:`PointSet.crs_with_heights`): the points' CRS with
+    an ellipsoidal height axis (3-D), or compound with EGM96 height (EPSG:5773) / EGM2008 height (EPSG:3855).
 
     Args:
-        points: points in a projected CRS (LAS stores x, y, z as integers of 1 mm here).  z is the WGS84
-            ellipsoidal height, m.
+        points: points in a projected CRS (LAS stores x, y, z as integers of 1 mm here); z in m of
+            ``points.vertical_datum``.
         intensity: per-point values, or the name of one of ``points.attributes``, stored as LAS intensity
             after :func:`stretch_to_uint16` (0.5-99.5 percentile stretch onto 0 .. 65535); None: no intensity.
         extra: extra dimensions (float32): names of ``points.attributes``, or name -> per-point array.
@@ -307,7 +325,7 @@ def write_las(path: str | os.PathLike, points: PointSet, intensity=None,
         if intensity.size != n:
             raise InputError(f"The intensity has {intensity.size} values for {n} points.")
         intensity = stretch_to_uint16(intensity)
-    return _las.write_las(path, points.x, points.y, points.z, points.crs, classification=classification,
+    return _las.write_las(path, points.x, points.y, points.z, points.crs_with_heights, classification=classification,
                           intensity=intensity, extra=dims)
 
 
@@ -317,11 +335,12 @@ class Dsm:
     """A north-up grid of heights (pixel-is-area), cells aligned to multiples of the resolution.
 
     Attributes:
-        array: float32 heights (m, WGS84 ellipsoidal), NaN in empty cells (``nodata`` in files).
+        array: float32 heights (m, in ``vertical_datum``), NaN in empty cells (``nodata`` in files).
         count: int32 number of points in each cell (0 also in cells filled by ``fill_holes``).
         geotransform: GDAL geotransform ``(x0, res, 0, y_top, 0, -res)`` in ``crs`` units.
         crs: the points' CRS.
         nodata: the value :func:`write_dsm` writes into empty cells.
+        vertical_datum: the datum of the heights ("ellipsoid", "egm96", "egm2008"; the points').
     """
 
     array: np.ndarray
@@ -329,6 +348,7 @@ class Dsm:
     geotransform: tuple[float, float, float, float, float, float]
     crs: pyproj.CRS
     nodata: float = DSM_NODATA
+    vertical_datum: str = "ellipsoid"
 
     @property
     def resolution(self) -> float:
@@ -442,15 +462,31 @@ def rasterise_dsm(points: PointSet, resolution: float, bounds=None, fill_holes: 
     if fill_holes:
         array = _fill_small_holes(array, int(fill_holes))
     geotransform = (cx0 * res, res, 0.0, cy1 * res, 0.0, -res)
-    return Dsm(array, cnt.reshape(rows, cols).astype(np.int32), geotransform, points.crs)
+    return Dsm(array, cnt.reshape(rows, cols).astype(np.int32), geotransform, points.crs,
+               vertical_datum=points.vertical_datum)
+
+
+def _raster_crs(crs: pyproj.CRS, datum: str) -> pyproj.CRS:
+    """The CRS a GeoTIFF or GeoPackage gets: compound with the geoid's vertical CRS for geoid heights; the
+    horizontal CRS for ellipsoidal heights (QGIS 3.22 takes a 3-D projected CRS for a custom one without its
+    EPSG code; the metadata say the heights are ellipsoidal)."""
+    return crs if datum == "ellipsoid" else crs_with_datum(crs, datum)
+
+
+def _vertical_label(datum: str) -> str:
+    return {"ellipsoid": "WGS84 ellipsoid", "egm96": "EGM96 geoid (EPSG:5773)",
+            "egm2008": "EGM2008 geoid (EPSG:3855)"}[datum]
 
 
 def write_dsm(path: str | os.PathLike, dsm: Dsm, metadata: Mapping[str, str] | None = None) -> Path:
-    """Write a DSM as a float32 GeoTIFF (no-data ``dsm.nodata`` in empty cells, its CRS), atomically."""
-    md = {"SARSTEREO_CONTENT": "DSM, median height per cell (m, WGS84 ellipsoidal)",
-          "SARSTEREO_VERTICAL": "WGS84 ellipsoid"}
+    """Write a DSM as a float32 GeoTIFF (no-data ``dsm.nodata`` in empty cells, its CRS), atomically.  Geoid
+    heights get the compound CRS (horizontal + EGM96 / EGM2008 height); ``SARSTEREO_VERTICAL`` says the datum."""
+    datum = check_datum(dsm.vertical_datum, "the DSM")
+    md = {"SARSTEREO_CONTENT": f"DSM, median height per cell (m, {DATUM_NAMES[datum]})",
+          "SARSTEREO_VERTICAL": _vertical_label(datum)}
     md.update(metadata or {})
-    return write_geotiff(path, dsm.with_nodata(), geotransform=dsm.geotransform, crs=dsm.crs.to_wkt(),
+    return write_geotiff(path, dsm.with_nodata(), geotransform=dsm.geotransform,
+                         crs=_raster_crs(dsm.crs, datum).to_wkt(),
                          nodata=dsm.nodata, metadata=md, description="height")
 
 
@@ -513,11 +549,16 @@ def _ogr_type(dtype: np.dtype):
 
 def write_points_gpkg(path: str | os.PathLike, points: PointSet, layer: str = "points",
                       fields: Sequence[str] | None = None) -> Path:
-    """Write points as a GeoPackage PointZ layer (x, y in the points' CRS, z the ellipsoidal height, m).
+    """Write points as a GeoPackage PointZ layer (x, y in the points' CRS, z in m of ``points.vertical_datum``:
+    geoid heights get the compound CRS, ellipsoidal heights the horizontal one), with its R-tree index.
 
     Every feature carries ``col`` and ``row`` (its reference pixel position) and the chosen attributes (NaN
-    is written as NULL).  Written feature by feature: meant for thousands to a few million points; LAS
-    (:func:`write_las`) is the format for dense clouds.
+    is written as NULL).  OGR makes the GeoPackage: its tables, the layer, its fields, the R-tree and its
+    triggers.  The rows then go in through SQLite in one transaction, with no Python code per feature: each
+    geometry a GeoPackage binary blob (``GP``, version 0, little endian, no envelope, the SRS id, then ISO WKB
+    Point Z) built for all points at once with numpy, the R-tree filled with the points' boxes alike while
+    OGR's triggers (which call OGR's SQL functions) are set aside, and put back afterwards as OGR wrote them.
+    1 million points: ``benchmarks/bench_gpkg.py``.
 
     Args:
         layer: the layer's name.
@@ -539,44 +580,179 @@ def write_points_gpkg(path: str | os.PathLike, points: PointSet, layer: str = "p
                              "Rename the attribute.")
         columns[name] = points.attributes[name]
     srs = osr.SpatialReference()
-    srs.ImportFromWkt(points.crs.to_wkt())
+    srs.ImportFromWkt(_raster_crs(points.crs, points.vertical_datum).to_wkt())
     srs.SetAxisMappingStrategy(osr.OAMS_TRADITIONAL_GIS_ORDER)
     with atomic_output(path) as tmp:
         ds = ogr.GetDriverByName("GPKG").CreateDataSource(str(tmp))
         if ds is None:
             raise OutputError(f"GDAL could not create the GeoPackage {path}.")
-        lyr = ds.CreateLayer(layer, srs, ogr.wkbPoint25D, ["SPATIAL_INDEX=YES"])
+        lyr = ds.CreateLayer(layer, srs, ogr.wkbPoint25D, ["SPATIAL_INDEX=YES", "GEOMETRY_NAME=geom", "FID=fid"])
         if lyr is None:
             raise OutputError(f"GDAL could not create the layer {layer!r} in {path}.")
-        lists = []
+        kinds = []
         for name, values in columns.items():
             ftype, subtype = _ogr_type(values.dtype)
             fdefn = ogr.FieldDefn(name, ftype)
             if subtype is not None:
                 fdefn.SetSubType(subtype)
-            lyr.CreateField(fdefn)
-            as_list = values.astype(np.float64 if ftype == ogr.OFTReal else np.int64).tolist()
-            lists.append((lyr.GetLayerDefn().GetFieldIndex(name), as_list, ftype == ogr.OFTReal))
-        defn = lyr.GetLayerDefn()
-        xs, ys, zs = points.x.tolist(), points.y.tolist(), points.z.tolist()
-        lyr.StartTransaction()
-        for i in range(len(points)):
-            feat = ogr.Feature(defn)
-            geom = ogr.Geometry(ogr.wkbPoint25D)
-            geom.AddPoint(xs[i], ys[i], zs[i])
-            feat.SetGeometryDirectly(geom)
-            for idx, values, real in lists:
-                value = values[i]
-                if real and not math.isfinite(value):
-                    feat.SetFieldNull(idx)
-                else:
-                    feat.SetField(idx, value)
-            if lyr.CreateFeature(feat) != 0:
-                raise OutputError(f"GDAL could not write point {i} to {path}.")
-        if lyr.CommitTransaction() != 0:
-            raise OutputError(f"GDAL could not write the points to {path}.")
+            if lyr.CreateField(fdefn) != 0:
+                raise OutputError(f"GDAL could not create the field {name!r} in {path}.")
+            kinds.append(ftype == ogr.OFTReal)
+        ds = lyr = None  # closes the file: the tables, the R-tree and its triggers exist, with no row
+        _insert_points_sqlite(tmp, layer, points, columns, kinds)
+        ds = ogr.Open(str(tmp))
+        count = -1 if ds is None or ds.GetLayerByName(layer) is None else ds.GetLayerByName(layer).GetFeatureCount()
         ds = None
+        if count != len(points):
+            raise OutputError(f"The GeoPackage {path} holds {count} points instead of {len(points)}.")
     return Path(path)
+
+
+def _gpkg_point_blobs(x, y, z, srs_id: int) -> list:
+    """GeoPackage binary Point Z geometries, one ``bytes`` per point, built with numpy for all points at once:
+    "GP", version 0, flags 0x01 (little endian, no envelope), the SRS id (int32), then the WKB (little endian,
+    type 1001 = ISO Point Z, x, y, z as float64)."""
+    rec = np.empty(len(x), np.dtype([("magic", "S2"), ("version", "u1"), ("flags", "u1"), ("srs", "<i4"),
+                                     ("order", "u1"), ("type", "<u4"), ("x", "<f8"), ("y", "<f8"),
+                                     ("z", "<f8")]))
+    rec["magic"], rec["version"], rec["flags"], rec["srs"] = b"GP", 0, 1, srs_id
+    rec["order"], rec["type"] = 1, 1001
+    rec["x"], rec["y"], rec["z"] = x, y, z
+    return rec.view(np.dtype((np.void, rec.dtype.itemsize))).tolist()  # bytes objects (voids keep NULs)
+
+
+def _quoted(name: str) -> str:
+    return '"' + name.replace('"', '""') + '"'
+
+
+def _f32_outwards(v: np.ndarray, down: bool) -> np.ndarray:
+    """float64 values as float32 rounded down (or up), as SQLite's R-tree stores box edges: never inside."""
+    f = np.asarray(v, np.float64).astype(np.float32)
+    if down:
+        return np.where(f.astype(np.float64) > v, np.nextafter(f, np.float32(-np.inf)), f)
+    return np.where(f.astype(np.float64) < v, np.nextafter(f, np.float32(np.inf)), f)
+
+
+def _str_order(boxes: np.ndarray, per_node: int) -> np.ndarray:
+    """Sort-Tile-Recursive order of boxes (k, 4: minx, maxx, miny, maxy): slabs of whole nodes by x centre,
+    each slab by y centre; consecutive runs of ``per_node`` then make compact nodes."""
+    k = boxes.shape[0]
+    nodes = -(-k // per_node)
+    slab = max(int(math.ceil(math.sqrt(nodes))), 1) * per_node
+    cx = boxes[:, 0].astype(np.float64) + boxes[:, 1]
+    cy = boxes[:, 2].astype(np.float64) + boxes[:, 3]
+    by_x = np.argsort(cx, kind="stable")
+    rank = np.empty(k, np.int64)
+    rank[by_x] = np.arange(k)
+    return np.lexsort((cy, rank // slab))
+
+
+#: cells per R-tree node (SQLite's RTREE_MAXCELLS) and the node's bytes for 2-D boxes: 4 + 51 x 24
+_RTREE_CELLS, _RTREE_NODE = 51, 1228
+_RTREE_CELL = np.dtype([("id", ">i8"), ("box", ">f4", (4,))])
+_RTREE_NODE_DTYPE = np.dtype([("depth", ">u2"), ("count", ">u2"), ("cells", _RTREE_CELL, (_RTREE_CELLS,))])
+
+
+def _fill_rtree(con, name: str, ids: np.ndarray, x: np.ndarray, y: np.ndarray) -> None:
+    """Bulk-load SQLite's R-tree ``name`` (2-D, empty, as OGR made it) with point boxes: the tree packed with
+    numpy (Sort-Tile-Recursive, full nodes of 51 cells) and written straight into its shadow tables
+    (``_node``: big-endian node blobs, root node 1 holding the depth; ``_parent``; ``_rowid``).  SQLite inserting
+    one box at a time costs ~40 s for a million points; this, about a second.  ``rtreecheck`` accepts it (test)."""
+    (size,) = con.execute(f"SELECT length(data) FROM {_quoted(name + '_node')} WHERE nodeno = 1").fetchone()
+    if int(size) != _RTREE_NODE:
+        raise OutputError(f"The R-tree {name} has nodes of {size} bytes, not the {_RTREE_NODE} expected.")
+    boxes = np.column_stack([_f32_outwards(x, True), _f32_outwards(x, False), _f32_outwards(y, True),
+                             _f32_outwards(y, False)])
+    levels = []  # bottom-up: (item ids, item boxes, node index of each item, number of nodes)
+    items = np.asarray(ids, np.int64)
+    while True:
+        order = _str_order(boxes, _RTREE_CELLS)
+        items, boxes = items[order], boxes[order]
+        node = np.arange(items.size) // _RTREE_CELLS
+        count = int(node[-1]) + 1 if items.size else 1
+        levels.append((items, boxes, node, count))
+        if count == 1:
+            break
+        starts = np.arange(0, items.size, _RTREE_CELLS)
+        boxes = np.column_stack([np.minimum.reduceat(boxes[:, 0], starts), np.maximum.reduceat(boxes[:, 1], starts),
+                                 np.minimum.reduceat(boxes[:, 2], starts), np.maximum.reduceat(boxes[:, 3], starts)])
+        items = np.arange(count, dtype=np.int64)  # nodes of the level below, numbered below
+    # node numbers: the root 1, then level by level downwards
+    numbers, nxt = [None] * len(levels), 1
+    for j in range(len(levels) - 1, -1, -1):
+        numbers[j] = np.arange(nxt, nxt + levels[j][3], dtype=np.int64)
+        nxt += levels[j][3]
+    node_rows, parent_rows = [], []
+    for j, (items, boxes, node, count) in enumerate(levels):
+        blob = np.zeros(count, _RTREE_NODE_DTYPE)
+        slot = np.arange(items.size) % _RTREE_CELLS
+        blob["cells"]["id"][node, slot] = items if j == 0 else numbers[j - 1][items]
+        blob["cells"]["box"][node, slot] = boxes
+        blob["count"] = np.bincount(node, minlength=count) if items.size else 0
+        if j == len(levels) - 1:
+            blob["depth"][0] = len(levels) - 1
+        node_rows += zip(numbers[j].tolist(), blob.view(np.dtype((np.void, _RTREE_NODE))).tolist())
+        if j > 0:  # the nodes of level j - 1 are the items here: their parent is the node holding them
+            parent_rows += zip(numbers[j - 1][items].tolist(), numbers[j][node].tolist())
+    con.executemany(f"INSERT OR REPLACE INTO {_quoted(name + '_node')} (nodeno, data) VALUES (?, ?)", node_rows)
+    con.executemany(f"INSERT INTO {_quoted(name + '_parent')} (nodeno, parentnode) VALUES (?, ?)", parent_rows)
+    leaves = levels[0]
+    by_id = np.argsort(leaves[0], kind="stable")  # appended in rowid order: SQLite's B-tree grows at its end
+    con.executemany(f"INSERT INTO {_quoted(name + '_rowid')} (rowid, nodeno) VALUES (?, ?)",
+                    zip(leaves[0][by_id].tolist(), numbers[0][leaves[2][by_id]].tolist()))
+
+
+def _insert_points_sqlite(path, layer: str, points: PointSet, columns: Mapping[str, np.ndarray], kinds) -> None:
+    """The rows of an empty GeoPackage point layer (made by OGR) and its R-tree's boxes, inserted through SQLite
+    in one transaction; the layer's extent and feature count set alike; OGR's triggers on the layer dropped for
+    the inserts and created again as they were."""
+    import sqlite3
+
+    n = len(points)
+    fid = np.arange(1, n + 1, dtype=np.int64).tolist()
+    values = [fid]
+    for column, real in zip(columns.values(), kinds):
+        if real:
+            column = np.asarray(column, np.float64)
+            values.append(np.where(np.isfinite(column), column, np.nan).tolist())  # NaN is bound as NULL
+        else:
+            values.append(np.asarray(column).astype(np.int64).tolist())
+    table = _quoted(layer)
+    names = ", ".join(_quoted(c) for c in ["fid", "geom", *columns])
+    marks = ", ".join("?" * (len(columns) + 2))
+    con = sqlite3.connect(str(path), isolation_level=None)
+    try:
+        found = con.execute("SELECT srs_id, column_name FROM gpkg_geometry_columns WHERE table_name = ?",
+                            (layer,)).fetchone()
+        if found is None:
+            raise OutputError(f"The GeoPackage {path} has no layer {layer!r} after OGR made it.")
+        srs_id, geom = int(found[0]), str(found[1])
+        values.insert(1, _gpkg_point_blobs(points.x, points.y, points.z, srs_id))
+        triggers = con.execute("SELECT name, sql FROM sqlite_master WHERE type = 'trigger' AND tbl_name = ?",
+                               (layer,)).fetchall()
+        con.execute("BEGIN")
+        try:
+            for name, _ in triggers:
+                con.execute(f"DROP TRIGGER {_quoted(name)}")
+            con.executemany(f"INSERT INTO {table} ({names}) VALUES ({marks})", zip(*values))
+            _fill_rtree(con, f"rtree_{layer}_{geom}", np.arange(1, n + 1, dtype=np.int64), points.x, points.y)
+            if n:
+                con.execute("UPDATE gpkg_contents SET min_x = ?, min_y = ?, max_x = ?, max_y = ? "
+                            "WHERE table_name = ?", (float(points.x.min()), float(points.y.min()),
+                                                     float(points.x.max()), float(points.y.max()), layer))
+            if con.execute("SELECT 1 FROM sqlite_master WHERE name = 'gpkg_ogr_contents'").fetchone():
+                con.execute("UPDATE gpkg_ogr_contents SET feature_count = ? WHERE lower(table_name) = lower(?)",
+                            (n, layer))
+            for _, sql in triggers:
+                con.execute(sql)
+            con.execute("COMMIT")
+        except BaseException:
+            con.execute("ROLLBACK")
+            raise
+    except sqlite3.Error as err:
+        raise OutputError(f"SQLite could not write the points to {path}: {err}.") from err
+    finally:
+        con.close()
 
 
 # --- summary --------------------------------------------------------------------------------------------

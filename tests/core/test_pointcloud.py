@@ -181,8 +181,8 @@ def test_bad_inputs_are_refused():
         points_from_heights(rpc, heights, attributes={"cost": np.zeros((4, 3))})
     with pytest.raises(InputError, match="vertical datum"):
         points_from_heights(rpc, heights, crs="EPSG:32632+5773")
-    with pytest.raises(InputError, match="not supported"):
-        points_from_heights(rpc, heights, vertical="egm96")
+    with pytest.raises(InputError, match="Unknown vertical datum 'navd88'"):
+        points_from_heights(rpc, heights, vertical="navd88")
     with pytest.raises(InputError, match="both"):
         points_from_heights(rpc, heights, pixel_cols=np.zeros((3, 4)))
 
@@ -200,8 +200,13 @@ def test_las_reads_back_with_laspy(tmp_path, find_leftovers):
     # round-off of scaling coordinates of 5.3e6 m (an ulp there is 9.3e-10 m); measured at most 0.5 mm - 2e-8 m
     for got, want in ((las.x, pts.x), (las.y, pts.y), (las.z, pts.z)):
         assert np.max(np.abs(np.asarray(got) - want)) <= 0.5e-3 + 1e-6
-    assert las.header.parse_crs() == pts.crs
-    assert pyproj.CRS(las.header.parse_crs().to_wkt()).to_epsg() == 32632
+    # the CRS says what z is: WGS 84 / UTM 32N with an ellipsoidal height axis (before: the 2-D EPSG:32632)
+    crs = las.header.parse_crs()
+    assert crs == pts.crs.to_3d() and len(crs.axis_info) == 3 and not crs.is_compound
+    assert crs.axis_info[2].name == "Ellipsoidal height" and crs.axis_info[2].unit_name == "metre"
+    srs = osr.SpatialReference()
+    assert srs.ImportFromWkt(crs.to_wkt()) == 0 and srs.GetAxesCount() == 3  # GDAL reads it too
+    assert srs.GetAuthorityCode("PROJCS") in (None, "32632")
     np.testing.assert_array_equal(np.asarray(las["cost"]), pts.attributes["cost"].astype(np.float32))
     np.testing.assert_array_equal(np.asarray(las["target_intensity"]), pts.attributes["target_intensity"])
     np.testing.assert_array_equal(np.asarray(las.intensity), stretch_to_uint16(pts.attributes["target_intensity"]))
@@ -244,6 +249,129 @@ def test_every_point_is_return_one_of_one_and_laz_is_compressed(tmp_path, suffix
         assert las.points.array.tobytes() == plain.points.array.tobytes()
         assert path.stat().st_size < (tmp_path / "plain.las").stat().st_size
     assert find_leftovers(tmp_path) == []
+
+
+def _parse_las14(path):
+    """The LAS 1.4 (R15) public header block, its VLRs and point records, parsed here with struct (not laspy):
+    the reader the writer is checked against.  Offsets and types from the specification's Table 3 (header),
+    Table 4/5 (VLR header, 54 bytes) and Table 15 (point data record format 6, 30 bytes)."""
+    import struct
+
+    raw = Path(path).read_bytes()
+    h = {}
+    assert raw[:4] == b"LASF"
+    h["global_encoding"] = struct.unpack_from("<H", raw, 6)[0]
+    h["version"] = (raw[24], raw[25])
+    h["header_size"] = struct.unpack_from("<H", raw, 94)[0]
+    h["offset_to_points"] = struct.unpack_from("<I", raw, 96)[0]
+    h["n_vlrs"] = struct.unpack_from("<I", raw, 100)[0]
+    h["format"] = raw[104]
+    h["record_length"] = struct.unpack_from("<H", raw, 105)[0]
+    h["legacy_count"] = struct.unpack_from("<I", raw, 107)[0]
+    h["legacy_by_return"] = struct.unpack_from("<5I", raw, 111)
+    h["scales"] = struct.unpack_from("<3d", raw, 131)
+    h["offsets"] = struct.unpack_from("<3d", raw, 155)
+    max_x, min_x, max_y, min_y, max_z, min_z = struct.unpack_from("<6d", raw, 179)
+    h["bounds"] = (min_x, max_x, min_y, max_y, min_z, max_z)
+    h["count"] = struct.unpack_from("<Q", raw, 247)[0]
+    h["by_return"] = struct.unpack_from("<15Q", raw, 255)
+    assert h["header_size"] == 375  # LAS 1.4
+    vlrs, pos = [], h["header_size"]
+    for _ in range(h["n_vlrs"]):
+        user_id = raw[pos + 2:pos + 18].rstrip(b"\0").decode("ascii")
+        record_id, length = struct.unpack_from("<HH", raw, pos + 18)
+        vlrs.append((user_id, record_id, raw[pos + 54:pos + 54 + length]))
+        pos += 54 + length
+    h["vlrs"] = vlrs
+    h["points_raw"] = raw[h["offset_to_points"]:]
+    return h
+
+
+@pytest.mark.parametrize("datum", ["ellipsoid", "egm96"])
+def test_the_las_header_agrees_with_the_points_by_the_specification(tmp_path, datum):
+    """LAS 1.4 R15, read with our own struct parser: version 1.4, point data format 6 with its 30-byte record
+    plus the extra bytes, point counts (64-bit and by return; the legacy ones zero for format 6), the bounds
+    equal to the extremes of the stored points, scales and offsets that give the points back, the CRS as an
+    OGC WKT VLR (LASF_Projection, record 2112) with the global-encoding WKT bit (bit 4) set and that WKT the
+    CRS that says what z is: 3-D for ellipsoidal heights, compound with EGM96 height for geoid heights."""
+    pts = _point_set(777)
+    if datum != "ellipsoid":
+        pts = PointSet(pts.x, pts.y, pts.z - 47.0, pts.lon, pts.lat, pts.h, pts.col, pts.row, pts.crs,
+                       pts.attributes, datum)
+    path = write_las(tmp_path / "cloud.las", pts, intensity="target_intensity", extra=["cost"])
+    h = _parse_las14(path)
+    n = len(pts)
+    assert h["version"] == (1, 4) and h["format"] == 6
+    assert h["record_length"] == 30 + 4  # format 6 is 30 bytes; one float32 extra dimension
+    assert h["global_encoding"] & (1 << 4)  # WKT, as format 6 requires
+    assert h["count"] == n and h["by_return"][0] == n and sum(h["by_return"][1:]) == 0
+    assert h["legacy_count"] == 0 and h["legacy_by_return"] == (0,) * 5
+    assert h["scales"] == (0.001, 0.001, 0.001)
+    assert h["offsets"] == tuple(float(np.floor(v.min())) for v in (pts.x, pts.y, pts.z))
+    rec = np.frombuffer(h["points_raw"], np.dtype([("X", "<i4"), ("Y", "<i4"), ("Z", "<i4"), ("intensity", "<u2"),
+                                                    ("returns", "u1"), ("flags", "u1"), ("classification", "u1"),
+                                                    ("user_data", "u1"), ("scan_angle", "<i2"),
+                                                    ("point_source_id", "<u2"), ("gps_time", "<f8"),
+                                                    ("cost", "<f4")]), count=n)
+    assert len(h["points_raw"]) == n * h["record_length"]
+    xyz = [rec[k] * s + o for k, s, o in zip("XYZ", h["scales"], h["offsets"])]
+    for got, want in zip(xyz, (pts.x, pts.y, pts.z)):
+        # integers of 1 mm: at most half of it off, plus 1e-6 m for the round-off at 5.3e6 m (an ulp: 9.3e-10 m)
+        assert np.max(np.abs(got - want)) <= 0.5e-3 + 1e-6
+    # the header's bounds are the extremes of the stored points (the same scaling; exact to an ulp of 5.3e6 m)
+    stored = (xyz[0].min(), xyz[0].max(), xyz[1].min(), xyz[1].max(), xyz[2].min(), xyz[2].max())
+    np.testing.assert_allclose(h["bounds"], stored, rtol=0, atol=1e-9)
+    assert np.all(rec["returns"] & 0x0F == 1) and np.all(rec["returns"] >> 4 == 1)  # return 1 of 1
+    np.testing.assert_array_equal(rec["intensity"], stretch_to_uint16(pts.attributes["target_intensity"]))
+    np.testing.assert_array_equal(rec["cost"], pts.attributes["cost"].astype(np.float32))
+    wkt = [data for user, rid, data in h["vlrs"] if user == "LASF_Projection" and rid == 2112]
+    assert len(wkt) == 1 and not any(user == "LASF_Projection" and rid in (34735, 34736, 34737)
+                                     for user, rid, _ in h["vlrs"])  # no GeoTIFF keys beside the WKT
+    crs = pyproj.CRS.from_wkt(wkt[0].rstrip(b"\0").decode("utf-8"))
+    horizontal = crs.sub_crs_list[0] if crs.is_compound else crs
+    assert horizontal.name == "WGS 84 / UTM zone 32N"
+    if datum == "ellipsoid":
+        assert not crs.is_compound and crs.axis_info[2].name == "Ellipsoidal height"
+    else:
+        assert crs.is_compound and crs.sub_crs_list[1].to_epsg() == 5773
+        assert pyproj.CRS("EPSG:32632+5773").equals(crs)
+    srs = osr.SpatialReference()  # GDAL (what QGIS reads CRSs with) takes the WKT as well
+    assert srs.ImportFromWkt(wkt[0].rstrip(b"\0").decode("utf-8")) == 0 and srs.GetAxesCount() == 3
+    assert bool(srs.IsCompound()) == (datum != "ellipsoid")
+
+
+def test_geoid_heights_are_converted_and_follow_into_every_output(tmp_path):
+    """vertical="egm96": z = h - N (PROJ's egm96_15 grid, applied here directly as the truth); the LAS says
+    EGM96 height (compound CRS), the DSM too (GeoTIFF, its metadata) and the GeoPackage's z and CRS alike."""
+    rpc = _linear_rpc()
+    heights = _height_map((6, 8))
+    ell = points_from_heights(rpc, heights, (10, 10))
+    geo = points_from_heights(rpc, heights, (10, 10), vertical="egm96")
+    assert geo.vertical_datum == "egm96" and ell.vertical_datum == "ellipsoid"
+    _, _, truth = pyproj.Transformer.from_crs("EPSG:4979", "EPSG:4326+5773", always_xy=True).transform(
+        ell.lon, ell.lat, ell.h)
+    # the same grid through another pipeline object: round-off only (measured 0); 1e-9 m
+    np.testing.assert_allclose(geo.z, truth, rtol=0, atol=1e-9)
+    np.testing.assert_array_equal(geo.h, ell.h)
+    assert np.all(np.abs(geo.z - geo.h) > 20)  # N is tens of metres there
+    las = write_las(tmp_path / "g.las", geo)
+    from sar_optical_stereo.core.accuracy import read_cloud
+
+    back = read_cloud(las)  # our reader takes the compound CRS's datum
+    assert back.vertical_datum == "egm96"
+    dsm_path = write_dsm(tmp_path / "g.tif", rasterise_dsm(geo, 1.0))
+    ds = gdal.Open(str(dsm_path))
+    crs = pyproj.CRS(ds.GetProjection())
+    assert crs.is_compound and crs.sub_crs_list[1].to_epsg() == 5773
+    assert "EGM96" in ds.GetMetadata()["SARSTEREO_VERTICAL"]
+    ds = None
+    gpkg = write_points_gpkg(tmp_path / "g.gpkg", geo)
+    ds = ogr.Open(str(gpkg))
+    lyr = ds.GetLayer(0)
+    assert pyproj.CRS(lyr.GetSpatialRef().ExportToWkt(["FORMAT=WKT2_2018"])).is_compound
+    zs = np.array([f.GetGeometryRef().GetZ() for f in lyr])
+    np.testing.assert_array_equal(zs, geo.z)
+    lyr = ds = None
 
 
 def test_intensity_stretch_is_a_robust_percentile_stretch():
@@ -465,6 +593,69 @@ def test_geopackage_reads_back_with_ogr(tmp_path, find_leftovers):
                                   ti[keep].astype(np.float64))
     ds = None
     assert find_leftovers(tmp_path) == []
+
+
+def test_geopackage_index_extent_and_types_are_what_ogr_expects(tmp_path):
+    """The rows go in through SQLite (GeoPackage blobs built by numpy): OGR must find the R-tree index, the
+    layer's extent, each geometry a Point Z, bool and integer fields, and a spatial filter must select exactly
+    the points a numpy comparison selects."""
+    pts = _point_set(2000, seed=4)
+    pts.attributes["flag"] = np.arange(len(pts)) % 3 == 0
+    pts.attributes["big"] = (np.arange(len(pts), dtype=np.int64) * 3_000_000_000)
+    path = write_points_gpkg(tmp_path / "p.gpkg", pts)
+    ds = ogr.Open(str(path))
+    lyr = ds.GetLayer(0)
+    sql = ds.ExecuteSQL(f"SELECT HasSpatialIndex('{lyr.GetName()}', 'geom')")
+    assert sql.GetNextFeature().GetField(0) == 1
+    ds.ReleaseResultSet(sql)
+    import sqlite3
+
+    con = sqlite3.connect(str(path))  # SQLite's own check of the bulk-loaded R-tree, and its boxes
+    try:
+        assert con.execute("SELECT rtreecheck('rtree_points_geom')").fetchone()[0] == "ok"
+        boxes = np.array(con.execute("SELECT id, minx, maxx, miny, maxy FROM rtree_points_geom ORDER BY id").fetchall())
+        triggers = {r[0] for r in con.execute("SELECT name FROM sqlite_master WHERE type = 'trigger'")}
+    finally:
+        con.close()
+    np.testing.assert_array_equal(boxes[:, 0], np.arange(1, len(pts) + 1))
+    # float32 edges rounded outwards: each box holds its point, at most an ulp of float32 wider (0.5 m at 5.3e6 m)
+    assert np.all(boxes[:, 1] <= pts.x) and np.all(boxes[:, 2] >= pts.x)
+    assert np.all(boxes[:, 3] <= pts.y) and np.all(boxes[:, 4] >= pts.y)
+    assert np.all(pts.x - boxes[:, 1] <= np.spacing(np.float32(pts.x))) and np.all(
+        boxes[:, 4] - pts.y <= np.spacing(np.float32(pts.y)))
+    assert {"rtree_points_geom_insert", "rtree_points_geom_delete", "trigger_insert_feature_count_points"} <= triggers
+    # the extent as written to gpkg_contents: measured 2e-10 m off (OGR reads it back through text); 1e-6 m
+    np.testing.assert_allclose(lyr.GetExtent(), (pts.x.min(), pts.x.max(), pts.y.min(), pts.y.max()), rtol=0,
+                               atol=1e-6)
+    box = (690_100.0, 5_334_050.0, 690_180.0, 5_334_120.0)
+    lyr.SetSpatialFilterRect(*box)
+    inside = (pts.x >= box[0]) & (pts.x <= box[2]) & (pts.y >= box[1]) & (pts.y <= box[3])
+    fids = sorted(f.GetFID() for f in lyr)
+    assert fids == (np.flatnonzero(inside) + 1).tolist() and len(fids) > 10
+    lyr.SetSpatialFilter(None)
+    flags, bigs = [], []
+    for feat in lyr:
+        g = feat.GetGeometryRef()
+        assert g.GetGeometryType() in (ogr.wkbPoint25D, ogr.wkbPointZM, ogr.wkbPoint | ogr.wkb25DBit)
+        flags.append(feat.GetField("flag"))
+        bigs.append(feat.GetField("big"))
+    defn = lyr.GetLayerDefn()
+    assert defn.GetFieldDefn(defn.GetFieldIndex("flag")).GetSubType() == ogr.OFSTBoolean
+    np.testing.assert_array_equal(np.array(flags, np.int64), pts.attributes["flag"].astype(np.int64))
+    np.testing.assert_array_equal(np.array(bigs, np.int64), pts.attributes["big"])
+    lyr = ds = None
+    ds = ogr.Open(str(path), 1)  # OGR's triggers are back: an edit (as in QGIS) reaches the index and count
+    lyr = ds.GetLayer(0)
+    feat = ogr.Feature(lyr.GetLayerDefn())
+    feat.SetGeometry(ogr.CreateGeometryFromWkt("POINT Z (690400 5334100 10)"))
+    assert lyr.CreateFeature(feat) == 0
+    feat = lyr = ds = None
+    ds = ogr.Open(str(path))
+    lyr = ds.GetLayer(0)
+    assert lyr.GetFeatureCount() == len(pts) + 1
+    lyr.SetSpatialFilterRect(690399.0, 5334099.0, 690401.0, 5334101.0)
+    assert [f.GetFID() for f in lyr] == [len(pts) + 1]
+    lyr = ds = None
 
 
 def test_geopackage_field_selection_and_errors(tmp_path):
