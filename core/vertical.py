@@ -26,7 +26,7 @@ from .errors import DependencyError, InputError
 from .transform import transform_arrays
 
 __all__ = ["DATUM_NAMES", "VERTICAL_CRS", "VERTICAL_DATUMS", "check_datum", "convert_heights",
-           "crs_with_datum", "declared_datum", "horizontal_crs"]
+           "crs_with_datum", "declared_datum", "geoid_transformer", "horizontal_crs"]
 
 #: vertical datums, and the compound CRS of geoid heights on WGS84 lon/lat (None: ellipsoidal)
 VERTICAL_DATUMS = {"ellipsoid": None, "egm96": "EPSG:4326+5773", "egm2008": "EPSG:4326+3855"}

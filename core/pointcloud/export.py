@@ -763,12 +763,13 @@ SUMMARY_QUANTILES = (1, 5, 25, 50, 75, 95, 99)
 def point_cloud_summary(points: PointSet) -> dict:
     """Plain numbers about a point cloud, for reports (JSON-ready).
 
-    Keys: ``count``; ``crs`` (its name) and ``epsg`` (or None); ``bounds`` (xmin, ymin, xmax, ymax) in the
-    CRS; ``lonlat_bounds`` (degrees); ``z_min``, ``z_max``, ``z_mean`` (m, ellipsoidal); ``z_quantiles``
+    Keys: ``count``; ``crs`` (its name) and ``epsg`` (or None); ``vertical_datum`` (of z); ``bounds`` (xmin, ymin,
+    xmax, ymax) in the CRS; ``lonlat_bounds`` (degrees); ``z_min``, ``z_max``, ``z_mean`` (m); ``z_quantiles``
     {"p1": ..., "p50": ..., "p99": ...} (m); ``attributes`` (names).  Empty clouds: None for the numbers.
     """
     n = len(points)
     out = {"count": n, "crs": points.crs.name, "epsg": points.crs.to_epsg(), "attributes": list(points.attributes),
+           "vertical_datum": points.vertical_datum,
            "bounds": None, "lonlat_bounds": None, "z_min": None, "z_max": None, "z_mean": None,
            "z_quantiles": {f"p{q}": None for q in SUMMARY_QUANTILES}}
     if n == 0:

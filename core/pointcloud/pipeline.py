@@ -66,7 +66,8 @@ def ground_sampling(model, grid, h: float, crs) -> float:
 
 
 def sgm_point_cloud(plan, outputs: PointCloudOutputs, *, crs=None, dsm_resolution: float | None = None,
-                    fill_holes: int = 0, scheduler=None, progress=None) -> PointCloudRun:
+                    fill_holes: int = 0, scheduler=None, progress=None,
+                    vertical_datum: str = "ellipsoid") -> PointCloudRun:
     """Match, make the points, write the outputs.
 
     Args:
@@ -77,7 +78,14 @@ def sgm_point_cloud(plan, outputs: PointCloudOutputs, *, crs=None, dsm_resolutio
             (rounded up to 0.1 m).
         fill_holes: DSM holes of at most this many cells are filled (0: none).
         scheduler: a Dask scheduler address or client for the tiles (None: in this process).
+        vertical_datum: the heights of the LAS, the DSM and the GeoPackage: "ellipsoid" (default, WGS84
+            ellipsoidal, what the matching gives), "egm96" or "egm2008" (geoid heights through PROJ's grid; the
+            files' CRSs say so).  The height map in reference geometry stays ellipsoidal (its RPC's heights).
     """
+    from ..vertical import check_datum, geoid_transformer
+
+    vertical_datum = check_datum(vertical_datum, "the outputs")
+    geoid_transformer(vertical_datum, False, "from ellipsoidal heights")  # a missing grid: before the matching
     from ..matching.tiles import run_sweep
     from ..rpc.model import Rpc
 
@@ -100,7 +108,7 @@ def sgm_point_cloud(plan, outputs: PointCloudOutputs, *, crs=None, dsm_resolutio
     cols, rows = sweep.pixel_positions()
     attrs = {"cost": sweep.cost, "reference_intensity": sweep.reference, "target_intensity": sweep.target}
     points = points_from_heights(ref, sweep.height, crs=crs, attributes=attrs, pixel_cols=cols, pixel_rows=rows,
-                                 on_failure="drop")
+                                 on_failure="drop", vertical=vertical_datum)
     progress(0.93)
     check_cancelled(progress)
     dsm = None

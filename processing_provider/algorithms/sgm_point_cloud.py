@@ -34,6 +34,7 @@ from ...core.matching.sweep import SweepParams
 from ...core.matching.tiles import DEFAULT_MEMORY_MB, plan_sweep
 from ...core.pointcloud.pipeline import PointCloudOutputs, sgm_point_cloud
 from ...core.progress import SubProgress, check_cancelled
+from ...core.vertical import DATUM_NAMES, VERTICAL_CRS, geoid_transformer
 from ..layers import raster_parameter_source
 from ..qgis_compat import SOURCE_VECTOR_POINT, WKT_PREFERRED
 from .base import SarStereoAlgorithm
@@ -43,6 +44,8 @@ COSTS = ["census", "mi", "weighted"]
 PATHS = ["16", "8"]
 SUBPIXEL = ["parabola", "equiangular", "none"]
 DATUMS = ["auto", "ellipsoid", "egm96", "egm2008"]
+#: the vertical datums the outputs may be written in
+OUTPUT_DATUMS = ["ellipsoid", "egm96", "egm2008"]
 
 
 _KEEP: list = []
@@ -119,6 +122,7 @@ class SgmPointCloudAlgorithm(SarStereoAlgorithm):
     SUBPIXEL = "SUBPIXEL"
     MIN_REGION_SIZE = "MIN_REGION_SIZE"
     OUTPUT_CRS = "OUTPUT_CRS"
+    OUTPUT_VERTICAL_DATUM = "OUTPUT_VERTICAL_DATUM"
     DSM_RESOLUTION = "DSM_RESOLUTION"
     DSM_FILL_HOLES = "DSM_FILL_HOLES"
     MEMORY_LIMIT_MB = "MEMORY_LIMIT_MB"
@@ -162,13 +166,19 @@ class SgmPointCloudAlgorithm(SarStereoAlgorithm):
             "by estimate; progress per tile, cancel between and inside tiles. With a Dask scheduler address "
             "(DASK_SCHEDULER, e.g. tcp://host:8786) the tiles run on that cluster (the workers need this plugin "
             "on their PYTHONPATH and dask/distributed installed); empty: in QGIS.\n\n"
-            "Outputs: Point cloud (OUTPUT_LAS, LAS 1.4 in the Output CRS, OUTPUT_CRS, default the scene's UTM "
-            "zone; z the ellipsoidal height in m; intensity from the reference; extra dimensions cost and "
-            "target_intensity), DSM (OUTPUT_DSM, GeoTIFF, median height per cell of DSM resolution "
+            "Outputs: Point cloud (OUTPUT_LAS, LAS 1.4, or LAZ where the name ends in .laz, in the Output CRS, "
+            "OUTPUT_CRS, default the scene's UTM zone; z in m in the Output vertical datum, OUTPUT_VERTICAL_DATUM: "
+            "ellipsoid (default, WGS84 ellipsoidal heights; the LAS CRS is 3-D with an ellipsoidal height axis), "
+            "egm96 or egm2008 (geoid heights through PROJ's grid; the LAS CRS is compound with EGM96 height "
+            "EPSG:5773 or EGM2008 height EPSG:3855, egm2008 needs us_nga_egm08_25.tif in PROJ's data folder); "
+            "intensity from the reference; extra dimensions cost and target_intensity), DSM (OUTPUT_DSM, GeoTIFF "
+            "in the same vertical datum, which its metadata and, for geoid heights, its CRS say, median height per "
+            "cell of DSM resolution "
             "DSM_RESOLUTION in CRS units, default the matching grid's ground spacing; no-data where no point "
             "falls; DSM_FILL_HOLES fills holes of at most that many cells, default 0), Height map (OUTPUT_HEIGHT, "
-            "float32 GeoTIFF in the reference's geometry with its RPC, no-data where no height), and optionally "
-            "Points (OUTPUT_POINTS, GeoPackage PointZ). The DSM is added to the map; the LAS opens as a point "
+            "float32 GeoTIFF in the reference's geometry with its RPC, no-data where no height; always ellipsoidal "
+            "heights, as the RPCs take them), and optionally Points (OUTPUT_POINTS, GeoPackage PointZ, z in the "
+            "output vertical datum). The DSM is added to the map; the LAS opens as a point "
             "cloud layer where QGIS has a PDAL provider, otherwise the GeoPackage layer is added. Results: "
             "N_POINTS, VALID_FRACTION (of the reference pixels that have data)."
         )
@@ -213,6 +223,8 @@ class SgmPointCloudAlgorithm(SarStereoAlgorithm):
                               type=num.Integer, defaultValue=0, minValue=0))
         self.addParameter(QgsProcessingParameterCrs(self.OUTPUT_CRS, self.tr("Output CRS (empty = UTM zone)"),
                                                     optional=True))
+        self.addParameter(enum_parameter(self.OUTPUT_VERTICAL_DATUM, self.tr("Output vertical datum (heights)"),
+                                         OUTPUT_DATUMS, "ellipsoid"))
         self.addParameter(num(self.DSM_RESOLUTION, self.tr("DSM resolution (CRS units; empty = grid spacing)"),
                               type=num.Double, optional=True, minValue=0.0))
         self.addParameter(advanced(num(self.DSM_FILL_HOLES, self.tr("Fill DSM holes up to (cells; 0 = none)"),
@@ -320,6 +332,8 @@ class SgmPointCloudAlgorithm(SarStereoAlgorithm):
         window, box = self._area(parameters, context)
         params = self._params(parameters, context)
         crs = self._crs(parameters, context)
+        datum = enum_value(self, parameters, self.OUTPUT_VERTICAL_DATUM, context)
+        geoid_transformer(datum, False, "from ellipsoidal heights")  # a missing geoid grid: said before any work
         las_out = self.parameterAsFileOutput(parameters, self.OUTPUT_LAS, context)
         dsm_out = self.parameterAsOutputLayer(parameters, self.OUTPUT_DSM, context)
         height_out = self.parameterAsOutputLayer(parameters, self.OUTPUT_HEIGHT, context)
@@ -363,6 +377,7 @@ class SgmPointCloudAlgorithm(SarStereoAlgorithm):
                 "poorly: on the sample scene it gave a median height error of 14 m, mutual information (COST=mi "
                 "LEVELS=3 P1=30 P2=192) 0.87 m. Consider those settings for SAR-optical pairs."))
         scheduler = self.parameterAsString(parameters, self.DASK_SCHEDULER, context).strip() or None
+        feedback.pushInfo(self._datum_note(datum))
         dsm_res = optional_number(self, parameters, self.DSM_RESOLUTION, context)
         outputs = {}
         with OutputSet() as outs:
@@ -372,7 +387,8 @@ class SgmPointCloudAlgorithm(SarStereoAlgorithm):
                 points=str(outs.add(points_out or auto_points)) if (points_out or auto_points) else None)
             run = sgm_point_cloud(plan, targets, crs=crs, dsm_resolution=dsm_res or None,
                                   fill_holes=self.parameterAsInt(parameters, self.DSM_FILL_HOLES, context),
-                                  scheduler=scheduler, progress=SubProgress(progress, 0.0, 1.0))
+                                  scheduler=scheduler, progress=SubProgress(progress, 0.0, 1.0),
+                                  vertical_datum=datum)
             check_cancelled(progress)  # the last moment a cancel is honoured
         for key, path in ((self.OUTPUT_LAS, las_out), (self.OUTPUT_DSM, dsm_out), (self.OUTPUT_HEIGHT, height_out),
                           (self.OUTPUT_POINTS, points_out)):
@@ -383,8 +399,10 @@ class SgmPointCloudAlgorithm(SarStereoAlgorithm):
         outputs["VALID_FRACTION"] = float(s["valid_fraction"])
         feedback.pushInfo(self.tr(
             "{n} points ({v:.1f} % of the reference pixels with data) in {crs}; heights {z1:.1f}..{z99:.1f} m "
-            "(1..99 %); matching {tm:.1f} s, in all {tt:.1f} s; geometry interpolation within {e:.4f} px.").format(
-            n=s["count"], v=100 * s["valid_fraction"], crs=s["crs"], z1=s["z_quantiles"]["p1"],
+            "(1..99 %, {datum}); matching {tm:.1f} s, in all {tt:.1f} s; geometry interpolation within {e:.4f} "
+            "px.").format(
+            n=s["count"], v=100 * s["valid_fraction"], crs=s["crs"], datum=DATUM_NAMES[s["vertical_datum"]],
+            z1=s["z_quantiles"]["p1"],
             z99=s["z_quantiles"]["p99"], tm=s["match_seconds"], tt=s["total_seconds"], e=s["interpolation_error_px"]))
         if dsm_out:
             feedback.pushInfo(self.tr("DSM: {res:g} m cells, {f:.1f} % of them with points.").format(
@@ -394,6 +412,14 @@ class SgmPointCloudAlgorithm(SarStereoAlgorithm):
         self._style_points(context, auto_points, z_lo, z_hi)
         self._style_points(context, points_out, z_lo, z_hi)
         return outputs
+
+    def _datum_note(self, datum: str) -> str:
+        if datum == "ellipsoid":
+            return self.tr("Heights of the point cloud, DSM and points: WGS84 ellipsoidal heights (the LAS CRS is "
+                           "3-D, its third axis the ellipsoidal height).")
+        return self.tr("Heights of the point cloud, DSM and points: {name}, converted from the ellipsoidal heights "
+                       "through PROJ's geoid grid (their CRS is compound with {vertical}); the height map stays "
+                       "ellipsoidal.").format(name=DATUM_NAMES[datum], vertical=VERTICAL_CRS[datum])
 
     def _style_points(self, context, path, z_lo, z_hi):
         """Points coloured by height in 10 classes, small markers without outline (a dense cloud stays

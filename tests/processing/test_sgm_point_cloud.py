@@ -80,6 +80,84 @@ def test_names_outputs_and_heights(sarstereo_provider, pair, tmp_path, find_left
     assert osr.SpatialReference(dsm.GetProjection()).GetAuthorityCode(None) == "32740"
 
 
+def test_output_vertical_datum(sarstereo_provider, pair, tmp_path):
+    """OUTPUT_VERTICAL_DATUM=egm96: the LAS, DSM and GeoPackage hold EGM96 heights (z = h - N, N from PROJ's
+    egm96_15 grid applied here directly) and their CRSs say so (compound with EPSG:5773); the default writes
+    ellipsoidal heights with a 3-D LAS CRS; the height map is ellipsoidal either way.  egm2008 without its grid is
+    refused before any work, naming the grid."""
+    import laspy
+    import pyproj
+
+    from sar_optical_stereo.core.accuracy import read_cloud
+
+    ref, tgt, _, _ = pair
+    base = {"REFERENCE_RASTER": ref, "TARGET_RASTER": tgt, "HEIGHT_MIN": H_MIN, "HEIGHT_MAX": H_MAX,
+            "WINDOW": "330,330,60,60"}
+    class Log(__import__("qgis.core", fromlist=["QgsProcessingFeedback"]).QgsProcessingFeedback):
+        def __init__(self):
+            super().__init__()
+            self.lines = []
+
+        def pushInfo(self, info):
+            self.lines.append(info)
+
+    runs = {}
+    for datum in ("ellipsoid", "egm96"):
+        folder = tmp_path / datum
+        folder.mkdir()
+        log = Log()
+        processing.run("sarstereo:sgmpointcloud", {**base, **_outputs(folder), "OUTPUT_VERTICAL_DATUM": datum,
+                                                   "OUTPUT_POINTS": str(folder / "pts.gpkg")}, feedback=log)
+        runs[datum] = (folder, laspy.read(folder / "pc.las"), "\n".join(log.lines))
+    (fe, ell, log_e), (fg, geo, log_g) = runs["ellipsoid"], runs["egm96"]
+    assert "WGS84 ellipsoidal heights (the LAS CRS is 3-D" in log_e
+    assert "EGM96 geoid heights, converted from the ellipsoidal heights" in log_g
+    crs_e, crs_g = ell.header.parse_crs(), geo.header.parse_crs()
+    assert not crs_e.is_compound and crs_e.axis_info[2].name == "Ellipsoidal height"
+    assert crs_g.is_compound and crs_g.sub_crs_list[1].to_epsg() == 5773
+    assert read_cloud(fe / "pc.las").vertical_datum == "ellipsoid"  # our reader takes the datum from the CRS
+    assert read_cloud(fg / "pc.las").vertical_datum == "egm96"
+    x, y = np.asarray(ell.x), np.asarray(ell.y)
+    np.testing.assert_array_equal(np.asarray(geo.x), x)  # the same points
+    lon, lat = pyproj.Transformer.from_crs(crs_g.sub_crs_list[0], "EPSG:4326", always_xy=True).transform(x, y)
+    _, _, truth = pyproj.Transformer.from_crs("EPSG:4979", "EPSG:4326+5773", always_xy=True).transform(
+        lon, lat, np.asarray(ell.z))
+    # both LAS store z to 1 mm (each off by <= 0.5 mm): 1 mm + round-off
+    assert np.max(np.abs(np.asarray(geo.z) - truth)) <= 1e-3 + 1e-6
+    assert np.min(np.abs(np.asarray(geo.z) - np.asarray(ell.z))) > 1.0  # N is metres here
+    dsm = gdal.Open(str(fg / "dsm.tif"))
+    assert pyproj.CRS(dsm.GetProjection()).is_compound and "EGM96" in dsm.GetMetadata()["SARSTEREO_VERTICAL"]
+    dsm = None
+    same = [gdal.Open(str(f / "height.tif")).ReadAsArray() for f in (fe, fg)]
+    np.testing.assert_array_equal(same[0], same[1])  # the height map: ellipsoidal in both
+    from osgeo import ogr
+
+    ds = ogr.Open(str(fg / "pts.gpkg"))
+    lyr = ds.GetLayer(0)
+    assert pyproj.CRS(lyr.GetSpatialRef().ExportToWkt(["FORMAT=WKT2_2018"])).is_compound
+    z = np.array([f.GetGeometryRef().GetZ() for f in lyr])
+    lyr = ds = None
+    assert np.median(z) == pytest.approx(np.median(np.asarray(geo.z)), abs=1e-3)
+
+    import warnings
+
+    from pyproj.transformer import TransformerGroup
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # pyproj warns where the grid is missing: that is what is asked here
+        has_2008 = TransformerGroup("EPSG:4326+3855", "EPSG:4979").best_available
+    params = {**base, **_outputs(tmp_path / "e8"), "OUTPUT_VERTICAL_DATUM": "egm2008"}
+    (tmp_path / "e8").mkdir()
+    if not has_2008:
+        with pytest.raises(QgsProcessingException, match="us_nga_egm08_25.tif"):
+            processing.run("sarstereo:sgmpointcloud", params)
+        assert list((tmp_path / "e8").iterdir()) == []
+    else:  # pragma: no cover - where the EGM2008 grid is installed
+        processing.run("sarstereo:sgmpointcloud", params)
+        crs = laspy.read(tmp_path / "e8" / "pc.las").header.parse_crs()
+        assert crs.is_compound and crs.sub_crs_list[1].to_epsg() == 3855
+
+
 def test_dem_and_aoi_instead_of_heights_and_window(sarstereo_provider, pair, tmp_path):
     from qgis.core import QgsCoordinateReferenceSystem, QgsCoordinateTransform, QgsProject, QgsRectangle
 
