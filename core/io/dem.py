@@ -108,7 +108,7 @@ class Dem:
                 f"The DEM {source} declares {_DATUM_NAMES[declared]} in its CRS, but {_DATUM_NAMES[datum]} "
                 "were asked for.",
                 f"Leave the DEM's vertical datum to auto (read from the file), or choose {declared}.")
-        horizontal = full_crs.sub_crs_list[0] if full_crs.is_compound else full_crs
+        horizontal = _vertical.horizontal_crs(full_crs)
         if not (horizontal.is_geographic or horizontal.is_projected):
             raise InputError(f"The CRS of the DEM {source} ({horizontal.name}) is neither geographic nor projected.")
 
@@ -148,7 +148,8 @@ class Dem:
         are applied.  The raster must have a CRS and a geotransform.
 
         Args:
-            vertical_datum: ``"auto"`` (default): the datum the file's CRS declares, else EGM96
+            vertical_datum: ``"auto"`` (default): the datum the file's CRS declares (ellipsoidal also where
+                its ``SARSTEREO_VERTICAL`` metadata says so: the plugin's DSMs), else EGM96
                 (SRTM's datum), with :attr:`datum_note` saying which; or ``"ellipsoid"``,
                 ``"egm96"``, ``"egm2008"`` (an error where the file declares another).
         """
@@ -174,6 +175,11 @@ class Dem:
                 raise InputError(f"The DEM {p} has no coordinate reference system.",
                                  "Assign its CRS (e.g. with gdal_edit.py -a_srs) and try again.")
             crs = CRS.from_wkt(srs.ExportToWkt(["FORMAT=WKT2_2018"]))
+            if (ds.GetMetadataItem("SARSTEREO_VERTICAL") == "WGS84 ellipsoid" and not crs.is_compound
+                    and len(crs.axis_info) == 2):
+                # the plugin's own DSMs and height maps: ellipsoidal heights, said in their metadata (their CRS
+                # stays 2-D, which QGIS 3.22 shows as its EPSG code)
+                crs = _vertical.crs_with_datum(crs, "ellipsoid")
             b = ds.GetRasterBand(band)
             raw = b.ReadAsArray()
             if raw is None:

@@ -340,6 +340,21 @@ def test_the_las_header_agrees_with_the_points_by_the_specification(tmp_path, da
     assert bool(srs.IsCompound()) == (datum != "ellipsoid")
 
 
+def test_our_dsm_is_read_back_as_a_dem_in_its_datum(tmp_path):
+    """A DSM of ellipsoidal heights keeps its 2-D CRS (QGIS 3.22 shows it as the EPSG code) and says the datum in
+    its metadata; read back as a DEM with the datum on auto it is taken as ellipsoidal (before: as EGM96, SRTM's
+    default, 40+ m off).  Geoid heights: the compound CRS says it."""
+    from sar_optical_stereo.core.io.dem import Dem
+
+    pts = _point_set(400)
+    path = write_dsm(tmp_path / "e.tif", rasterise_dsm(pts, 5.0))
+    assert pyproj.CRS(gdal.Open(str(path)).GetProjection()).to_epsg() == 32632
+    dem = Dem.open(path)
+    assert dem.vertical_datum == "ellipsoid" and "declares WGS84 ellipsoidal heights" in dem.datum_note
+    geo = PointSet(pts.x, pts.y, pts.z - 47.0, pts.lon, pts.lat, pts.h, pts.col, pts.row, pts.crs, {}, "egm96")
+    assert Dem.open(write_dsm(tmp_path / "g.tif", rasterise_dsm(geo, 5.0))).vertical_datum == "egm96"
+
+
 def test_geoid_heights_are_converted_and_follow_into_every_output(tmp_path):
     """vertical="egm96": z = h - N (PROJ's egm96_15 grid, applied here directly as the truth); the LAS says
     EGM96 height (compound CRS), the DSM too (GeoTIFF, its metadata) and the GeoPackage's z and CRS alike."""

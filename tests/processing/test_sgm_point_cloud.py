@@ -115,6 +115,11 @@ def test_output_vertical_datum(sarstereo_provider, pair, tmp_path):
     crs_e, crs_g = ell.header.parse_crs(), geo.header.parse_crs()
     assert not crs_e.is_compound and crs_e.axis_info[2].name == "Ellipsoidal height"
     assert crs_g.is_compound and crs_g.sub_crs_list[1].to_epsg() == 5773
+    from qgis.core import QgsCoordinateReferenceSystem
+
+    for crs in (crs_e, crs_g):  # QGIS 3.22 has no PDAL to open the LAS, but takes its CRS (through PROJ)
+        qcrs = QgsCoordinateReferenceSystem.fromWkt(crs.to_wkt())
+        assert qcrs.isValid() and "UTM zone 40S" in qcrs.description()
     assert read_cloud(fe / "pc.las").vertical_datum == "ellipsoid"  # our reader takes the datum from the CRS
     assert read_cloud(fg / "pc.las").vertical_datum == "egm96"
     x, y = np.asarray(ell.x), np.asarray(ell.y)
