@@ -74,7 +74,7 @@ class DemOutlierFilterAlgorithm(SarStereoAlgorithm):
                                  self.tr("auto: as the DEM declares (EGM96 where it declares none); ellipsoid, "
                                          "egm96 or egm2008: the DEM's heights are of that datum.")))
         self.addParameter(helped(enum_parameter(
-            self.CLOUD_VERTICAL_DATUM, self.tr("Vertical datum of the point cloud"), DATUMS, "auto"),
+            self.CLOUD_VERTICAL_DATUM, self.tr("Vertical datum of the point cloud"), DATUMS, "auto", optional=True),
             self.tr("auto: as the file's CRS declares (compound or 3-D), else ellipsoidal heights; ellipsoid, egm96 or "
                     "egm2008: the cloud's heights are of that datum.")))
         self.addParameter(helped(QgsProcessingParameterNumber(

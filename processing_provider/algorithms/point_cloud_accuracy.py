@@ -183,11 +183,11 @@ class PointCloudAccuracyAlgorithm(SarStereoAlgorithm):
             self.tr("Points whose k nearest reference points are not all within this 3-D distance (m) are "
                     "excluded (also points far above or below the reference); empty: no limit."))))
         self.addParameter(helped(enum_parameter(
-            self.CLOUD_VERTICAL_DATUM, self.tr("Vertical datum of the point cloud"), DATUMS, "auto"),
+            self.CLOUD_VERTICAL_DATUM, self.tr("Vertical datum of the point cloud"), DATUMS, "auto", optional=True),
             self.tr("auto: as the file's CRS declares (compound or 3-D), else ellipsoidal heights; ellipsoid, egm96 or "
                     "egm2008: the cloud's heights are of that datum.")))
         self.addParameter(helped(enum_parameter(
-            self.REFERENCE_VERTICAL_DATUM, self.tr("Vertical datum of the reference"), DATUMS, "auto"),
+            self.REFERENCE_VERTICAL_DATUM, self.tr("Vertical datum of the reference"), DATUMS, "auto", optional=True),
             self.tr("auto: as the file's CRS declares (compound or 3-D), else ellipsoidal heights; ellipsoid, egm96 or "
                     "egm2008: the reference's heights are of that datum (LiDAR often comes in geoid heights).")))
         self.addParameter(helped(QgsProcessingParameterRasterLayer(

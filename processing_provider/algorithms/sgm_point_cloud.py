@@ -224,7 +224,7 @@ class SgmPointCloudAlgorithm(SarStereoAlgorithm):
         self.addParameter(QgsProcessingParameterCrs(self.OUTPUT_CRS, self.tr("Output CRS (empty = UTM zone)"),
                                                     optional=True))
         self.addParameter(enum_parameter(self.OUTPUT_VERTICAL_DATUM, self.tr("Output vertical datum (heights)"),
-                                         OUTPUT_DATUMS, "ellipsoid"))
+                                         OUTPUT_DATUMS, "ellipsoid", optional=True))
         self.addParameter(num(self.DSM_RESOLUTION, self.tr("DSM resolution (CRS units; empty = grid spacing)"),
                               type=num.Double, optional=True, minValue=0.0))
         self.addParameter(advanced(num(self.DSM_FILL_HOLES, self.tr("Fill DSM holes up to (cells; 0 = none)"),
