@@ -32,6 +32,7 @@ import pyproj
 from pyproj.exceptions import CRSError
 
 from ..errors import DependencyError, InputError, OutputError
+from ..io.gpkg import write_gpkg_points
 from ..io.las import _laspy, write_las
 from ..io.outputs import atomic_output
 from ..transform import transform_arrays
@@ -532,6 +533,9 @@ def write_cloud(path: str | os.PathLike, cloud: Cloud, template: str | os.PathLi
     if ext in LAS_EXTENSIONS:
         _write_las(p, cloud, template)  # atomic itself
         return p
+    if ext == ".gpkg":
+        _write_gpkg(p, cloud)  # atomic itself
+        return p
     with atomic_output(p) as tmp:
         writers[ext](tmp, cloud)
     return p
@@ -586,37 +590,7 @@ def _write_text(tmp: Path, cloud: Cloud) -> None:
     np.savetxt(tmp, table, fmt="%.17g", delimiter=",", header=",".join(names), comments="")
 
 
-def _write_gpkg(tmp: Path, cloud: Cloud) -> None:
-    from osgeo import ogr, osr
-
-    drv = ogr.GetDriverByName("GPKG")
-    ds = drv.CreateDataSource(str(tmp))
-    if ds is None:
-        raise OutputError(f"GDAL cannot create the GeoPackage {tmp.name}.", "Choose a folder you can write to.")
-    srs = osr.SpatialReference()
-    srs.ImportFromWkt(cloud.crs.to_wkt())
-    srs.SetAxisMappingStrategy(osr.OAMS_TRADITIONAL_GIS_ORDER)
-    lyr = ds.CreateLayer("points", srs, ogr.wkbPoint25D, ["SPATIAL_INDEX=YES"])
-    attrs = _numeric_attributes(cloud)
-    kinds = {}
-    for name, values in attrs.items():
-        integer = np.issubdtype(values.dtype, np.integer) or values.dtype == bool
-        kinds[name] = integer
-        lyr.CreateField(ogr.FieldDefn(name, ogr.OFTInteger64 if integer else ogr.OFTReal))
-    defn = lyr.GetLayerDefn()
-    index = {name: defn.GetFieldIndex(name) for name in attrs}
-    lyr.StartTransaction()
-    for i in range(len(cloud)):
-        feat = ogr.Feature(defn)
-        g = ogr.Geometry(ogr.wkbPoint25D)
-        g.AddPoint(float(cloud.x[i]), float(cloud.y[i]), float(cloud.z[i]))
-        feat.SetGeometryDirectly(g)
-        for name, values in attrs.items():
-            v = values[i]
-            if kinds[name]:
-                feat.SetField(index[name], int(v))
-            elif np.isfinite(v):
-                feat.SetField(index[name], float(v))
-        lyr.CreateFeature(feat)
-    lyr.CommitTransaction()
-    ds = None  # closes the file
+def _write_gpkg(path: Path, cloud: Cloud) -> None:
+    """A PointZ layer "points" through the plugin's one GeoPackage writer (:func:`core.io.gpkg.write_gpkg_points`:
+    no Python code per point), the numeric attributes as fields."""
+    write_gpkg_points(path, cloud.x, cloud.y, cloud.z, cloud.crs, _numeric_attributes(cloud), "points")

@@ -37,9 +37,9 @@ from pathlib import Path
 import numpy as np
 import pyproj
 
-from ..errors import InputError, OutputError
+from ..errors import InputError
 from ..io import las as _las
-from ..io.outputs import atomic_output
+from ..io.gpkg import write_gpkg_points
 from ..io.raster import write_geotiff
 from ..transform import transform_arrays
 from ..vertical import DATUM_NAMES, check_datum, convert_heights, crs_with_datum
@@ -534,40 +534,19 @@ def write_height_map(path: str | os.PathLike, height_map, window=(0, 0), referen
 
 
 # --- GeoPackage -----------------------------------------------------------------------------------------
-def _ogr_type(dtype: np.dtype):
-    from osgeo import ogr
-
-    if dtype.kind == "b":
-        return ogr.OFTInteger, ogr.OFSTBoolean
-    if dtype.kind in "iu":
-        return (ogr.OFTInteger if dtype.itemsize < 4 or (dtype.kind == "i" and dtype.itemsize == 4)
-                else ogr.OFTInteger64), None
-    if dtype.kind == "f":
-        return ogr.OFTReal, (ogr.OFSTFloat32 if dtype.itemsize == 4 else None)
-    raise InputError(f"Attributes of type {dtype} cannot go into a GeoPackage.", "Give numeric attributes.")
-
-
 def write_points_gpkg(path: str | os.PathLike, points: PointSet, layer: str = "points",
                       fields: Sequence[str] | None = None) -> Path:
     """Write points as a GeoPackage PointZ layer (x, y in the points' CRS, z in m of ``points.vertical_datum``:
     geoid heights get the compound CRS, ellipsoidal heights the horizontal one), with its R-tree index.
 
     Every feature carries ``col`` and ``row`` (its reference pixel position) and the chosen attributes (NaN
-    is written as NULL).  OGR makes the GeoPackage: its tables, the layer, its fields, the R-tree and its
-    triggers.  The rows then go in through SQLite in one transaction, with no Python code per feature: each
-    geometry a GeoPackage binary blob (``GP``, version 0, little endian, no envelope, the SRS id, then ISO WKB
-    Point Z) built for all points at once with numpy, the R-tree filled with the points' boxes alike while
-    OGR's triggers (which call OGR's SQL functions) are set aside, and put back afterwards as OGR wrote them.
-    1 million points: ``benchmarks/bench_gpkg.py``.
+    is written as NULL).  Written by :func:`core.io.gpkg.write_gpkg_points`: no Python code per feature
+    (1 million points: ``benchmarks/bench_gpkg.py``).
 
     Args:
         layer: the layer's name.
         fields: names of ``points.attributes`` to write; None: all of them.
     """
-    from osgeo import ogr, osr
-
-    if not isinstance(layer, str) or not layer:
-        raise InputError("The GeoPackage layer needs a name.")
     names = list(points.attributes) if fields is None else list(fields)
     missing = [k for k in names if k not in points.attributes]
     if missing:
@@ -579,180 +558,8 @@ def write_points_gpkg(path: str | os.PathLike, points: PointSet, layer: str = "p
             raise InputError(f"The attribute name {name!r} is taken in the GeoPackage layer.",
                              "Rename the attribute.")
         columns[name] = points.attributes[name]
-    srs = osr.SpatialReference()
-    srs.ImportFromWkt(_raster_crs(points.crs, points.vertical_datum).to_wkt())
-    srs.SetAxisMappingStrategy(osr.OAMS_TRADITIONAL_GIS_ORDER)
-    with atomic_output(path) as tmp:
-        ds = ogr.GetDriverByName("GPKG").CreateDataSource(str(tmp))
-        if ds is None:
-            raise OutputError(f"GDAL could not create the GeoPackage {path}.")
-        lyr = ds.CreateLayer(layer, srs, ogr.wkbPoint25D, ["SPATIAL_INDEX=YES", "GEOMETRY_NAME=geom", "FID=fid"])
-        if lyr is None:
-            raise OutputError(f"GDAL could not create the layer {layer!r} in {path}.")
-        kinds = []
-        for name, values in columns.items():
-            ftype, subtype = _ogr_type(values.dtype)
-            fdefn = ogr.FieldDefn(name, ftype)
-            if subtype is not None:
-                fdefn.SetSubType(subtype)
-            if lyr.CreateField(fdefn) != 0:
-                raise OutputError(f"GDAL could not create the field {name!r} in {path}.")
-            kinds.append(ftype == ogr.OFTReal)
-        ds = lyr = None  # closes the file: the tables, the R-tree and its triggers exist, with no row
-        _insert_points_sqlite(tmp, layer, points, columns, kinds)
-        ds = ogr.Open(str(tmp))
-        count = -1 if ds is None or ds.GetLayerByName(layer) is None else ds.GetLayerByName(layer).GetFeatureCount()
-        ds = None
-        if count != len(points):
-            raise OutputError(f"The GeoPackage {path} holds {count} points instead of {len(points)}.")
-    return Path(path)
-
-
-def _gpkg_point_blobs(x, y, z, srs_id: int) -> list:
-    """GeoPackage binary Point Z geometries, one ``bytes`` per point, built with numpy for all points at once:
-    "GP", version 0, flags 0x01 (little endian, no envelope), the SRS id (int32), then the WKB (little endian,
-    type 1001 = ISO Point Z, x, y, z as float64)."""
-    rec = np.empty(len(x), np.dtype([("magic", "S2"), ("version", "u1"), ("flags", "u1"), ("srs", "<i4"),
-                                     ("order", "u1"), ("type", "<u4"), ("x", "<f8"), ("y", "<f8"),
-                                     ("z", "<f8")]))
-    rec["magic"], rec["version"], rec["flags"], rec["srs"] = b"GP", 0, 1, srs_id
-    rec["order"], rec["type"] = 1, 1001
-    rec["x"], rec["y"], rec["z"] = x, y, z
-    return rec.view(np.dtype((np.void, rec.dtype.itemsize))).tolist()  # bytes objects (voids keep NULs)
-
-
-def _quoted(name: str) -> str:
-    return '"' + name.replace('"', '""') + '"'
-
-
-def _f32_outwards(v: np.ndarray, down: bool) -> np.ndarray:
-    """float64 values as float32 rounded down (or up), as SQLite's R-tree stores box edges: never inside."""
-    f = np.asarray(v, np.float64).astype(np.float32)
-    if down:
-        return np.where(f.astype(np.float64) > v, np.nextafter(f, np.float32(-np.inf)), f)
-    return np.where(f.astype(np.float64) < v, np.nextafter(f, np.float32(np.inf)), f)
-
-
-def _str_order(boxes: np.ndarray, per_node: int) -> np.ndarray:
-    """Sort-Tile-Recursive order of boxes (k, 4: minx, maxx, miny, maxy): slabs of whole nodes by x centre,
-    each slab by y centre; consecutive runs of ``per_node`` then make compact nodes."""
-    k = boxes.shape[0]
-    nodes = -(-k // per_node)
-    slab = max(int(math.ceil(math.sqrt(nodes))), 1) * per_node
-    cx = boxes[:, 0].astype(np.float64) + boxes[:, 1]
-    cy = boxes[:, 2].astype(np.float64) + boxes[:, 3]
-    by_x = np.argsort(cx, kind="stable")
-    rank = np.empty(k, np.int64)
-    rank[by_x] = np.arange(k)
-    return np.lexsort((cy, rank // slab))
-
-
-#: cells per R-tree node (SQLite's RTREE_MAXCELLS) and the node's bytes for 2-D boxes: 4 + 51 x 24
-_RTREE_CELLS, _RTREE_NODE = 51, 1228
-_RTREE_CELL = np.dtype([("id", ">i8"), ("box", ">f4", (4,))])
-_RTREE_NODE_DTYPE = np.dtype([("depth", ">u2"), ("count", ">u2"), ("cells", _RTREE_CELL, (_RTREE_CELLS,))])
-
-
-def _fill_rtree(con, name: str, ids: np.ndarray, x: np.ndarray, y: np.ndarray) -> None:
-    """Bulk-load SQLite's R-tree ``name`` (2-D, empty, as OGR made it) with point boxes: the tree packed with
-    numpy (Sort-Tile-Recursive, full nodes of 51 cells) and written straight into its shadow tables
-    (``_node``: big-endian node blobs, root node 1 holding the depth; ``_parent``; ``_rowid``).  SQLite inserting
-    one box at a time costs ~40 s for a million points; this, about a second.  ``rtreecheck`` accepts it (test)."""
-    (size,) = con.execute(f"SELECT length(data) FROM {_quoted(name + '_node')} WHERE nodeno = 1").fetchone()
-    if int(size) != _RTREE_NODE:
-        raise OutputError(f"The R-tree {name} has nodes of {size} bytes, not the {_RTREE_NODE} expected.")
-    boxes = np.column_stack([_f32_outwards(x, True), _f32_outwards(x, False), _f32_outwards(y, True),
-                             _f32_outwards(y, False)])
-    levels = []  # bottom-up: (item ids, item boxes, node index of each item, number of nodes)
-    items = np.asarray(ids, np.int64)
-    while True:
-        order = _str_order(boxes, _RTREE_CELLS)
-        items, boxes = items[order], boxes[order]
-        node = np.arange(items.size) // _RTREE_CELLS
-        count = int(node[-1]) + 1 if items.size else 1
-        levels.append((items, boxes, node, count))
-        if count == 1:
-            break
-        starts = np.arange(0, items.size, _RTREE_CELLS)
-        boxes = np.column_stack([np.minimum.reduceat(boxes[:, 0], starts), np.maximum.reduceat(boxes[:, 1], starts),
-                                 np.minimum.reduceat(boxes[:, 2], starts), np.maximum.reduceat(boxes[:, 3], starts)])
-        items = np.arange(count, dtype=np.int64)  # nodes of the level below, numbered below
-    # node numbers: the root 1, then level by level downwards
-    numbers, nxt = [None] * len(levels), 1
-    for j in range(len(levels) - 1, -1, -1):
-        numbers[j] = np.arange(nxt, nxt + levels[j][3], dtype=np.int64)
-        nxt += levels[j][3]
-    node_rows, parent_rows = [], []
-    for j, (items, boxes, node, count) in enumerate(levels):
-        blob = np.zeros(count, _RTREE_NODE_DTYPE)
-        slot = np.arange(items.size) % _RTREE_CELLS
-        blob["cells"]["id"][node, slot] = items if j == 0 else numbers[j - 1][items]
-        blob["cells"]["box"][node, slot] = boxes
-        blob["count"] = np.bincount(node, minlength=count) if items.size else 0
-        if j == len(levels) - 1:
-            blob["depth"][0] = len(levels) - 1
-        node_rows += zip(numbers[j].tolist(), blob.view(np.dtype((np.void, _RTREE_NODE))).tolist())
-        if j > 0:  # the nodes of level j - 1 are the items here: their parent is the node holding them
-            parent_rows += zip(numbers[j - 1][items].tolist(), numbers[j][node].tolist())
-    con.executemany(f"INSERT OR REPLACE INTO {_quoted(name + '_node')} (nodeno, data) VALUES (?, ?)", node_rows)
-    con.executemany(f"INSERT INTO {_quoted(name + '_parent')} (nodeno, parentnode) VALUES (?, ?)", parent_rows)
-    leaves = levels[0]
-    by_id = np.argsort(leaves[0], kind="stable")  # appended in rowid order: SQLite's B-tree grows at its end
-    con.executemany(f"INSERT INTO {_quoted(name + '_rowid')} (rowid, nodeno) VALUES (?, ?)",
-                    zip(leaves[0][by_id].tolist(), numbers[0][leaves[2][by_id]].tolist()))
-
-
-def _insert_points_sqlite(path, layer: str, points: PointSet, columns: Mapping[str, np.ndarray], kinds) -> None:
-    """The rows of an empty GeoPackage point layer (made by OGR) and its R-tree's boxes, inserted through SQLite
-    in one transaction; the layer's extent and feature count set alike; OGR's triggers on the layer dropped for
-    the inserts and created again as they were."""
-    import sqlite3
-
-    n = len(points)
-    fid = np.arange(1, n + 1, dtype=np.int64).tolist()
-    values = [fid]
-    for column, real in zip(columns.values(), kinds):
-        if real:
-            column = np.asarray(column, np.float64)
-            values.append(np.where(np.isfinite(column), column, np.nan).tolist())  # NaN is bound as NULL
-        else:
-            values.append(np.asarray(column).astype(np.int64).tolist())
-    table = _quoted(layer)
-    names = ", ".join(_quoted(c) for c in ["fid", "geom", *columns])
-    marks = ", ".join("?" * (len(columns) + 2))
-    con = sqlite3.connect(str(path), isolation_level=None)
-    try:
-        found = con.execute("SELECT srs_id, column_name FROM gpkg_geometry_columns WHERE table_name = ?",
-                            (layer,)).fetchone()
-        if found is None:
-            raise OutputError(f"The GeoPackage {path} has no layer {layer!r} after OGR made it.")
-        srs_id, geom = int(found[0]), str(found[1])
-        values.insert(1, _gpkg_point_blobs(points.x, points.y, points.z, srs_id))
-        triggers = con.execute("SELECT name, sql FROM sqlite_master WHERE type = 'trigger' AND tbl_name = ?",
-                               (layer,)).fetchall()
-        con.execute("BEGIN")
-        try:
-            for name, _ in triggers:
-                con.execute(f"DROP TRIGGER {_quoted(name)}")
-            con.executemany(f"INSERT INTO {table} ({names}) VALUES ({marks})", zip(*values))
-            _fill_rtree(con, f"rtree_{layer}_{geom}", np.arange(1, n + 1, dtype=np.int64), points.x, points.y)
-            if n:
-                con.execute("UPDATE gpkg_contents SET min_x = ?, min_y = ?, max_x = ?, max_y = ? "
-                            "WHERE table_name = ?", (float(points.x.min()), float(points.y.min()),
-                                                     float(points.x.max()), float(points.y.max()), layer))
-            if con.execute("SELECT 1 FROM sqlite_master WHERE name = 'gpkg_ogr_contents'").fetchone():
-                con.execute("UPDATE gpkg_ogr_contents SET feature_count = ? WHERE lower(table_name) = lower(?)",
-                            (n, layer))
-            for _, sql in triggers:
-                con.execute(sql)
-            con.execute("COMMIT")
-        except BaseException:
-            con.execute("ROLLBACK")
-            raise
-    except sqlite3.Error as err:
-        raise OutputError(f"SQLite could not write the points to {path}: {err}.") from err
-    finally:
-        con.close()
+    return write_gpkg_points(path, points.x, points.y, points.z, _raster_crs(points.crs, points.vertical_datum),
+                             columns, layer)
 
 
 # --- summary --------------------------------------------------------------------------------------------

@@ -436,11 +436,20 @@ def test_text_round_trips(tmp_path):
 
 def test_gpkg_round_trip(tmp_path):
     c = _sample_cloud(200)
-    path = write_cloud(tmp_path / "c.gpkg", c)
+    c.attributes["distance"] = np.where(np.arange(200) % 7 == 0, np.nan, np.linspace(-1, 1, 200))
+    path = write_cloud(tmp_path / "c.gpkg", c)  # the plugin's one GeoPackage writer (core.io.gpkg)
     back = read_cloud(path)
     np.testing.assert_array_equal(back.xyz, c.xyz)
     np.testing.assert_array_equal(back.attributes["intensity"], c.attributes["intensity"])
+    np.testing.assert_array_equal(back.attributes["distance"], c.attributes["distance"])  # NaN -> NULL -> NaN
     assert back.crs.to_epsg() == 32632
+    from osgeo import ogr
+
+    ds = ogr.Open(str(path))
+    sql = ds.ExecuteSQL("SELECT HasSpatialIndex('points', 'geom')")
+    assert sql.GetNextFeature().GetField(0) == 1
+    ds.ReleaseResultSet(sql)
+    ds = None
 
 
 def test_unreadable_inputs(tmp_path):
