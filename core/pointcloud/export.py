@@ -11,9 +11,12 @@ pixel, so the centre of pixel ``(i, j)`` of the window is at
 * :func:`points_from_heights` localises every finite height through the
   reference sensor model (``localise(col, row, h) -> lon, lat``) and
   transforms lon/lat (WGS84 degrees) to a projected CRS, by default the UTM
-  zone of the median point (:func:`utm_crs`).  ``z`` stays the *ellipsoidal*
-  height (WGS84, m): no geoid is applied anywhere in this module.
-* :func:`write_las` (LAS 1.4), :func:`write_points_gpkg` (GeoPackage PointZ)
+  zone of the median point (:func:`utm_crs`).  ``z`` is the *ellipsoidal*
+  height (WGS84, m), or the EGM96 / EGM2008 geoid height where asked
+  (``vertical``: PROJ's geoid grid, :mod:`core.vertical`); ``h`` always stays
+  the ellipsoidal height.
+* :func:`write_las` (LAS 1.4; its CRS says what z is: 3-D for ellipsoidal
+  heights, compound for geoid heights), :func:`write_points_gpkg` (GeoPackage PointZ)
   write a :class:`PointSet`; :func:`rasterise_dsm` grids it into a
   :class:`Dsm` (median height per cell), :func:`write_dsm` writes that;
   :func:`write_height_map` writes the height map itself in image geometry,
@@ -34,11 +37,12 @@ from pathlib import Path
 import numpy as np
 import pyproj
 
-from ..errors import InputError, OutputError
+from ..errors import InputError
 from ..io import las as _las
-from ..io.outputs import atomic_output
+from ..io.gpkg import write_gpkg_points
 from ..io.raster import write_geotiff
 from ..transform import transform_arrays
+from ..vertical import DATUM_NAMES, check_datum, convert_heights, crs_with_datum
 
 __all__ = [
     "DSM_NODATA",
@@ -63,8 +67,8 @@ INTENSITY_PERCENTILES = (0.5, 99.5)
 _LOCALISE_CHUNK = 500_000
 #: a DSM grid may have this many cells at most (float32 + int32 counts: ~3.2 GB)
 MAX_DSM_CELLS = 400_000_000
-#: the only vertical reference supported: WGS84 ellipsoidal heights
-VERTICAL = ("ellipsoid",)
+#: the vertical datums z may be in: WGS84 ellipsoidal heights, EGM96 or EGM2008 geoid heights
+VERTICAL = ("ellipsoid", "egm96", "egm2008")
 _WGS84 = pyproj.CRS.from_epsg(4326)
 
 
@@ -97,13 +101,13 @@ def _as_crs(crs) -> pyproj.CRS:
                          'Give an EPSG code ("EPSG:32632"), a WKT or a pyproj CRS.') from err
 
 
-def _check_vertical(vertical: str, crs: pyproj.CRS) -> None:
-    if vertical not in VERTICAL:
-        raise InputError(f"Vertical reference {vertical!r} is not supported.",
-                         "Heights are WGS84 ellipsoidal heights (vertical='ellipsoid'); convert them afterwards.")
-    if crs.is_vertical or crs.is_compound:
-        raise InputError(f"The CRS {crs.name} has a vertical datum; the heights here are WGS84 ellipsoidal.",
-                         "Give a horizontal CRS (e.g. the UTM zone, EPSG:326xx); z stays the ellipsoidal height.")
+def _check_vertical(vertical: str, crs: pyproj.CRS) -> str:
+    vertical = check_datum(vertical, "the points")
+    if crs.is_vertical or crs.is_compound or len(crs.axis_info) > 2:
+        raise InputError(f"The CRS {crs.name} has a vertical datum of its own; here that is the heights' datum.",
+                         "Give a horizontal CRS (e.g. the UTM zone, EPSG:326xx) and the vertical datum apart "
+                         "(ellipsoid, egm96 or egm2008).")
+    return vertical
 
 
 # --- points -----------------------------------------------------------------------------------------------
@@ -113,11 +117,12 @@ class PointSet:
 
     Attributes:
         x, y: horizontal coordinates in ``crs`` (metres for a projected CRS), float64.
-        z: the WGS84 *ellipsoidal* height (m), float64 (equal to ``h``; no geoid is applied).
+        z: the height (m) in ``vertical_datum``, float64 (equal to ``h`` for ellipsoidal heights).
         lon, lat: WGS84 degrees; h: ellipsoidal height (m).
         col, row: the reference image position (GDAL pixel coordinates: pixel centres at ``j + 0.5``).
-        crs: the CRS of x, y.
+        crs: the CRS of x, y (horizontal).
         attributes: per-point arrays (e.g. "cost", "reference_intensity", "target_intensity").
+        vertical_datum: the datum of z: "ellipsoid" (default), "egm96" or "egm2008".
     """
 
     x: np.ndarray
@@ -130,8 +135,10 @@ class PointSet:
     row: np.ndarray
     crs: pyproj.CRS
     attributes: dict[str, np.ndarray] = field(default_factory=dict)
+    vertical_datum: str = "ellipsoid"
 
     def __post_init__(self):
+        self.vertical_datum = check_datum(self.vertical_datum, "the points")
         for name in ("x", "y", "z", "lon", "lat", "h", "col", "row"):
             setattr(self, name, np.asarray(getattr(self, name), np.float64).ravel())
         n = self.x.size
@@ -149,7 +156,13 @@ class PointSet:
         """The points a boolean mask or an index array selects (attributes too)."""
         return PointSet(self.x[which], self.y[which], self.z[which], self.lon[which], self.lat[which],
                         self.h[which], self.col[which], self.row[which], self.crs,
-                        {k: v[which] for k, v in self.attributes.items()})
+                        {k: v[which] for k, v in self.attributes.items()}, self.vertical_datum)
+
+    @property
+    def crs_with_heights(self) -> pyproj.CRS:
+        """The CRS that says what z is: ``crs`` made 3-D (ellipsoidal heights) or compound with the geoid's
+        vertical CRS (:func:`core.vertical.crs_with_datum`)."""
+        return crs_with_datum(self.crs, self.vertical_datum)
 
 
 def _median_lonlat(lon: np.ndarray, lat: np.ndarray) -> tuple[float, float]:
@@ -178,7 +191,9 @@ def points_from_heights(model, height_map, window=(0, 0), crs=None, attributes: 
         pixel_cols, pixel_rows: arrays of ``height_map``'s shape giving each pixel's reference position in
             GDAL pixel coordinates of the whole image (the window offset is *not* added): for a height map on
             a resampled grid.  Pixels where they are not finite are skipped.
-        vertical: "ellipsoid" (the only one for now): z is the WGS84 ellipsoidal height, as given.
+        vertical: the datum of z: "ellipsoid" (default: the WGS84 ellipsoidal height, as given), "egm96" or
+            "egm2008" (geoid heights, ``z = h - N`` through PROJ's geoid grid; DependencyError naming the grid
+            where it is missing).  ``h`` stays the ellipsoidal height.
         on_failure: "raise": a pixel the model cannot localise raises its typed error (see
             :mod:`core.sensor`); "drop": such pixels are left out.
     Returns:
@@ -227,13 +242,14 @@ def points_from_heights(model, height_map, window=(0, 0), crs=None, attributes: 
             raise InputError("No valid height of the height map could be localised by the sensor model.",
                              "Check that the heights lie in the model's height range and the window in its image.")
     target = utm_crs(*_median_lonlat(lon, lat)) if crs is None else _as_crs(crs)
-    _check_vertical(vertical, target)
+    vertical = _check_vertical(vertical, target)
     x, y = transform_arrays(pyproj.Transformer.from_crs(_WGS84, target, always_xy=True), lon, lat)
     if not (np.isfinite(x).all() and np.isfinite(y).all()):
         raise InputError(f"Some points lie outside the domain of the CRS {target.name}.",
                          "Choose a CRS that covers the area (the default UTM zone does).")
-    return PointSet(x, y, h.copy(), lon, lat, h, col, row, target,
-                    {k: v[rows_i, cols_j] for k, v in attrs.items()})
+    z = convert_heights(lon, lat, h, "ellipsoid", vertical)
+    return PointSet(x, y, z, lon, lat, h, col, row, target,
+                    {k: v[rows_i, cols_j] for k, v in attrs.items()}, vertical)
 
 
 # --- LAS --------------------------------------------------------------------------------------------------
@@ -258,11 +274,13 @@ def stretch_to_uint16(values, percentiles: tuple[float, float] = INTENSITY_PERCE
 
 def write_las(path: str | os.PathLike, points: PointSet, intensity=None,
               extra: Sequence[str] | Mapping[str, np.ndarray] | None = None, classification=None) -> Path:
-    """Write points to a LAS 1.4 file (point format 6, coordinates to 1 mm, the CRS as a WKT VLR).
+    """Write points to a LAS 1.4 file (point format 6, coordinates to 1 mm, the CRS as a WKT VLR), LAZ where
+    ``path`` ends in ``.laz``.  The CRS says what z is (:attr:`PointSet.crs_with_heights`): the points' CRS with
+    an ellipsoidal height axis (3-D), or compound with EGM96 height (EPSG:5773) / EGM2008 height (EPSG:3855).
 
     Args:
-        points: points in a projected CRS (LAS stores x, y, z as integers of 1 mm here).  z is the WGS84
-            ellipsoidal height, m.
+        points: points in a projected CRS (LAS stores x, y, z as integers of 1 mm here); z in m of
+            ``points.vertical_datum``.
         intensity: per-point values, or the name of one of ``points.attributes``, stored as LAS intensity
             after :func:`stretch_to_uint16` (0.5-99.5 percentile stretch onto 0 .. 65535); None: no intensity.
         extra: extra dimensions (float32): names of ``points.attributes``, or name -> per-point array.
@@ -307,7 +325,7 @@ def write_las(path: str | os.PathLike, points: PointSet, intensity=None,
         if intensity.size != n:
             raise InputError(f"The intensity has {intensity.size} values for {n} points.")
         intensity = stretch_to_uint16(intensity)
-    return _las.write_las(path, points.x, points.y, points.z, points.crs, classification=classification,
+    return _las.write_las(path, points.x, points.y, points.z, points.crs_with_heights, classification=classification,
                           intensity=intensity, extra=dims)
 
 
@@ -317,11 +335,12 @@ class Dsm:
     """A north-up grid of heights (pixel-is-area), cells aligned to multiples of the resolution.
 
     Attributes:
-        array: float32 heights (m, WGS84 ellipsoidal), NaN in empty cells (``nodata`` in files).
+        array: float32 heights (m, in ``vertical_datum``), NaN in empty cells (``nodata`` in files).
         count: int32 number of points in each cell (0 also in cells filled by ``fill_holes``).
         geotransform: GDAL geotransform ``(x0, res, 0, y_top, 0, -res)`` in ``crs`` units.
         crs: the points' CRS.
         nodata: the value :func:`write_dsm` writes into empty cells.
+        vertical_datum: the datum of the heights ("ellipsoid", "egm96", "egm2008"; the points').
     """
 
     array: np.ndarray
@@ -329,6 +348,7 @@ class Dsm:
     geotransform: tuple[float, float, float, float, float, float]
     crs: pyproj.CRS
     nodata: float = DSM_NODATA
+    vertical_datum: str = "ellipsoid"
 
     @property
     def resolution(self) -> float:
@@ -442,15 +462,31 @@ def rasterise_dsm(points: PointSet, resolution: float, bounds=None, fill_holes: 
     if fill_holes:
         array = _fill_small_holes(array, int(fill_holes))
     geotransform = (cx0 * res, res, 0.0, cy1 * res, 0.0, -res)
-    return Dsm(array, cnt.reshape(rows, cols).astype(np.int32), geotransform, points.crs)
+    return Dsm(array, cnt.reshape(rows, cols).astype(np.int32), geotransform, points.crs,
+               vertical_datum=points.vertical_datum)
+
+
+def _raster_crs(crs: pyproj.CRS, datum: str) -> pyproj.CRS:
+    """The CRS a GeoTIFF or GeoPackage gets: compound with the geoid's vertical CRS for geoid heights; the
+    horizontal CRS for ellipsoidal heights (QGIS 3.22 takes a 3-D projected CRS for a custom one without its
+    EPSG code; the metadata say the heights are ellipsoidal)."""
+    return crs if datum == "ellipsoid" else crs_with_datum(crs, datum)
+
+
+def _vertical_label(datum: str) -> str:
+    return {"ellipsoid": "WGS84 ellipsoid", "egm96": "EGM96 geoid (EPSG:5773)",
+            "egm2008": "EGM2008 geoid (EPSG:3855)"}[datum]
 
 
 def write_dsm(path: str | os.PathLike, dsm: Dsm, metadata: Mapping[str, str] | None = None) -> Path:
-    """Write a DSM as a float32 GeoTIFF (no-data ``dsm.nodata`` in empty cells, its CRS), atomically."""
-    md = {"SARSTEREO_CONTENT": "DSM, median height per cell (m, WGS84 ellipsoidal)",
-          "SARSTEREO_VERTICAL": "WGS84 ellipsoid"}
+    """Write a DSM as a float32 GeoTIFF (no-data ``dsm.nodata`` in empty cells, its CRS), atomically.  Geoid
+    heights get the compound CRS (horizontal + EGM96 / EGM2008 height); ``SARSTEREO_VERTICAL`` says the datum."""
+    datum = check_datum(dsm.vertical_datum, "the DSM")
+    md = {"SARSTEREO_CONTENT": f"DSM, median height per cell (m, {DATUM_NAMES[datum]})",
+          "SARSTEREO_VERTICAL": _vertical_label(datum)}
     md.update(metadata or {})
-    return write_geotiff(path, dsm.with_nodata(), geotransform=dsm.geotransform, crs=dsm.crs.to_wkt(),
+    return write_geotiff(path, dsm.with_nodata(), geotransform=dsm.geotransform,
+                         crs=_raster_crs(dsm.crs, datum).to_wkt(),
                          nodata=dsm.nodata, metadata=md, description="height")
 
 
@@ -498,35 +534,19 @@ def write_height_map(path: str | os.PathLike, height_map, window=(0, 0), referen
 
 
 # --- GeoPackage -----------------------------------------------------------------------------------------
-def _ogr_type(dtype: np.dtype):
-    from osgeo import ogr
-
-    if dtype.kind == "b":
-        return ogr.OFTInteger, ogr.OFSTBoolean
-    if dtype.kind in "iu":
-        return (ogr.OFTInteger if dtype.itemsize < 4 or (dtype.kind == "i" and dtype.itemsize == 4)
-                else ogr.OFTInteger64), None
-    if dtype.kind == "f":
-        return ogr.OFTReal, (ogr.OFSTFloat32 if dtype.itemsize == 4 else None)
-    raise InputError(f"Attributes of type {dtype} cannot go into a GeoPackage.", "Give numeric attributes.")
-
-
 def write_points_gpkg(path: str | os.PathLike, points: PointSet, layer: str = "points",
                       fields: Sequence[str] | None = None) -> Path:
-    """Write points as a GeoPackage PointZ layer (x, y in the points' CRS, z the ellipsoidal height, m).
+    """Write points as a GeoPackage PointZ layer (x, y in the points' CRS, z in m of ``points.vertical_datum``:
+    geoid heights get the compound CRS, ellipsoidal heights the horizontal one), with its R-tree index.
 
     Every feature carries ``col`` and ``row`` (its reference pixel position) and the chosen attributes (NaN
-    is written as NULL).  Written feature by feature: meant for thousands to a few million points; LAS
-    (:func:`write_las`) is the format for dense clouds.
+    is written as NULL).  Written by :func:`core.io.gpkg.write_gpkg_points`: no Python code per feature
+    (1 million points: ``benchmarks/bench_gpkg.py``).
 
     Args:
         layer: the layer's name.
         fields: names of ``points.attributes`` to write; None: all of them.
     """
-    from osgeo import ogr, osr
-
-    if not isinstance(layer, str) or not layer:
-        raise InputError("The GeoPackage layer needs a name.")
     names = list(points.attributes) if fields is None else list(fields)
     missing = [k for k in names if k not in points.attributes]
     if missing:
@@ -538,45 +558,8 @@ def write_points_gpkg(path: str | os.PathLike, points: PointSet, layer: str = "p
             raise InputError(f"The attribute name {name!r} is taken in the GeoPackage layer.",
                              "Rename the attribute.")
         columns[name] = points.attributes[name]
-    srs = osr.SpatialReference()
-    srs.ImportFromWkt(points.crs.to_wkt())
-    srs.SetAxisMappingStrategy(osr.OAMS_TRADITIONAL_GIS_ORDER)
-    with atomic_output(path) as tmp:
-        ds = ogr.GetDriverByName("GPKG").CreateDataSource(str(tmp))
-        if ds is None:
-            raise OutputError(f"GDAL could not create the GeoPackage {path}.")
-        lyr = ds.CreateLayer(layer, srs, ogr.wkbPoint25D, ["SPATIAL_INDEX=YES"])
-        if lyr is None:
-            raise OutputError(f"GDAL could not create the layer {layer!r} in {path}.")
-        lists = []
-        for name, values in columns.items():
-            ftype, subtype = _ogr_type(values.dtype)
-            fdefn = ogr.FieldDefn(name, ftype)
-            if subtype is not None:
-                fdefn.SetSubType(subtype)
-            lyr.CreateField(fdefn)
-            as_list = values.astype(np.float64 if ftype == ogr.OFTReal else np.int64).tolist()
-            lists.append((lyr.GetLayerDefn().GetFieldIndex(name), as_list, ftype == ogr.OFTReal))
-        defn = lyr.GetLayerDefn()
-        xs, ys, zs = points.x.tolist(), points.y.tolist(), points.z.tolist()
-        lyr.StartTransaction()
-        for i in range(len(points)):
-            feat = ogr.Feature(defn)
-            geom = ogr.Geometry(ogr.wkbPoint25D)
-            geom.AddPoint(xs[i], ys[i], zs[i])
-            feat.SetGeometryDirectly(geom)
-            for idx, values, real in lists:
-                value = values[i]
-                if real and not math.isfinite(value):
-                    feat.SetFieldNull(idx)
-                else:
-                    feat.SetField(idx, value)
-            if lyr.CreateFeature(feat) != 0:
-                raise OutputError(f"GDAL could not write point {i} to {path}.")
-        if lyr.CommitTransaction() != 0:
-            raise OutputError(f"GDAL could not write the points to {path}.")
-        ds = None
-    return Path(path)
+    return write_gpkg_points(path, points.x, points.y, points.z, _raster_crs(points.crs, points.vertical_datum),
+                             columns, layer)
 
 
 # --- summary --------------------------------------------------------------------------------------------
@@ -587,12 +570,13 @@ SUMMARY_QUANTILES = (1, 5, 25, 50, 75, 95, 99)
 def point_cloud_summary(points: PointSet) -> dict:
     """Plain numbers about a point cloud, for reports (JSON-ready).
 
-    Keys: ``count``; ``crs`` (its name) and ``epsg`` (or None); ``bounds`` (xmin, ymin, xmax, ymax) in the
-    CRS; ``lonlat_bounds`` (degrees); ``z_min``, ``z_max``, ``z_mean`` (m, ellipsoidal); ``z_quantiles``
+    Keys: ``count``; ``crs`` (its name) and ``epsg`` (or None); ``vertical_datum`` (of z); ``bounds`` (xmin, ymin,
+    xmax, ymax) in the CRS; ``lonlat_bounds`` (degrees); ``z_min``, ``z_max``, ``z_mean`` (m); ``z_quantiles``
     {"p1": ..., "p50": ..., "p99": ...} (m); ``attributes`` (names).  Empty clouds: None for the numbers.
     """
     n = len(points)
     out = {"count": n, "crs": points.crs.name, "epsg": points.crs.to_epsg(), "attributes": list(points.attributes),
+           "vertical_datum": points.vertical_datum,
            "bounds": None, "lonlat_bounds": None, "z_min": None, "z_max": None, "z_mean": None,
            "z_quantiles": {f"p{q}": None for q in SUMMARY_QUANTILES}}
     if n == 0:
