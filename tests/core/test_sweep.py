@@ -27,6 +27,7 @@ from sar_optical_stereo.core.matching.tiles import (
 )
 from sar_optical_stereo.core.progress import CallbackProgress
 from sar_optical_stereo.core.rpc.model import Rpc
+from sar_optical_stereo.core.vertical import declared_datum, horizontal_crs
 
 WINDOW = (300, 300, 256, 256)  # reference pixels of img_01 (inside s2p's ROI)
 H_MIN, H_MAX = 2280.0, 2360.0
@@ -366,7 +367,10 @@ def test_point_cloud_run_writes_consistent_outputs(draped, tmp_path, spacing):
     las = laspy.read(tmp_path / "pc.las")
     assert (las.header.version.major, las.header.version.minor) == (1, 4)
     assert len(las.points) == n
-    assert las.header.parse_crs().to_epsg() == 32740  # UTM 40 S (La Reunion)
+    las_crs = las.header.parse_crs()
+    # UTM 40 S (La Reunion) with its ellipsoidal height axis: a 3-D CRS that says what z is
+    assert horizontal_crs(las_crs).to_epsg() == 32740 and len(las_crs.axis_info) == 3
+    assert declared_datum(las_crs) == "ellipsoid"
     assert {"cost", "target_intensity"} <= set(las.point_format.extra_dimension_names)
     # m: LAS stores 1 mm integers, half a millimetre off at most, plus 1 um (physically negligible) for the
     # round-off of the scaling (measured 0.5 mm + 1e-13 m, both passes)
