@@ -12,7 +12,7 @@ from .geometry import SarGeometry
 from .sentinel1 import is_sentinel1, read_sentinel1
 from .terrasarx import find_terrasarx_xml, read_terrasarx
 
-__all__ = ["KNOWN_FORMATS", "read_sar_metadata"]
+__all__ = ["KNOWN_FORMATS", "find_sar_metadata", "read_sar_metadata"]
 
 #: what :func:`read_sar_metadata` can read, for messages and documentation
 KNOWN_FORMATS = (
@@ -65,3 +65,41 @@ def read_sar_metadata(path, polarisation: str | None = None) -> SarGeometry:
             return read_terrasarx(path, polarisation)
         raise _unknown(path, f"the XML root element is {root.tag!r}")
     raise _unknown(path, "the file is neither XML, JSON nor manifest.safe")
+
+
+#: how many folders above a raster :func:`find_sar_metadata` looks for a product folder
+#: (a SAFE's ``measurement/x.tiff``: 1; a TerraSAR-X ``IMAGEDATA/x.tif``: 1; one more for safety)
+_PRODUCT_DEPTH = 2
+
+
+def find_sar_metadata(raster_path) -> Path | None:
+    """The SAR product metadata lying beside a raster, which :func:`read_sar_metadata` reads, or None.
+
+    Looked for, in this order: a generic SAR JSON ``<stem>.json`` beside the raster (the
+    simulator's ``sar.tif`` and ``sar.json``), else the only generic SAR JSON in its folder;
+    a Sentinel-1 SAFE folder holding the raster (``<x>.SAFE/measurement/<raster>``) or beside it;
+    a TerraSAR-X level-1b folder holding the raster (``<product>/IMAGEDATA/<raster>``) or the
+    raster's own folder.  Only names and the first bytes of candidate files are read.
+    """
+    path = Path(os.fspath(raster_path))
+    folder = path.parent
+    if not folder.is_dir():
+        return None
+    own = folder / f"{path.stem}.json"
+    if is_generic_json(own):
+        return own
+    jsons = [p for p in sorted(folder.glob("*.json")) if is_generic_json(p)]
+    if len(jsons) == 1:
+        return jsons[0]
+    above = [folder] + list(folder.parents)[:_PRODUCT_DEPTH]
+    for candidate in above:
+        if candidate.suffix.upper() == ".SAFE" and is_sentinel1(candidate):
+            return candidate
+    for candidate in sorted(folder.glob("*.SAFE")) + sorted(folder.glob("*.safe")):
+        if candidate.is_dir() and is_sentinel1(candidate):
+            return candidate
+    for candidate in above:
+        found = find_terrasarx_xml(candidate)
+        if found is not None:
+            return found
+    return None
