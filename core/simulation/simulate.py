@@ -2,7 +2,8 @@
 
 :func:`simulate` renders a scene in memory (:class:`Simulation`);
 :func:`write_simulation` writes the sample-scene folder the issue specifies:
-``sar.tif``, ``sar.json``, ``optical.tif`` (biased RPC), ``optical_true.vrt``,
+``sar.tif``, ``sar.json``, ``sar_rpc.vrt`` (``sar.tif`` with its RPC fitted to the
+rigorous SAR model, as ``sarstereo:sarrpc`` writes it), ``optical.tif`` (biased RPC), ``optical_true.vrt``,
 ``truth_dsm.tif``, ``dem.tif``, ``reference.las``, ``tiepoints.csv``,
 ``truth.json``, ``report.html`` and quicklook PNGs.  All pixel coordinates are
 GDAL's; heights are WGS84 ellipsoidal except ``dem.tif``, which holds EGM96
@@ -32,6 +33,9 @@ from .sensors import build_pushbroom, build_sar_geometry
 __all__ = ["PRESETS", "Simulation", "SimulationParameters", "simulate", "write_simulation"]
 
 #: scene presets: the imaged area (m), the DSM margin around it (m), DSM cell (m), tie points, LiDAR area (m)
+#: the ``source`` of the simulated SAR image's RPC (``SARSTEREO_RPC`` of ``sar_rpc.vrt``)
+SAR_RPC_SOURCE = "sarstereo:sarrpc fit to the simulated SAR geometry (sar.json)"
+
 PRESETS = {
     "default": {"width_m": 1000.0, "height_m": 1500.0, "margin_m": 110.0, "res_m": 0.5, "n_tie_points": 40,
                 "lidar_m": 300.0},
@@ -93,6 +97,8 @@ class Simulation:
     optical_rpc_true: Rpc
     optical_rpc_delivered: Rpc
     optical_fit: FitReport
+    sar_rpc: Rpc | None = None  # the SAR image's RPC, fitted to the rigorous SAR model (sar_rpc.vrt)
+    sar_fit: FitReport | None = None
     tie_points: list[dict] = field(default_factory=list)
     lidar: dict = field(default_factory=dict)
     dem: dict = field(default_factory=dict)
@@ -210,9 +216,15 @@ def simulate(params: SimulationParameters, progress: Progress | None = None) -> 
                                   source=f"simulated pushbroom camera (delivered RPC, bias {params.bias_col_px:+.2f}, "
                                          f"{params.bias_row_px:+.2f} px)")
     timings["optical RPC fit"] = time.perf_counter() - t
+    # the SAR image's RPC, fitted to the rigorous SAR model over the same heights, as sarstereo:sarrpc fits it
+    t = time.perf_counter()
+    sar_rpc, sar_fit = fit_rpc_to_model(sar, h_lo - 50.0, h_hi + 50.0, progress=SubProgress(progress, 0.75, 0.78))
+    sar_rpc.source = SAR_RPC_SOURCE
+    timings["SAR RPC fit"] = time.perf_counter() - t
     sim = Simulation(params=params, scene=scene, inner_en=inner, sar=sar, camera=camera, sar_render=sar_render,
                      optical_render=optical_render, sar_amplitude=amplitude, optical_rpc_true=rpc_true,
-                     optical_rpc_delivered=rpc_delivered, optical_fit=fit, timings=timings)
+                     optical_rpc_delivered=rpc_delivered, optical_fit=fit, sar_rpc=sar_rpc, sar_fit=sar_fit,
+                     timings=timings)
     t = time.perf_counter()
     sim.tie_points = _tie_points(sim, samples)
     timings["tie points"] = time.perf_counter() - t
@@ -503,6 +515,8 @@ def write_simulation(sim: Simulation, folder, progress: Progress | None = None) 
                       metadata={"SARSTEREO_CONTENT": "simulated SAR amplitude, slant range image geometry",
                                 "SARSTEREO_METADATA": "sar.json"})
         write_generic_json(sim.sar, out("sar.json"))
+        if sim.sar_rpc is not None:  # the SAR image with its RPC, ready for GDAL, QGIS and the plugin's dock
+            write_rpc_vrt(out("sar.tif"), sim.sar_rpc, out("sar_rpc.vrt"), metadata={"SARSTEREO_RPC": sim.sar_rpc.source})
         progress(0.2)
         check_cancelled(progress)
         write_geotiff(out("optical.tif"), sim.optical_render.image, rpc=sim.optical_rpc_delivered,

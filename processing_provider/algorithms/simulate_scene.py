@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from qgis.core import (
+    QgsProcessingContext,
     QgsProcessingOutputFile,
     QgsProcessingOutputNumber,
     QgsProcessingOutputRasterLayer,
@@ -10,6 +11,7 @@ from qgis.core import (
     QgsProcessingParameterFolderDestination,
     QgsProcessingParameterNumber,
     QgsProcessingParameterRasterLayer,
+    QgsProcessingUtils,
 )
 
 from ...core.progress import SubProgress
@@ -47,11 +49,15 @@ class SimulateSceneAlgorithm(SarStereoAlgorithm):
     OUTPUT_FOLDER = "OUTPUT_FOLDER"
 
     FILES = {
-        "SAR_IMAGE": "sar.tif", "SAR_METADATA": "sar.json", "OPTICAL_IMAGE": "optical.tif",
+        "SAR_IMAGE": "sar.tif", "SAR_METADATA": "sar.json", "SAR_IMAGE_RPC": "sar_rpc.vrt",
+        "OPTICAL_IMAGE": "optical.tif",
         "OPTICAL_TRUE": "optical_true.vrt", "TRUTH_DSM": "truth_dsm.tif", "DEM": "dem.tif",
         "REFERENCE_CLOUD": "reference.las", "TIE_POINTS": "tiepoints.csv", "TRUTH": "truth.json",
         "REPORT": "report.html",
     }
+    #: the outputs loaded into the project when the algorithm runs from its dialog (a folder output is not loaded
+    #: by itself): the pair the epipolar and tie-point dock takes at once, and the DEM it takes the heights from
+    LOADED = (("SAR_IMAGE_RPC", "sar_rpc"), ("OPTICAL_IMAGE", "optical"), ("DEM", "dem"))
     NUMBERS = {
         "INTERSECTION_ANGLE_DEG": "intersection_angle_deg",
         "SAR_PARALLAX_PX_PER_M": "sar_parallax_px_per_m",
@@ -77,7 +83,8 @@ class SimulateSceneAlgorithm(SarStereoAlgorithm):
             "(SAR_PASS: descending or ascending), SAR look side (SAR_LOOK: right or left), incidence angle and "
             "pixel spacing as chosen; layover, foreshortening, shadow, double bounce, speckle with SAR "
             "equivalent number of looks (SAR_LOOKS); its metadata is written in the plugin's generic SAR "
-            "JSON. The optical pushbroom image (off-nadir angle, azimuth of the satellite seen from the scene, "
+            "JSON (sar.json), and sar_rpc.vrt is the SAR image with an RPC fitted to that model, as SAR RPC from "
+            "product metadata (sarstereo:sarrpc) writes it. The optical pushbroom image (off-nadir angle, azimuth of the satellite seen from the scene, "
             "GSD as chosen; hidden surfaces removed, sun shading and cast shadows) has a vendor-like RPC fitted "
             "to the rigorous camera, into which the Bias injected into the optical RPC (BIAS_COL_PX, "
             "BIAS_ROW_PX, pixels) is added (optical_true.vrt carries the unbiased RPC).\n\n"
@@ -86,7 +93,9 @@ class SimulateSceneAlgorithm(SarStereoAlgorithm):
             "LiDAR-like LAS cloud (~6 points per m²), an SRTM-like 30 m DEM (EGM96 heights), and a geometry "
             "report: intersection angle, parallax per metre of height, expected height precision, fraction of "
             "the scene both sensors see. Planning a real acquisition? Set the angles of the offered images and "
-            "read the report."
+            "read the report.\n\n"
+            "Run from its dialog, it adds sar_rpc.vrt, optical.tif and dem.tif to the project: the epipolar and "
+            "tie-point dock takes the pair and the DEM at once."
         )
 
     def initAlgorithm(self, config=None):  # noqa: N802
@@ -137,6 +146,7 @@ class SimulateSceneAlgorithm(SarStereoAlgorithm):
         descriptions = {
             "SAR_IMAGE": self.tr("SAR image (amplitude, slant range geometry)"),
             "SAR_METADATA": self.tr("SAR metadata (generic JSON)"),
+            "SAR_IMAGE_RPC": self.tr("SAR image with its RPC (VRT)"),
             "OPTICAL_IMAGE": self.tr("Optical image with the delivered (biased) RPC"),
             "OPTICAL_TRUE": self.tr("Optical image with the true RPC (VRT)"),
             "TRUTH_DSM": self.tr("Truth DSM"), "DEM": self.tr("SRTM-like DEM (EGM96 heights)"),
@@ -145,7 +155,7 @@ class SimulateSceneAlgorithm(SarStereoAlgorithm):
             "REPORT": self.tr("Geometry report (HTML)"),
         }
         for key in self.FILES:
-            if key in ("SAR_IMAGE", "OPTICAL_IMAGE", "OPTICAL_TRUE", "TRUTH_DSM", "DEM"):
+            if key in ("SAR_IMAGE", "SAR_IMAGE_RPC", "OPTICAL_IMAGE", "OPTICAL_TRUE", "TRUTH_DSM", "DEM"):
                 self.addOutput(QgsProcessingOutputRasterLayer(key, descriptions[key]))
             else:
                 self.addOutput(QgsProcessingOutputFile(key, descriptions[key]))
@@ -197,4 +207,9 @@ class SimulateSceneAlgorithm(SarStereoAlgorithm):
             results[key] = str(paths[name])
         for key, name in self.NUMBERS.items():
             results[key] = float(f[name])
+        project = context.project()
+        if project is not None:  # the dialog (and runAndLoadResults) loads these; processing.run and qgis_process not
+            for key, name in self.LOADED:
+                context.addLayerToLoadOnCompletion(results[key], QgsProcessingContext.LayerDetails(
+                    name, project, key, QgsProcessingUtils.LayerHint.Raster))
         return results

@@ -101,6 +101,28 @@ def test_truth_points_through_every_model(sim, folder):
     np.testing.assert_allclose(pix[:, 1] - t["opt_row"], doc["bias"]["row_px"], rtol=0, atol=1e-6)  # px
 
 
+def test_sar_image_with_its_rpc(sim, folder):
+    """sar_rpc.vrt: sar.tif unchanged, with the RPC fitted to the rigorous SAR model, through GDAL's transformer."""
+    from osgeo import gdal
+
+    from sar_optical_stereo.core.io.stretch import sar_evidence
+
+    t = _truth(sim, blunders=True)
+    vrt = gdal.Open(str(folder / "sar_rpc.vrt"))
+    tif = gdal.Open(str(folder / "sar.tif"))
+    assert (vrt.RasterXSize, vrt.RasterYSize) == (tif.RasterXSize, tif.RasterYSize) == tuple(sim.sar.image_size)
+    np.testing.assert_array_equal(vrt.ReadAsArray(), tif.ReadAsArray())  # the same pixels
+    assert not tif.GetMetadata("RPC")  # sar.tif itself stays without an RPC (sar.json is its sensor model)
+    pts = np.column_stack([t["lon"], t["lat"], t["h"]]).tolist()
+    pix = np.array(gdal.Transformer(vrt, None, ["METHOD=RPC"]).TransformPoints(1, pts)[0])
+    # px: the cubic RPC over the scene's heights +- 50 m reproduces the rigorous model to the fit's round-off, as
+    # test_truth_points_through_every_model's fit (measured 4.8e-8 there); physically negligible bound
+    assert np.max(np.hypot(pix[:, 0] - t["sar_col"], pix[:, 1] - t["sar_row"])) < 1e-6
+    assert sim.sar_fit.check.stats()["max_px"] < 1e-6  # px, the same budget on the fit's own check grid
+    assert vrt.GetMetadataItem("SARSTEREO_RPC").startswith("sarstereo:sarrpc")
+    assert sar_evidence(str(folder / "sar_rpc.vrt"))  # the dock takes it as the SAR image
+
+
 def test_tie_point_table_has_noise_and_blunders(sim, folder):
     import csv
 
@@ -362,7 +384,7 @@ def test_written_outputs(sim, folder):
     from sar_optical_stereo.core.io.dem import Dem
 
     names = {p.name for p in folder.iterdir()}
-    assert {"sar.tif", "sar.json", "optical.tif", "optical_true.vrt", "truth_dsm.tif", "dem.tif", "reference.las",
+    assert {"sar.tif", "sar.json", "sar_rpc.vrt", "optical.tif", "optical_true.vrt", "truth_dsm.tif", "dem.tif", "reference.las",
             "tiepoints.csv", "truth.json", "report.html", "sar_quicklook.png", "optical_quicklook.png",
             "dsm_quicklook.png"} <= names
     assert not any("partial" in n for n in names)

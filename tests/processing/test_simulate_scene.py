@@ -21,7 +21,7 @@ def scene(sarstereo_registered, tmp_path_factory):
 
 def test_outputs_and_figures(scene):
     out, result = scene
-    for key in ("SAR_IMAGE", "SAR_METADATA", "OPTICAL_IMAGE", "OPTICAL_TRUE", "TRUTH_DSM", "DEM", "REFERENCE_CLOUD",
+    for key in ("SAR_IMAGE", "SAR_METADATA", "SAR_IMAGE_RPC", "OPTICAL_IMAGE", "OPTICAL_TRUE", "TRUTH_DSM", "DEM", "REFERENCE_CLOUD",
                 "TIE_POINTS", "TRUTH", "REPORT"):
         value = result[key]
         path = value.source() if hasattr(value, "source") else value
@@ -86,3 +86,25 @@ def test_temporary_output_folder(sarstereo_provider, tmp_path, monkeypatch):
     assert "TEMPORARY_OUTPUT" not in result["OUTPUT_FOLDER"]
     assert (Path(result["OUTPUT_FOLDER"]) / "truth.json").is_file()
     assert list(tmp_path.iterdir()) == []
+
+
+def test_sar_image_with_its_rpc_and_the_layers_the_dialog_loads(sarstereo_registered, tmp_path):
+    """sar_rpc.vrt is an output; run as the dialog runs it (runAndLoadResults), the SAR image with its RPC, the
+    optical image and the DEM come into the project; processing.run adds nothing."""
+    from qgis.core import QgsProject
+
+    project = QgsProject.instance()
+    before = set(project.mapLayers())
+    result = processing.run("sarstereo:simulatescene", {"PRESET": "small", "OUTPUT_FOLDER": str(tmp_path / "a")})
+    assert set(project.mapLayers()) == before
+    ds = gdal.Open(result["SAR_IMAGE_RPC"])
+    assert Path(result["SAR_IMAGE_RPC"]) == tmp_path / "a" / "sar_rpc.vrt" and ds.GetMetadata("RPC")
+    ds = None
+    processing.runAndLoadResults("sarstereo:simulatescene", {"PRESET": "small", "OUTPUT_FOLDER": str(tmp_path / "b")})
+    added = [project.mapLayer(i) for i in set(project.mapLayers()) - before]
+    try:
+        assert sorted((layer.name(), Path(layer.source()).name) for layer in added) == [
+            ("dem", "dem.tif"), ("optical", "optical.tif"), ("sar_rpc", "sar_rpc.vrt")]
+        assert all(layer.isValid() and Path(layer.source()).parent == tmp_path / "b" for layer in added)
+    finally:
+        project.removeMapLayers([layer.id() for layer in added])
