@@ -516,7 +516,8 @@ def write_simulation(sim: Simulation, folder, progress: Progress | None = None) 
                                 "SARSTEREO_METADATA": "sar.json"})
         write_generic_json(sim.sar, out("sar.json"))
         if sim.sar_rpc is not None:  # the SAR image with its RPC, ready for GDAL, QGIS and the plugin's dock
-            write_rpc_vrt(out("sar.tif"), sim.sar_rpc, out("sar_rpc.vrt"), metadata={"SARSTEREO_RPC": sim.sar_rpc.source})
+            write_rpc_vrt(out("sar.tif"), sim.sar_rpc, out("sar_rpc.vrt"),
+                          metadata={"SARSTEREO_RPC": sim.sar_rpc.source})
         progress(0.2)
         check_cancelled(progress)
         write_geotiff(out("optical.tif"), sim.optical_render.image, rpc=sim.optical_rpc_delivered,

@@ -13,7 +13,7 @@ SHARED = Path(__file__).resolve().parents[2].parent / "shared" / "data"
 
 
 def _generic_json(path: Path) -> Path:
-    path.write_text('{"format": "%s", "version": 1}' % FORMAT_ID, encoding="utf-8")
+    path.write_text(f'{{"format": "{FORMAT_ID}", "version": 1}}', encoding="utf-8")
     return path
 
 

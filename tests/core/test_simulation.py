@@ -384,8 +384,8 @@ def test_written_outputs(sim, folder):
     from sar_optical_stereo.core.io.dem import Dem
 
     names = {p.name for p in folder.iterdir()}
-    assert {"sar.tif", "sar.json", "sar_rpc.vrt", "optical.tif", "optical_true.vrt", "truth_dsm.tif", "dem.tif", "reference.las",
-            "tiepoints.csv", "truth.json", "report.html", "sar_quicklook.png", "optical_quicklook.png",
+    assert {"sar.tif", "sar.json", "sar_rpc.vrt", "optical.tif", "optical_true.vrt", "truth_dsm.tif", "dem.tif",
+            "reference.las", "tiepoints.csv", "truth.json", "report.html", "sar_quicklook.png", "optical_quicklook.png",
             "dsm_quicklook.png"} <= names
     assert not any("partial" in n for n in names)
     las = laspy.read(folder / "reference.las")

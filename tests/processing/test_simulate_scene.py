@@ -21,8 +21,8 @@ def scene(sarstereo_registered, tmp_path_factory):
 
 def test_outputs_and_figures(scene):
     out, result = scene
-    for key in ("SAR_IMAGE", "SAR_METADATA", "SAR_IMAGE_RPC", "OPTICAL_IMAGE", "OPTICAL_TRUE", "TRUTH_DSM", "DEM", "REFERENCE_CLOUD",
-                "TIE_POINTS", "TRUTH", "REPORT"):
+    for key in ("SAR_IMAGE", "SAR_METADATA", "SAR_IMAGE_RPC", "OPTICAL_IMAGE", "OPTICAL_TRUE", "TRUTH_DSM", "DEM",
+                "REFERENCE_CLOUD", "TIE_POINTS", "TRUTH", "REPORT"):
         value = result[key]
         path = value.source() if hasattr(value, "source") else value
         assert str(path).startswith(str(out)), key
