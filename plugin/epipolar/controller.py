@@ -58,10 +58,11 @@ from qgis.core import (
 from qgis.PyQt.QtCore import QCoreApplication, QObject, QVariant, pyqtSignal
 
 from ...core.epipolar import compute_epipolar_curves, height_samples, straightness
-from ...core.errors import InputError, OutputError, SarStereoError
+from ...core.errors import InputError, OutputError, RpcError, SarStereoError
 from ...core.io.display import DisplayMapping, sensor_raster
 from ...core.io.outputs import atomic_output
 from ...core.rpc.io import read_raster_rpc
+from ...core.sar.readers import find_sar_metadata
 from ...core.sensor import common_height_range
 from ...processing_provider.layers import gdal_source
 from ...processing_provider.qgis_compat import new_field
@@ -118,6 +119,63 @@ def table_name(prefix: str, name: str) -> str:
     return f"{prefix}_{text}"[:60]
 
 
+class SarRpcNeededError(SarStereoError):
+    """A SAR raster without an RPC whose product metadata lies beside it: sarstereo:sarrpc generates its RPC.
+
+    Attributes:
+        raster: the raster's path; metadata: its product metadata (what sarrpc's SAR_METADATA takes);
+        existing: a VRT of the raster with an RPC already beside it (``<stem>_rpc.vrt``), or None.
+    """
+
+    def __init__(self, message: str, raster: str, metadata: Path, existing: Path | None = None):
+        super().__init__(message)
+        self.raster = raster
+        self.metadata = metadata
+        self.existing = existing
+
+
+def _rpc_vrt_beside(raster: Path) -> Path | None:
+    """``<stem>_rpc.vrt`` beside the raster where it exists and carries an RPC (the simulator's sar_rpc.vrt)."""
+    candidate = raster.with_name(f"{raster.stem}_rpc.vrt")
+    if candidate == raster or not candidate.is_file():
+        return None
+    try:
+        read_raster_rpc(candidate)
+    except SarStereoError:
+        return None
+    return candidate
+
+
+def read_sensor_rpc(sensor: str):
+    """The RPC of the raster holding a layer's sensor model.
+
+    Raises:
+        SarRpcNeededError: the raster carries no RPC but SAR product metadata lies beside it (the advice is to
+            generate its RPC with SAR RPC generation, not to attach one).
+        SarStereoError: any other reason it has no usable RPC.
+    """
+    try:
+        return read_raster_rpc(sensor)
+    except RpcError as err:
+        metadata = find_sar_metadata(sensor)
+        if metadata is None:
+            raise
+        raster = Path(sensor)
+        existing = _rpc_vrt_beside(raster)
+        if existing is not None:
+            text = QCoreApplication.translate("EpipolarController", (
+                "{name} carries no RPC: it is a SAR image with its product metadata beside it ({meta}), and "
+                "{vrt} beside it is the image with its RPC: choose {vrt} (\"Use {vrt}\" below)."))
+        else:
+            text = QCoreApplication.translate("EpipolarController", (
+                "{name} carries no RPC: it is a SAR image with its product metadata beside it ({meta}). Generate "
+                "its RPC with SAR RPC generation (\"Generate its RPC…\" below opens SAR RPC from product "
+                "metadata, sarstereo:sarrpc, filled in), then use the SAR image with the RPC it writes."))
+        raise SarRpcNeededError(text.format(name=raster.name, meta=metadata.name,
+                                       vrt=existing.name if existing else ""),
+                           sensor, metadata, existing) from err
+
+
 class NoCurve(Exception):  # noqa: N818  (a state: no curve for this point)
     """The point has no curve (outside the source image...); the text says why."""
 
@@ -139,7 +197,7 @@ class ImageModel:
     def for_layer(cls, layer) -> ImageModel:
         path = layer_source(layer)
         sensor = sensor_path(layer)
-        rpc = read_raster_rpc(sensor)
+        rpc = read_sensor_rpc(sensor)
         display = DisplayMapping.for_raster(path)
         return cls(layer.id(), layer.name(), path, sensor, rpc, display, QgsCoordinateReferenceSystem(layer.crs()))
 
@@ -261,6 +319,8 @@ class EpipolarController(QObject):
         self.h_min, self.h_max, self.h_step = 0.0, 100.0, 1.0
         self._models: tuple[ImageModel, ImageModel] | None = None
         self._model_error: str | None = None
+        #: the last pair's failure where it is a SAR raster sarstereo:sarrpc can give an RPC (else None)
+        self.sar_rpc_needed: SarRpcNeededError | None = None
         self._transforms: dict = {}
         self._last_hover: dict[Role, QgsPointXY] = {}
         self._kept: list[_Kept] = []
@@ -289,6 +349,7 @@ class EpipolarController(QObject):
         self.target_layer = target_layer
         self._models = None
         self._model_error = None
+        self.sar_rpc_needed = None
         self._target_model = None
         self._transforms.clear()
         self._last_hover.clear()
@@ -644,6 +705,7 @@ class EpipolarController(QObject):
             self._models = (ImageModel.for_layer(self.source_layer), ImageModel.for_layer(self.target_layer))
         except SarStereoError as err:
             self._model_error = str(err)
+            self.sar_rpc_needed = err if isinstance(err, SarRpcNeededError) else None
             raise
         return self._models
 

@@ -31,6 +31,7 @@ from __future__ import annotations
 
 import hashlib
 import os
+import re
 from pathlib import Path
 
 from qgis.core import (
@@ -54,10 +55,12 @@ from qgis.PyQt.QtWidgets import (
     QComboBox,
     QFileDialog,
     QFormLayout,
+    QFrame,
     QHBoxLayout,
     QLabel,
     QMessageBox,
     QPushButton,
+    QScrollArea,
     QSizePolicy,
     QSplitter,
     QVBoxLayout,
@@ -66,12 +69,19 @@ from qgis.PyQt.QtWidgets import (
 
 from ...core.errors import SarStereoError
 from ...core.io.display import write_pixel_space_vrt
-from ...core.rpc.io import read_raster_rpc
 from ...processing_provider.qgis_compat import LABEL_PLACEMENT_LINE, LAYER_FILTER_RASTER
 from ..tiepoints.controller import TiePointController
 from ..tiepoints.panel import TiePointPanel
 from .canvas_items import KEPT_COLOUR
-from .controller import SENSOR_PROPERTY, EpipolarController, SavedCurves, layer_source, sensor_path
+from .controller import (
+    SENSOR_PROPERTY,
+    EpipolarController,
+    SarRpcNeededError,
+    SavedCurves,
+    layer_source,
+    read_sensor_rpc,
+    sensor_path,
+)
 from .map_tool import EpipolarMapTool, Role
 from .sar_display import apply_sar_stretch, has_sensor_model, is_complex_layer, is_sar_layer
 
@@ -88,6 +98,9 @@ MODE_TIE_POINTS = "tiepoints"
 MODE_CURVES = "curves"
 #: the Processing algorithm "Run adjustment" opens
 ADJUSTMENT_ALGORITHM = "sarstereo:blockadjustment"
+#: the Processing algorithm "Generate its RPC…" opens for a SAR raster without an RPC
+SAR_RPC_ALGORITHM = "sarstereo:sarrpc"
+_POLARISATION = re.compile(r"[-_](vv|vh|hh|hv)[-_.]", re.IGNORECASE)
 
 
 def display_copy_folder() -> Path:
@@ -260,12 +273,28 @@ class EpipolarDock(QgsDockWidget):
             buttons.addWidget(button)
         layout.addLayout(buttons)
 
+        status = QHBoxLayout()
         self.status_label = QLabel(body)
         self.status_label.setWordWrap(True)
         self.status_label.setTextInteractionFlags(Qt.TextInteractionFlag.TextSelectableByMouse)
         self.status_label.setMinimumHeight(36)
-        layout.addWidget(self.status_label)
-        self.setWidget(body)
+        self.status_label.setSizePolicy(QSizePolicy.Policy.Expanding, QSizePolicy.Policy.Preferred)
+        status.addWidget(self.status_label, 1)
+        self.sar_rpc_button = QPushButton(self.tr("Generate its RPC…"), body)
+        self.sar_rpc_button.setToolTip(self.tr("Open SAR RPC from product metadata (sarstereo:sarrpc) with this SAR "
+                                               "image, its product metadata and a height range filled in; the SAR "
+                                               "image with the RPC it writes is then chosen here"))
+        self.sar_rpc_button.setVisible(False)
+        self.sar_rpc_button.clicked.connect(lambda: self.open_sar_rpc())
+        status.addWidget(self.sar_rpc_button, 0, Qt.AlignmentFlag.AlignTop)
+        layout.addLayout(status)
+        # on a small screen the dock scrolls instead of pushing the main window's status bar off the screen
+        body.setMinimumSize(body.minimumSizeHint())
+        self.scroll_area = QScrollArea(self)
+        self.scroll_area.setWidgetResizable(True)
+        self.scroll_area.setFrameShape(QFrame.Shape.NoFrame)
+        self.scroll_area.setWidget(body)
+        self.setWidget(self.scroll_area)
         self.save_button.setEnabled(False)
 
     @staticmethod
@@ -367,6 +396,7 @@ class EpipolarDock(QgsDockWidget):
         self._show_target(target)
         self.panel.dem_combo.setExceptedLayerList([x for x in (source, target) if x is not None])
         ok = self.controller.set_layers(source, target)
+        self._show_sar_rpc_offer()
         if ok:
             self._last_pushed = ""
             self.use_rpc_heights()
@@ -376,6 +406,87 @@ class EpipolarDock(QgsDockWidget):
             if text != self._last_pushed:  # once per distinct problem, not on every signal
                 self._push(text)
                 self._last_pushed = text
+
+    def _show_sar_rpc_offer(self) -> None:
+        """The button under the status for a SAR raster without RPC: use the VRT with its RPC beside it, or open
+        sarstereo:sarrpc filled in."""
+        need = self.controller.sar_rpc_needed
+        self.sar_rpc_button.setVisible(need is not None)
+        if need is not None:
+            self.sar_rpc_button.setText(self.tr("Use {name}").format(name=need.existing.name) if need.existing
+                                        else self.tr("Generate its RPC…"))
+
+    def sar_rpc_parameters(self) -> dict:
+        """The parameters "Generate its RPC…" fills in sarstereo:sarrpc for the SAR raster without RPC: its
+        product metadata and the raster, the VRT with the RPC and the RPC text beside the raster, and the
+        heights: the tie points' DEM, else ``dem.tif`` beside the raster, else the other image's RPC's range."""
+        need = self.controller.sar_rpc_needed
+        if need is None:
+            return {}
+        raster = Path(need.raster)
+        params = {"SAR_METADATA": str(need.metadata), "SAR_RASTER": str(raster),
+                  "OUTPUT_RPC": str(raster.with_name(f"{raster.stem}_sarrpc.txt")),
+                  "OUTPUT_RASTER": str(raster.with_name(f"{raster.stem}_rpc.vrt"))}
+        match = _POLARISATION.search(raster.name)
+        if match and need.metadata.is_dir():  # a SAFE folder: its annotation of the raster's polarisation
+            params["POLARISATION"] = match.group(1).upper()
+        dem = self.panel.dem_combo.currentLayer()
+        beside = raster.with_name("dem.tif")
+        if dem is not None:
+            params["DEM"] = layer_source(dem)
+        elif beside.is_file():
+            params["DEM"] = str(beside)
+        else:
+            other = (self.target_combo if self._combo_of(need) is self.source_combo
+                     else self.source_combo).currentLayer()
+            try:
+                rpc = read_sensor_rpc(sensor_path(other)) if other is not None else None
+            except SarStereoError:
+                rpc = None
+            if rpc is not None:
+                params["HEIGHT_MIN"] = float(rpc.height_off - rpc.height_scale)
+                params["HEIGHT_MAX"] = float(rpc.height_off + rpc.height_scale)
+        return params
+
+    def _combo_of(self, need: SarRpcNeededError):
+        """The layer combo box (source or target) showing the SAR raster without RPC."""
+        layer = self.source_combo.currentLayer()
+        if layer is not None and _same_file(sensor_path(layer), need.raster):
+            return self.source_combo
+        return self.target_combo
+
+    def open_sar_rpc(self, dialog: bool = True):
+        """The button under the status: load the VRT with the RPC beside the SAR raster, or open sarstereo:sarrpc
+        filled in (``dialog``; else ``processing.run``); the SAR image with the RPC then takes the raster's place
+        in the dock.  Returns the layer chosen (None: none)."""
+        need = self.controller.sar_rpc_needed
+        if need is None:
+            return None
+        role_combo = self._combo_of(need)
+        if need.existing is not None:
+            path = str(need.existing)
+        else:
+            import processing  # QGIS's Processing plugin
+
+            params = self.sar_rpc_parameters()
+            if dialog:
+                results = processing.execAlgorithmDialog(SAR_RPC_ALGORITHM, params) or {}
+            else:
+                results = processing.runAndLoadResults(SAR_RPC_ALGORITHM, params) or {}
+            path = results.get("OUTPUT_RASTER") or ""
+            if not path or not Path(path).is_file():
+                return None  # cancelled or failed: the dialog said why
+        layer = next((x for x in QgsProject.instance().mapLayers().values() if isinstance(x, QgsRasterLayer)
+                      and _same_file(layer_source(x), path)), None)
+        if layer is None:
+            layer = QgsRasterLayer(path, Path(path).stem)
+            if not layer.isValid():
+                self.show_status(self.tr("QGIS cannot open {path}.").format(path=path), error=True)
+                return None
+            QgsProject.instance().addMapLayer(layer)
+        role_combo.setLayer(layer)
+        self._user_picked = True
+        return layer
 
     def _show_as_sar(self, layer) -> None:
         """A SAR layer gets its amplitude stretch (once); a complex one a word on how to see it."""
@@ -725,7 +836,7 @@ class EpipolarDock(QgsDockWidget):
         if layer.customProperty(SENSOR_PROPERTY):
             return layer  # already a display copy
         sensor = sensor_path(layer)
-        read_raster_rpc(sensor)  # no copy of a raster without RPC: say so now
+        read_sensor_rpc(sensor)  # no copy of a raster without RPC: say so now
         raster = layer_source(layer)
         amplitude = is_complex_layer(layer)  # QGIS does not draw complex pixels: the copy shows their modulus
         out = display_copy_folder() / display_copy_name(raster, amplitude)

@@ -648,6 +648,70 @@ def test_raster_without_rpc_gives_a_clear_message(dock, scene, layers, qgis_ifac
     bar.clear_messages()
 
 
+def test_a_sar_raster_with_its_rpc_vrt_beside_it_offers_that_vrt(dock, scene, layers, qgis_iface):
+    """sar.tif (no RPC) beside sar.json and sar_rpc.vrt: the advice is the VRT beside it, not sarstereo:attachrpc;
+    the button chooses it and the pair works."""
+    dock.source_combo.setLayer(layers.plain_sar)
+    text = dock.status_text()
+    assert "sar.tif carries no RPC" in text and "sar.json" in text and "sar_rpc.vrt" in text
+    assert "attachrpc" not in text.lower() and "Attach an RPC" not in text
+    assert dock.sar_rpc_button.isVisibleTo(dock) and dock.sar_rpc_button.text() == "Use sar_rpc.vrt"
+    layer = dock.open_sar_rpc()
+    assert layer is layers.sar and dock.source_combo.currentLayer() is layers.sar
+    assert dock.controller.has_pair and not dock.sar_rpc_button.isVisibleTo(dock)
+    qgis_iface.messageBar().clear_messages()
+
+
+def test_a_sar_raster_without_rpc_offers_sar_rpc_generation_filled_in(qgis_iface, qgis_canvas, scene, layers,
+                                                                      sarstereo_provider, tmp_path):
+    """The simulator's sar.tif without sar_rpc.vrt beside it: the advice is SAR RPC generation (sarstereo:sarrpc)
+    with sar.json, sar.tif and dem.tif filled in; run, its VRT becomes the dock's source and curves work."""
+    import shutil
+
+    for name in ("sar.tif", "sar.json", "dem.tif", "optical.tif", "optical_true.vrt"):
+        shutil.copy(scene.folder / name, tmp_path / name)
+    sar = QgsRasterLayer(str(tmp_path / "sar.tif"), "sar")
+    optical = QgsRasterLayer(str(tmp_path / "optical_true.vrt"), "optical")
+    QgsProject.instance().addMapLayers([sar, optical])
+    made = EpipolarDock(qgis_iface)
+    try:
+        made.source_combo.setLayer(sar)
+        made.target_combo.setLayer(optical)
+        text = made.status_text()
+        assert made.status_label.property("error") is True
+        assert "sar.tif carries no RPC" in text and "sar.json" in text and "SAR RPC generation" in text
+        assert "attachrpc" not in text.lower()
+        assert made.sar_rpc_button.isVisibleTo(made) and made.sar_rpc_button.text() == "Generate its RPC…"
+        assert made.sar_rpc_parameters() == {
+            "SAR_METADATA": str(tmp_path / "sar.json"), "SAR_RASTER": str(tmp_path / "sar.tif"),
+            "OUTPUT_RPC": str(tmp_path / "sar_sarrpc.txt"), "OUTPUT_RASTER": str(tmp_path / "sar_rpc.vrt"),
+            "DEM": str(tmp_path / "dem.tif")}
+        layer = made.open_sar_rpc(dialog=False)  # processing.runAndLoadResults with those parameters
+        assert layer is not None and Path(layer.source()) == tmp_path / "sar_rpc.vrt"
+        assert made.source_combo.currentLayer() is layer and made.controller.has_pair
+        assert not made.sar_rpc_button.isVisibleTo(made)
+        # the VRT's RPC is the rigorous model's (GDAL's transformer at the simulator's truth tie points)
+        from osgeo import gdal
+
+        ds = gdal.Open(str(tmp_path / "sar_rpc.vrt"))
+        pts = [[p["lon"], p["lat"], p["h"]] for p in scene.tie_points]
+        pix = np.array(gdal.Transformer(ds, None, ["METHOD=RPC"]).TransformPoints(1, pts)[0])
+        err = np.hypot(pix[:, 0] - [p["sar_col"] for p in scene.tie_points],
+                       pix[:, 1] - [p["sar_row"] for p in scene.tie_points])
+        # px: the fit's round-off, as tests/processing/test_simulate_scene.py's sarrpc run (measured 1.5e-9 here);
+        # physically negligible bound
+        assert err.max() < 1e-6
+        ds = None
+        assert "sar.tif" not in made.status_text()
+    finally:
+        made.cleanup()
+        made.deleteLater()
+        QCoreApplication.sendPostedEvents(None, QEvent.Type.DeferredDelete)
+        QgsProject.instance().removeMapLayers([x.id() for x in QgsProject.instance().mapLayers().values()
+                                               if Path(x.source()).parent == tmp_path])
+        qgis_iface.messageBar().clear_messages()
+
+
 def test_heights_outside_validity_and_points_outside_the_image(dock, scene):
     tp = scene.tie_points[0]
     inside = display_point(scene.sar, tp["sar_col"], tp["sar_row"])
