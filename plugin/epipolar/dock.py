@@ -101,6 +101,12 @@ ADJUSTMENT_ALGORITHM = "sarstereo:blockadjustment"
 #: the Processing algorithm "Generate its RPC…" opens for a SAR raster without an RPC
 SAR_RPC_ALGORITHM = "sarstereo:sarrpc"
 _POLARISATION = re.compile(r"[-_](vv|vh|hh|hv)[-_.]", re.IGNORECASE)
+#: names of layers (or files) taken for a DEM by default: the heights of the tie points without h
+_DEM_NAME = re.compile(r"(^|[^a-z])(dem|dsm|dtm|srtm|elevation|heights?)([^a-z]|$)", re.IGNORECASE)
+_DSM_NAME = re.compile(r"(^|[^a-z])dsms?([^a-z]|$)", re.IGNORECASE)
+#: the names of height rasters beside the images taken by default (the simulator writes dem.tif)
+_DEM_STEMS = ("dsm", "dem", "dtm")
+_DEM_SUFFIXES = (".tif", ".tiff", ".vrt")
 
 
 def display_copy_folder() -> Path:
@@ -137,6 +143,7 @@ class EpipolarDock(QgsDockWidget):
         self._complex_noted: set[str] = set()
         self._cleaned_up = False
         self._height_pair = None  # the image pair the user set the constant height for (None: it follows)
+        self._dem_picked = False  # the user chose the DEM (or none): no default DEM any more
         self._build_widgets()
 
         self.controller = EpipolarController(self.main_canvas, self.canvas, self)
@@ -173,6 +180,7 @@ class EpipolarDock(QgsDockWidget):
             lambda *_: self.tiepoints.set_matching(method=self.panel.method_combo.currentData()))
         self.panel.window_spin.valueChanged.connect(self._window_changed)
         self.panel.dem_combo.layerChanged.connect(self._dem_changed)
+        self.panel.dem_combo.activated.connect(self._dem_picked_by_user)
         self.panel.height_spin.valueChanged.connect(self._constant_height_changed)
         self.panel.accept_button.clicked.connect(self.accept_suggestion)
         self.panel.load_button.clicked.connect(lambda: self.load_tie_points())
@@ -378,11 +386,14 @@ class EpipolarDock(QgsDockWidget):
         self._user_picked = True
 
     def _project_layers_added(self, layers) -> None:
-        """New rasters: choose the default pair again while the user has not chosen and the pair is unusable."""
-        if self._cleaned_up or self._user_picked or self._making_copies \
-                or not any(isinstance(x, QgsRasterLayer) for x in layers):
+        """New rasters: choose the default pair again while the user has not chosen and the pair is unusable; with
+        a usable pair, a DEM among them serves the points without h (unless the user chose the DEM)."""
+        if self._cleaned_up or self._making_copies or not any(isinstance(x, QgsRasterLayer) for x in layers):
             return
         if self.controller.has_pair:
+            self._choose_default_dem()
+            return
+        if self._user_picked:
             return
         if self._pick_default_layers():
             self._layers_changed()
@@ -401,6 +412,8 @@ class EpipolarDock(QgsDockWidget):
             self._last_pushed = ""
             self.use_rpc_heights()
         self.tiepoints.set_pair()
+        if ok:
+            self._choose_default_dem()
         if not ok and source is not None and target is not None and source.id() != target.id():
             text = self.status_text()
             if text != self._last_pushed:  # once per distinct problem, not on every signal
@@ -419,7 +432,7 @@ class EpipolarDock(QgsDockWidget):
     def sar_rpc_parameters(self) -> dict:
         """The parameters "Generate its RPC…" fills in sarstereo:sarrpc for the SAR raster without RPC: its
         product metadata and the raster, the VRT with the RPC and the RPC text beside the raster, and the
-        heights: the tie points' DEM, else ``dem.tif`` beside the raster, else the other image's RPC's range."""
+        heights: ``dem.tif`` beside the raster, else the tie points' DEM, else the other image's RPC's range."""
         need = self.controller.sar_rpc_needed
         if need is None:
             return {}
@@ -432,10 +445,10 @@ class EpipolarDock(QgsDockWidget):
             params["POLARISATION"] = match.group(1).upper()
         dem = self.panel.dem_combo.currentLayer()
         beside = raster.with_name("dem.tif")
-        if dem is not None:
-            params["DEM"] = layer_source(dem)
-        elif beside.is_file():
+        if beside.is_file():
             params["DEM"] = str(beside)
+        elif dem is not None:
+            params["DEM"] = layer_source(dem)
         else:
             other = (self.target_combo if self._combo_of(need) is self.source_combo
                      else self.source_combo).currentLayer()
@@ -572,6 +585,101 @@ class EpipolarDock(QgsDockWidget):
         if not self.tiepoints.set_dem(source) and source:
             self._clear_dem_combo()  # the combo shows what is used: no DEM (the status says why)
 
+    def _dem_picked_by_user(self, *args) -> None:
+        self._dem_picked = True
+
+    def default_dem_layer(self):
+        """The height surface the tie points without h take by default, or None.
+
+        Candidates: single-band, georeferenced raster layers named like a height model (dem, dsm, dtm, srtm...)
+        without a sensor model, in the Layers panel's order, then rasters beside one of the images named like
+        one (``dsm``, ``dem``, ``dtm``; .tif, .tiff, .vrt), loaded (unchecked) when taken.
+        A surface model (a name with "dsm") comes before a terrain model: tie points lie on roofs and trees as
+        often as on the ground, and a DEM's ground heights put those too low (the dock warns of it)."""
+        pair = [x for x in (self.source_combo.currentLayer(), self.target_combo.currentLayer()) if x is not None]
+        excluded = {x.id() for x in pair}
+        project = QgsProject.instance()
+        candidates = []  # (surface model first, found order, layer or path)
+        ordered = [node.layer() for node in project.layerTreeRoot().findLayers()]
+        ordered += [x for x in project.mapLayers().values() if x not in ordered]  # not in the tree yet
+        for layer in ordered:
+            if not isinstance(layer, QgsRasterLayer) or layer.id() in excluded or layer.bandCount() != 1 \
+                    or not layer.crs().isValid():
+                continue
+            try:
+                names = f"{layer.name()} {Path(layer_source(layer)).stem}"
+            except SarStereoError:
+                continue
+            if _DEM_NAME.search(names) and not has_sensor_model(layer):
+                candidates.append((not _DSM_NAME.search(names), len(candidates), layer))
+        for image in pair:
+            try:
+                folder = Path(sensor_path(image)).parent
+            except SarStereoError:
+                continue
+            for stem in _DEM_STEMS:
+                for suffix in _DEM_SUFFIXES:
+                    path = folder / f"{stem}{suffix}"
+                    if path.is_file():
+                        candidates.append((stem != "dsm", len(candidates), path))
+        for _, _, found in sorted(candidates, key=lambda c: c[:2]):
+            if isinstance(found, QgsRasterLayer):
+                return found
+            known = next((x for x in project.mapLayers().values() if isinstance(x, QgsRasterLayer)
+                          and x.id() not in excluded and _same_file(x.source(), str(found))), None)
+            if known is not None:
+                return known
+            layer = QgsRasterLayer(str(found), found.stem)
+            if not layer.isValid() or layer.bandCount() != 1 or not layer.crs().isValid():
+                continue
+            self._making_copies = True  # no new choice of the image pair for this layer
+            try:
+                project.addMapLayer(layer, False)
+                project.layerTreeRoot().addLayer(layer).setItemVisibilityChecked(False)
+            finally:
+                self._making_copies = False
+            return layer
+        return None
+
+    def _choose_default_dem(self) -> None:
+        """A DEM for the tie points without h where the user has not chosen one (nor chosen none)."""
+        if self._dem_picked or self.panel.dem_combo.currentLayer() is not None:
+            return
+        layer = self.default_dem_layer()
+        if layer is not None:
+            self.panel.dem_combo.setLayer(layer)  # _dem_changed hands it to the tie points
+            if self.tiepoints.dem is not None:  # what to do first, then which heights are taken
+                self.show_status(self.tr("{ready} Points without h take their heights from the DEM {name}.").format(
+                    ready=self.ready_text(), name=layer.name()))
+
+    def is_sar_optical_pair(self) -> bool:
+        """Whether one image of the pair is SAR and the other not."""
+        layers = [self.source_combo.currentLayer(), self.target_combo.currentLayer()]
+        if any(x is None for x in layers):
+            return False
+        return is_sar_layer(layers[0]) != is_sar_layer(layers[1])
+
+    def _heights_warning(self, summary: dict) -> str:
+        """The warning under the heights' choice on a SAR-optical pair: points that take the constant height, or
+        a terrain model's ground heights ("" where none)."""
+        counts = summary.get("heights", {})
+        if not self.is_sar_optical_pair():
+            return ""
+        parts = []
+        if counts.get("constant"):
+            height = self.tiepoints.height
+            parts.append(self.tr("{n} of the points take the constant height ({h} m) on a SAR-optical pair: along "
+                                 "the epipolar curve a height error looks like a bias, so those points bias the "
+                                 "adjustment. Choose a DEM, or type their h (double-click the h cell).").format(
+                n=counts["constant"], h="–" if height is None else f"{height:.1f}"))
+        dem = self.panel.dem_combo.currentLayer()
+        if counts.get("DEM") and dem is not None and not _DSM_NAME.search(f"{dem.name()} {Path(dem.source()).stem}"):
+            parts.append(self.tr("{n} of the points take the ground heights of the DEM {name}: a point on a roof or "
+                                 "a tree gets a height too low by the object's height, which biases the adjustment "
+                                 "as much; type the h of such points, or choose a surface model (DSM).").format(
+                n=counts["DEM"], name=dem.name()))
+        return " ".join(parts)
+
     def _clear_dem_combo(self) -> None:
         combo = self.panel.dem_combo
         combo.blockSignals(True)
@@ -581,6 +689,7 @@ class EpipolarDock(QgsDockWidget):
     def set_dem_layer(self, layer) -> bool:
         """Choose the DEM of the points without h (None: none), as the panel's combo box does; returns whether
         it is used."""
+        self._dem_picked = True
         self.panel.dem_combo.setLayer(layer)
         return self.tiepoints.dem is not None
 
@@ -644,7 +753,9 @@ class EpipolarDock(QgsDockWidget):
 
     def _points_changed(self) -> None:
         self.panel.show_points(self.tiepoints.points, self.tiepoints.residuals, self.tiepoints.height_used)
-        self.panel.show_summary(self.tiepoints.summary())
+        summary = self.tiepoints.summary()
+        self.panel.show_summary(summary)
+        self.panel.show_heights_warning(self._heights_warning(summary))
         self.panel.select_id(self.tiepoints.selected)
 
     def _pending_changed(self) -> None:

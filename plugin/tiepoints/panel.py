@@ -36,14 +36,20 @@ from .controller import DEFAULT_METHOD, DEFAULT_MODEL, DEFAULT_WINDOW, EDITABLE,
 
 #: the table's columns (key, decimals; None: not a number)
 COLUMNS = (("id", None), ("enabled", None), ("ref_col", 2), ("ref_row", 2), ("tgt_col", 2), ("tgt_row", 2),
-           ("h", 1), ("res_col", 2), ("res_row", 2), ("res", 2), ("state", None))
+           ("h", 1), ("h_used", None), ("res_col", 2), ("res_row", 2), ("res", 2), ("state", None))
 COLUMN = {key: i for i, (key, _) in enumerate(COLUMNS)}
 _REJECTED_BACKGROUND = QColor(255, 222, 222)
 _REJECTED_TEXT = QColor(190, 0, 0)
 _OFF_TEXT = QColor(140, 140, 140)
+_CONSTANT_TEXT = QColor(176, 84, 0)
+_WARNING_STYLE = "QLabel { color: #b05400; }"
 _ERROR_STYLE = "QLabel { color: #b00020; }"
+#: the table shows at least its header and this many rows (it scrolls for more)
+MIN_VISIBLE_ROWS = 4
 #: Qt.UserRole slot of the id column holding the point's id
 ID_ROLE = Qt.ItemDataRole.UserRole + 1
+#: Qt.UserRole slot of the "h used" column holding where the height comes from ("tie point", "DEM", "constant")
+HEIGHT_SOURCE_ROLE = Qt.ItemDataRole.UserRole + 2
 
 
 class _NumberItem(QTableWidgetItem):
@@ -147,6 +153,11 @@ class TiePointPanel(QWidget):
         heights.addWidget(self.height_spin, 1)
         heights.addStretch(1)
         layout.addLayout(heights)
+        self.heights_warning = QLabel(self)
+        self.heights_warning.setWordWrap(True)
+        self.heights_warning.setStyleSheet(_WARNING_STYLE)
+        self.heights_warning.setVisible(False)
+        layout.addWidget(self.heights_warning)
 
         self.table = QTableWidget(0, len(COLUMNS), self)
         headers = {
@@ -159,6 +170,9 @@ class TiePointPanel(QWidget):
             "h": (self.tr("h (m)"), self.tr("The point's own height, m above the WGS84 ellipsoid: typed in "
                                             "(double-click the cell) or loaded from a file; empty: the DEM's or "
                                             "the constant height is used. {why}").format(why=heights_reason())),
+            "h_used": (self.tr("h used (m)"), self.tr("The height the adjustment takes for the point, m above the "
+                                                      "WGS84 ellipsoid, and where it comes from: own (the point's "
+                                                      "h), DEM, or constant (the constant height)")),
             "res_col": (self.tr("Res col"), self.tr("Residual in the target image, columns (px): observed "
                                                     "minus adjusted")),
             "res_row": (self.tr("Res row"), self.tr("Residual in the target image, rows (px)")),
@@ -182,7 +196,7 @@ class TiePointPanel(QWidget):
         for key in ("id", "enabled"):
             header.setSectionResizeMode(COLUMN[key], QHeaderView.ResizeMode.ResizeToContents)
         header.setSectionResizeMode(COLUMN["state"], QHeaderView.ResizeMode.ResizeToContents)
-        self.table.setMinimumHeight(96)  # the header and three rows: room for the view above
+        self.table.setMinimumHeight(self._table_height(MIN_VISIBLE_ROWS))  # the header and four rows
         self.table.setSizePolicy(QSizePolicy.Policy.Expanding, QSizePolicy.Policy.Expanding)
         self.table.itemChanged.connect(self._item_changed)
         self.table.itemSelectionChanged.connect(self._selection_changed)
@@ -195,6 +209,7 @@ class TiePointPanel(QWidget):
         font = QFont(self.summary_label.font())
         font.setBold(True)
         self.summary_label.setFont(font)
+        self.summary_label.setSizePolicy(QSizePolicy.Policy.Preferred, QSizePolicy.Policy.Minimum)
         layout.addWidget(self.summary_label)
 
         self.path_label = QLabel(self)
@@ -242,9 +257,8 @@ class TiePointPanel(QWidget):
             self.table.setRowCount(len(points))
             for r, p in enumerate(points):
                 res_col, res_row, length, state = residuals(p.id)
-                self._fill_row(r, p, res_col, res_row, length, state)
-                self.table.item(r, COLUMN["h"]).setToolTip(
-                    self._height_tip(p, *(heights(p.id) if heights is not None else (math.nan, ""))))
+                used = heights(p.id) if heights is not None else (math.nan, "")
+                self._fill_row(r, p, res_col, res_row, length, state, used)
             self.table.clearSelection()
             for r, p in enumerate(points):
                 if p.id in selected:
@@ -259,7 +273,8 @@ class TiePointPanel(QWidget):
         self.table.selectionModel().select(
             index, QItemSelectionModel.SelectionFlag.Select | QItemSelectionModel.SelectionFlag.Rows)
 
-    def _fill_row(self, r: int, p, res_col: float, res_row: float, length: float, state: str) -> None:
+    def _fill_row(self, r: int, p, res_col: float, res_row: float, length: float, state: str,
+                  used: tuple = (math.nan, "")) -> None:
         id_item = QTableWidgetItem(str(p.id))
         id_item.setData(ID_ROLE, p.id)
         id_item.setFlags(Qt.ItemFlag.ItemIsSelectable | Qt.ItemFlag.ItemIsEnabled)
@@ -285,6 +300,9 @@ class TiePointPanel(QWidget):
         state_item = QTableWidgetItem(state_text)
         state_item.setFlags(Qt.ItemFlag.ItemIsSelectable | Qt.ItemFlag.ItemIsEnabled)
         self.table.setItem(r, COLUMN["state"], state_item)
+        tip = self._height_tip(p, *used)
+        self.table.item(r, COLUMN["h"]).setToolTip(tip)
+        self._fill_height_used(r, p, *used, tip)
         for c in range(len(COLUMNS)):
             item = self.table.item(r, c)
             if state == "rejected":
@@ -296,6 +314,30 @@ class TiePointPanel(QWidget):
                     item.setFont(font)
             elif not p.enabled:
                 item.setForeground(QBrush(_OFF_TEXT))
+
+    def _fill_height_used(self, r: int, p, used: float, source: str, tip: str) -> None:
+        """The "h used" cell: the height the adjustment took and its source (own, DEM, constant)."""
+        names = {"tie point": self.tr("own"), "DEM": self.tr("DEM"), "constant": self.tr("constant")}
+        text = "" if not math.isfinite(used) else f"{round(used, 1) + 0.0:.1f} {names.get(source, source)}"
+        item = QTableWidgetItem(text)
+        item.setFlags(Qt.ItemFlag.ItemIsSelectable | Qt.ItemFlag.ItemIsEnabled)
+        item.setTextAlignment(int(Qt.AlignmentFlag.AlignRight | Qt.AlignmentFlag.AlignVCenter))
+        item.setData(HEIGHT_SOURCE_ROLE, source)
+        item.setToolTip(tip)
+        if source == "constant" and p.enabled:
+            item.setForeground(QBrush(_CONSTANT_TEXT))
+            font = item.font()
+            font.setItalic(True)
+            item.setFont(font)
+        elif not p.enabled:
+            item.setForeground(QBrush(_OFF_TEXT))
+        self.table.setItem(r, COLUMN["h_used"], item)
+
+    def show_heights_warning(self, text: str) -> None:
+        """The warning under the heights' choice ("" hides it)."""
+        self.heights_warning.setText(text)
+        self.heights_warning.setVisible(bool(text))
+        self._fit_labels()
 
     def _height_tip(self, p, used: float, source: str) -> str:
         if math.isfinite(p.h):
@@ -343,12 +385,36 @@ class TiePointPanel(QWidget):
             error = False
         self.summary_label.setText(text)
         self.summary_label.setStyleSheet(_ERROR_STYLE if error else "")
+        self._fit_labels()
         self.summary_label.setToolTip(summary.get("description", "") + "\n".join([""] + summary.get("notes", [])))
+
+    def _table_height(self, rows: int) -> int:
+        """The table's height showing its header and ``rows`` rows, px."""
+        header = self.table.horizontalHeader().sizeHint().height()
+        scroll = self.table.horizontalScrollBar().sizeHint().height()
+        return header + rows * self.table.verticalHeader().defaultSectionSize() + scroll + 2 * self.table.frameWidth()
+
+    def _fit_labels(self) -> None:
+        """Word-wrapped labels ask for the height their text takes at their width: the layout (and the dock's
+        splitter) then makes room for them instead of laying them over the table's last rows."""
+        width = max(self.contentsRect().width(), 200)  # the labels span the panel (no margins)
+        for label in (self.summary_label, self.path_label, self.heights_warning):
+            before = label.minimumHeight()
+            label.setMinimumHeight(0)  # QLabel.heightForWidth never answers less than the minimum height
+            needed = max(label.heightForWidth(width), 0) if label.text() else 0
+            label.setMinimumHeight(before)
+            if needed != before:
+                label.setMinimumHeight(needed)
+
+    def resizeEvent(self, event):  # noqa: N802
+        super().resizeEvent(event)
+        self._fit_labels()
 
     def show_path(self, path: str) -> None:
         self.path_label.setText(self.tr("Saved as they are made to: {path}").format(path=path) if path
                                 else self.tr("Not saved: no tie point table (choose two images)."))
         self.path_label.setToolTip(path)
+        self._fit_labels()
         for button in (self.load_button, self.save_as_button, self.export_button, self.run_button):
             button.setEnabled(bool(path))
 

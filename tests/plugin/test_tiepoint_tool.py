@@ -44,7 +44,7 @@ from sar_optical_stereo.plugin.epipolar.dock import EpipolarDock
 from sar_optical_stereo.plugin.epipolar.map_tool import Role
 from sar_optical_stereo.plugin.tiepoints.canvas_items import STATE_COLOURS
 from sar_optical_stereo.plugin.tiepoints.controller import height_on_curve
-from sar_optical_stereo.plugin.tiepoints.panel import COLUMN
+from sar_optical_stereo.plugin.tiepoints.panel import COLUMN, HEIGHT_SOURCE_ROLE
 from sar_optical_stereo.plugin.tiepoints.store import read_tie_points
 
 WGS84 = "EPSG:4326"
@@ -82,6 +82,17 @@ def layers(scene, qgis_app):
     yield made
     ids = [made.sar.id(), made.optical.id()]
     QgsProject.instance().removeMapLayers([i for i in ids if QgsProject.instance().mapLayer(i) is not None])
+
+
+#: the file names of a DEM beside the images the dock takes by default (before no_default_dem empties them)
+DEFAULT_DEM_STEMS = dock_module._DEM_STEMS
+
+
+@pytest.fixture(autouse=True)
+def no_default_dem(monkeypatch):
+    """These tests choose the heights of the points without h themselves: no dem.tif beside the images is taken
+    by default (test_a_dem_beside_the_images_is_taken_by_default is the default's)."""
+    monkeypatch.setattr(dock_module, "_DEM_STEMS", ())
 
 
 def make_dock(qgis_iface, qgis_canvas, layers):
@@ -383,7 +394,8 @@ def test_points_without_h_take_the_dems_height(dock, scene, images):
     assert layer.isValid()
     QgsProject.instance().addMapLayer(layer)
     try:
-        assert dock.panel.dem_combo.currentLayer() is None  # no DEM until the user chooses one
+        assert dock.panel.dem_combo.currentLayer() is layer  # a DEM loaded is taken by default...
+        dock.set_dem_layer(None)  # ... until the user chooses none
         for tp in scene.good[:5]:
             measure(dock, scene, tp)
         assert dock.panel.dem_combo.currentLayer() is None
@@ -414,6 +426,108 @@ def test_points_without_h_take_the_dems_height(dock, scene, images):
     finally:
         QgsProject.instance().removeMapLayer(layer.id())
     assert dock.panel.dem_combo.currentLayer() is None
+
+
+def points_without_h(scene, tmp_path, n=5, name="tp.csv") -> Path:
+    """The first ``n`` tie points of the scene's table without their h (as measured in the dock)."""
+    rows = list(csv.DictReader(open(scene.csv)))[:n]
+    path = tmp_path / name
+    with open(path, "w") as f:
+        f.write("id,ref_col,ref_row,tgt_col,tgt_row\n")
+        for r in rows:
+            f.write(f"{r['id']},{r['ref_col']},{r['ref_row']},{r['tgt_col']},{r['tgt_row']}\n")
+    return path
+
+
+def h_used(dock) -> list[tuple[str, str]]:
+    """The "h used" column: (text, source) per row."""
+    table = dock.panel.table
+    return [(table.item(r, COLUMN["h_used"]).text(), table.item(r, COLUMN["h_used"]).data(HEIGHT_SOURCE_ROLE))
+            for r in range(table.rowCount())]
+
+
+def test_a_dem_beside_the_images_is_taken_by_default(qgis_iface, qgis_canvas, layers, scene, images, tmp_path,
+                                                     monkeypatch):
+    """dem.tif beside the images is loaded (unchecked) and used for the points without h; the table says per point
+    which height it takes (own, DEM, constant), and a constant height on this SAR-optical pair is warned about."""
+    monkeypatch.setattr(dock_module, "_DEM_STEMS", DEFAULT_DEM_STEMS)
+    project = QgsProject.instance()
+    before = set(project.mapLayers())
+    dock = make_dock(qgis_iface, qgis_canvas, layers)
+    try:
+        dem_layer = dock.panel.dem_combo.currentLayer()
+        assert dem_layer is not None and Path(dem_layer.source()) == scene.dem
+        assert set(project.mapLayers()) - before == {dem_layer.id()}
+        assert not project.layerTreeRoot().findLayer(dem_layer.id()).itemVisibilityChecked()
+        assert dock.tiepoints.dem_source == str(scene.dem)
+        assert "Enter accepts" in dock.status_text() and "from the DEM dem" in dock.status_text()
+        assert dock.is_sar_optical_pair()
+        dock.load_tie_points(str(points_without_h(scene, tmp_path)), confirm=False)
+        dem = Dem.open(scene.dem)
+        result = dock.tiepoints.result
+        assert list(result.height_sources) == ["DEM"] * 5
+        assert_same_adjustment(result, core_adjustment(images, dock.tiepoints.points, dem=dem,
+                                                       height=dock.tiepoints.height))
+        assert [source for _, source in h_used(dock)] == ["DEM"] * 5
+        assert [text for text, _ in h_used(dock)] == [f"{shown(h, 1)} DEM" for h in result.heights]
+        warning = dock.panel.heights_warning
+        assert warning.isVisibleTo(dock) and warning.text().startswith("5 of the points take the ground heights of "
+                                                                       "the DEM dem: a point on a roof")
+        # a typed h is the point's own; no DEM (the user's choice): the others take the constant height, warned
+        dock.panel.table.item(0, COLUMN["h"]).setText("600.5")
+        dock.set_dem_layer(None)
+        assert [source for _, source in h_used(dock)] == ["tie point"] + ["constant"] * 4
+        assert h_used(dock)[0][0] == "600.5 own"
+        assert h_used(dock)[1][0] == f"{shown(dock.tiepoints.height, 1)} constant"
+        assert warning.isVisibleTo(dock) and warning.text().startswith("4 of the points take the constant height")
+        assert "ground heights" not in warning.text()
+        assert "SAR-optical pair" in warning.text() and "Choose a DEM" in warning.text()
+        close_dock(dock)
+        # a DEM layer in the project is taken by the next dock (no second copy of it is loaded)
+        dock = make_dock(qgis_iface, qgis_canvas, layers)
+        assert dock.panel.dem_combo.currentLayer() is dem_layer
+        assert set(project.mapLayers()) - before == {dem_layer.id()}
+    finally:
+        close_dock(dock)
+        project.removeMapLayers(list(set(project.mapLayers()) - before))
+
+
+def test_the_summary_never_covers_the_table(dock, scene, tmp_path):
+    """Five points (the summary wraps onto two or more lines): the summary lies below the table at any width,
+    and every row's h cell can be scrolled into the table's viewport, clear of the summary."""
+    dock.load_tie_points(str(points_without_h(scene, tmp_path)), confirm=False)
+    panel, table = dock.panel, dock.panel.table
+    assert "bias at the image centre" in panel.summary_label.text()
+    dock.show()
+    for width in (900, 560, 420):
+        dock.resize(width, 800)
+        QCoreApplication.processEvents()
+        label = panel.summary_label.geometry()
+        assert table.geometry().bottom() < label.top(), width
+        assert panel.summary_label.heightForWidth(label.width()) <= label.height(), width  # all its lines shown
+        viewport = table.viewport()
+        for r in range(table.rowCount()):
+            table.scrollToItem(table.item(r, COLUMN["h"]))
+            QCoreApplication.processEvents()
+            rect = table.visualItemRect(table.item(r, COLUMN["h"]))
+            assert viewport.rect().contains(rect.center()), (width, r)
+            top_left = viewport.mapTo(panel, rect.topLeft())
+            assert top_left.y() + rect.height() <= label.top(), (width, r)
+    dock.hide()
+
+
+def test_the_dock_scrolls_instead_of_growing_the_window(dock):
+    """The dock's body is in a scroll area: the dock asks for little height (a 1000 px screen keeps the main
+    window's status bar), and the body keeps its own minimum, scrolled."""
+    body = dock.scroll_area.widget()
+    assert dock.widget() is dock.scroll_area and body.findChild(type(dock.panel)) is dock.panel
+    assert dock.minimumSizeHint().height() < 200  # px: the scroll area's own minimum, not the body's
+    assert body.minimumSizeHint().height() > 400  # px: canvas, table, buttons; scrolled where the dock is lower
+    dock.show()
+    dock.resize(500, 400)
+    QCoreApplication.processEvents()
+    assert dock.height() <= 400 and dock.scroll_area.verticalScrollBar().maximum() > 0
+    dock.hide()
 
 
 def test_a_dem_that_cannot_be_read_is_a_message(dock, scene, tmp_path):
@@ -725,3 +839,5 @@ def test_a_tie_point_with_unknown_values_equals_itself_read_back():
     assert read == saved and hash(read) == hash(saved) and len({saved, read}) == 1
     assert TiePoint(1, True, 10.5, 20.25, 11.0, 21.0, h=500.0) != saved  # a known height is another point
     assert TiePoint(2, True, 10.5, 20.25, 11.0, 21.0) != saved
+
+
