@@ -340,9 +340,6 @@ class SgmPointCloudAlgorithm(SarStereoAlgorithm):
         loading = bool(context.layersToLoadOnCompletion())
         if las_out and not points_out and not pdal and loading:
             auto_points = str(Path(las_out).with_name(Path(las_out).stem + "_points.gpkg"))
-            feedback.pushInfo(self.tr(
-                "This QGIS has no PDAL provider, so the LAS cannot be shown as a point cloud layer; the points are "
-                "also written as a GeoPackage layer ({path}) and added to the map.").format(path=auto_points))
         refuse_overwrite([ref_path, tgt_path], [las_out, dsm_out, height_out, points_out, auto_points])
         spacing = self.parameterAsDouble(parameters, self.GRID_SPACING, context)
         plan = plan_sweep(ref_path, tgt_path, h_min=h_min, h_max=h_max, dem=dem,
@@ -390,6 +387,15 @@ class SgmPointCloudAlgorithm(SarStereoAlgorithm):
             feedback.pushInfo(self.tr("DSM: {res:g} m cells, {f:.1f} % of them with points.").format(
                 res=s["dsm_resolution"], f=100 * s["dsm_filled_fraction"]))
         self._load_point_layers(context, las_out, auto_points, pdal)
+        if auto_points:  # said once it is written (a run that fails writes none)
+            feedback.pushInfo(self.tr(
+                "This QGIS has no PDAL provider, so the LAS cannot be shown as a point cloud layer; the points are "
+                "also written as a GeoPackage layer ({path}) and added to the map.").format(path=auto_points))
+        if points_out and context.project() is not None and not context.willLoadLayerOnCompletion(points_out):
+            # a Points file chosen by hand in the dialog (whose "open" box starts unticked for an output skipped
+            # by default) is added to the map as the DSM is
+            context.addLayerToLoadOnCompletion(points_out, QgsProcessingContext.LayerDetails(
+                Path(points_out).stem, context.project(), self.OUTPUT_POINTS))
         z_lo, z_hi = s["z_quantiles"]["p1"], s["z_quantiles"]["p99"]
         self._style_points(context, auto_points, z_lo, z_hi)
         self._style_points(context, points_out, z_lo, z_hi)

@@ -225,3 +225,80 @@ def test_a_laz_point_cloud(sarstereo_provider, pair, tmp_path, find_leftovers):
     assert las.header.are_points_compressed and len(las.points) == result["N_POINTS"] > 0
     assert np.all(np.asarray(las.return_number) == 1) and np.all(np.asarray(las.number_of_returns) == 1)
     assert find_leftovers(tmp_path) == []
+
+
+def test_points_chosen_by_hand_are_added_to_the_map(sarstereo_provider, pair, tmp_path):
+    """A Points (GeoPackage) output given as a plain file name (as the dialog passes one chosen by hand while its
+    "open" box is unticked) is loaded on completion like the DSM; runAndLoadResults (the dialog's way) adds it,
+    coloured by height."""
+    from qgis.core import QgsProcessingContext, QgsProcessingFeedback, QgsProject
+
+    ref, tgt, _, _ = pair
+    params = {"REFERENCE_RASTER": ref, "TARGET_RASTER": tgt, "HEIGHT_MIN": H_MIN, "HEIGHT_MAX": H_MAX,
+              "WINDOW": "300,300,48,48", "OUTPUT_DSM": "", "OUTPUT_HEIGHT": "", "OUTPUT_LAS": ""}
+    context = QgsProcessingContext()
+    context.setProject(QgsProject.instance())
+    processing.run("sarstereo:sgmpointcloud", {**params, "OUTPUT_POINTS": str(tmp_path / "a.gpkg")},
+                   context=context, feedback=QgsProcessingFeedback())
+    assert context.willLoadLayerOnCompletion(str(tmp_path / "a.gpkg"))
+    project = QgsProject.instance()
+    before = set(project.mapLayers())
+    processing.runAndLoadResults("sarstereo:sgmpointcloud", {**params, "OUTPUT_POINTS": str(tmp_path / "b.gpkg")})
+    added = [project.mapLayer(i) for i in set(project.mapLayers()) - before]
+    try:
+        sources = {layer.source().split("|")[0]: layer for layer in added}
+        assert list(sources) == [str(tmp_path / "b.gpkg")]
+        points = sources[str(tmp_path / "b.gpkg")]
+        assert points.isValid() and points.featureCount() > 0.9 * 48 * 48  # points: the window's pixels, most
+        assert points.renderer().type() == "graduatedSymbol"
+    finally:
+        project.removeMapLayers([layer.id() for layer in added])
+
+
+def test_the_geopackage_twin_is_announced_only_after_success(sarstereo_provider, pair, tmp_path):
+    """In the desktop (outputs loaded on completion) without PDAL, a LAS gets a GeoPackage twin: the message that
+    says so comes with a run that wrote it, never with one that fails."""
+    from qgis.core import QgsProcessingContext, QgsProcessingFeedback, QgsProject
+
+    from sar_optical_stereo.processing_provider.algorithms import sgm_point_cloud
+
+    class Log(QgsProcessingFeedback):
+        def __init__(self):
+            super().__init__()
+            self.lines = []
+
+        def pushInfo(self, info):  # noqa: N802
+            self.lines.append(info)
+
+    if sgm_point_cloud.has_pdal():
+        pytest.skip("this QGIS shows LAS files itself: no GeoPackage twin")
+    ref, tgt, _, _ = pair
+
+    def run(target, folder, log):
+        context = QgsProcessingContext()
+        context.setProject(QgsProject.instance())
+        context.addLayerToLoadOnCompletion(str(tmp_path / "other.tif"), QgsProcessingContext.LayerDetails(
+            "other", QgsProject.instance()))  # what the dialog's other outputs make of the context
+        folder.mkdir()
+        processing.run("sarstereo:sgmpointcloud", {
+            "REFERENCE_RASTER": ref, "TARGET_RASTER": target, "HEIGHT_MIN": H_MIN, "HEIGHT_MAX": H_MAX,
+            "WINDOW": "300,300,48,48", "OUTPUT_LAS": str(folder / "pc.las"), "OUTPUT_DSM": "",
+            "OUTPUT_HEIGHT": ""}, context=context, feedback=log)
+        return context
+
+    ds = gdal.Open(tgt)
+    md = dict(ds.GetMetadata("RPC"))
+    md["LAT_OFF"] = str(float(md["LAT_OFF"]) + 0.5)  # a target far away: the run fails
+    far = tmp_path / "far.tif"
+    out = gdal.GetDriverByName("GTiff").Create(str(far), ds.RasterXSize, ds.RasterYSize, 1, gdal.GDT_Byte)
+    out.SetMetadata(md, "RPC")
+    out = None
+    failed = Log()
+    with pytest.raises(QgsProcessingException, match="do not overlap"):
+        run(str(far), tmp_path / "failed", failed)
+    assert not any("added to the map" in line for line in failed.lines), failed.lines
+    done = Log()
+    context = run(tgt, tmp_path / "ok", done)
+    assert any("added to the map" in line for line in done.lines)
+    assert (tmp_path / "ok" / "pc_points.gpkg").is_file()
+    assert context.willLoadLayerOnCompletion(str(tmp_path / "ok" / "pc_points.gpkg"))
