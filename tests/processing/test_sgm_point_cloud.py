@@ -267,7 +267,7 @@ def test_the_geopackage_twin_is_announced_only_after_success(sarstereo_provider,
             super().__init__()
             self.lines = []
 
-        def pushInfo(self, info):  # noqa: N802
+        def pushInfo(self, info):
             self.lines.append(info)
 
     if sgm_point_cloud.has_pdal():
