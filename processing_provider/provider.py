@@ -15,6 +15,29 @@ from .algorithms.base import ICON_DIR
 MODELS_DIR = Path(__file__).resolve().parent / "models"
 
 
+def model_title(name: str) -> str:
+    """The name the toolbox and the dialog show for a shipped model (its id keeps the file's model_name)."""
+    titles = {"sar_optical_stereo": QCoreApplication.translate(
+        "SarStereoProvider", "SAR-optical stereo: point cloud from a SAR and an optical image")}
+    return titles.get(name, name)
+
+
+class ShippedModel(QgsProcessingModelAlgorithm):
+    """A model file of the plugin, shown under a readable name; its id (``sarstereo:<model_name>``) is the
+    file's, so scripts and the README keep working."""
+
+    def __init__(self, path: str | Path | None = None):
+        super().__init__()
+        self._path = str(path) if path else ""
+        self.loaded = bool(self._path) and self.fromFile(self._path)
+
+    def displayName(self):  # noqa: N802
+        return model_title(self.name())
+
+    def createInstance(self):  # noqa: N802
+        return ShippedModel(self._path)
+
+
 class SarStereoProvider(QgsProcessingProvider):
     """Provider ``sarstereo``.
 
@@ -50,8 +73,8 @@ class SarStereoProvider(QgsProcessingProvider):
             self.addAlgorithm(cls())
         self.model_errors = []
         for path in sorted(self._models_dir.glob("*.model3")):
-            model = QgsProcessingModelAlgorithm()
-            if not model.fromFile(str(path)):
+            model = ShippedModel(path)
+            if not model.loaded:
                 message = QCoreApplication.translate(
                     "SarStereoProvider", "Could not load the model {path}"
                 ).format(path=path)

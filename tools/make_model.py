@@ -34,6 +34,11 @@ HAS_DEM = "@DEM IS NOT NULL"
 NO_RANGE = "@HEIGHT_MIN IS NULL OR @HEIGHT_MAX IS NULL"
 
 
+#: the model's inputs in the order its dialog shows them: the images first, the heights lowest first
+PARAMETER_ORDER = ["SAR_RASTER", "SAR_METADATA", "OPTICAL_RASTER", "TIE_POINTS", "HEIGHT_MIN", "HEIGHT_MAX", "DEM",
+                   "DEM_DATUM", "REFERENCE_CLOUD", "WINDOW", "COST", "LEVELS", "P1", "P2", "DEM_THRESHOLD"]
+
+
 def build_model():
     from qgis.core import (
         QgsApplication,
@@ -190,6 +195,8 @@ def build_model():
         "THRESHOLD": Src.fromExpression("coalesce(@DEM_THRESHOLD, 5)"),
     }, {"filtered_cloud": ("OUTPUT", "Point cloud without the DEM outliers")},
         dependencies=[("if_dem", "has_dem")])
+    # the dialog's order (without it QGIS lists a model's inputs by name: DEM first, HEIGHT_MAX before HEIGHT_MIN)
+    model.setParameterOrder(PARAMETER_ORDER)
     return model
 
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 from qgis.core import (
@@ -395,7 +396,7 @@ class SgmPointCloudAlgorithm(SarStereoAlgorithm):
             # a Points file chosen by hand in the dialog (whose "open" box starts unticked for an output skipped
             # by default) is added to the map as the DSM is
             context.addLayerToLoadOnCompletion(points_out, QgsProcessingContext.LayerDetails(
-                Path(points_out).stem, context.project(), self.OUTPUT_POINTS))
+                _layer_name(Path(points_out).stem, self.tr("points")), context.project(), self.OUTPUT_POINTS))
         z_lo, z_hi = s["z_quantiles"]["p1"], s["z_quantiles"]["p99"]
         self._style_points(context, auto_points, z_lo, z_hi)
         self._style_points(context, points_out, z_lo, z_hi)
@@ -418,7 +419,13 @@ class SgmPointCloudAlgorithm(SarStereoAlgorithm):
             if layer.isValid():
                 context.temporaryLayerStore().addMapLayer(layer)
                 context.addLayerToLoadOnCompletion(layer.id(), QgsProcessingContext.LayerDetails(
-                    Path(las_out).stem, context.project(), self.OUTPUT_LAS))
+                    _layer_name(Path(las_out).stem, self.tr("point cloud")), context.project(), self.OUTPUT_LAS))
         elif auto_points:
             context.addLayerToLoadOnCompletion(auto_points, QgsProcessingContext.LayerDetails(
-                Path(auto_points).stem, context.project(), self.OUTPUT_LAS))
+                _layer_name(Path(auto_points).stem, self.tr("points")), context.project(), self.OUTPUT_LAS))
+
+
+def _layer_name(stem: str, plain: str) -> str:
+    """The name of a layer loaded on completion: the file's, unless QGIS named a temporary output after the
+    parameter (``OUTPUT_LAS.las`` in a model's child, ``OUTPUT_LAS_points.gpkg``): then the plain word."""
+    return plain if re.match(r"^OUTPUT_[A-Z_]+$", stem.removesuffix("_points")) else stem

@@ -68,6 +68,20 @@ def test_the_model_is_shipped_loaded_and_valid(sarstereo_provider):
     assert (defaults["COST"], defaults["LEVELS"], defaults["P1"], defaults["P2"]) == ("mi", 3, 30, 192)
 
 
+def test_the_dialog_shows_a_readable_name_the_images_first_and_the_heights_in_order(sarstereo_provider):
+    alg = QgsApplication.processingRegistry().algorithmById(MODEL_ID)
+    made = alg.create()
+    for model in (alg, made):
+        assert model.id() == MODEL_ID
+        assert model.displayName() == "SAR-optical stereo: point cloud from a SAR and an optical image"
+    names = [p.name() for p in made.parameterDefinitions() if not p.isDestination()]
+    assert names[:4] == ["SAR_RASTER", "SAR_METADATA", "OPTICAL_RASTER", "TIE_POINTS"]
+    assert names.index("HEIGHT_MIN") == names.index("HEIGHT_MAX") - 1 < names.index("DEM")
+    assert set(names) == {"SAR_RASTER", "SAR_METADATA", "OPTICAL_RASTER", "TIE_POINTS", "HEIGHT_MIN", "HEIGHT_MAX",
+                          "DEM", "DEM_DATUM", "REFERENCE_CLOUD", "WINDOW", "COST", "LEVELS", "P1", "P2",
+                          "DEM_THRESHOLD"}
+
+
 def _canonical_model(path, tmp_path) -> str:
     """The model file canonicalised (Qt writes an element's attributes in a different order in each
     process), without ``internal_version``: on QGIS 3.22 the file itself, on 3.40 and later the file as that

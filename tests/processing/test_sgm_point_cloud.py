@@ -302,3 +302,14 @@ def test_the_geopackage_twin_is_announced_only_after_success(sarstereo_provider,
     assert any("added to the map" in line for line in done.lines)
     assert (tmp_path / "ok" / "pc_points.gpkg").is_file()
     assert context.willLoadLayerOnCompletion(str(tmp_path / "ok" / "pc_points.gpkg"))
+    assert context.layerToLoadOnCompletionDetails(str(tmp_path / "ok" / "pc_points.gpkg")).name == "pc_points"
+
+
+@pytest.mark.parametrize("stem, name", [("OUTPUT_LAS_points", "points"), ("OUTPUT_POINTS", "points"),
+                                        ("pc_points", "pc_points"), ("my_OUTPUT_LAS_points", "my_OUTPUT_LAS_points")])
+def test_layers_of_temporary_outputs_get_plain_names(sarstereo_provider, stem, name):
+    """A model's child writes its LAS to a temporary OUTPUT_LAS.las: its GeoPackage twin is loaded as "points",
+    not "OUTPUT_LAS_points"; a file the user named keeps its name."""
+    from sar_optical_stereo.processing_provider.algorithms.sgm_point_cloud import _layer_name
+
+    assert _layer_name(stem, "points") == name
