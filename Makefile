@@ -24,7 +24,7 @@ TS_FILES   := i18n/sar_optical_stereo_de.ts
 QM_FILES   := $(TS_FILES:.ts=.qm)
 
 .PHONY: help setup system-packages venv demo test test-core test-generic test-debian13 test-debian-testing lint translations \
-        translations-update package install-plugin bench clean
+        translations-update package install-plugin qgis bench clean
 
 help:
 	@echo "make demo            set everything up and run the main job on the sample scene"
@@ -37,6 +37,7 @@ help:
 	@echo "make translations    update i18n/*.ts from the sources and compile the .qm files"
 	@echo "make package         build dist/sar_optical_stereo-$(VERSION).zip for 'Install from ZIP'"
 	@echo "make install-plugin  link this checkout into your QGIS profile as sar_optical_stereo"
+	@echo "make qgis            start QGIS with this checkout's plugin and the venv's packages (build/qgis-profile)"
 	@echo "make bench           run the benchmarks"
 
 # --- set-up -------------------------------------------------------------------
@@ -109,6 +110,10 @@ package: setup
 
 install-plugin: setup
 	$(PY) tools/qgis_env.py install
+
+# the desktop with this checkout as the plugin (profile build/qgis-profile) and the venv's packages
+qgis: setup
+	$(PY) tools/qgis_env.py desktop $(QGIS_ARGS)
 
 clean:
 	rm -rf build dist $(DEMO_DIR) .pytest_cache .ruff_cache .qgis-settings $(QM_FILES)

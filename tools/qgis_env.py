@@ -119,6 +119,22 @@ def run_desktop(script: Path, config_path: Path, timeout: float = 180,
     return subprocess.run(cmd, env=full_env, capture_output=True, text=True, timeout=timeout)
 
 
+#: where ``make qgis`` keeps the desktop's profile of this checkout (``--profiles-path``)
+DESKTOP_PROFILES = REPO / "build" / "qgis-profile"
+
+
+def desktop_command(profiles_path: Path = DESKTOP_PROFILES, extra: list[str] | None = None
+                    ) -> tuple[list[str], dict[str, str]]:
+    """The QGIS desktop of this checkout: (argv, environment) of ``qgis --profiles-path <profiles_path>`` whose
+    ``default`` profile has the checkout linked as the plugin and enabled, and whose Python sees the venv's
+    packages (numba, opencv-python-headless, laspy...) besides QGIS's own.  ``make qgis`` runs it."""
+    make_profile(Path(profiles_path))
+    env = qgis_environment()
+    if "QT_QPA_PLATFORM" not in os.environ:
+        env.pop("QT_QPA_PLATFORM", None)  # a real screen: not the offscreen platform of the headless runs
+    return ["qgis", "--profiles-path", str(Path(profiles_path).resolve()), *(extra or [])], env
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     sub = parser.add_subparsers(dest="cmd", required=True)
@@ -126,7 +142,14 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("config_path", type=Path)
     p = sub.add_parser("install", help="link the checkout into a user profile and enable it")
     p.add_argument("--profile", type=Path, default=Path.home() / ".local/share/QGIS/QGIS3/profiles/default")
+    p = sub.add_parser("desktop", help="start the QGIS desktop with this checkout's profile and packages")
+    p.add_argument("--profiles-path", type=Path, default=DESKTOP_PROFILES)
+    p.add_argument("qgis_args", nargs=argparse.REMAINDER, help="passed on to qgis")
     args = parser.parse_args(argv)
+    if args.cmd == "desktop":
+        cmd, env = desktop_command(args.profiles_path, args.qgis_args)
+        print(f"{' '.join(cmd)}  (plugin: {REPO}; packages: {env.get('PYTHONPATH', '')})", flush=True)
+        os.execvpe(cmd[0], cmd, env)
     if args.cmd == "profile":
         print(make_profile(args.config_path))
     else:
