@@ -165,12 +165,12 @@ def read_sensor_rpc(sensor: str):
         if existing is not None:
             text = QCoreApplication.translate("EpipolarController", (
                 "{name} carries no RPC: it is a SAR image with its product metadata beside it ({meta}), and "
-                "{vrt} beside it is the image with its RPC: choose {vrt} (\"Use {vrt}\" below)."))
+                "{vrt} beside it is the image with its RPC: choose {vrt} (the button \"Use {vrt}\")."))
         else:
             text = QCoreApplication.translate("EpipolarController", (
                 "{name} carries no RPC: it is a SAR image with its product metadata beside it ({meta}). Generate "
-                "its RPC with SAR RPC generation (\"Generate its RPC…\" below opens SAR RPC from product "
-                "metadata, sarstereo:sarrpc, filled in), then use the SAR image with the RPC it writes."))
+                "its RPC with SAR RPC generation: the button \"Generate its RPC…\" opens SAR RPC from product "
+                "metadata (sarstereo:sarrpc) filled in; the SAR image with the RPC it writes then takes its place."))
         raise SarRpcNeededError(text.format(name=raster.name, meta=metadata.name,
                                        vrt=existing.name if existing else ""),
                            sensor, metadata, existing) from err

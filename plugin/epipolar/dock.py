@@ -253,7 +253,7 @@ class EpipolarDock(QgsDockWidget):
         self.canvas = QgsMapCanvas(self.splitter)
         self.canvas.setObjectName(TARGET_CANVAS_OBJECT_NAME)
         self.canvas.setCanvasColor(QColor(255, 255, 255))
-        self.canvas.setMinimumSize(240, 200)
+        self.canvas.setMinimumSize(240, 160)
         self.canvas.setSizePolicy(QSizePolicy.Policy.Expanding, QSizePolicy.Policy.Expanding)
         self.canvas.setToolTip(self.tr("Target image. Drag to pan, wheel to zoom. A click places the pending tie "
                                        "point (or moves the selected one), Shift-click draws the curve back in "
@@ -281,28 +281,34 @@ class EpipolarDock(QgsDockWidget):
             buttons.addWidget(button)
         layout.addLayout(buttons)
 
+        # on a small screen the dock's body scrolls instead of pushing the main window's status bar off the
+        # screen; the status line and its button stay under it, always in view
+        self.scroll_area = QScrollArea(self)
+        self.scroll_area.setWidgetResizable(True)
+        self.scroll_area.setFrameShape(QFrame.Shape.NoFrame)
+        self.scroll_area.setWidget(body)
+        outer = QWidget(self)
+        outer_layout = QVBoxLayout(outer)
+        outer_layout.setContentsMargins(0, 0, 0, 0)
+        outer_layout.setSpacing(2)
+        outer_layout.addWidget(self.scroll_area, 1)
         status = QHBoxLayout()
-        self.status_label = QLabel(body)
+        status.setContentsMargins(4, 0, 4, 4)
+        self.status_label = QLabel(outer)
         self.status_label.setWordWrap(True)
         self.status_label.setTextInteractionFlags(Qt.TextInteractionFlag.TextSelectableByMouse)
         self.status_label.setMinimumHeight(36)
-        self.status_label.setSizePolicy(QSizePolicy.Policy.Expanding, QSizePolicy.Policy.Preferred)
+        self.status_label.setSizePolicy(QSizePolicy.Policy.Ignored, QSizePolicy.Policy.Minimum)
         status.addWidget(self.status_label, 1)
-        self.sar_rpc_button = QPushButton(self.tr("Generate its RPC…"), body)
+        self.sar_rpc_button = QPushButton(self.tr("Generate its RPC…"), outer)
         self.sar_rpc_button.setToolTip(self.tr("Open SAR RPC from product metadata (sarstereo:sarrpc) with this SAR "
                                                "image, its product metadata and a height range filled in; the SAR "
                                                "image with the RPC it writes is then chosen here"))
         self.sar_rpc_button.setVisible(False)
         self.sar_rpc_button.clicked.connect(lambda: self.open_sar_rpc())
         status.addWidget(self.sar_rpc_button, 0, Qt.AlignmentFlag.AlignTop)
-        layout.addLayout(status)
-        # on a small screen the dock scrolls instead of pushing the main window's status bar off the screen
-        body.setMinimumSize(body.minimumSizeHint())
-        self.scroll_area = QScrollArea(self)
-        self.scroll_area.setWidgetResizable(True)
-        self.scroll_area.setFrameShape(QFrame.Shape.NoFrame)
-        self.scroll_area.setWidget(body)
-        self.setWidget(self.scroll_area)
+        outer_layout.addLayout(status)
+        self.setWidget(outer)
         self.save_button.setEnabled(False)
 
     @staticmethod

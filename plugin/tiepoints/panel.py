@@ -195,7 +195,8 @@ class TiePointPanel(QWidget):
         header.setSectionResizeMode(QHeaderView.ResizeMode.Stretch)
         for key in ("id", "enabled"):
             header.setSectionResizeMode(COLUMN[key], QHeaderView.ResizeMode.ResizeToContents)
-        header.setSectionResizeMode(COLUMN["state"], QHeaderView.ResizeMode.ResizeToContents)
+        for key in ("h_used", "state"):  # "557.2 constant" whole
+            header.setSectionResizeMode(COLUMN[key], QHeaderView.ResizeMode.ResizeToContents)
         self.table.setMinimumHeight(self._table_height(MIN_VISIBLE_ROWS))  # the header and four rows
         self.table.setSizePolicy(QSizePolicy.Policy.Expanding, QSizePolicy.Policy.Expanding)
         self.table.itemChanged.connect(self._item_changed)

@@ -520,7 +520,9 @@ def test_the_dock_scrolls_instead_of_growing_the_window(dock):
     """The dock's body is in a scroll area: the dock asks for little height (a 1000 px screen keeps the main
     window's status bar), and the body keeps its own minimum, scrolled."""
     body = dock.scroll_area.widget()
-    assert dock.widget() is dock.scroll_area and body.findChild(type(dock.panel)) is dock.panel
+    assert dock.scroll_area.parentWidget() is dock.widget() and body.findChild(type(dock.panel)) is dock.panel
+    # the status line and its button stay in view under the scrolled body
+    assert not body.isAncestorOf(dock.status_label) and not body.isAncestorOf(dock.sar_rpc_button)
     assert dock.minimumSizeHint().height() < 200  # px: the scroll area's own minimum, not the body's
     assert body.minimumSizeHint().height() > 400  # px: canvas, table, buttons; scrolled where the dock is lower
     dock.show()
