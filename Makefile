@@ -24,7 +24,7 @@ TS_FILES   := i18n/sar_optical_stereo_de.ts
 QM_FILES   := $(TS_FILES:.ts=.qm)
 
 .PHONY: help setup system-packages venv demo test test-core test-generic test-debian13 test-debian-testing lint translations \
-        translations-update package install-plugin qgis bench clean
+        translations-update package install-plugin qgis help bench clean
 
 help:
 	@echo "make demo            set everything up and run the main job on the sample scene"
@@ -37,6 +37,7 @@ help:
 	@echo "make translations    update i18n/*.ts from the sources and compile the .qm files"
 	@echo "make package         build dist/sar_optical_stereo-$(VERSION).zip for 'Install from ZIP'"
 	@echo "make install-plugin  link this checkout into your QGIS profile as sar_optical_stereo"
+	@echo "make help            build the HTML help pages (resources/help) from README.md"
 	@echo "make qgis            start QGIS with this checkout's plugin and the venv's packages (build/qgis-profile)"
 	@echo "make bench           run the benchmarks"
 
@@ -60,7 +61,10 @@ $(VENV)/.stamp: requirements.txt requirements-dev.txt requirements-optional.txt 
 
 venv: system-packages $(VENV)/.stamp
 
-setup: venv $(QM_FILES)
+setup: venv $(QM_FILES) resources/help/.stamp
+
+resources/help/.stamp: README.md tools/make_help.py
+	$(PY) tools/make_help.py && touch $@
 
 # --- translations ---------------------------------------------------------------
 i18n/%.qm: i18n/%.ts
@@ -107,6 +111,10 @@ demo: setup
 # --- distribution ---------------------------------------------------------------
 package: setup
 	$(PY) tools/package.py --output dist
+
+# the HTML help pages of the algorithms and the model, from README.md (resources/help; packaged)
+help: venv
+	$(PY) tools/make_help.py
 
 install-plugin: setup
 	$(PY) tools/qgis_env.py install

@@ -6,12 +6,15 @@ import configparser
 import functools
 from pathlib import Path
 
-__all__ = ["PLUGIN_DIR", "README", "help_url", "homepage", "metadata", "version"]
+__all__ = ["HELP_DIR", "PLUGIN_DIR", "README", "help_page_url", "help_url", "homepage", "metadata",
+           "parameter_table", "version"]
 
 #: the plugin folder (the repository root; installed as ``sar_optical_stereo``)
 PLUGIN_DIR = Path(__file__).resolve().parents[1]
 #: the user guide shipped with the plugin
 README = PLUGIN_DIR / "README.md"
+#: the HTML help pages built from the guide (tools/make_help.py: ``make help``, ``make setup``, the package)
+HELP_DIR = PLUGIN_DIR / "resources" / "help"
 
 
 @functools.lru_cache(maxsize=1)
@@ -37,3 +40,19 @@ def help_url(anchor: str = "") -> str:
     """
     url = README.as_uri()
     return f"{url}#{anchor}" if anchor else url
+
+
+def help_page_url(name: str) -> str:
+    """A file URL of the HTML help page of algorithm (or model) ``name``; the guide at its section where the
+    pages are not built (a checkout before ``make help``)."""
+    page = HELP_DIR / f"{name}.html"
+    return page.as_uri() if page.is_file() else help_url(f"sarstereo-{name}")
+
+
+@functools.lru_cache(maxsize=64)
+def parameter_table(name: str) -> str:
+    """The parameter table of algorithm ``name`` from the guide, as one line of HTML ("" where none is built)."""
+    try:
+        return (HELP_DIR / f"{name}.table.html").read_text(encoding="utf-8").strip()
+    except OSError:
+        return ""

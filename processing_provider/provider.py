@@ -37,6 +37,9 @@ class ShippedModel(QgsProcessingModelAlgorithm):
     def createInstance(self):  # noqa: N802
         return ShippedModel(self._path)
 
+    def helpUrl(self):  # noqa: N802
+        return about.help_page_url(self.name())
+
 
 class SarStereoProvider(QgsProcessingProvider):
     """Provider ``sarstereo``.

@@ -46,6 +46,9 @@ def build(output_dir: Path) -> Path:
     ts = list((REPO / "i18n").glob("*.ts"))
     if len(qm) < len(ts):
         subprocess.run(["make", "-C", str(REPO), "translations"], check=True)
+    import make_help  # the HTML help pages, built from README.md (always: the README may have changed)
+
+    make_help.build()
     output_dir.mkdir(parents=True, exist_ok=True)
     target = output_dir / f"{PLUGIN_NAME}-{plugin_version()}.zip"
     tmp = target.with_name(target.name + ".partial")

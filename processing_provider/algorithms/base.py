@@ -73,7 +73,23 @@ class SarStereoAlgorithm(QgsProcessingAlgorithm):
         return QCoreApplication.translate(type(self).__name__, text)
 
     def helpUrl(self):  # noqa: N802
-        return about.help_url(f"sarstereo-{self.NAME}")
+        return about.help_page_url(self.NAME)
+
+    def __init_subclass__(cls, **kwargs):
+        """Each algorithm's help text (shortHelpString, the dialog's help panel) ends with its parameter table from
+        the guide (parameters, meaning and units; resources/help, built by tools/make_help.py)."""
+        super().__init_subclass__(**kwargs)
+        own = cls.__dict__.get("shortHelpString")
+        if own is None or getattr(own, "with_table", False):
+            return
+
+        def shortHelpString(self):  # noqa: N802
+            text = own(self)
+            table = about.parameter_table(self.NAME)
+            return f"{text}\n{table}" if table else text
+
+        shortHelpString.with_table = True
+        cls.shortHelpString = shortHelpString
 
     # -- dependencies ---------------------------------------------------------------
     def missing_dependencies(self):

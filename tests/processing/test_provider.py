@@ -40,10 +40,14 @@ def test_every_algorithm_is_complete(sarstereo_provider):
         assert alg.displayName() and alg.group() and alg.groupId()
         assert len(alg.shortHelpString()) > 80, alg.id()
         assert not alg.icon().isNull(), alg.id()
-        # help leads to the plugin's own guide, shipped with it: an existing file and a section of it
+        # help leads to the plugin's own guide, shipped with it: its HTML page (tests/processing/test_help.py), or
+        # before the pages are built (make help) the README's section
         url = QUrl(alg.helpUrl())
         assert url.isLocalFile() and Path(url.toLocalFile()).is_file(), alg.helpUrl()
-        assert f'<a id="{url.fragment()}"></a>' in Path(url.toLocalFile()).read_text(encoding="utf-8"), alg.id()
+        if url.fragment():
+            assert f'<a id="{url.fragment()}"></a>' in Path(url.toLocalFile()).read_text(encoding="utf-8"), alg.id()
+        else:
+            assert Path(url.toLocalFile()).name == f"{alg.name()}.html", alg.id()
         for param in alg.parameterDefinitions():
             assert param.description(), (alg.id(), param.name())
             assert param.name() == param.name().upper(), (alg.id(), param.name())
