@@ -9,7 +9,8 @@ tiepoints.csv (no sar_rpc.vrt).  On a 1600 x 1000 screen with the Processing too
    tie points without h: the DEM beside the images gives their heights, the "h used" column says so, and the
    warning about ground heights (session_heights_dem.png);
 3. types the first point's h and chooses no DEM: the constant height and its warning (session_heights_constant.png);
-4. opens the model's dialog (session_model_dialog.png).
+4. opens the model's dialog (session_model_dialog.png) and the SAR RPC generation dialog as the dock's button
+   fills it in, its help panel ending with the parameter table (session_sarrpc_dialog.png).
 
 It writes $SARSTEREO_DESKTOP_OUT/session.json (what it saw) and quits QGIS.
 """
@@ -171,6 +172,22 @@ def shoot_model():
             value = f"<{err}>"
         values[name] = str(value) if value is not None else None
     state["model"]["values"] = values
+    dialog.close()
+    import processing
+
+    # the dialog "Generate its RPC…" opens, with the parameters it filled in for sar.tif
+    sarrpc = processing.createAlgorithmDialog("sarstereo:sarrpc", state["offer"]["parameters"])
+    sarrpc.resize(1100, 700)
+    sarrpc.show()
+    ctx["sarrpc"] = sarrpc
+    QTimer.singleShot(2000, shoot_sarrpc)
+
+
+@guarded
+def shoot_sarrpc():
+    dialog = ctx["sarrpc"]
+    state["sarrpc"] = {"title": dialog.windowTitle(), "help": dialog.algorithm().shortHelpString()[-300:],
+                       "screenshot": dialog.grab().save(str(OUT / "session_sarrpc_dialog.png"))}
     dialog.close()
     finish()
 

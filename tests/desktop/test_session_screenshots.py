@@ -14,7 +14,7 @@ import pytest
 pytestmark = [pytest.mark.slow, pytest.mark.desktop]
 
 PICTURES = ("session_sar_rpc_offer.png", "session_heights_dem.png", "session_heights_constant.png",
-            "session_model_dialog.png")
+            "session_model_dialog.png", "session_sarrpc_dialog.png")
 
 
 @pytest.fixture(scope="module")
@@ -87,6 +87,11 @@ def test_the_model_dialog(desktop_state):
     order = [labels[i].split(" (")[0] for i in first]
     assert order.index("SAR image") < order.index("Optical image") < order.index("Lowest height") \
         < order.index("Highest height") < order.index("DEM"), order
+
+
+def test_the_sarrpc_dialog_help_ends_with_the_parameter_table(desktop_state):
+    s = desktop_state["sarrpc"]
+    assert s["screenshot"] is True and s["help"].endswith("</table>")
 
 
 def test_the_pictures_are_written(desktop_state, artifacts):
