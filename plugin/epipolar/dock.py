@@ -253,7 +253,7 @@ class EpipolarDock(QgsDockWidget):
         self.canvas = QgsMapCanvas(self.splitter)
         self.canvas.setObjectName(TARGET_CANVAS_OBJECT_NAME)
         self.canvas.setCanvasColor(QColor(255, 255, 255))
-        self.canvas.setMinimumSize(240, 160)
+        self.canvas.setMinimumSize(240, 200)
         self.canvas.setSizePolicy(QSizePolicy.Policy.Expanding, QSizePolicy.Policy.Expanding)
         self.canvas.setToolTip(self.tr("Target image. Drag to pan, wheel to zoom. A click places the pending tie "
                                        "point (or moves the selected one), Shift-click draws the curve back in "

@@ -44,8 +44,6 @@ _OFF_TEXT = QColor(140, 140, 140)
 _CONSTANT_TEXT = QColor(176, 84, 0)
 _WARNING_STYLE = "QLabel { color: #b05400; }"
 _ERROR_STYLE = "QLabel { color: #b00020; }"
-#: the table shows at least its header and this many rows (it scrolls for more)
-MIN_VISIBLE_ROWS = 4
 #: Qt.UserRole slot of the id column holding the point's id
 ID_ROLE = Qt.ItemDataRole.UserRole + 1
 #: Qt.UserRole slot of the "h used" column holding where the height comes from ("tie point", "DEM", "constant")
@@ -197,7 +195,7 @@ class TiePointPanel(QWidget):
             header.setSectionResizeMode(COLUMN[key], QHeaderView.ResizeMode.ResizeToContents)
         for key in ("h_used", "state"):  # "557.2 constant" whole
             header.setSectionResizeMode(COLUMN[key], QHeaderView.ResizeMode.ResizeToContents)
-        self.table.setMinimumHeight(self._table_height(MIN_VISIBLE_ROWS))  # the header and four rows
+        self.table.setMinimumHeight(96)  # the header and a few rows (it scrolls): room for the view above
         self.table.setSizePolicy(QSizePolicy.Policy.Expanding, QSizePolicy.Policy.Expanding)
         self.table.itemChanged.connect(self._item_changed)
         self.table.itemSelectionChanged.connect(self._selection_changed)
@@ -213,9 +211,10 @@ class TiePointPanel(QWidget):
         self.summary_label.setSizePolicy(QSizePolicy.Policy.Preferred, QSizePolicy.Policy.Minimum)
         layout.addWidget(self.summary_label)
 
-        self.path_label = QLabel(self)
+        self.path_label = QLabel(self)  # one line: a long path is elided at its start (the whole in the tooltip)
         self.path_label.setTextInteractionFlags(Qt.TextInteractionFlag.TextSelectableByMouse)
-        self.path_label.setWordWrap(True)
+        self.path_label.setSizePolicy(QSizePolicy.Policy.Ignored, QSizePolicy.Policy.Fixed)
+        self._path = None
         layout.addWidget(self.path_label)
 
         buttons = QHBoxLayout()
@@ -389,17 +388,12 @@ class TiePointPanel(QWidget):
         self._fit_labels()
         self.summary_label.setToolTip(summary.get("description", "") + "\n".join([""] + summary.get("notes", [])))
 
-    def _table_height(self, rows: int) -> int:
-        """The table's height showing its header and ``rows`` rows, px."""
-        header = self.table.horizontalHeader().sizeHint().height()
-        scroll = self.table.horizontalScrollBar().sizeHint().height()
-        return header + rows * self.table.verticalHeader().defaultSectionSize() + scroll + 2 * self.table.frameWidth()
-
     def _fit_labels(self) -> None:
         """Word-wrapped labels ask for the height their text takes at their width: the layout (and the dock's
         splitter) then makes room for them instead of laying them over the table's last rows."""
         width = max(self.contentsRect().width(), 200)  # the labels span the panel (no margins)
-        for label in (self.summary_label, self.path_label, self.heights_warning):
+        self._show_path_text(width)
+        for label in (self.summary_label, self.heights_warning):
             before = label.minimumHeight()
             label.setMinimumHeight(0)  # QLabel.heightForWidth never answers less than the minimum height
             needed = max(label.heightForWidth(width), 0) if label.text() else 0
@@ -407,13 +401,27 @@ class TiePointPanel(QWidget):
             if needed != before:
                 label.setMinimumHeight(needed)
 
+    def _show_path_text(self, width: int) -> None:
+        """The table's file on one line: its path elided at the start where it is too long (the file name stays)."""
+        if not self._path:
+            self.path_label.setText(self.tr("Not saved: no tie point table (choose two images).") if self._path == ""
+                                    else "")
+            return
+        text = self.tr("Saved as they are made to: {path}")
+        prefix = text.split("{path}")[0]
+        if not self.isVisible():  # not laid out yet: the whole path (elided once the panel has its width)
+            self.path_label.setText(text.format(path=self._path))
+            return
+        metrics = self.path_label.fontMetrics()
+        room = max(width - metrics.horizontalAdvance(prefix) - 8, 40)
+        self.path_label.setText(text.format(path=metrics.elidedText(self._path, Qt.TextElideMode.ElideLeft, room)))
+
     def resizeEvent(self, event):  # noqa: N802
         super().resizeEvent(event)
         self._fit_labels()
 
     def show_path(self, path: str) -> None:
-        self.path_label.setText(self.tr("Saved as they are made to: {path}").format(path=path) if path
-                                else self.tr("Not saved: no tie point table (choose two images)."))
+        self._path = path
         self.path_label.setToolTip(path)
         self._fit_labels()
         for button in (self.load_button, self.save_as_button, self.export_button, self.run_button):

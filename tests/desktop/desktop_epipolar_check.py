@@ -87,6 +87,9 @@ def set_up():
     win.resizeDocks([dock], [780], Qt.Orientation.Horizontal)
     if layers_dock is not None:
         win.resizeDocks([layers_dock], [290], Qt.Orientation.Horizontal)
+    # the curves' view as tall as the tie-point panel's minimum leaves it (this check is about the curves; the
+    # panel's word-wrapped lines take the height they need since they no longer lie over the table)
+    dock.splitter.setSizes([10000, 1])
     ctx.update(win=win, dock=dock, action=action, sar=sar, optical=optical)
     QTimer.singleShot(1500, zoom_to_tie_point)
 

@@ -711,7 +711,8 @@ def test_load_export_and_save_as_round_trip(dock, scene, tmp_path):
     target = tmp_path / "mine.gpkg"
     old = dock.tiepoints.store.path
     assert dock.save_tie_points_as(str(target))
-    assert dock.tiepoints.store.path == target and str(target) in dock.panel.path_label.text()
+    assert dock.tiepoints.store.path == target and dock.panel.path_label.toolTip() == str(target)
+    assert target.name in dock.panel.path_label.text()  # one line, elided at the start where too long
     assert len(on_disk(target)) == len(loaded)
     dock.panel.table.selectRow(0)
     dock.delete_selected()
