@@ -24,7 +24,7 @@ TS_FILES   := i18n/sar_optical_stereo_de.ts
 QM_FILES   := $(TS_FILES:.ts=.qm)
 
 .PHONY: help setup system-packages venv demo test test-core test-generic test-debian13 test-debian-testing lint translations \
-        translations-update package install-plugin qgis help bench clean
+        translations-update package install-plugin qgis help-pages bench clean
 
 help:
 	@echo "make demo            set everything up and run the main job on the sample scene"
@@ -37,7 +37,7 @@ help:
 	@echo "make translations    update i18n/*.ts from the sources and compile the .qm files"
 	@echo "make package         build dist/sar_optical_stereo-$(VERSION).zip for 'Install from ZIP'"
 	@echo "make install-plugin  link this checkout into your QGIS profile as sar_optical_stereo"
-	@echo "make help            build the HTML help pages (resources/help) from README.md"
+	@echo "make help-pages      build the HTML help pages (resources/help) from README.md (make setup does too)"
 	@echo "make qgis            start QGIS with this checkout's plugin and the venv's packages (build/qgis-profile)"
 	@echo "make bench           run the benchmarks"
 
@@ -113,7 +113,7 @@ package: setup
 	$(PY) tools/package.py --output dist
 
 # the HTML help pages of the algorithms and the model, from README.md (resources/help; packaged)
-help: venv
+help-pages: venv
 	$(PY) tools/make_help.py
 
 install-plugin: setup

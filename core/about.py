@@ -13,7 +13,7 @@ __all__ = ["HELP_DIR", "PLUGIN_DIR", "README", "help_page_url", "help_url", "hom
 PLUGIN_DIR = Path(__file__).resolve().parents[1]
 #: the user guide shipped with the plugin
 README = PLUGIN_DIR / "README.md"
-#: the HTML help pages built from the guide (tools/make_help.py: ``make help``, ``make setup``, the package)
+#: the HTML help pages built from the guide (tools/make_help.py: ``make help-pages``, ``make setup``, the package)
 HELP_DIR = PLUGIN_DIR / "resources" / "help"
 
 
@@ -44,7 +44,7 @@ def help_url(anchor: str = "") -> str:
 
 def help_page_url(name: str) -> str:
     """A file URL of the HTML help page of algorithm (or model) ``name``; the guide at its section where the
-    pages are not built (a checkout before ``make help``)."""
+    pages are not built (a checkout before ``make help-pages``)."""
     page = HELP_DIR / f"{name}.html"
     return page.as_uri() if page.is_file() else help_url(f"sarstereo-{name}")
 

@@ -37,3 +37,10 @@ def test_make_qgis_runs_it():
     assert "tools/qgis_env.py desktop" in out
     help_text = subprocess.run(["make", "help"], cwd=REPO, capture_output=True, text=True, check=True).stdout
     assert "make qgis" in help_text
+
+
+def test_make_help_pages_builds_the_html_help():
+    out = subprocess.run(["make", "-n", "help-pages"], cwd=REPO, capture_output=True, text=True, check=True).stdout
+    assert "tools/make_help.py" in out
+    warnings = subprocess.run(["make", "-n", "help"], cwd=REPO, capture_output=True, text=True, check=True).stderr
+    assert "overriding recipe" not in warnings  # `make help` stays the list of targets

@@ -41,7 +41,7 @@ def test_every_algorithm_is_complete(sarstereo_provider):
         assert len(alg.shortHelpString()) > 80, alg.id()
         assert not alg.icon().isNull(), alg.id()
         # help leads to the plugin's own guide, shipped with it: its HTML page (tests/processing/test_help.py), or
-        # before the pages are built (make help) the README's section
+        # before the pages are built (make help-pages) the README's section
         url = QUrl(alg.helpUrl())
         assert url.isLocalFile() and Path(url.toLocalFile()).is_file(), alg.helpUrl()
         if url.fragment():
