@@ -1,4 +1,4 @@
-"""Build the HTML help pages of the algorithms from README.md (``make help-pages``; ``make setup`` and ``make package``).
+"""Build the HTML help pages of the algorithms from README.md (``make help-pages``, ``make setup``, the package).
 
 One page per algorithm (``resources/help/<name>.html``: its README section, ``<a id="sarstereo-<name>">``
 up to the next section) and one for the shipped model (``sar_optical_stereo.html``), plus for each algorithm
