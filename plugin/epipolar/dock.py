@@ -31,6 +31,7 @@ from __future__ import annotations
 
 import hashlib
 import os
+import re
 from pathlib import Path
 
 from qgis.core import (
@@ -54,10 +55,12 @@ from qgis.PyQt.QtWidgets import (
     QComboBox,
     QFileDialog,
     QFormLayout,
+    QFrame,
     QHBoxLayout,
     QLabel,
     QMessageBox,
     QPushButton,
+    QScrollArea,
     QSizePolicy,
     QSplitter,
     QVBoxLayout,
@@ -66,12 +69,19 @@ from qgis.PyQt.QtWidgets import (
 
 from ...core.errors import SarStereoError
 from ...core.io.display import write_pixel_space_vrt
-from ...core.rpc.io import read_raster_rpc
 from ...processing_provider.qgis_compat import LABEL_PLACEMENT_LINE, LAYER_FILTER_RASTER
 from ..tiepoints.controller import TiePointController
 from ..tiepoints.panel import TiePointPanel
 from .canvas_items import KEPT_COLOUR
-from .controller import SENSOR_PROPERTY, EpipolarController, SavedCurves, layer_source, sensor_path
+from .controller import (
+    SENSOR_PROPERTY,
+    EpipolarController,
+    SarRpcNeededError,
+    SavedCurves,
+    layer_source,
+    read_sensor_rpc,
+    sensor_path,
+)
 from .map_tool import EpipolarMapTool, Role
 from .sar_display import apply_sar_stretch, has_sensor_model, is_complex_layer, is_sar_layer
 
@@ -88,6 +98,15 @@ MODE_TIE_POINTS = "tiepoints"
 MODE_CURVES = "curves"
 #: the Processing algorithm "Run adjustment" opens
 ADJUSTMENT_ALGORITHM = "sarstereo:blockadjustment"
+#: the Processing algorithm "Generate its RPC…" opens for a SAR raster without an RPC
+SAR_RPC_ALGORITHM = "sarstereo:sarrpc"
+_POLARISATION = re.compile(r"[-_](vv|vh|hh|hv)[-_.]", re.IGNORECASE)
+#: names of layers (or files) taken for a DEM by default: the heights of the tie points without h
+_DEM_NAME = re.compile(r"(^|[^a-z])(dem|dsm|dtm|srtm|elevation|heights?)([^a-z]|$)", re.IGNORECASE)
+_DSM_NAME = re.compile(r"(^|[^a-z])dsms?([^a-z]|$)", re.IGNORECASE)
+#: the names of height rasters beside the images taken by default (the simulator writes dem.tif)
+_DEM_STEMS = ("dsm", "dem", "dtm")
+_DEM_SUFFIXES = (".tif", ".tiff", ".vrt")
 
 
 def display_copy_folder() -> Path:
@@ -124,6 +143,7 @@ class EpipolarDock(QgsDockWidget):
         self._complex_noted: set[str] = set()
         self._cleaned_up = False
         self._height_pair = None  # the image pair the user set the constant height for (None: it follows)
+        self._dem_picked = False  # the user chose the DEM (or none): no default DEM any more
         self._build_widgets()
 
         self.controller = EpipolarController(self.main_canvas, self.canvas, self)
@@ -160,6 +180,7 @@ class EpipolarDock(QgsDockWidget):
             lambda *_: self.tiepoints.set_matching(method=self.panel.method_combo.currentData()))
         self.panel.window_spin.valueChanged.connect(self._window_changed)
         self.panel.dem_combo.layerChanged.connect(self._dem_changed)
+        self.panel.dem_combo.activated.connect(self._dem_picked_by_user)
         self.panel.height_spin.valueChanged.connect(self._constant_height_changed)
         self.panel.accept_button.clicked.connect(self.accept_suggestion)
         self.panel.load_button.clicked.connect(lambda: self.load_tie_points())
@@ -260,12 +281,34 @@ class EpipolarDock(QgsDockWidget):
             buttons.addWidget(button)
         layout.addLayout(buttons)
 
-        self.status_label = QLabel(body)
+        # on a small screen the dock's body scrolls instead of pushing the main window's status bar off the
+        # screen; the status line and its button stay under it, always in view
+        self.scroll_area = QScrollArea(self)
+        self.scroll_area.setWidgetResizable(True)
+        self.scroll_area.setFrameShape(QFrame.Shape.NoFrame)
+        self.scroll_area.setWidget(body)
+        outer = QWidget(self)
+        outer_layout = QVBoxLayout(outer)
+        outer_layout.setContentsMargins(0, 0, 0, 0)
+        outer_layout.setSpacing(2)
+        outer_layout.addWidget(self.scroll_area, 1)
+        status = QHBoxLayout()
+        status.setContentsMargins(4, 0, 4, 4)
+        self.status_label = QLabel(outer)
         self.status_label.setWordWrap(True)
         self.status_label.setTextInteractionFlags(Qt.TextInteractionFlag.TextSelectableByMouse)
         self.status_label.setMinimumHeight(36)
-        layout.addWidget(self.status_label)
-        self.setWidget(body)
+        self.status_label.setSizePolicy(QSizePolicy.Policy.Ignored, QSizePolicy.Policy.Minimum)
+        status.addWidget(self.status_label, 1)
+        self.sar_rpc_button = QPushButton(self.tr("Generate its RPC…"), outer)
+        self.sar_rpc_button.setToolTip(self.tr("Open SAR RPC from product metadata (sarstereo:sarrpc) with this SAR "
+                                               "image, its product metadata and a height range filled in; the SAR "
+                                               "image with the RPC it writes is then chosen here"))
+        self.sar_rpc_button.setVisible(False)
+        self.sar_rpc_button.clicked.connect(lambda: self.open_sar_rpc())
+        status.addWidget(self.sar_rpc_button, 0, Qt.AlignmentFlag.AlignTop)
+        outer_layout.addLayout(status)
+        self.setWidget(outer)
         self.save_button.setEnabled(False)
 
     @staticmethod
@@ -349,11 +392,14 @@ class EpipolarDock(QgsDockWidget):
         self._user_picked = True
 
     def _project_layers_added(self, layers) -> None:
-        """New rasters: choose the default pair again while the user has not chosen and the pair is unusable."""
-        if self._cleaned_up or self._user_picked or self._making_copies \
-                or not any(isinstance(x, QgsRasterLayer) for x in layers):
+        """New rasters: choose the default pair again while the user has not chosen and the pair is unusable; with
+        a usable pair, a DEM among them serves the points without h (unless the user chose the DEM)."""
+        if self._cleaned_up or self._making_copies or not any(isinstance(x, QgsRasterLayer) for x in layers):
             return
         if self.controller.has_pair:
+            self._choose_default_dem()
+            return
+        if self._user_picked:
             return
         if self._pick_default_layers():
             self._layers_changed()
@@ -367,15 +413,99 @@ class EpipolarDock(QgsDockWidget):
         self._show_target(target)
         self.panel.dem_combo.setExceptedLayerList([x for x in (source, target) if x is not None])
         ok = self.controller.set_layers(source, target)
+        self._show_sar_rpc_offer()
         if ok:
             self._last_pushed = ""
             self.use_rpc_heights()
         self.tiepoints.set_pair()
+        if ok:
+            self._choose_default_dem()
         if not ok and source is not None and target is not None and source.id() != target.id():
             text = self.status_text()
             if text != self._last_pushed:  # once per distinct problem, not on every signal
                 self._push(text)
                 self._last_pushed = text
+
+    def _show_sar_rpc_offer(self) -> None:
+        """The button under the status for a SAR raster without RPC: use the VRT with its RPC beside it, or open
+        sarstereo:sarrpc filled in."""
+        need = self.controller.sar_rpc_needed
+        self.sar_rpc_button.setVisible(need is not None)
+        if need is not None:
+            self.sar_rpc_button.setText(self.tr("Use {name}").format(name=need.existing.name) if need.existing
+                                        else self.tr("Generate its RPC…"))
+
+    def sar_rpc_parameters(self) -> dict:
+        """The parameters "Generate its RPC…" fills in sarstereo:sarrpc for the SAR raster without RPC: its
+        product metadata and the raster, the VRT with the RPC and the RPC text beside the raster, and the
+        heights: ``dem.tif`` beside the raster, else the tie points' DEM, else the other image's RPC's range."""
+        need = self.controller.sar_rpc_needed
+        if need is None:
+            return {}
+        raster = Path(need.raster)
+        params = {"SAR_METADATA": str(need.metadata), "SAR_RASTER": str(raster),
+                  "OUTPUT_RPC": str(raster.with_name(f"{raster.stem}_sarrpc.txt")),
+                  "OUTPUT_RASTER": str(raster.with_name(f"{raster.stem}_rpc.vrt"))}
+        match = _POLARISATION.search(raster.name)
+        if match and need.metadata.is_dir():  # a SAFE folder: its annotation of the raster's polarisation
+            params["POLARISATION"] = match.group(1).upper()
+        dem = self.panel.dem_combo.currentLayer()
+        beside = raster.with_name("dem.tif")
+        if beside.is_file():
+            params["DEM"] = str(beside)
+        elif dem is not None:
+            params["DEM"] = layer_source(dem)
+        else:
+            other = (self.target_combo if self._combo_of(need) is self.source_combo
+                     else self.source_combo).currentLayer()
+            try:
+                rpc = read_sensor_rpc(sensor_path(other)) if other is not None else None
+            except SarStereoError:
+                rpc = None
+            if rpc is not None:
+                params["HEIGHT_MIN"] = float(rpc.height_off - rpc.height_scale)
+                params["HEIGHT_MAX"] = float(rpc.height_off + rpc.height_scale)
+        return params
+
+    def _combo_of(self, need: SarRpcNeededError):
+        """The layer combo box (source or target) showing the SAR raster without RPC."""
+        layer = self.source_combo.currentLayer()
+        if layer is not None and _same_file(sensor_path(layer), need.raster):
+            return self.source_combo
+        return self.target_combo
+
+    def open_sar_rpc(self, dialog: bool = True):
+        """The button under the status: load the VRT with the RPC beside the SAR raster, or open sarstereo:sarrpc
+        filled in (``dialog``; else ``processing.run``); the SAR image with the RPC then takes the raster's place
+        in the dock.  Returns the layer chosen (None: none)."""
+        need = self.controller.sar_rpc_needed
+        if need is None:
+            return None
+        role_combo = self._combo_of(need)
+        if need.existing is not None:
+            path = str(need.existing)
+        else:
+            import processing  # QGIS's Processing plugin
+
+            params = self.sar_rpc_parameters()
+            if dialog:
+                results = processing.execAlgorithmDialog(SAR_RPC_ALGORITHM, params) or {}
+            else:
+                results = processing.runAndLoadResults(SAR_RPC_ALGORITHM, params) or {}
+            path = results.get("OUTPUT_RASTER") or ""
+            if not path or not Path(path).is_file():
+                return None  # cancelled or failed: the dialog said why
+        layer = next((x for x in QgsProject.instance().mapLayers().values() if isinstance(x, QgsRasterLayer)
+                      and _same_file(layer_source(x), path)), None)
+        if layer is None:
+            layer = QgsRasterLayer(path, Path(path).stem)
+            if not layer.isValid():
+                self.show_status(self.tr("QGIS cannot open {path}.").format(path=path), error=True)
+                return None
+            QgsProject.instance().addMapLayer(layer)
+        role_combo.setLayer(layer)
+        self._user_picked = True
+        return layer
 
     def _show_as_sar(self, layer) -> None:
         """A SAR layer gets its amplitude stretch (once); a complex one a word on how to see it."""
@@ -461,6 +591,101 @@ class EpipolarDock(QgsDockWidget):
         if not self.tiepoints.set_dem(source) and source:
             self._clear_dem_combo()  # the combo shows what is used: no DEM (the status says why)
 
+    def _dem_picked_by_user(self, *args) -> None:
+        self._dem_picked = True
+
+    def default_dem_layer(self):
+        """The height surface the tie points without h take by default, or None.
+
+        Candidates: single-band, georeferenced raster layers named like a height model (dem, dsm, dtm, srtm...)
+        without a sensor model, in the Layers panel's order, then rasters beside one of the images named like
+        one (``dsm``, ``dem``, ``dtm``; .tif, .tiff, .vrt), loaded (unchecked) when taken.
+        A surface model (a name with "dsm") comes before a terrain model: tie points lie on roofs and trees as
+        often as on the ground, and a DEM's ground heights put those too low (the dock warns of it)."""
+        pair = [x for x in (self.source_combo.currentLayer(), self.target_combo.currentLayer()) if x is not None]
+        excluded = {x.id() for x in pair}
+        project = QgsProject.instance()
+        candidates = []  # (surface model first, found order, layer or path)
+        ordered = [node.layer() for node in project.layerTreeRoot().findLayers()]
+        ordered += [x for x in project.mapLayers().values() if x not in ordered]  # not in the tree yet
+        for layer in ordered:
+            if not isinstance(layer, QgsRasterLayer) or layer.id() in excluded or layer.bandCount() != 1 \
+                    or not layer.crs().isValid():
+                continue
+            try:
+                names = f"{layer.name()} {Path(layer_source(layer)).stem}"
+            except SarStereoError:
+                continue
+            if _DEM_NAME.search(names) and not has_sensor_model(layer):
+                candidates.append((not _DSM_NAME.search(names), len(candidates), layer))
+        for image in pair:
+            try:
+                folder = Path(sensor_path(image)).parent
+            except SarStereoError:
+                continue
+            for stem in _DEM_STEMS:
+                for suffix in _DEM_SUFFIXES:
+                    path = folder / f"{stem}{suffix}"
+                    if path.is_file():
+                        candidates.append((stem != "dsm", len(candidates), path))
+        for _, _, found in sorted(candidates, key=lambda c: c[:2]):
+            if isinstance(found, QgsRasterLayer):
+                return found
+            known = next((x for x in project.mapLayers().values() if isinstance(x, QgsRasterLayer)
+                          and x.id() not in excluded and _same_file(x.source(), str(found))), None)
+            if known is not None:
+                return known
+            layer = QgsRasterLayer(str(found), found.stem)
+            if not layer.isValid() or layer.bandCount() != 1 or not layer.crs().isValid():
+                continue
+            self._making_copies = True  # no new choice of the image pair for this layer
+            try:
+                project.addMapLayer(layer, False)
+                project.layerTreeRoot().addLayer(layer).setItemVisibilityChecked(False)
+            finally:
+                self._making_copies = False
+            return layer
+        return None
+
+    def _choose_default_dem(self) -> None:
+        """A DEM for the tie points without h where the user has not chosen one (nor chosen none)."""
+        if self._dem_picked or self.panel.dem_combo.currentLayer() is not None:
+            return
+        layer = self.default_dem_layer()
+        if layer is not None:
+            self.panel.dem_combo.setLayer(layer)  # _dem_changed hands it to the tie points
+            if self.tiepoints.dem is not None:  # what to do first, then which heights are taken
+                self.show_status(self.tr("{ready} Points without h take their heights from the DEM {name}.").format(
+                    ready=self.ready_text(), name=layer.name()))
+
+    def is_sar_optical_pair(self) -> bool:
+        """Whether one image of the pair is SAR and the other not."""
+        layers = [self.source_combo.currentLayer(), self.target_combo.currentLayer()]
+        if any(x is None for x in layers):
+            return False
+        return is_sar_layer(layers[0]) != is_sar_layer(layers[1])
+
+    def _heights_warning(self, summary: dict) -> str:
+        """The warning under the heights' choice on a SAR-optical pair: points that take the constant height, or
+        a terrain model's ground heights ("" where none)."""
+        counts = summary.get("heights", {})
+        if not self.is_sar_optical_pair():
+            return ""
+        parts = []
+        if counts.get("constant"):
+            height = self.tiepoints.height
+            parts.append(self.tr("{n} of the points take the constant height ({h} m) on a SAR-optical pair: along "
+                                 "the epipolar curve a height error looks like a bias, so those points bias the "
+                                 "adjustment. Choose a DEM, or type their h (double-click the h cell).").format(
+                n=counts["constant"], h="–" if height is None else f"{height:.1f}"))
+        dem = self.panel.dem_combo.currentLayer()
+        if counts.get("DEM") and dem is not None and not _DSM_NAME.search(f"{dem.name()} {Path(dem.source()).stem}"):
+            parts.append(self.tr("{n} of the points take the ground heights of the DEM {name}: a point on a roof or "
+                                 "a tree gets a height too low by the object's height, which biases the adjustment "
+                                 "as much; type the h of such points, or choose a surface model (DSM).").format(
+                n=counts["DEM"], name=dem.name()))
+        return " ".join(parts)
+
     def _clear_dem_combo(self) -> None:
         combo = self.panel.dem_combo
         combo.blockSignals(True)
@@ -470,6 +695,7 @@ class EpipolarDock(QgsDockWidget):
     def set_dem_layer(self, layer) -> bool:
         """Choose the DEM of the points without h (None: none), as the panel's combo box does; returns whether
         it is used."""
+        self._dem_picked = True
         self.panel.dem_combo.setLayer(layer)
         return self.tiepoints.dem is not None
 
@@ -533,7 +759,9 @@ class EpipolarDock(QgsDockWidget):
 
     def _points_changed(self) -> None:
         self.panel.show_points(self.tiepoints.points, self.tiepoints.residuals, self.tiepoints.height_used)
-        self.panel.show_summary(self.tiepoints.summary())
+        summary = self.tiepoints.summary()
+        self.panel.show_summary(summary)
+        self.panel.show_heights_warning(self._heights_warning(summary))
         self.panel.select_id(self.tiepoints.selected)
 
     def _pending_changed(self) -> None:
@@ -725,7 +953,7 @@ class EpipolarDock(QgsDockWidget):
         if layer.customProperty(SENSOR_PROPERTY):
             return layer  # already a display copy
         sensor = sensor_path(layer)
-        read_raster_rpc(sensor)  # no copy of a raster without RPC: say so now
+        read_sensor_rpc(sensor)  # no copy of a raster without RPC: say so now
         raster = layer_source(layer)
         amplitude = is_complex_layer(layer)  # QGIS does not draw complex pixels: the copy shows their modulus
         out = display_copy_folder() / display_copy_name(raster, amplitude)
