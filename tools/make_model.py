@@ -25,6 +25,7 @@ MODEL_NAME = "sar_optical_stereo"
 MODEL_GROUP = "Workflows"
 DATUMS = ["auto", "ellipsoid", "egm96", "egm2008"]
 COSTS = ["census", "mi", "weighted"]
+OUTPUT_DATUMS = ["ellipsoid", "egm96", "egm2008"]
 
 #: the expressions of the two conditional branches
 HAS_REFERENCE = "coalesce(@REFERENCE_CLOUD, '') <> ''"
@@ -36,7 +37,8 @@ NO_RANGE = "@HEIGHT_MIN IS NULL OR @HEIGHT_MAX IS NULL"
 
 #: the model's inputs in the order its dialog shows them: the images first, the heights lowest first
 PARAMETER_ORDER = ["SAR_RASTER", "SAR_METADATA", "OPTICAL_RASTER", "TIE_POINTS", "HEIGHT_MIN", "HEIGHT_MAX", "DEM",
-                   "DEM_DATUM", "REFERENCE_CLOUD", "WINDOW", "COST", "LEVELS", "P1", "P2", "DEM_THRESHOLD"]
+                   "DEM_DATUM", "REFERENCE_CLOUD", "REFERENCE_VERTICAL_DATUM", "WINDOW", "OUTPUT_VERTICAL_DATUM",
+                   "COST", "LEVELS", "P1", "P2", "DEM_THRESHOLD"]
 
 
 def build_model():
@@ -77,6 +79,10 @@ def build_model():
                            "accuracy step runs only with one.",
         "WINDOW": "Optional window of the SAR image to match (col_off,row_off,width,height in SAR pixels).",
         "COST": "Matching cost; mutual information (mi) suits SAR-optical pairs (README).",
+        "REFERENCE_VERTICAL_DATUM": "Heights of the reference cloud: auto (as its CRS declares, else ellipsoidal), "
+                                    "ellipsoid, egm96 or egm2008 (LiDAR often comes in geoid heights).",
+        "OUTPUT_VERTICAL_DATUM": "Heights of the point cloud, DSM and filtered cloud: ellipsoid (WGS84), egm96 "
+                                 "or egm2008 (through PROJ's geoid grid; the files' CRSs say which).",
     })
 
     def add_param(param, x, y, help_text=None):
@@ -106,6 +112,11 @@ def build_model():
     add_param(QgsProcessingParameterFile("REFERENCE_CLOUD", "Reference point cloud (LiDAR)", optional=True,
                                          fileFilter="Point clouds (*.las *.laz *.ply *.csv *.xyz *.txt *.gpkg)"
                                                     ";;All files (*.*)"), 120, 540)
+    add_param(QgsProcessingParameterEnum("REFERENCE_VERTICAL_DATUM", "Vertical datum of the reference cloud",
+                                         options=DATUMS, defaultValue="auto", usesStaticStrings=True), 320, 540)
+    add_param(QgsProcessingParameterEnum("OUTPUT_VERTICAL_DATUM", "Vertical datum of the outputs' heights",
+                                         options=OUTPUT_DATUMS, defaultValue="ellipsoid", usesStaticStrings=True),
+              320, 600)
     add_param(QgsProcessingParameterString("WINDOW", "SAR window to match (col_off,row_off,width,height; "
                                                      "empty: whole image)", optional=True), 120, 600)
     add_param(advanced(QgsProcessingParameterEnum("COST", "Matching cost", options=COSTS, defaultValue="mi",
@@ -179,6 +190,7 @@ def build_model():
         # "not set" in QGIS 3.22, which would then take its own default (census), not the model's
         "COST": Src.fromExpression("coalesce(@COST, 'mi')"), "LEVELS": Src.fromExpression("coalesce(@LEVELS, 3)"),
         "P1": Src.fromExpression("coalesce(@P1, 30)"), "P2": Src.fromExpression("coalesce(@P2, 192)"),
+        "OUTPUT_VERTICAL_DATUM": Src.fromExpression("coalesce(@OUTPUT_VERTICAL_DATUM, 'ellipsoid')"),
     }, {"point_cloud": ("OUTPUT_LAS", "Point cloud (LAS)"), "dsm": ("OUTPUT_DSM", "DSM"),
         "height_map": ("OUTPUT_HEIGHT", "Height map in SAR geometry")})
     branch("if_reference", "Reference cloud given?", "has_reference", HAS_REFERENCE, 480, 640)
@@ -187,6 +199,7 @@ def build_model():
         "POINT_CLOUD": Src.fromChildOutput("sgm", "OUTPUT_LAS"), "REFERENCE": p("REFERENCE_CLOUD"),
         "DEM": p("DEM"), "DEM_DATUM": p("DEM_DATUM"),
         "DEM_THRESHOLD": Src.fromExpression("coalesce(@DEM_THRESHOLD, 5)"),
+        "REFERENCE_VERTICAL_DATUM": Src.fromExpression("coalesce(@REFERENCE_VERTICAL_DATUM, 'auto')"),
     }, {"accuracy_report": ("OUTPUT_REPORT", "Accuracy report"),
         "accuracy_table": ("OUTPUT_TABLE", "Accuracy statistics (CSV)")},
         dependencies=[("if_reference", "has_reference")])
