@@ -187,32 +187,32 @@
         <translation>Kontrollpunkttabelle</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="188"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="194"/>
         <source>Block adjustment</source>
         <translation>Blockausgleichung</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="188"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="194"/>
         <source>reference ({})</source>
         <translation>Referenz ({})</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="188"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="194"/>
         <source>target ({})</source>
         <translation>Ziel ({})</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="206"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="212"/>
         <source>{model}: bias of the target RPC {c:+.3f}, {r:+.3f} px (columns, rows) at the image centre; {used} tie points used, {rej} rejected ({ids}); RMS {rms:.3f} px, sigma0 {s0:.3f} px.</source>
         <translation>{model}: Bias des Ziel-RPC {c:+.3f}, {r:+.3f} px (Spalten, Zeilen) in der Bildmitte; {used} Verknüpfungspunkte verwendet, {rej} verworfen ({ids}); RMS {rms:.3f} px, Sigma0 {s0:.3f} px.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="206"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="212"/>
         <source>none</source>
         <translation>keine</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="213"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="219"/>
         <source>Check points in the reference image: RMSE {b:.3f} px before, {a:.3f} px after.</source>
         <translation>Kontrollpunkte im Referenzbild: RMSE {b:.3f} px vorher, {a:.3f} px nachher.</translation>
     </message>
@@ -272,108 +272,118 @@ Ausgaben: Zielbild mit korrigiertem RPC (OUTPUT_RASTER, ein VRT), der korrigiert
 <context>
     <name>DemOutlierFilterAlgorithm</name>
     <message>
-        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="41"/>
+        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="42"/>
         <source>DEM outlier filter (point cloud)</source>
         <translation>DGM-Ausreißerfilter (Punktwolke)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="44"/>
-        <source>Removes the points of a Point cloud (POINT_CLOUD: LAS/LAZ, PLY, CSV or XYZ/TXT with x, y, z columns, or a GeoPackage point layer) whose height differs from a DEM (DEM, e.g. SRTM; its Vertical datum DEM_DATUM: auto, ellipsoid, egm96 or egm2008) by more than the Threshold (THRESHOLD, m, default 5 as in the paper). The cloud&apos;s heights are taken as ellipsoidal (what sarstereo:sgmpointcloud writes); the DEM&apos;s are converted to ellipsoidal heights, bilinear at each point. Points where the DEM has no height (outside it, no-data) are kept and counted in the log. A cloud without a CRS (CSV, XYZ, PLY) takes the CRS given (CRS).
-
-Output: the cleaned cloud (OUTPUT) in the input&apos;s CRS with its attributes, in the format of its extension: .las (default; LAS 1.4, the input&apos;s coordinate scales where it is a LAS), .laz, .ply, .csv, .xyz, .txt or .gpkg. Results: N_IN (points read), N_REMOVED (points removed).</source>
-        <translation>Entfernt die Punkte einer Punktwolke (POINT_CLOUD: LAS/LAZ, PLY, CSV oder XYZ/TXT mit Spalten x, y, z oder ein GeoPackage-Punktlayer), deren Höhe um mehr als die Schwelle (THRESHOLD, m, Vorgabe 5 wie im Artikel) von einem DGM abweicht (DEM, z. B. SRTM; sein Höhenbezug DEM_DATUM: auto, ellipsoid, egm96 oder egm2008). Die Höhen der Punktwolke gelten als ellipsoidisch (so schreibt sie sarstereo:sgmpointcloud); die des DGM werden in ellipsoidische Höhen umgerechnet, bilinear an jedem Punkt. Punkte, an denen das DGM keine Höhe hat (außerhalb, NoData), bleiben erhalten und werden im Protokoll gezählt. Eine Punktwolke ohne KBS (CSV, XYZ, PLY) erhält das angegebene KBS (CRS).
-
-Ausgabe: die bereinigte Punktwolke (OUTPUT) im KBS der Eingabe mit ihren Attributen, im Format ihrer Dateiendung: .las (Vorgabe; LAS 1.4, bei einer LAS-Eingabe mit deren Koordinatenskalen), .laz, .ply, .csv, .xyz, .txt oder .gpkg. Ergebnisse: N_IN (gelesene Punkte), N_REMOVED (entfernte Punkte).</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="62"/>
+        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="112"/>
         <source>Point cloud</source>
         <translation>Punktwolke</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="62"/>
-        <source>The cloud to clean: LAS/LAZ, PLY, CSV or XYZ (x, y, z; m) or a GeoPackage point layer; heights ellipsoidal.</source>
-        <translation>Die zu bereinigende Punktwolke: LAS/LAZ, PLY, CSV oder XYZ (x, y, z; m) oder ein GeoPackage-Punktlayer; Höhen ellipsoidisch.</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="66"/>
+        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="70"/>
         <source>DEM (e.g. SRTM)</source>
         <translation>DGM (z. B. SRTM)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="66"/>
+        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="70"/>
         <source>The DEM the points are compared with (heights in m).</source>
         <translation>Das DGM, mit dem die Punkte verglichen werden (Höhen in m).</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="68"/>
+        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="72"/>
         <source>Vertical datum of the DEM</source>
         <translation>Höhenbezug des DGM</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="68"/>
+        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="72"/>
         <source>auto: as the DEM declares (EGM96 where it declares none); ellipsoid, egm96 or egm2008: the DEM&apos;s heights are of that datum.</source>
         <translation>auto: wie im DGM angegeben (EGM96, wenn es keinen angibt); ellipsoid, egm96 oder egm2008: Die Höhen des DGM beziehen sich auf diesen Höhenbezug.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="72"/>
+        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="80"/>
         <source>Threshold (m)</source>
         <translation>Schwelle (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="72"/>
+        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="80"/>
         <source>Points whose height differs from the DEM by more than this (m) are removed (the paper: 5 m from SRTM).</source>
         <translation>Punkte, deren Höhe um mehr als diesen Wert (m) vom DGM abweicht, werden entfernt (im Artikel: 5 m gegenüber SRTM).</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="77"/>
+        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="85"/>
         <source>CRS of a cloud that has none</source>
         <translation>KBS einer Punktwolke ohne KBS</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="77"/>
+        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="85"/>
         <source>The CRS of a cloud whose file declares none (CSV, XYZ, PLY).</source>
         <translation>Das KBS einer Punktwolke, deren Datei keines angibt (CSV, XYZ, PLY).</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="80"/>
+        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="88"/>
         <source>Cleaned point cloud</source>
         <translation>Bereinigte Punktwolke</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="80"/>
+        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="88"/>
         <source>LAS files (*.las);;LAZ files (*.laz);;PLY files (*.ply);;CSV files (*.csv);;XYZ files (*.xyz *.txt);;GeoPackage (*.gpkg)</source>
         <translation>LAS-Dateien (*.las);;LAZ-Dateien (*.laz);;PLY-Dateien (*.ply);;CSV-Dateien (*.csv);;XYZ-Dateien (*.xyz *.txt);;GeoPackage (*.gpkg)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="80"/>
+        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="88"/>
         <source>The points within the threshold, with their attributes, in the input&apos;s CRS; the format from the extension.</source>
         <translation>Die Punkte innerhalb der Schwelle mit ihren Attributen im KBS der Eingabe; das Format ergibt sich aus der Dateiendung.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="86"/>
+        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="94"/>
         <source>Points read</source>
         <translation>Gelesene Punkte</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="87"/>
+        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="95"/>
         <source>Points removed</source>
         <translation>Entfernte Punkte</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="95"/>
+        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="103"/>
         <source>Give the point cloud.</source>
         <translation>Geben Sie die Punktwolke an.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="98"/>
+        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="106"/>
         <source>OUTPUT {path}: give a file ending in {extensions}.</source>
         <translation>OUTPUT {path}: Geben Sie eine Datei mit einer dieser Endungen an: {extensions}.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="102"/>
+        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="110"/>
         <source>Give the DEM.</source>
         <translation>Geben Sie das DGM an.</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="45"/>
+        <source>Removes the points of a Point cloud (POINT_CLOUD: LAS/LAZ, PLY, CSV or XYZ/TXT with x, y, z columns, or a GeoPackage point layer) whose height differs from a DEM (DEM, e.g. SRTM; its Vertical datum DEM_DATUM: auto, ellipsoid, egm96 or egm2008) by more than the Threshold (THRESHOLD, m, default 5 as in the paper). The cloud&apos;s Vertical datum (CLOUD_VERTICAL_DATUM: auto, ellipsoid, egm96 or egm2008; auto: what the file&apos;s CRS declares, compound or 3-D, else ellipsoidal heights as sarstereo:sgmpointcloud writes them; a datum chosen overrides the file&apos;s, logged) and the DEM&apos;s are both converted to ellipsoidal heights through PROJ&apos;s geoid grids, the DEM bilinear at each point. Points where the DEM has no height (outside it, no-data) are kept and counted in the log. A cloud without a CRS (CSV, XYZ, PLY) takes the CRS given (CRS).
+
+Output: the cleaned cloud (OUTPUT) in the input&apos;s CRS and heights with its attributes, in the format of its extension: .las (default; LAS 1.4, the input&apos;s coordinate scales where it is a LAS), .laz, .ply, .csv, .xyz, .txt or .gpkg. Results: N_IN (points read), N_REMOVED (points removed).</source>
+        <translation>Entfernt die Punkte einer Punktwolke (POINT_CLOUD: LAS/LAZ, PLY, CSV oder XYZ/TXT mit Spalten x, y, z oder ein GeoPackage-Punktlayer), deren Höhe um mehr als die Schwelle (THRESHOLD, m, Vorgabe 5 wie im Artikel) von einem DGM abweicht (DEM, z. B. SRTM; sein Höhenbezug DEM_DATUM: auto, ellipsoid, egm96 oder egm2008). Die Höhen der Punktwolke (ihr Höhenbezug CLOUD_VERTICAL_DATUM: auto, ellipsoid, egm96 oder egm2008; auto: was das KBS der Datei angibt, zusammengesetzt oder 3-D, sonst ellipsoidische Höhen, wie sarstereo:sgmpointcloud sie schreibt; ein gewählter Höhenbezug ersetzt den der Datei und wird protokolliert) und die des DGM werden beide über die Geoidgitter von PROJ in ellipsoidische Höhen umgerechnet, die des DGM bilinear an jedem Punkt. Punkte, an denen das DGM keine Höhe hat (außerhalb, NoData), bleiben erhalten und werden im Protokoll gezählt. Eine Punktwolke ohne KBS (CSV, XYZ, PLY) erhält das angegebene KBS (CRS).
+
+Ausgabe: die bereinigte Punktwolke (OUTPUT) in KBS und Höhen der Eingabe mit ihren Attributen, im Format ihrer Dateiendung: .las (Vorgabe; LAS 1.4, bei einer LAS-Eingabe mit deren Koordinatenskalen), .laz, .ply, .csv, .xyz, .txt oder .gpkg. Ergebnisse: N_IN (gelesene Punkte), N_REMOVED (entfernte Punkte).</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="66"/>
+        <source>The cloud to clean: LAS/LAZ, PLY, CSV or XYZ (x, y, z; m) or a GeoPackage point layer; its heights&apos; datum: CLOUD_VERTICAL_DATUM.</source>
+        <translation>Die zu bereinigende Punktwolke: LAS/LAZ, PLY, CSV oder XYZ (x, y, z; m) oder ein GeoPackage-Punktlayer; der Höhenbezug ihrer Höhen: CLOUD_VERTICAL_DATUM.</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="76"/>
+        <source>Vertical datum of the point cloud</source>
+        <translation>Höhenbezug der Punktwolke</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/dem_outlier_filter.py" line="76"/>
+        <source>auto: as the file&apos;s CRS declares (compound or 3-D), else ellipsoidal heights; ellipsoid, egm96 or egm2008: the cloud&apos;s heights are of that datum.</source>
+        <translation>auto: wie im KBS der Datei angegeben (zusammengesetzt oder 3-D), sonst ellipsoidische Höhen; ellipsoid, egm96 oder egm2008: Die Höhen der Punktwolke beziehen sich auf diesen Höhenbezug.</translation>
     </message>
 </context>
 <context>
@@ -510,62 +520,62 @@ Ergebnisse: die äquivalente Anzahl der Looks (ENL = Mittelwert^2 / Varianz der 
 <context>
     <name>EpipolarController</name>
     <message>
-        <location filename="../plugin/epipolar/controller.py" line="336"/>
+        <location filename="../plugin/epipolar/controller.py" line="397"/>
         <source>Hover over the source image on the map to see its epipolar curve in the target view; click to keep it. Shift-click in the target view for the curve back in the source image. Esc clears the curves.</source>
         <translation>Fahren Sie mit der Maus über das Quellbild in der Karte, um seine Epipolarkurve in der Zielansicht zu sehen; ein Klick behält sie. Umschalt-Klick in der Zielansicht zeigt die Kurve zurück im Quellbild. Esc löscht die Kurven.</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/controller.py" line="463"/>
+        <location filename="../plugin/epipolar/controller.py" line="524"/>
         <source>Kept curve {id}: {text}</source>
         <translation>Behaltene Kurve {id}: {text}</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/controller.py" line="555"/>
+        <location filename="../plugin/epipolar/controller.py" line="616"/>
         <source>Epipolar curves in {name}</source>
         <translation>Epipolarkurven in {name}</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/controller.py" line="641"/>
+        <location filename="../plugin/epipolar/controller.py" line="702"/>
         <source>Choose a source and a target raster layer.</source>
         <translation>Wählen Sie einen Quell- und einen Ziel-Rasterlayer.</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/controller.py" line="643"/>
+        <location filename="../plugin/epipolar/controller.py" line="704"/>
         <source>The source and the target are the same layer; choose two images.</source>
         <translation>Quelle und Ziel sind derselbe Layer; wählen Sie zwei Bilder.</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/controller.py" line="654"/>
+        <location filename="../plugin/epipolar/controller.py" line="716"/>
         <source>No curve: {detail}</source>
         <translation>Keine Kurve: {detail}</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/controller.py" line="656"/>
+        <location filename="../plugin/epipolar/controller.py" line="718"/>
         <source>The point cannot be transformed into the layer&apos;s coordinate reference system.</source>
         <translation>Der Punkt lässt sich nicht in das Koordinatenbezugssystem des Layers umrechnen.</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/controller.py" line="680"/>
+        <location filename="../plugin/epipolar/controller.py" line="742"/>
         <source>the curve does not reach the target image&apos;s display</source>
         <translation>die Kurve erreicht die Anzeige des Zielbildes nicht</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/controller.py" line="781"/>
+        <location filename="../plugin/epipolar/controller.py" line="843"/>
         <source>source pixel ({col}, {row}): curve in the target image at {n} heights, {h_min}..{h_max} m.</source>
         <translation>Quellpixel ({col}, {row}): Kurve im Zielbild in {n} Höhen, {h_min}..{h_max} m.</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/controller.py" line="783"/>
+        <location filename="../plugin/epipolar/controller.py" line="845"/>
         <source>target pixel ({col}, {row}): curve back in the source image at {n} heights, {h_min}..{h_max} m.</source>
         <translation>Zielpixel ({col}, {row}): Kurve zurück im Quellbild in {n} Höhen, {h_min}..{h_max} m.</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/controller.py" line="540"/>
+        <location filename="../plugin/epipolar/controller.py" line="601"/>
         <source>There are no kept curves to save: click on the source image to keep one.</source>
         <translation>Es gibt keine behaltenen Kurven zu speichern: Klicken Sie auf das Quellbild, um eine zu behalten.</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/controller.py" line="613"/>
+        <location filename="../plugin/epipolar/controller.py" line="674"/>
         <source>Cannot write the table {table} to {path}: {message}</source>
         <translation>Die Tabelle {table} lässt sich nicht nach {path} schreiben: {message}</translation>
     </message>
@@ -648,17 +658,17 @@ Ergebnisse: die äquivalente Anzahl der Looks (ENL = Mittelwert^2 / Varianz der 
         <translation>Geben Sie das Quell- und das Zielbild an.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="224"/>
+        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="228"/>
         <source>Point {id} skipped: {why}.</source>
         <translation>Punkt {id} übersprungen: {why}.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="248"/>
+        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="252"/>
         <source>Heights {lo:g}..{hi:g} m every {st:g} m; the target is {how}.</source>
         <translation>Höhen {lo:g}..{hi:g} m alle {st:g} m; das Ziel ist {how}.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="240"/>
+        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="244"/>
         <source>Epipolar curves: straightness and conjugacy</source>
         <translation>Epipolarkurven: Geradheit und Konjugiertheit</translation>
     </message>
@@ -716,7 +726,7 @@ Epipolarkurven (OUTPUT) enthält eine Linie je Punkt in den Anzeigekoordinaten d
         <translation>Feldern {c}/{r}</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="233"/>
+        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="237"/>
         <source>{n} of {m} point(s) have no curve in the target image.</source>
         <translation>{n} von {m} Punkt(en) haben keine Kurve im Zielbild.</translation>
     </message>
@@ -724,229 +734,264 @@ Epipolarkurven (OUTPUT) enthält eine Linie je Punkt in den Anzeigekoordinaten d
 <context>
     <name>EpipolarDock</name>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="317"/>
+        <location filename="../plugin/epipolar/dock.py" line="360"/>
         <source>Epipolar curves</source>
         <translation>Epipolarkurven</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="199"/>
+        <location filename="../plugin/epipolar/dock.py" line="220"/>
         <source>The image shown on the main map: hover over it to see curves</source>
         <translation>Das Bild in der Hauptkarte: Fahren Sie darüber, um Kurven zu sehen</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="202"/>
+        <location filename="../plugin/epipolar/dock.py" line="223"/>
         <source>The image shown in the view below, where the curves are drawn</source>
         <translation>Das Bild in der Ansicht unten, in der die Kurven gezeichnet werden</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="203"/>
+        <location filename="../plugin/epipolar/dock.py" line="224"/>
         <source>Source image (main map)</source>
         <translation>Quellbild (Hauptkarte)</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="204"/>
+        <location filename="../plugin/epipolar/dock.py" line="225"/>
         <source>Target image (view below)</source>
         <translation>Zielbild (Ansicht unten)</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="207"/>
+        <location filename="../plugin/epipolar/dock.py" line="228"/>
         <source>Lowest height of the curves, m above the WGS84 ellipsoid</source>
         <translation>Niedrigste Höhe der Kurven, m über dem WGS84-Ellipsoid</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="208"/>
+        <location filename="../plugin/epipolar/dock.py" line="229"/>
         <source>Highest height of the curves, m above the WGS84 ellipsoid</source>
         <translation>Größte Höhe der Kurven, m über dem WGS84-Ellipsoid</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="209"/>
+        <location filename="../plugin/epipolar/dock.py" line="230"/>
         <source>Height step between the curves&apos; vertices, m</source>
         <translation>Höhenschritt zwischen den Stützpunkten der Kurven, m</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="214"/>
+        <location filename="../plugin/epipolar/dock.py" line="235"/>
         <source>min</source>
         <translation>von</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="214"/>
+        <location filename="../plugin/epipolar/dock.py" line="235"/>
         <source>max</source>
         <translation>bis</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="214"/>
+        <location filename="../plugin/epipolar/dock.py" line="235"/>
         <source>step</source>
         <translation>Schritt</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="218"/>
+        <location filename="../plugin/epipolar/dock.py" line="239"/>
         <source>RPC range</source>
         <translation>RPC-Bereich</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="219"/>
+        <location filename="../plugin/epipolar/dock.py" line="240"/>
         <source>Use the heights both RPCs are valid for</source>
         <translation>Die Höhen verwenden, für die beide RPCs gelten</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="221"/>
+        <location filename="../plugin/epipolar/dock.py" line="242"/>
         <source>Heights (m, ellipsoidal)</source>
         <translation>Höhen (m, ellipsoidisch)</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="250"/>
+        <location filename="../plugin/epipolar/dock.py" line="271"/>
         <source>Display copies in pixel space</source>
         <translation>Anzeigekopien im Pixelraum</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="251"/>
+        <location filename="../plugin/epipolar/dock.py" line="272"/>
         <source>Write pixel-space copies (VRT) of both images, load them and use them: both images in their raw geometry, side by side</source>
         <translation>Pixelraum-Kopien (VRT) beider Bilder schreiben, laden und verwenden: beide Bilder in ihrer Rohgeometrie nebeneinander</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="257"/>
+        <location filename="../plugin/epipolar/dock.py" line="278"/>
         <source>Clear</source>
         <translation>Löschen</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="258"/>
+        <location filename="../plugin/epipolar/dock.py" line="279"/>
         <source>Remove every curve (Esc on a canvas does the same)</source>
         <translation>Alle Kurven entfernen (Esc in einer Kartenansicht tut dasselbe)</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="619"/>
+        <location filename="../plugin/epipolar/dock.py" line="847"/>
         <source>There are no kept curves to save: click on the source image to keep one.</source>
         <translation>Es gibt keine behaltenen Kurven zu speichern: Klicken Sie auf das Quellbild, um eine zu behalten.</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="704"/>
+        <location filename="../plugin/epipolar/dock.py" line="932"/>
         <source>Choose a source and a target raster layer first.</source>
         <translation>Wählen Sie zuerst einen Quell- und einen Ziel-Rasterlayer.</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="738"/>
+        <location filename="../plugin/epipolar/dock.py" line="966"/>
         <source>{name} (pixel space)</source>
         <translation>{name} (Pixelraum)</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="740"/>
+        <location filename="../plugin/epipolar/dock.py" line="968"/>
         <source>QGIS cannot open the display copy {path}.</source>
         <translation>QGIS kann die Anzeigekopie {path} nicht öffnen.</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="698"/>
+        <location filename="../plugin/epipolar/dock.py" line="926"/>
         <source>Display copies (pixel space)</source>
         <translation>Anzeigekopien (Pixelraum)</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="253"/>
+        <location filename="../plugin/epipolar/dock.py" line="274"/>
         <source>Save curves…</source>
         <translation>Kurven speichern…</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="254"/>
+        <location filename="../plugin/epipolar/dock.py" line="275"/>
         <source>Save the kept curves to a GeoPackage (lines with their heights as Z, their straightness, and every vertex), in the coordinates of the image they lie in, and add them above that image</source>
         <translation>Die behaltenen Kurven in ein GeoPackage speichern (Linien mit ihren Höhen als Z, ihrer Geradheit und jedem Stützpunkt), in den Koordinaten des Bildes, in dem sie liegen, und über diesem Bild einfügen</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="388"/>
+        <location filename="../plugin/epipolar/dock.py" line="518"/>
         <source>QGIS does not draw the complex pixels of {name}; &quot;Display copies in pixel space&quot; shows their amplitude.</source>
         <translation>QGIS zeichnet die komplexen Pixel von {name} nicht; „Anzeigekopien im Pixelraum“ zeigt ihre Amplitude.</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="642"/>
+        <location filename="../plugin/epipolar/dock.py" line="870"/>
         <source>Saved {n} curves to {path} ({names}), in the coordinates of the image they lie in.</source>
         <translation>{n} Kurven nach {path} gespeichert ({names}), in den Koordinaten des Bildes, in dem sie liegen.</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="650"/>
+        <location filename="../plugin/epipolar/dock.py" line="878"/>
         <source>Save epipolar curves</source>
         <translation>Epipolarkurven speichern</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="650"/>
+        <location filename="../plugin/epipolar/dock.py" line="878"/>
         <source>GeoPackage (*.gpkg)</source>
         <translation>GeoPackage-Dateien (*.gpkg)</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="658"/>
+        <location filename="../plugin/epipolar/dock.py" line="886"/>
         <source>QGIS cannot open the table {table} of {path}.</source>
         <translation>QGIS kann die Tabelle {table} von {path} nicht öffnen.</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="664"/>
+        <location filename="../plugin/epipolar/dock.py" line="892"/>
         <source>Epipolar curves in {name}</source>
         <translation>Epipolarkurven in {name}</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="120"/>
+        <location filename="../plugin/epipolar/dock.py" line="139"/>
         <source>Epipolar curves and tie points</source>
         <translation>Epipolarkurven und Verknüpfungspunkte</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="223"/>
+        <location filename="../plugin/epipolar/dock.py" line="244"/>
         <source>measures a tie point (suggests its conjugate)</source>
         <translation>misst einen Verknüpfungspunkt (schlägt seinen Gegenpunkt vor)</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="224"/>
+        <location filename="../plugin/epipolar/dock.py" line="245"/>
         <source>keeps its epipolar curve</source>
         <translation>behält seine Epipolarkurve</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="225"/>
+        <location filename="../plugin/epipolar/dock.py" line="246"/>
         <source>What a click in the source image on the main map does</source>
         <translation>Was ein Klick ins Quellbild in der Hauptkarte bewirkt</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="228"/>
+        <location filename="../plugin/epipolar/dock.py" line="249"/>
         <source>A click in the source image</source>
         <translation>Ein Klick ins Quellbild</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="237"/>
+        <location filename="../plugin/epipolar/dock.py" line="258"/>
         <source>Target image. Drag to pan, wheel to zoom. A click places the pending tie point (or moves the selected one), Shift-click draws the curve back in the source image.</source>
         <translation>Zielbild. Ziehen verschiebt die Ansicht, das Mausrad zoomt. Ein Klick setzt den offenen Verknüpfungspunkt (oder verschiebt den ausgewählten), Umschalt-Klick zeichnet die Kurve zurück im Quellbild.</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="459"/>
+        <location filename="../plugin/epipolar/dock.py" line="589"/>
         <source>The DEM is not used: {problem}</source>
         <translation>Das DGM wird nicht verwendet: {problem}</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="555"/>
+        <location filename="../plugin/epipolar/dock.py" line="783"/>
         <source>Load tie points</source>
         <translation>Verknüpfungspunkte laden</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="550"/>
+        <location filename="../plugin/epipolar/dock.py" line="778"/>
         <source>Tie points (*.gpkg *.csv);;GeoPackage (*.gpkg);;CSV (*.csv)</source>
         <translation>Verknüpfungspunkte (*.gpkg *.csv);;GeoPackage-Dateien (*.gpkg);;CSV-Dateien (*.csv)</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="555"/>
+        <location filename="../plugin/epipolar/dock.py" line="783"/>
         <source>The {n} tie points of the table are replaced by those of {path}. Go on?</source>
         <translation>Die {n} Verknüpfungspunkte der Tabelle werden durch die aus {path} ersetzt. Fortfahren?</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="567"/>
+        <location filename="../plugin/epipolar/dock.py" line="795"/>
         <source>Save tie points as</source>
         <translation>Verknüpfungspunkte speichern unter</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="579"/>
+        <location filename="../plugin/epipolar/dock.py" line="807"/>
         <source>Export tie points</source>
         <translation>Verknüpfungspunkte exportieren</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="579"/>
+        <location filename="../plugin/epipolar/dock.py" line="807"/>
         <source>CSV (*.csv)</source>
         <translation>CSV-Dateien (*.csv)</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="591"/>
+        <location filename="../plugin/epipolar/dock.py" line="819"/>
         <source>There are no tie points to adjust: click a point of the source image first.</source>
         <translation>Es gibt keine Verknüpfungspunkte zum Ausgleichen: Klicken Sie zuerst auf einen Punkt des Quellbildes.</translation>
+    </message>
+    <message>
+        <location filename="../plugin/epipolar/dock.py" line="435"/>
+        <source>Generate its RPC…</source>
+        <translation>Seinen RPC erzeugen…</translation>
+    </message>
+    <message>
+        <location filename="../plugin/epipolar/dock.py" line="304"/>
+        <source>Open SAR RPC from product metadata (sarstereo:sarrpc) with this SAR image, its product metadata and a height range filled in; the SAR image with the RPC it writes is then chosen here</source>
+        <translation>Den Algorithmus SAR-RPC aus Produktmetadaten (sarstereo:sarrpc) mit diesem SAR-Bild, seinen Produktmetadaten und einem Höhenbereich vorausgefüllt öffnen; das SAR-Bild mit dem dort geschriebenen RPC wird danach hier ausgewählt</translation>
+    </message>
+    <message>
+        <location filename="../plugin/epipolar/dock.py" line="435"/>
+        <source>Use {name}</source>
+        <translation>{name} verwenden</translation>
+    </message>
+    <message>
+        <location filename="../plugin/epipolar/dock.py" line="503"/>
+        <source>QGIS cannot open {path}.</source>
+        <translation>QGIS kann {path} nicht öffnen.</translation>
+    </message>
+    <message>
+        <location filename="../plugin/epipolar/dock.py" line="658"/>
+        <source>{ready} Points without h take their heights from the DEM {name}.</source>
+        <translation>{ready} Punkte ohne h erhalten ihre Höhen aus dem DGM {name}.</translation>
+    </message>
+    <message>
+        <location filename="../plugin/epipolar/dock.py" line="677"/>
+        <source>{n} of the points take the constant height ({h} m) on a SAR-optical pair: along the epipolar curve a height error looks like a bias, so those points bias the adjustment. Choose a DEM, or type their h (double-click the h cell).</source>
+        <translation>{n} der Punkte erhalten bei einem SAR-Optik-Paar die konstante Höhe ({h} m): Entlang der Epipolarkurve sieht ein Höhenfehler wie ein Bias aus, daher verfälschen diese Punkte die Ausgleichung. Wählen Sie ein DGM oder geben Sie ihr h ein (Doppelklick auf die h-Zelle).</translation>
+    </message>
+    <message>
+        <location filename="../plugin/epipolar/dock.py" line="683"/>
+        <source>{n} of the points take the ground heights of the DEM {name}: a point on a roof or a tree gets a height too low by the object&apos;s height, which biases the adjustment as much; type the h of such points, or choose a surface model (DSM).</source>
+        <translation>{n} der Punkte erhalten die Geländehöhen des DGM {name}: Ein Punkt auf einem Dach oder Baum erhält eine um die Objekthöhe zu niedrige Höhe, was die Ausgleichung ebenso verfälscht; geben Sie das h solcher Punkte ein oder wählen Sie ein Oberflächenmodell (DOM).</translation>
     </message>
 </context>
 <context>
@@ -1073,262 +1118,306 @@ Epipolarkurven (OUTPUT) enthält eine Linie je Punkt in den Anzeigekoordinaten d
 <context>
     <name>PointCloudAccuracyAlgorithm</name>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="118"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="120"/>
         <source>Point cloud accuracy (against a reference cloud)</source>
         <translation>Genauigkeit einer Punktwolke (gegenüber einer Referenzpunktwolke)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="159"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="168"/>
         <source>Point cloud to assess</source>
         <translation>Zu bewertende Punktwolke</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="159"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="168"/>
         <source>The reconstructed cloud: LAS/LAZ, PLY, CSV or XYZ (x, y, z; m) or a GeoPackage point layer.</source>
         <translation>Die rekonstruierte Punktwolke: LAS/LAZ, PLY, CSV oder XYZ (x, y, z; m) oder ein GeoPackage-Punktlayer.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="162"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="171"/>
         <source>Reference point cloud (e.g. LiDAR)</source>
         <translation>Referenzpunktwolke (z. B. LiDAR)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="162"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="171"/>
         <source>The reference, e.g. airborne LiDAR (LAS/LAZ, PLY, CSV, XYZ or GeoPackage); its CRS is the CRS of the comparison.</source>
         <translation>Die Referenz, z. B. luftgestütztes LiDAR (LAS/LAZ, PLY, CSV, XYZ oder GeoPackage); ihr KBS ist das KBS des Vergleichs.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="166"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="175"/>
         <source>Reference points per plane (k)</source>
         <translation>Referenzpunkte je Ebene (k)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="166"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="175"/>
         <source>How many nearest reference points the plane of each point is fitted to (at least 3; the paper used 6).</source>
         <translation>An wie viele nächste Referenzpunkte die Ebene jedes Punktes angepasst wird (mindestens 3; der Artikel verwendete 6).</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="171"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="180"/>
         <source>Largest neighbour distance (m)</source>
         <translation>Größter Nachbarabstand (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="176"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="193"/>
         <source>DEM for the outlier filter (e.g. SRTM)</source>
         <translation>DGM für den Ausreißerfilter (z. B. SRTM)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="176"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="193"/>
         <source>A DEM: points farther than the DEM threshold from it (in height) are removed for the second set of statistics.</source>
         <translation>Ein DGM: Punkte, die (in der Höhe) weiter als die DGM-Schwelle davon entfernt sind, werden für die zweite Statistik entfernt.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="180"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="197"/>
         <source>Vertical datum of the DEM</source>
         <translation>Höhenbezug des DGM</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="180"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="197"/>
         <source>auto: as the DEM declares (EGM96 where it declares none); ellipsoid, egm96 or egm2008: the DEM&apos;s heights are of that datum.</source>
         <translation>auto: wie im DGM angegeben (EGM96, wenn es keinen angibt); ellipsoid, egm96 oder egm2008: Die Höhen des DGM beziehen sich auf diesen Höhenbezug.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="184"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="201"/>
         <source>DEM threshold (m)</source>
         <translation>DGM-Schwelle (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="184"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="201"/>
         <source>Points whose height differs from the DEM (ellipsoidal) by more than this (m) are outliers (the paper: 5 m from SRTM).</source>
         <translation>Punkte, deren Höhe um mehr als diesen Wert (m) vom DGM (ellipsoidisch) abweicht, sind Ausreißer (im Artikel: 5 m gegenüber SRTM).</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="188"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="205"/>
         <source>CRS of clouds that have none</source>
         <translation>KBS von Punktwolken ohne KBS</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="188"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="205"/>
         <source>The CRS of a cloud whose file declares none (CSV, XYZ, PLY); a projected CRS in metres.</source>
         <translation>Das KBS einer Punktwolke, deren Datei keines angibt (CSV, XYZ, PLY); ein projiziertes KBS in Metern.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="191"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="208"/>
         <source>Accuracy report</source>
         <translation>Genauigkeitsbericht</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="191"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="208"/>
         <source>HTML files (*.html)</source>
         <translation>HTML-Dateien (*.html)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="191"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="208"/>
         <source>HTML report with the paper&apos;s tables, histograms and a map of the distances.</source>
         <translation>HTML-Bericht mit den Tabellen des Artikels, Histogrammen und einer Karte der Abstände.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="195"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="212"/>
         <source>Accuracy statistics (CSV)</source>
         <translation>Genauigkeitsstatistik (CSV)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="195"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="212"/>
         <source>CSV files (*.csv)</source>
         <translation>CSV-Dateien (*.csv)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="195"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="212"/>
         <source>One row per set (all, dem_filtered), the columns named as the results (m; counts).</source>
         <translation>Eine Zeile je Menge (all, dem_filtered), die Spalten benannt wie die Ergebnisse (m; Anzahlen).</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="199"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="216"/>
         <source>Points with their distance</source>
         <translation>Punkte mit ihrem Abstand</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="199"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="216"/>
         <source>GeoPackage (*.gpkg);;CSV files (*.csv);;LAS files (*.las)</source>
         <translation>GeoPackage (*.gpkg);;CSV-Dateien (*.csv);;LAS-Dateien (*.las)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="199"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="216"/>
         <source>Every point of the cloud (in the reference&apos;s CRS) with distance, dx, dy, dz (m) and reason; GeoPackage PointZ, CSV or LAS by the extension.</source>
         <translation>Jeder Punkt der Punktwolke (im KBS der Referenz) mit distance, dx, dy, dz (m) und reason; GeoPackage PointZ, CSV oder LAS je nach Endung.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="206"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="223"/>
         <source>Mean of the X components (m)</source>
         <translation>Mittelwert der X-Komponenten (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="206"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="223"/>
         <source>Mean of the Y components (m)</source>
         <translation>Mittelwert der Y-Komponenten (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="207"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="224"/>
         <source>Mean of the Z components (m)</source>
         <translation>Mittelwert der Z-Komponenten (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="207"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="224"/>
         <source>STD of the X components (m)</source>
         <translation>Standardabweichung der X-Komponenten (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="208"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="225"/>
         <source>STD of the Y components (m)</source>
         <translation>Standardabweichung der Y-Komponenten (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="208"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="225"/>
         <source>STD of the Z components (m)</source>
         <translation>Standardabweichung der Z-Komponenten (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="209"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="226"/>
         <source>RMSE of the X components (m)</source>
         <translation>RMSE der X-Komponenten (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="209"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="226"/>
         <source>RMSE of the Y components (m)</source>
         <translation>RMSE der Y-Komponenten (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="210"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="227"/>
         <source>RMSE of the Z components (m)</source>
         <translation>RMSE der Z-Komponenten (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="211"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="228"/>
         <source>25 % quantile of the absolute distance (m)</source>
         <translation>25-%-Quantil des absoluten Abstands (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="212"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="229"/>
         <source>Median of the absolute distance (m)</source>
         <translation>Median des absoluten Abstands (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="213"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="230"/>
         <source>75 % quantile of the absolute distance (m)</source>
         <translation>75-%-Quantil des absoluten Abstands (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="214"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="231"/>
         <source>Mean of the absolute distance (m)</source>
         <translation>Mittelwert des absoluten Abstands (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="215"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="232"/>
         <source>Points evaluated</source>
         <translation>Bewertete Punkte</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="215"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="232"/>
         <source>Points excluded</source>
         <translation>Ausgeschlossene Punkte</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="220"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="237"/>
         <source>{what}, after the DEM filter</source>
         <translation>{what}, nach dem DGM-Filter</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="222"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="239"/>
         <source>Points removed by the DEM filter</source>
         <translation>Vom DGM-Filter entfernte Punkte</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="231"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="248"/>
         <source>Give both the point cloud and the reference point cloud.</source>
         <translation>Geben Sie sowohl die Punktwolke als auch die Referenzpunktwolke an.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="237"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="254"/>
         <source>OUTPUT_POINTS {path}: give a .gpkg, .csv or .las file.</source>
         <translation>OUTPUT_POINTS {path}: Geben Sie eine .gpkg-, .csv- oder .las-Datei an.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="264"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="285"/>
         <source>Point cloud accuracy</source>
         <translation>Genauigkeit der Punktwolke</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="286"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="307"/>
         <source>all points</source>
         <translation>alle Punkte</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="288"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="309"/>
         <source>after the DEM filter ({n} removed, |z - DEM| &gt; {t:g} m)</source>
         <translation>nach dem DGM-Filter ({n} entfernt, |z - DGM| &gt; {t:g} m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="293"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="314"/>
         <source>{which}: {n} points evaluated, {x} excluded; mean X, Y, Z {mx:+.3f}, {my:+.3f}, {mz:+.3f} m; STD {sx:.3f}, {sy:.3f}, {sz:.3f} m; RMSE {rx:.3f}, {ry:.3f}, {rz:.3f} m; absolute distance: quantiles 25/50/75 % {q25:.3f}, {q50:.3f}, {q75:.3f} m, mean {md:.3f} m.</source>
         <translation>{which}: {n} Punkte bewertet, {x} ausgeschlossen; Mittelwert X, Y, Z {mx:+.3f}, {my:+.3f}, {mz:+.3f} m; Standardabweichung {sx:.3f}, {sy:.3f}, {sz:.3f} m; RMSE {rx:.3f}, {ry:.3f}, {rz:.3f} m; absoluter Abstand: Quantile 25/50/75 % {q25:.3f}, {q50:.3f}, {q75:.3f} m, Mittelwert {md:.3f} m.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="171"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="180"/>
         <source>Points whose k nearest reference points are not all within this 3-D distance (m) are excluded (also points far above or below the reference); empty: no limit.</source>
         <translation>Punkte, deren k nächste Referenzpunkte nicht alle innerhalb dieses 3-D-Abstands (m) liegen, werden ausgeschlossen (auch Punkte weit über oder unter der Referenz); leer: keine Grenze.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="121"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="123"/>
         <source>Step 5 of the paper: the accuracy of a reconstructed Point cloud (POINT_CLOUD, e.g. the LAS of sarstereo:sgmpointcloud) against a Reference point cloud (REFERENCE, e.g. airborne LiDAR such as the simulator&apos;s reference.las). Both are files: LAS/LAZ, PLY, CSV or XYZ/TXT (x, y, z columns) or a GeoPackage point layer (file.gpkg|layername=... picks a layer). For every point a plane is fitted to its K nearest reference points (K_NEIGHBOURS, at least 3, default 6 as in the paper); its perpendicular distance to that plane (m) is the error, split into X, Y and Z components. Points whose nearest reference points lie farther than the Largest neighbour distance (MAX_NEIGHBOUR_DISTANCE, m; empty = no limit; a 3-D distance, so it also drops points far above or below the reference, the worst errors) or whose neighbours are degenerate (collinear, coincident) are excluded and counted. Points outside the reference&apos;s area (no reference point within 5 times the reference&apos;s typical point spacing in plan view) are left out and counted. The cloud is taken into the reference&apos;s CRS; a cloud without a CRS (CSV, XYZ, PLY) takes the CRS given (CRS); projected CRSs in metres suit best.
 
-DEM outlier removal as in the paper (SRTM, 5 m): with a DEM (DEM, its Vertical datum DEM_DATUM: auto, ellipsoid, egm96 or egm2008; the clouds&apos; heights are taken as ellipsoidal, as sarstereo:sgmpointcloud writes them), the statistics are also given for the points within the DEM threshold (DEM_THRESHOLD, m, default 5) of the DEM.
+Vertical datums: heights are compared in the reference&apos;s datum. The Vertical datum of the cloud (CLOUD_VERTICAL_DATUM) and of the reference (REFERENCE_VERTICAL_DATUM) are auto, ellipsoid, egm96 or egm2008: auto takes what the file&apos;s CRS declares (a compound CRS such as EPSG:32632+5773 for EGM96 heights, a 3-D CRS for ellipsoidal heights), else WGS84 ellipsoidal heights (what sarstereo:sgmpointcloud writes), as the log says; a datum chosen overrides the file&apos;s (logged). Where the two differ the cloud&apos;s heights are converted through PROJ&apos;s geoid grid (egm2008 needs us_nga_egm08_25.tif in PROJ&apos;s data folder).
+
+DEM outlier removal as in the paper (SRTM, 5 m): with a DEM (DEM, its Vertical datum DEM_DATUM: auto, ellipsoid, egm96 or egm2008; both converted to ellipsoidal heights for the comparison), the statistics are also given for the points within the DEM threshold (DEM_THRESHOLD, m, default 5) of the DEM.
 
 Outputs: an HTML report (OUTPUT_REPORT) with the paper&apos;s two tables (mean, STD and RMSE of the X, Y, Z components; 25/50/75 % quantiles and mean of the absolute distance) next to the paper&apos;s Munich and Berlin figures, the exclusions, histograms of the distances before and after the DEM filter and a map of the points by distance (those closer than 1 m in green); the statistics as a CSV table (OUTPUT_TABLE, one row per set: all, dem_filtered); optionally the points with their distance (OUTPUT_POINTS: GeoPackage PointZ, CSV or LAS by its extension; fields distance, dx, dy, dz, reason: 0 used, 1 too few reference points in reach, 2 degenerate neighbourhood, 3 not finite, 4 removed by the DEM filter, 5 outside the reference&apos;s area). Results: MEAN_X, MEAN_Y, MEAN_Z, STD_X, STD_Y, STD_Z, RMSE_X, RMSE_Y, RMSE_Z (m), Q25, Q50, Q75, MEAN_DIST (m, of the absolute distance), N_EVALUATED, N_EXCLUDED for all points; the same with _FILTERED after the DEM filter (NaN without a DEM), and N_REMOVED (points the DEM filter removed).</source>
         <translation>Schritt 5 des Artikels: die Genauigkeit einer rekonstruierten Punktwolke (POINT_CLOUD, z. B. die LAS-Datei aus sarstereo:sgmpointcloud) gegenüber einer Referenzpunktwolke (REFERENCE, z. B. luftgestütztes LiDAR wie die reference.las des Simulators). Beide sind Dateien: LAS/LAZ, PLY, CSV oder XYZ/TXT (Spalten x, y, z) oder ein GeoPackage-Punktlayer (file.gpkg|layername=... wählt einen Layer). Für jeden Punkt wird eine Ebene an seine K nächsten Referenzpunkte angepasst (K_NEIGHBOURS, mindestens 3, Vorgabe 6 wie im Artikel); sein senkrechter Abstand zu dieser Ebene (m) ist der Fehler, zerlegt in X-, Y- und Z-Komponenten. Punkte, deren nächste Referenzpunkte weiter entfernt liegen als der größte Nachbarabstand (MAX_NEIGHBOUR_DISTANCE, m; leer = keine Grenze; ein 3-D-Abstand, er verwirft also auch Punkte weit über oder unter der Referenz, die größten Fehler) oder deren Nachbarn entartet sind (kollinear, zusammenfallend), werden ausgeschlossen und gezählt. Punkte außerhalb des Gebiets der Referenz (kein Referenzpunkt innerhalb des Fünffachen des typischen Punktabstands der Referenz im Grundriss) werden ausgelassen und gezählt. Die Punktwolke wird in das KBS der Referenz überführt; eine Punktwolke ohne KBS (CSV, XYZ, PLY) erhält das angegebene KBS (CRS); am besten eignen sich projizierte KBS in Metern.
 
-Ausreißerentfernung mit einem DGM wie im Artikel (SRTM, 5 m): Mit einem DGM (DEM, sein Höhenbezug DEM_DATUM: auto, ellipsoid, egm96 oder egm2008; die Höhen der Punktwolken gelten als ellipsoidisch, so wie sarstereo:sgmpointcloud sie schreibt) werden die Statistiken zusätzlich für die Punkte innerhalb der DGM-Schwelle (DEM_THRESHOLD, m, Vorgabe 5) um das DGM angegeben.
+Höhenbezüge: Die Höhen werden im Höhenbezug der Referenz verglichen. Der Höhenbezug der Punktwolke (CLOUD_VERTICAL_DATUM) und der der Referenz (REFERENCE_VERTICAL_DATUM) sind jeweils auto, ellipsoid, egm96 oder egm2008: auto übernimmt, was das KBS der Datei angibt (ein zusammengesetztes KBS wie EPSG:32632+5773 für EGM96-Höhen, ein 3-D-KBS für ellipsoidische Höhen), sonst ellipsoidische Höhen über WGS84 (wie sarstereo:sgmpointcloud sie schreibt), wie das Protokoll angibt; ein gewählter Höhenbezug ersetzt den der Datei (protokolliert). Wo sich die beiden unterscheiden, werden die Höhen der Punktwolke über das Geoidgitter von PROJ umgerechnet (egm2008 braucht us_nga_egm08_25.tif im Datenordner von PROJ).
+
+Ausreißerentfernung mit einem DGM wie im Artikel (SRTM, 5 m): Mit einem DGM (DEM, sein Höhenbezug DEM_DATUM: auto, ellipsoid, egm96 oder egm2008; beide für den Vergleich in ellipsoidische Höhen umgerechnet) werden die Statistiken zusätzlich für die Punkte innerhalb der DGM-Schwelle (DEM_THRESHOLD, m, Vorgabe 5) um das DGM angegeben.
 
 Ausgaben: ein HTML-Bericht (OUTPUT_REPORT) mit den beiden Tabellen des Artikels (Mittelwert, Standardabweichung und RMSE der X-, Y-, Z-Komponenten; 25-/50-/75-%-Quantile und Mittelwert des absoluten Abstands) neben den Werten des Artikels für München und Berlin, den Ausschlüssen, Histogrammen der Abstände vor und nach dem DGM-Filter und einer Karte der Punkte nach Abstand (die näher als 1 m in Grün); die Statistiken als CSV-Tabelle (OUTPUT_TABLE, eine Zeile je Menge: all, dem_filtered); optional die Punkte mit ihrem Abstand (OUTPUT_POINTS: GeoPackage PointZ, CSV oder LAS je nach Endung; Felder distance, dx, dy, dz, reason: 0 verwendet, 1 zu wenige Referenzpunkte in Reichweite, 2 entartete Nachbarschaft, 3 nicht endlich, 4 vom DGM-Filter entfernt, 5 außerhalb des Gebiets der Referenz). Ergebnisse: MEAN_X, MEAN_Y, MEAN_Z, STD_X, STD_Y, STD_Z, RMSE_X, RMSE_Y, RMSE_Z (m), Q25, Q50, Q75, MEAN_DIST (m, des absoluten Abstands), N_EVALUATED, N_EXCLUDED für alle Punkte; dieselben mit _FILTERED nach dem DGM-Filter (NaN ohne DGM) sowie N_REMOVED (vom DGM-Filter entfernte Punkte).</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="185"/>
+        <source>Vertical datum of the point cloud</source>
+        <translation>Höhenbezug der Punktwolke</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="185"/>
+        <source>auto: as the file&apos;s CRS declares (compound or 3-D), else ellipsoidal heights; ellipsoid, egm96 or egm2008: the cloud&apos;s heights are of that datum.</source>
+        <translation>auto: wie im KBS der Datei angegeben (zusammengesetzt oder 3-D), sonst ellipsoidische Höhen; ellipsoid, egm96 oder egm2008: Die Höhen der Punktwolke beziehen sich auf diesen Höhenbezug.</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="189"/>
+        <source>Vertical datum of the reference</source>
+        <translation>Höhenbezug der Referenz</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="189"/>
+        <source>auto: as the file&apos;s CRS declares (compound or 3-D), else ellipsoidal heights; ellipsoid, egm96 or egm2008: the reference&apos;s heights are of that datum (LiDAR often comes in geoid heights).</source>
+        <translation>auto: wie im KBS der Datei angegeben (zusammengesetzt oder 3-D), sonst ellipsoidische Höhen; ellipsoid, egm96 oder egm2008: Die Höhen der Referenz beziehen sich auf diesen Höhenbezug (LiDAR liegt oft in Geoidhöhen vor).</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="259"/>
+        <source>Point cloud</source>
+        <translation>Punktwolke</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="263"/>
+        <source>Reference</source>
+        <translation>Referenz</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="326"/>
+        <source>{datum} (both clouds)</source>
+        <translation>{datum} (beide Punktwolken)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="327"/>
+        <source>{datum} (the reference&apos;s); the point cloud&apos;s {other} converted</source>
+        <translation>{datum} (Höhenbezug der Referenz); {other} der Punktwolke umgerechnet</translation>
     </message>
 </context>
 <context>
@@ -1387,232 +1476,257 @@ Ausgaben: ein HTML-Bericht (OUTPUT_REPORT) mit den beiden Tabellen des Artikels 
 <context>
     <name>SarRpcAlgorithm</name>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="62"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="64"/>
         <source>SAR RPC from product metadata</source>
         <translation>SAR-RPC aus Produktmetadaten</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="92"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="101"/>
         <source>SAR product metadata (SAFE folder or manifest.safe, annotation XML, TerraSAR-X XML, generic JSON)</source>
         <translation>SAR-Produktmetadaten (SAFE-Ordner oder manifest.safe, Annotations-XML, TerraSAR-X-XML, generisches JSON)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="92"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="101"/>
         <source>SAR metadata (manifest.safe *.xml *.XML *.json);;All files (*)</source>
         <translation>SAR-Metadaten (manifest.safe *.xml *.XML *.json);;Alle Dateien (*)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="97"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="106"/>
         <source>Polarisation (Sentinel-1, e.g. VV)</source>
         <translation>Polarisation (Sentinel-1, z. B. VV)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="101"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="110"/>
         <source>Lowest height (m, ellipsoidal)</source>
         <translation>Niedrigste Höhe (m, ellipsoidisch)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="104"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="113"/>
         <source>Highest height (m, ellipsoidal)</source>
         <translation>Größte Höhe (m, ellipsoidisch)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="109"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="118"/>
         <source>Vertical datum of the DEM</source>
         <translation>Höhenbezug des DGM</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="110"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="119"/>
         <source>Margin around the DEM&apos;s heights (m)</source>
         <translation>Zuschlag zu den Höhen des DGM (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="113"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="122"/>
         <source>Image window col_off,row_off,width,height (px; empty: whole image)</source>
         <translation>Bildausschnitt col_off,row_off,width,height (px; leer: ganzes Bild)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="116"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="125"/>
         <source>Fit grid size (points per image axis)</source>
         <translation>Größe des Anpassungsgitters (Punkte je Bildachse)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="119"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="128"/>
         <source>Height layers of the fit grid</source>
         <translation>Höhenschichten des Anpassungsgitters</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="125"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="134"/>
         <source>RPC file (GDAL _RPC.TXT)</source>
         <translation>RPC-Datei (GDAL _RPC.TXT)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="125"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="134"/>
         <source>RPC text (*.txt *.TXT)</source>
         <translation>RPC-Text (*.txt *.TXT)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="127"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="136"/>
         <source>SAR image with the RPC (VRT)</source>
         <translation>SAR-Bild mit RPC (VRT)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="129"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="138"/>
         <source>Fit report</source>
         <translation>Bericht der Anpassung</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="129"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="138"/>
         <source>HTML files (*.html)</source>
         <translation>HTML-Dateien (*.html)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="173"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="184"/>
         <source>Give the SAR product metadata (SAR_METADATA).</source>
         <translation>Geben Sie die SAR-Produktmetadaten an (SAR_METADATA).</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="176"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="187"/>
         <source>Rigorous model: {}</source>
         <translation>Strenges Modell: {}</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="168"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="179"/>
         <source>heights given as HEIGHT_MIN/HEIGHT_MAX (ellipsoidal)</source>
         <translation>Höhen aus HEIGHT_MIN/HEIGHT_MAX (ellipsoidisch)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="157"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="168"/>
         <source>The DEM covers only {:.0f} % of the image footprint.</source>
         <translation>Das DGM deckt nur {:.0f} % der Bildfläche ab.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="166"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="177"/>
         <source>Give the height range: HEIGHT_MIN and HEIGHT_MAX (m, ellipsoidal), or a DEM.</source>
         <translation>Geben Sie den Höhenbereich an: HEIGHT_MIN und HEIGHT_MAX (m, ellipsoidisch) oder ein DGM.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="189"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="201"/>
         <source>Height range {lo:.1f} .. {hi:.1f} m ({note})</source>
         <translation>Höhenbereich {lo:.1f} .. {hi:.1f} m ({note})</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="210"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="229"/>
         <source>OUTPUT_RASTER needs SAR_RASTER; no raster was written.</source>
         <translation>OUTPUT_RASTER braucht SAR_RASTER; es wurde kein Raster geschrieben.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="220"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="240"/>
         <source>SAR RPC fit</source>
         <translation>SAR-RPC-Anpassung</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="234"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="257"/>
         <source>Check grid: RMS row {r:.3g} px, RMS column {c:.3g} px, max {m:.3g} px</source>
         <translation>Kontrollgitter: RMS Zeile {r:.3g} px, RMS Spalte {c:.3g} px, Maximum {m:.3g} px</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="133"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="142"/>
         <source>Check grid: RMS of row residuals (px)</source>
         <translation>Kontrollgitter: RMS der Zeilenresiduen (px)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="134"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="143"/>
         <source>Check grid: RMS of column residuals (px)</source>
         <translation>Kontrollgitter: RMS der Spaltenresiduen (px)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="135"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="144"/>
         <source>Check grid: largest residual (px)</source>
         <translation>Kontrollgitter: größtes Residuum (px)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="136"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="145"/>
         <source>Fit grid: RMS of row residuals (px)</source>
         <translation>Anpassungsgitter: RMS der Zeilenresiduen (px)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="137"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="146"/>
         <source>Fit grid: RMS of column residuals (px)</source>
         <translation>Anpassungsgitter: RMS der Spaltenresiduen (px)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="138"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="147"/>
         <source>Fit grid: largest residual (px)</source>
         <translation>Anpassungsgitter: größtes Residuum (px)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="139"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="148"/>
         <source>Check grid: RMS of row residuals (m)</source>
         <translation>Kontrollgitter: RMS der Zeilenresiduen (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="140"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="149"/>
         <source>Check grid: RMS of column residuals (m)</source>
         <translation>Kontrollgitter: RMS der Spaltenresiduen (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="141"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="150"/>
         <source>Lowest height fitted (m)</source>
         <translation>Niedrigste angepasste Höhe (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="142"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="151"/>
         <source>Highest height fitted (m)</source>
         <translation>Größte angepasste Höhe (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="65"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="108"/>
+        <source>SAR image (for the output VRT)</source>
+        <translation>SAR-Bild (für das Ausgabe-VRT)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="116"/>
+        <source>DEM setting the height range</source>
+        <translation>DGM, das den Höhenbereich festlegt</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="131"/>
+        <source>Largest check-grid residual accepted (px)</source>
+        <translation>Größtes zulässiges Residuum des Kontrollgitters (px)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="170"/>
+        <source>from the DEM {dem} ({datum}, converted to ellipsoidal) ± {m:g} m under the image; the DEM covers {pct:.0f} % of the footprint</source>
+        <translation>aus dem DGM {dem} ({datum}, in ellipsoidische Höhen umgerechnet) ± {m:g} m unter dem Bild; das DGM deckt {pct:.0f} % der Bildfläche ab</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="195"/>
+        <source>The SAR image {name} is {w} x {h} pixels but the metadata describes {mw} x {mh}: they do not belong together.</source>
+        <translation>Das SAR-Bild {name} hat {w} x {h} Pixel, die Metadaten beschreiben aber {mw} x {mh}: Sie gehören nicht zusammen.</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="67"/>
         <source>Builds the rigorous range-Doppler model of a SAR image from its product metadata (orbit state vectors, azimuth times, range sampling) and fits a terrain-independent 3rd-order RPC to it: a grid of virtual control points (Fit grid size x Fit grid size image points at Height layers heights over the height range) is localised through the rigorous model, and the 78 RPC coefficients are estimated by least squares with Tikhonov regularisation (weight chosen by generalised cross-validation). The RPC is checked on a separate grid offset by half a cell, never used in the fit; the report gives RMS, STD and maximum of the row and column residuals in pixels and metres. An RPC whose check grid misses the rigorous model by more than Largest check-grid residual (MAX_CHECK_ERROR_PX, default 0.1 px) is not written: the error says why and which Image window fits.
 
 SAR product metadata (SAR_METADATA): Sentinel-1 SAFE (folder, manifest.safe or annotation XML; stripmap SLC and GRD), TerraSAR-X/TanDEM-X/PAZ level-1b XML, or the plugin&apos;s generic SAR JSON (written by the scene simulator).
 
 Heights are ellipsoidal metres: give Lowest height and Highest height (HEIGHT_MIN, HEIGHT_MAX), or a DEM whose heights under the image, plus Margin around the DEM&apos;s heights (DEM_MARGIN), set the range. Vertical datum of the DEM (DEM_DATUM): auto (what the file declares; a DEM that declares nothing is taken as EGM96, as SRTM), ellipsoid, egm96, egm2008 (the Copernicus DEM).
 
-Image window (WINDOW, col_off,row_off,width,height in pixels) fits part of the scene only; the RPC keeps the full image&apos;s pixel coordinates. With the SAR image (SAR_RASTER: the measurement raster of the product, whose size must match the metadata), SAR image with the RPC (OUTPUT_RASTER) is a VRT of the image carrying the RPC, which GDAL, gdalwarp -rpc and QGIS use directly (GCPs of the raster, such as a Sentinel-1 geolocation grid, are left out of the VRT so that the RPC is what GDAL and QGIS use).</source>
+Image window (WINDOW, col_off,row_off,width,height in pixels of the product; a fractional window is widened to whole pixels) fits part of the scene only, e.g. one polynomial set of an IW GRD. The window then becomes the image: every output is in the window&apos;s own pixel grid, whose pixel (0, 0) is the product&apos;s pixel (col_off, row_off). The RPC file has its LINE_OFF and SAMP_OFF moved by the window&apos;s offsets, and SAR image with the RPC (OUTPUT_RASTER) is a VRT of the window only (width x height pixels), its metadata recording the window (SARSTEREO_WINDOW) and the source raster (SARSTEREO_WINDOW_SOURCE); the block adjustment, epipolar curves, the point cloud and the plugin&apos;s tools take it as the image, and pixel coordinates read in it (tie points, residuals) are the window&apos;s. Results WINDOW_COL_OFF and WINDOW_ROW_OFF give the offsets (0 without a window). With the SAR image (SAR_RASTER: the measurement raster of the product, whose size must match the metadata), SAR image with the RPC (OUTPUT_RASTER) is a VRT of the image (or its window) carrying the RPC, which GDAL, gdalwarp -rpc and QGIS use directly (GCPs of the raster, such as a Sentinel-1 geolocation grid, are left out of the VRT so that the RPC is what GDAL and QGIS use).</source>
         <translation>Baut das strenge Range-Doppler-Modell eines SAR-Bildes aus seinen Produktmetadaten (Bahn-Zustandsvektoren, Azimutzeiten, Entfernungsabtastung) und passt ihm einen geländeunabhängigen RPC 3. Ordnung an: Ein Gitter virtueller Passpunkte (Größe des Anpassungsgitters x Größe des Anpassungsgitters Bildpunkte in Höhenschichten des Anpassungsgitters Höhen über den Höhenbereich) wird mit dem strengen Modell lokalisiert, und die 78 RPC-Koeffizienten werden nach kleinsten Quadraten mit Tikhonov-Regularisierung geschätzt (Gewicht nach verallgemeinerter Kreuzvalidierung). Der RPC wird an einem eigenen, um eine halbe Zelle versetzten Gitter geprüft, das nie in die Anpassung eingeht; der Bericht gibt RMS, STD und Maximum der Zeilen- und Spaltenresiduen in Pixeln und Metern. Ein RPC, dessen Kontrollgitter das strenge Modell um mehr als Größtes zulässiges Residuum des Kontrollgitters (MAX_CHECK_ERROR_PX, Vorgabe 0,1 px) verfehlt, wird nicht geschrieben: Die Fehlermeldung sagt, warum, und welcher Bildausschnitt passt.
 
 SAR-Produktmetadaten (SAR_METADATA): Sentinel-1 SAFE (Ordner, manifest.safe oder Annotations-XML; Stripmap-SLC und GRD), TerraSAR-X/TanDEM-X/PAZ Level-1b-XML oder das generische SAR-JSON des Plugins (vom Szenensimulator geschrieben).
 
 Höhen sind ellipsoidische Meter: Geben Sie Niedrigste Höhe und Größte Höhe an (HEIGHT_MIN, HEIGHT_MAX), oder ein DGM, dessen Höhen unter dem Bild zuzüglich Zuschlag zu den Höhen des DGM (DEM_MARGIN) den Bereich festlegen. Höhenbezug des DGM (DEM_DATUM): auto (was die Datei angibt; ein DGM ohne Angabe gilt als EGM96, wie SRTM), ellipsoid, egm96, egm2008 (das Copernicus-DGM).
 
-Bildausschnitt (WINDOW, col_off,row_off,width,height in Pixeln) passt nur einen Teil der Szene an; der RPC behält die Pixelkoordinaten des ganzen Bildes. Mit dem SAR-Bild (SAR_RASTER: das Messraster des Produkts, dessen Größe zu den Metadaten passen muss) ist SAR-Bild mit RPC (OUTPUT_RASTER) ein VRT des Bildes mit dem RPC, das GDAL, gdalwarp -rpc und QGIS direkt verwenden (GCPs des Rasters, etwa ein Sentinel-1-Geolokalisierungsgitter, werden nicht in das VRT übernommen, damit GDAL und QGIS den RPC verwenden).</translation>
+Bildausschnitt (WINDOW, col_off,row_off,width,height in Pixeln des Produkts; ein Ausschnitt mit gebrochenen Werten wird auf ganze Pixel erweitert) passt nur einen Teil der Szene an, z. B. einen Polynomsatz eines IW-GRD. Der Ausschnitt wird dann zum Bild: Jede Ausgabe liegt im eigenen Pixelgitter des Ausschnitts, dessen Pixel (0, 0) das Pixel (col_off, row_off) des Produkts ist. In der RPC-Datei sind LINE_OFF und SAMP_OFF um die Versätze des Ausschnitts verschoben, und SAR-Bild mit RPC (OUTPUT_RASTER) ist ein VRT nur des Ausschnitts (width x height Pixel), dessen Metadaten den Ausschnitt (SARSTEREO_WINDOW) und das Quellraster (SARSTEREO_WINDOW_SOURCE) festhalten; Blockausgleichung, Epipolarkurven, Punktwolke und die Werkzeuge des Plugins verwenden es als Bild, und darin gelesene Pixelkoordinaten (Verknüpfungspunkte, Residuen) beziehen sich auf den Ausschnitt. Die Ergebnisse WINDOW_COL_OFF und WINDOW_ROW_OFF geben die Versätze an (0 ohne Ausschnitt). Mit dem SAR-Bild (SAR_RASTER: das Messraster des Produkts, dessen Größe zu den Metadaten passen muss) ist SAR-Bild mit RPC (OUTPUT_RASTER) ein VRT des Bildes (oder seines Ausschnitts) mit dem RPC, das GDAL, gdalwarp -rpc und QGIS direkt verwenden (GCPs des Rasters, etwa ein Sentinel-1-Geolokalisierungsgitter, werden nicht in das VRT übernommen, damit GDAL und QGIS den RPC verwenden).</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="99"/>
-        <source>SAR image (for the output VRT)</source>
-        <translation>SAR-Bild (für das Ausgabe-VRT)</translation>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="152"/>
+        <source>Column of the product where the outputs&apos; pixel grid starts (px)</source>
+        <translation>Spalte des Produkts, an der das Pixelgitter der Ausgaben beginnt (px)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="107"/>
-        <source>DEM setting the height range</source>
-        <translation>DGM, das den Höhenbereich festlegt</translation>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="153"/>
+        <source>Row of the product where the outputs&apos; pixel grid starts (px)</source>
+        <translation>Zeile des Produkts, an der das Pixelgitter der Ausgaben beginnt (px)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="122"/>
-        <source>Largest check-grid residual accepted (px)</source>
-        <translation>Größtes zulässiges Residuum des Kontrollgitters (px)</translation>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="213"/>
+        <source>the product&apos;s</source>
+        <translation>das des Produkts</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="159"/>
-        <source>from the DEM {dem} ({datum}, converted to ellipsoidal) ± {m:g} m under the image; the DEM covers {pct:.0f} % of the footprint</source>
-        <translation>aus dem DGM {dem} ({datum}, in ellipsoidische Höhen umgerechnet) ± {m:g} m unter dem Bild; das DGM deckt {pct:.0f} % der Bildfläche ab</translation>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="217"/>
+        <source>the window&apos;s: its pixel (0, 0) is the product&apos;s pixel ({c}, {r}); {w} x {h} px</source>
+        <translation>das des Bildausschnitts: Sein Pixel (0, 0) ist das Pixel ({c}, {r}) des Produkts; {w} x {h} px</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="183"/>
-        <source>The SAR image {name} is {w} x {h} pixels but the metadata describes {mw} x {mh}: they do not belong together.</source>
-        <translation>Das SAR-Bild {name} hat {w} x {h} Pixel, die Metadaten beschreiben aber {mw} x {mh}: Sie gehören nicht zusammen.</translation>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="219"/>
+        <source>Pixel grid of the RPC and the VRT: {}</source>
+        <translation>Pixelgitter des RPC und des VRT: {}</translation>
     </message>
 </context>
 <context>
     <name>SarStereoAlgorithm</name>
     <message>
-        <location filename="../processing_provider/algorithms/base.py" line="87"/>
+        <location filename="../processing_provider/algorithms/base.py" line="103"/>
         <source>This algorithm needs the Python package(s) {names}, which QGIS&apos;s Python does not have. Install them with: {command} and restart QGIS.</source>
         <translation>Dieser Algorithmus benötigt die Python-Pakete {names}, die im Python von QGIS fehlen. Installieren Sie sie mit: {command} und starten Sie QGIS neu.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/base.py" line="103"/>
+        <location filename="../processing_provider/algorithms/base.py" line="119"/>
         <source>Cancelled: no output was written.</source>
         <translation>Abgebrochen: Es wurde keine Ausgabe geschrieben.</translation>
     </message>
@@ -1637,7 +1751,7 @@ Bildausschnitt (WINDOW, col_off,row_off,width,height in Pixeln) passt nur einen 
         <translation>Werkzeuge</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/base.py" line="112"/>
+        <location filename="../processing_provider/algorithms/base.py" line="128"/>
         <source>Unexpected error ({kind}: {message}). This is a bug; please report it with the algorithm&apos;s log.</source>
         <translation>Unerwarteter Fehler ({kind}: {message}). Das ist ein Programmfehler; bitte melden Sie ihn mit dem Protokoll des Algorithmus.</translation>
     </message>
@@ -1696,483 +1810,552 @@ Bildausschnitt (WINDOW, col_off,row_off,width,height in Pixeln) passt nur einen 
 <context>
     <name>SarStereoProvider</name>
     <message>
-        <location filename="../processing_provider/provider.py" line="35"/>
+        <location filename="../processing_provider/provider.py" line="61"/>
         <source>SAR-Optical Stereo</source>
         <translation>SAR-Optik-Stereo</translation>
     </message>
     <message>
-        <location filename="../processing_provider/provider.py" line="38"/>
+        <location filename="../processing_provider/provider.py" line="64"/>
         <source>SAR-Optical Stereo {version}</source>
         <translation>SAR-Optik-Stereo {version}</translation>
     </message>
     <message>
-        <location filename="../processing_provider/provider.py" line="55"/>
+        <location filename="../processing_provider/provider.py" line="81"/>
         <source>Could not load the model {path}</source>
         <translation>Das Modell {path} konnte nicht geladen werden</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/provider.py" line="20"/>
+        <source>SAR-optical stereo: point cloud from a SAR and an optical image</source>
+        <translation>SAR-Optik-Stereo: Punktwolke aus einem SAR- und einem optischen Bild</translation>
     </message>
 </context>
 <context>
     <name>SgmPointCloudAlgorithm</name>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="132"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="139"/>
         <source>SGM point cloud (dense matching along epipolar curves)</source>
         <translation>SGM-Punktwolke (dichte Bildzuordnung entlang der Epipolarkurven)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="178"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="197"/>
         <source>Reference image (with RPC)</source>
         <translation>Referenzbild (mit RPC)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="180"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="199"/>
         <source>Target image (with RPC)</source>
         <translation>Zielbild (mit RPC)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="181"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="200"/>
         <source>Lowest height (m, ellipsoidal)</source>
         <translation>Niedrigste Höhe (m, ellipsoidisch)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="183"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="202"/>
         <source>Highest height (m, ellipsoidal)</source>
         <translation>Größte Höhe (m, ellipsoidisch)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="185"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="204"/>
         <source>DEM (instead of the heights)</source>
         <translation>DGM (statt der Höhen)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="187"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="206"/>
         <source>Vertical datum of the DEM</source>
         <translation>Höhenbezug des DGM</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="188"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="207"/>
         <source>DEM margin (+- m)</source>
         <translation>Zuschlag zum DGM (+- m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="190"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="209"/>
         <source>Window (col_off,row_off,width,height in reference pixels)</source>
         <translation>Bildausschnitt (col_off,row_off,width,height in Referenzpixeln)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="192"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="211"/>
         <source>Area of interest</source>
         <translation>Untersuchungsgebiet</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="193"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="212"/>
         <source>Grid spacing (m; 0 = the reference&apos;s pixels)</source>
         <translation>Gitterweite (m; 0 = die Pixel des Referenzbildes)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="195"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="214"/>
         <source>Matching cost</source>
         <translation>Zuordnungskosten</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="196"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="215"/>
         <source>Weight of MI in the weighted cost (0..1)</source>
         <translation>Gewicht von MI in den gewichteten Kosten (0..1)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="200"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="219"/>
         <source>Aggregation paths</source>
         <translation>Aggregationspfade</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="201"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="220"/>
         <source>Hierarchy levels (1 = none)</source>
         <translation>Hierarchiestufen (1 = keine)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="203"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="222"/>
         <source>Small penalty P1 (cost units 0..63; empty = default)</source>
         <translation>Kleiner Strafterm P1 (Kosteneinheiten 0..63; leer = Vorgabe)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="205"/>
-        <source>Large penalty P2 (cost units; empty = adaptive)</source>
-        <translation>Großer Strafterm P2 (Kosteneinheiten; leer = adaptiv)</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="207"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="229"/>
         <source>Left-right check</source>
         <translation>Links-Rechts-Prüfung</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="209"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="231"/>
         <source>Left-right threshold (height steps)</source>
         <translation>Schwelle der Links-Rechts-Prüfung (Höhenschritte)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="211"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="233"/>
         <source>Sub-pixel refinement</source>
         <translation>Subpixel-Verfeinerung</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="212"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="234"/>
         <source>Minimum region size (px; 0 = keep all)</source>
         <translation>Mindestgröße der Regionen (px; 0 = alle behalten)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="214"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="236"/>
         <source>Output CRS (empty = UTM zone)</source>
         <translation>Ausgabe-KBS (leer = UTM-Zone)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="216"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="240"/>
         <source>DSM resolution (CRS units; empty = grid spacing)</source>
         <translation>DOM-Auflösung (KBS-Einheiten; leer = Gitterweite)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="218"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="242"/>
         <source>Fill DSM holes up to (cells; 0 = none)</source>
         <translation>DOM-Lücken füllen bis (Zellen; 0 = keine)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="220"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="244"/>
         <source>Memory limit per tile (MB)</source>
         <translation>Speichergrenze je Kachel (MB)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="222"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="246"/>
         <source>Dask scheduler address (empty = run in QGIS)</source>
         <translation>Adresse des Dask-Schedulers (leer = in QGIS ausführen)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="224"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="248"/>
         <source>Point cloud (LAS)</source>
         <translation>Punktwolke (LAS)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="228"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="252"/>
         <source>DSM</source>
         <translation>DOM</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="230"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="254"/>
         <source>Height map in reference geometry</source>
         <translation>Höhenkarte in Referenzgeometrie</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="232"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="256"/>
         <source>Points (GeoPackage PointZ)</source>
         <translation>Punkte (GeoPackage PointZ)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="235"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="259"/>
         <source>Number of points</source>
         <translation>Anzahl der Punkte</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="236"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="260"/>
         <source>Fraction of reference pixels with a height</source>
         <translation>Anteil der Referenzpixel mit Höhe</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="246"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="272"/>
         <source>Give either a DEM (with DEM_MARGIN) or HEIGHT_MIN and HEIGHT_MAX, not both.</source>
         <translation>Geben Sie entweder ein DGM (mit DEM_MARGIN) oder HEIGHT_MIN und HEIGHT_MAX an, nicht beides.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="253"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="279"/>
         <source>No height range: give HEIGHT_MIN and HEIGHT_MAX (m, ellipsoidal), or a DEM with DEM_MARGIN.</source>
         <translation>Kein Höhenbereich: Geben Sie HEIGHT_MIN und HEIGHT_MAX (m, ellipsoidisch) oder ein DGM mit DEM_MARGIN an.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="264"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="290"/>
         <source>The area of interest (AOI) is empty.</source>
         <translation>Das Untersuchungsgebiet (AOI) ist leer.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="275"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="301"/>
         <source>WINDOW = {w!r} is not col_off,row_off,width,height (four numbers in reference pixels).</source>
         <translation>WINDOW = {w!r} hat nicht die Form col_off,row_off,width,height (vier Zahlen in Referenzpixeln).</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="308"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="336"/>
         <source>OUTPUT_CRS {crs} is geographic; the point cloud needs a projected CRS in metres (leave it empty for the scene&apos;s UTM zone).</source>
         <translation>OUTPUT_CRS {crs} ist geografisch; die Punktwolke braucht ein projiziertes KBS in Metern (leer lassen für die UTM-Zone der Szene).</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="318"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="346"/>
         <source>Give both the reference and the target image.</source>
         <translation>Geben Sie das Referenz- und das Zielbild an.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="332"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="366"/>
         <source>{name} = {path}: give a {kind} file name.</source>
         <translation>{name} = {path}: Geben Sie einen Dateinamen mit der Endung {kind} an.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="335"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="369"/>
         <source>No output asked for: give OUTPUT_LAS, OUTPUT_DSM, OUTPUT_HEIGHT or OUTPUT_POINTS.</source>
         <translation>Keine Ausgabe angefordert: Geben Sie OUTPUT_LAS, OUTPUT_DSM, OUTPUT_HEIGHT oder OUTPUT_POINTS an.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="343"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="445"/>
         <source>This QGIS has no PDAL provider, so the LAS cannot be shown as a point cloud layer; the points are also written as a GeoPackage layer ({path}) and added to the map.</source>
         <translation>Dieses QGIS hat keinen PDAL-Provider, daher lässt sich die LAS-Datei nicht als Punktwolkenlayer anzeigen; die Punkte werden zusätzlich als GeoPackage-Layer ({path}) geschrieben und der Karte hinzugefügt.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="354"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="385"/>
         <source>Grid {w} x {h} (step {s:g} reference px) from ({c0:g}, {r0:g}); {n} heights {lo:.1f}..{hi:.1f} m every {dh:.3f} m; {t} tile(s) of at most {ts} px + {ov} px overlap, about {mb:.0f} MB each.</source>
         <translation>Gitter {w} x {h} (Schritt {s:g} Referenzpixel) ab ({c0:g}, {r0:g}); {n} Höhen {lo:.1f}..{hi:.1f} m alle {dh:.3f} m; {t} Kachel(n) von höchstens {ts} px + {ov} px Überlappung, je etwa {mb:.0f} MB.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="361"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="396"/>
         <source>The reference carries a SAR RPC (sarstereo:sarrpc). Census compares SAR speckle with optical texture poorly: on the sample scene it gave a median height error of 14 m, mutual information (COST=mi LEVELS=3 P1=30 P2=192) 0.87 m. Consider those settings for SAR-optical pairs.</source>
         <translation>Das Referenzbild trägt einen SAR-RPC (sarstereo:sarrpc). Census vergleicht SAR-Speckle nur schlecht mit optischer Textur: In der Beispielszene ergab es einen Median-Höhenfehler von 14 m, Transinformation (COST=mi LEVELS=3 P1=30 P2=192) 0,87 m. Erwägen Sie diese Einstellungen für SAR-Optik-Paare.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="384"/>
-        <source>{n} points ({v:.1f} % of the reference pixels with data) in {crs}; heights {z1:.1f}..{z99:.1f} m (1..99 %); matching {tm:.1f} s, in all {tt:.1f} s; geometry interpolation within {e:.4f} px.</source>
-        <translation>{n} Punkte ({v:.1f} % der Referenzpixel mit Daten) in {crs}; Höhen {z1:.1f}..{z99:.1f} m (1..99 %); Zuordnung {tm:.1f} s, insgesamt {tt:.1f} s; Geometrie-Interpolation auf {e:.4f} px genau.</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="390"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="441"/>
         <source>DSM: {res:g} m cells, {f:.1f} % of them with points.</source>
         <translation>DOM: Zellen von {res:g} m, {f:.1f} % davon mit Punkten.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="135"/>
-        <source>Dense matching of a Reference image (REFERENCE_RASTER) against a Target image (TARGET_RASTER), both with RPCs (usually the SAR RPC VRT of sarstereo:sarrpc as the reference and the corrected optical VRT of sarstereo:blockadjustment as the target), without normal images: each reference pixel is matched over height hypotheses along its epipolar curve (the target position of every pixel and height comes from the RPC chain, interpolated to &lt;= 0.02 px), one target pixel apart, by semi-global matching; the winning hypothesis is the pixel&apos;s height.
-
-Heights: Lowest and Highest height (HEIGHT_MIN, HEIGHT_MAX; m, WGS84 ellipsoidal) for every pixel, or a DEM (DEM, its Vertical datum DEM_DATUM: auto, ellipsoid, egm96 or egm2008) +- DEM margin (DEM_MARGIN, m, default 20 as in the paper) per pixel. Both must lie inside both RPCs&apos; height validity. Where: the whole reference image, a Window (WINDOW: col_off,row_off,width,height in reference pixels) or an Area of interest (AOI, an extent in any CRS, mapped into the reference through its RPC). Grid spacing (GRID_SPACING, m; 0 = the reference&apos;s own pixels) matches on a coarser grid (the paper used 1 m); heights and points stay exact in the original geometry.
-
-Matching: Cost (COST): census (Census transform, Hamming distance; Census window CENSUS_WINDOW, px, 3, 5 or 7, default 7: the codes have 64 bits), mi (hierarchical mutual information: for very different radiometry) or weighted (ALPHA x MI + (1 - ALPHA) x Census; ALPHA 0..1); Paths (PATHS: 16 or 8 aggregation directions); Hierarchy levels (LEVELS, 1 = none; each level halves the grid and narrows the next one&apos;s heights); Small and large penalty (P1, P2, on the cost scale 0..63, P2 at most 192; empty = the engine&apos;s defaults: census 30 and 120, mi and weighted 20 and 80, P2 adapted to the reference&apos;s gradient); Left-right check (LR_CHECK) with its threshold (LR_THRESHOLD, in height steps): the same sweep in the target&apos;s geometry must agree; Sub-pixel refinement (SUBPIXEL: parabola, equiangular or none); Minimum region size (MIN_REGION_SIZE, px; 0 = keep all) removes small islands of heights. For SAR-optical pairs use COST=mi with LEVELS=3, P1=30, P2=192 (on the sample scene: median height error 0.87 m, against 14 m with census, which suits optical pairs).
-
-Running: tiles with an overlap, each at most Memory limit (MEMORY_LIMIT_MB, MB, default 2048) by estimate; progress per tile, cancel between and inside tiles. With a Dask scheduler address (DASK_SCHEDULER, e.g. tcp://host:8786) the tiles run on that cluster (the workers need this plugin on their PYTHONPATH and dask/distributed installed); empty: in QGIS.
-
-Outputs: Point cloud (OUTPUT_LAS, LAS 1.4 in the Output CRS, OUTPUT_CRS, default the scene&apos;s UTM zone; z the ellipsoidal height in m; intensity from the reference; extra dimensions cost and target_intensity), DSM (OUTPUT_DSM, GeoTIFF, median height per cell of DSM resolution DSM_RESOLUTION in CRS units, default the matching grid&apos;s ground spacing; no-data where no point falls; DSM_FILL_HOLES fills holes of at most that many cells, default 0), Height map (OUTPUT_HEIGHT, float32 GeoTIFF in the reference&apos;s geometry with its RPC, no-data where no height), and optionally Points (OUTPUT_POINTS, GeoPackage PointZ). The DSM is added to the map; the LAS opens as a point cloud layer where QGIS has a PDAL provider, otherwise the GeoPackage layer is added. Results: N_POINTS, VALID_FRACTION (of the reference pixels that have data).</source>
-        <translation>Dichte Bildzuordnung eines Referenzbildes (REFERENCE_RASTER) mit einem Zielbild (TARGET_RASTER), beide mit RPCs (meist das SAR-RPC-VRT aus sarstereo:sarrpc als Referenz und das korrigierte optische VRT aus sarstereo:blockadjustment als Ziel), ohne Normalbilder: Jedes Referenzpixel wird über Höhenhypothesen entlang seiner Epipolarkurve zugeordnet (die Zielposition jedes Pixels in jeder Höhe liefert die RPC-Kette, auf &lt;= 0,02 px genau interpoliert), im Abstand von einem Zielpixel, mit Semi-Global Matching; die siegreiche Hypothese ist die Höhe des Pixels.
-
-Höhen: Niedrigste und Größte Höhe (HEIGHT_MIN, HEIGHT_MAX; m, ellipsoidisch über WGS84) für jedes Pixel oder ein DGM (DEM, sein Höhenbezug DEM_DATUM: auto, ellipsoid, egm96 oder egm2008) +- Zuschlag zum DGM (DEM_MARGIN, m, Vorgabe 20 wie im Artikel) je Pixel. Beides muss im Höhen-Gültigkeitsbereich beider RPCs liegen. Bereich: das ganze Referenzbild, ein Bildausschnitt (WINDOW: col_off,row_off,width,height in Referenzpixeln) oder ein Untersuchungsgebiet (AOI, eine Ausdehnung in einem beliebigen KBS, über seinen RPC ins Referenzbild abgebildet). Gitterweite (GRID_SPACING, m; 0 = die eigenen Pixel des Referenzbildes) ordnet auf einem gröberen Gitter zu (der Artikel verwendete 1 m); Höhen und Punkte bleiben in der Originalgeometrie exakt.
-
-Zuordnung: Zuordnungskosten (COST): census (Census-Transformation, Hamming-Distanz; Census-Fenster CENSUS_WINDOW, px, 3, 5 oder 7, Vorgabe 7: die Codes haben 64 Bit), mi (hierarchische Transinformation: für sehr unterschiedliche Radiometrie) oder weighted (ALPHA x MI + (1 - ALPHA) x Census; ALPHA 0..1); Aggregationspfade (PATHS: 16 oder 8 Aggregationsrichtungen); Hierarchiestufen (LEVELS, 1 = keine; jede Stufe halbiert das Gitter und grenzt die Höhen der nächsten ein); Kleiner und Großer Strafterm (P1, P2, auf der Kostenskala 0..63, P2 höchstens 192; leer = die Vorgaben des Rechenkerns: census 30 und 120, mi und weighted 20 und 80, P2 an den Gradienten des Referenzbildes angepasst); Links-Rechts-Prüfung (LR_CHECK) mit ihrer Schwelle (LR_THRESHOLD, in Höhenschritten): Derselbe Durchlauf in der Geometrie des Zielbildes muss übereinstimmen; Subpixel-Verfeinerung (SUBPIXEL: parabola, equiangular oder none); Mindestgröße der Regionen (MIN_REGION_SIZE, px; 0 = alle behalten) entfernt kleine Höheninseln. Für SAR-Optik-Paare verwenden Sie COST=mi mit LEVELS=3, P1=30, P2=192 (in der Beispielszene: Median-Höhenfehler 0,87 m gegenüber 14 m mit census, das sich für optische Paare eignet).
-
-Ausführung: Kacheln mit Überlappung, jede nach Schätzung höchstens so groß wie die Speichergrenze je Kachel (MEMORY_LIMIT_MB, MB, Vorgabe 2048); Fortschritt je Kachel, Abbruch zwischen und innerhalb der Kacheln. Mit einer Adresse des Dask-Schedulers (DASK_SCHEDULER, z. B. tcp://host:8786) laufen die Kacheln auf diesem Cluster (die Worker brauchen dieses Plugin in ihrem PYTHONPATH und ein installiertes dask/distributed); leer: in QGIS.
-
-Ausgaben: Punktwolke (OUTPUT_LAS, LAS 1.4 im Ausgabe-KBS, OUTPUT_CRS, Vorgabe die UTM-Zone der Szene; z die ellipsoidische Höhe in m; Intensität aus dem Referenzbild; Zusatzdimensionen cost und target_intensity), DOM (OUTPUT_DSM, GeoTIFF, Median der Höhen je Zelle der DOM-Auflösung DSM_RESOLUTION in KBS-Einheiten, Vorgabe die Bodenweite des Zuordnungsgitters; NoData, wo kein Punkt hineinfällt; DSM_FILL_HOLES füllt Lücken von höchstens so vielen Zellen, Vorgabe 0), Höhenkarte (OUTPUT_HEIGHT, float32-GeoTIFF in der Geometrie des Referenzbildes mit dessen RPC, NoData, wo keine Höhe vorliegt) und optional Punkte (OUTPUT_POINTS, GeoPackage PointZ). Das DOM wird der Karte hinzugefügt; die LAS-Datei öffnet sich als Punktwolkenlayer, wenn QGIS einen PDAL-Provider hat, sonst wird der GeoPackage-Layer hinzugefügt. Ergebnisse: N_POINTS, VALID_FRACTION (Anteil an den Referenzpixeln, die Daten haben).</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="198"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="217"/>
         <source>Census window (px: 3, 5 or 7)</source>
         <translation>Census-Fenster (px: 3, 5 oder 7)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="284"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="310"/>
         <source>CENSUS_WINDOW = {n}: the Census window is 3, 5 or 7 px (odd, and its n x n - 1 comparisons must fit 64 bits).</source>
         <translation>CENSUS_WINDOW = {n}: Das Census-Fenster ist 3, 5 oder 7 px groß (ungerade, und seine n x n - 1 Vergleiche müssen in 64 Bit passen).</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="224"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="248"/>
         <source>LAS files (*.las);;LAZ files (*.laz)</source>
         <translation>LAS-Dateien (*.las);;LAZ-Dateien (*.laz)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="142"/>
+        <source>Dense matching of a Reference image (REFERENCE_RASTER) against a Target image (TARGET_RASTER), both with RPCs (usually the SAR RPC VRT of sarstereo:sarrpc as the reference and the corrected optical VRT of sarstereo:blockadjustment as the target), without normal images: each reference pixel is matched over height hypotheses along its epipolar curve (the target position of every pixel and height comes from the RPC chain, interpolated to &lt;= 0.02 px), one target pixel apart, by semi-global matching; the winning hypothesis is the pixel&apos;s height.
+
+Heights: Lowest and Highest height (HEIGHT_MIN, HEIGHT_MAX; m, WGS84 ellipsoidal) for every pixel, or a DEM (DEM, its Vertical datum DEM_DATUM: auto, ellipsoid, egm96 or egm2008) +- DEM margin (DEM_MARGIN, m, default 20 as in the paper) per pixel. Both must lie inside both RPCs&apos; height validity. Where: the whole reference image, a Window (WINDOW: col_off,row_off,width,height in reference pixels) or an Area of interest (AOI, an extent in any CRS, mapped into the reference through its RPC). Grid spacing (GRID_SPACING, m; 0 = the reference&apos;s own pixels) matches on a coarser grid (the paper used 1 m); heights and points stay exact in the original geometry.
+
+Matching: Cost (COST): census (Census transform, Hamming distance; Census window CENSUS_WINDOW, px, 3, 5 or 7, default 7: the codes have 64 bits), mi (hierarchical mutual information: for very different radiometry) or weighted (ALPHA x MI + (1 - ALPHA) x Census; ALPHA 0..1); Paths (PATHS: 16 or 8 aggregation directions); Hierarchy levels (LEVELS, 1 = none; each level halves the grid and narrows the next one&apos;s heights); Small and large penalty (P1, P2, on the cost scale 0..63, P2 at most 192; empty = the engine&apos;s defaults: census 30 and 120, mi and weighted 20 and 80); P2 adaptation (P2_GAMMA, default 0.3, a fraction of the reference&apos;s robust grey range): P2 is lowered across the reference&apos;s edges, P2 / (1 + |dI| / P2_GAMMA), never below P1 + 1, whether P2 is given or not; 0 keeps P2 constant; Left-right check (LR_CHECK) with its threshold (LR_THRESHOLD, in height steps; the log gives a step in metres, the same over the whole window, and its length in target pixels): the same sweep in the target&apos;s geometry must agree; Sub-pixel refinement (SUBPIXEL: parabola, equiangular or none); Minimum region size (MIN_REGION_SIZE, px; 0 = keep all) removes small islands of heights. For SAR-optical pairs use COST=mi with LEVELS=3, P1=30, P2=192 (on the sample scene: median height error 0.87 m, against 14 m with census, which suits optical pairs).
+
+Running: tiles with an overlap, each at most Memory limit (MEMORY_LIMIT_MB, MB, default 2048) by estimate; progress per tile, cancel between and inside tiles. With a Dask scheduler address (DASK_SCHEDULER, e.g. tcp://host:8786) the tiles run on that cluster (the workers need this plugin on their PYTHONPATH and dask/distributed installed); empty: in QGIS.
+
+Outputs: Point cloud (OUTPUT_LAS, LAS 1.4, or LAZ where the name ends in .laz, in the Output CRS, OUTPUT_CRS, default the scene&apos;s UTM zone; z in m in the Output vertical datum, OUTPUT_VERTICAL_DATUM: ellipsoid (default, WGS84 ellipsoidal heights; the LAS CRS is 3-D with an ellipsoidal height axis), egm96 or egm2008 (geoid heights through PROJ&apos;s grid; the LAS CRS is compound with EGM96 height EPSG:5773 or EGM2008 height EPSG:3855, egm2008 needs us_nga_egm08_25.tif in PROJ&apos;s data folder); intensity from the reference; extra dimensions cost and target_intensity), DSM (OUTPUT_DSM, GeoTIFF in the same vertical datum, which its metadata and, for geoid heights, its CRS say, median height per cell of DSM resolution DSM_RESOLUTION in CRS units, default the matching grid&apos;s ground spacing; no-data where no point falls; DSM_FILL_HOLES fills holes of at most that many cells, default 0), Height map (OUTPUT_HEIGHT, float32 GeoTIFF in the reference&apos;s geometry with its RPC, no-data where no height; always ellipsoidal heights, as the RPCs take them), and optionally Points (OUTPUT_POINTS, GeoPackage PointZ, z in the output vertical datum). The DSM is added to the map; the LAS opens as a point cloud layer where QGIS has a PDAL provider, otherwise the GeoPackage layer is added. Results: N_POINTS, VALID_FRACTION (of the reference pixels that have data), RANGE_END_FRACTION (of the heights in the outer 5 % of their pixel&apos;s range at either end: where it exceeds 1.25 x an even spread&apos;s 10 %, or the heights spread as evenly as noise while fewer than half of the pixels kept one, the range probably misses the terrain and a warning says so).</source>
+        <translation>Dichte Bildzuordnung eines Referenzbildes (REFERENCE_RASTER) mit einem Zielbild (TARGET_RASTER), beide mit RPCs (meist das SAR-RPC-VRT aus sarstereo:sarrpc als Referenz und das korrigierte optische VRT aus sarstereo:blockadjustment als Ziel), ohne Normalbilder: Jedes Referenzpixel wird über Höhenhypothesen entlang seiner Epipolarkurve zugeordnet (die Zielposition jedes Pixels in jeder Höhe liefert die RPC-Kette, auf &lt;= 0,02 px genau interpoliert), im Abstand von einem Zielpixel, mit Semi-Global Matching; die siegreiche Hypothese ist die Höhe des Pixels.
+
+Höhen: Niedrigste und Größte Höhe (HEIGHT_MIN, HEIGHT_MAX; m, ellipsoidisch über WGS84) für jedes Pixel oder ein DGM (DEM, sein Höhenbezug DEM_DATUM: auto, ellipsoid, egm96 oder egm2008) +- Zuschlag zum DGM (DEM_MARGIN, m, Vorgabe 20 wie im Artikel) je Pixel. Beides muss im Höhen-Gültigkeitsbereich beider RPCs liegen. Bereich: das ganze Referenzbild, ein Bildausschnitt (WINDOW: col_off,row_off,width,height in Referenzpixeln) oder ein Untersuchungsgebiet (AOI, eine Ausdehnung in einem beliebigen KBS, über seinen RPC ins Referenzbild abgebildet). Gitterweite (GRID_SPACING, m; 0 = die eigenen Pixel des Referenzbildes) ordnet auf einem gröberen Gitter zu (der Artikel verwendete 1 m); Höhen und Punkte bleiben in der Originalgeometrie exakt.
+
+Zuordnung: Zuordnungskosten (COST): census (Census-Transformation, Hamming-Distanz; Census-Fenster CENSUS_WINDOW, px, 3, 5 oder 7, Vorgabe 7: die Codes haben 64 Bit), mi (hierarchische Transinformation: für sehr unterschiedliche Radiometrie) oder weighted (ALPHA x MI + (1 - ALPHA) x Census; ALPHA 0..1); Aggregationspfade (PATHS: 16 oder 8 Aggregationsrichtungen); Hierarchiestufen (LEVELS, 1 = keine; jede Stufe halbiert das Gitter und grenzt die Höhen der nächsten ein); Kleiner und Großer Strafterm (P1, P2, auf der Kostenskala 0..63, P2 höchstens 192; leer = die Vorgaben des Rechenkerns: census 30 und 120, mi und weighted 20 und 80); Anpassung von P2 (P2_GAMMA, Vorgabe 0,3, ein Anteil des robusten Grauwertumfangs des Referenzbildes): P2 wird an Kanten des Referenzbildes abgesenkt, P2 / (1 + |dI| / P2_GAMMA), nie unter P1 + 1, ob P2 angegeben ist oder nicht; 0 hält P2 konstant; Links-Rechts-Prüfung (LR_CHECK) mit ihrer Schwelle (LR_THRESHOLD, in Höhenschritten; das Protokoll gibt einen Schritt in Metern an, im ganzen Bildausschnitt gleich, und seine Länge in Zielpixeln): Derselbe Durchlauf in der Geometrie des Zielbildes muss übereinstimmen; Subpixel-Verfeinerung (SUBPIXEL: parabola, equiangular oder none); Mindestgröße der Regionen (MIN_REGION_SIZE, px; 0 = alle behalten) entfernt kleine Höheninseln. Für SAR-Optik-Paare verwenden Sie COST=mi mit LEVELS=3, P1=30, P2=192 (in der Beispielszene: Median-Höhenfehler 0,87 m gegenüber 14 m mit census, das sich für optische Paare eignet).
+
+Ausführung: Kacheln mit Überlappung, jede nach Schätzung höchstens so groß wie die Speichergrenze je Kachel (MEMORY_LIMIT_MB, MB, Vorgabe 2048); Fortschritt je Kachel, Abbruch zwischen und innerhalb der Kacheln. Mit einer Adresse des Dask-Schedulers (DASK_SCHEDULER, z. B. tcp://host:8786) laufen die Kacheln auf diesem Cluster (die Worker brauchen dieses Plugin in ihrem PYTHONPATH und ein installiertes dask/distributed); leer: in QGIS.
+
+Ausgaben: Punktwolke (OUTPUT_LAS, LAS 1.4 oder LAZ, wenn der Name auf .laz endet, im Ausgabe-KBS, OUTPUT_CRS, Vorgabe die UTM-Zone der Szene; z in m im Höhenbezug der Ausgabe, OUTPUT_VERTICAL_DATUM: ellipsoid (Vorgabe, ellipsoidische Höhen über WGS84; das LAS-KBS ist dreidimensional mit einer ellipsoidischen Höhenachse), egm96 oder egm2008 (Geoidhöhen über das Gitter von PROJ; das LAS-KBS ist zusammengesetzt mit EGM96 height EPSG:5773 oder EGM2008 height EPSG:3855, egm2008 braucht us_nga_egm08_25.tif im Datenordner von PROJ); Intensität aus dem Referenzbild; Zusatzdimensionen cost und target_intensity), DOM (OUTPUT_DSM, GeoTIFF im selben Höhenbezug, den seine Metadaten und bei Geoidhöhen sein KBS angeben, Median der Höhen je Zelle der DOM-Auflösung DSM_RESOLUTION in KBS-Einheiten, Vorgabe die Bodenweite des Zuordnungsgitters; NoData, wo kein Punkt hineinfällt; DSM_FILL_HOLES füllt Lücken von höchstens so vielen Zellen, Vorgabe 0), Höhenkarte (OUTPUT_HEIGHT, float32-GeoTIFF in der Geometrie des Referenzbildes mit dessen RPC, NoData, wo keine Höhe vorliegt; stets ellipsoidische Höhen, wie die RPCs sie verwenden) und optional Punkte (OUTPUT_POINTS, GeoPackage PointZ, z im Höhenbezug der Ausgabe). Das DOM wird der Karte hinzugefügt; die LAS-Datei öffnet sich als Punktwolkenlayer, wenn QGIS einen PDAL-Provider hat, sonst wird der GeoPackage-Layer hinzugefügt. Ergebnisse: N_POINTS, VALID_FRACTION (Anteil an den Referenzpixeln, die Daten haben), RANGE_END_FRACTION (Anteil der Höhen in den äußeren 5 % des Bereichs ihres Pixels an einem der beiden Enden: Übersteigt er das 1,25-Fache der 10 % einer gleichmäßigen Verteilung oder verteilen sich die Höhen so gleichmäßig wie Rauschen, während weniger als die Hälfte der Pixel eine Höhe behalten hat, verfehlt der Bereich wahrscheinlich das Gelände, und eine Warnung weist darauf hin).</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="224"/>
+        <source>Large penalty P2 (cost units 0..192; empty = default)</source>
+        <translation>Großer Strafterm P2 (Kosteneinheiten 0..192; leer = Vorgabe)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="226"/>
+        <source>P2 adaptation to the reference&apos;s gradient (0 = constant P2; empty = 0.3)</source>
+        <translation>Anpassung von P2 an den Gradienten des Referenzbildes (0 = konstantes P2; leer = 0,3)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="238"/>
+        <source>Output vertical datum (heights)</source>
+        <translation>Höhenbezug der Ausgabe (Höhen)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="262"/>
+        <source>Fraction of the heights at the ends of their range (outer 5 % each)</source>
+        <translation>Anteil der Höhen an den Enden ihres Bereichs (je die äußeren 5 %)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="392"/>
+        <source>Left-right check: LR_THRESHOLD {t:g} height step(s) = {m:.3f} m, the same everywhere in the window.</source>
+        <translation>Links-Rechts-Prüfung: LR_THRESHOLD {t:g} Höhenschritt(e) = {m:.3f} m, überall im Bildausschnitt gleich.</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="421"/>
+        <source>{n} points ({v:.1f} % of the reference pixels with data) in {crs}; heights {z1:.1f}..{z99:.1f} m (1..99 %, {datum}); matching {tm:.1f} s, in all {tt:.1f} s; geometry interpolation within {e:.4f} px.</source>
+        <translation>{n} Punkte ({v:.1f} % der Referenzpixel mit Daten) in {crs}; Höhen {z1:.1f}..{z99:.1f} m (1..99 %, {datum}); Zuordnung {tm:.1f} s, insgesamt {tt:.1f} s; Geometrie-Interpolation auf {e:.4f} px genau.</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="429"/>
+        <source>the DEM +- DEM_MARGIN</source>
+        <translation>das DGM +- DEM_MARGIN</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="429"/>
+        <source>HEIGHT_MIN..HEIGHT_MAX = {lo:g}..{hi:g} m</source>
+        <translation>den Bereich HEIGHT_MIN..HEIGHT_MAX = {lo:g}..{hi:g} m</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="431"/>
+        <source>The heights suggest that the range misses the terrain: {share:.1f} % of them lie in the outer 5 % of their pixel&apos;s height range at either end (an even spread would put {even:.1f} % there; with the terrain inside the range it is far less), and {valid:.1f} % of the pixels kept a height. These heights are probably wrong. Check {span}: widen it around the terrain (inside both RPCs&apos; validity), or give a DEM in the right vertical datum.</source>
+        <translation>Die Höhen deuten darauf hin, dass der Bereich das Gelände verfehlt: {share:.1f} % von ihnen liegen in den äußeren 5 % des Höhenbereichs ihres Pixels an einem der beiden Enden (eine gleichmäßige Verteilung brächte {even:.1f} % dorthin; liegt das Gelände im Bereich, sind es weit weniger), und {valid:.1f} % der Pixel haben eine Höhe behalten. Diese Höhen sind wahrscheinlich falsch. Prüfen Sie {span}: Erweitern Sie den Bereich um das Gelände herum (innerhalb des Gültigkeitsbereichs beider RPCs) oder geben Sie ein DGM im richtigen Höhenbezug an.</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="485"/>
+        <source>points</source>
+        <translation>Punkte</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="460"/>
+        <source>Heights of the point cloud, DSM and points: WGS84 ellipsoidal heights (the LAS CRS is 3-D, its third axis the ellipsoidal height).</source>
+        <translation>Höhen von Punktwolke, DOM und Punkten: ellipsoidische Höhen über WGS84 (das LAS-KBS ist dreidimensional, seine dritte Achse ist die ellipsoidische Höhe).</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="462"/>
+        <source>Heights of the point cloud, DSM and points: {name}, converted from the ellipsoidal heights through PROJ&apos;s geoid grid (their CRS is compound with {vertical}); the height map stays ellipsoidal.</source>
+        <translation>Höhen von Punktwolke, DOM und Punkten: {name}, aus den ellipsoidischen Höhen über das Geoidgitter von PROJ umgerechnet (ihr KBS ist mit {vertical} zusammengesetzt); die Höhenkarte bleibt ellipsoidisch.</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="482"/>
+        <source>point cloud</source>
+        <translation>Punktwolke</translation>
     </message>
 </context>
 <context>
     <name>SimulateSceneAlgorithm</name>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="65"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="71"/>
         <source>Simulate SAR-optical scene</source>
         <translation>SAR-Optik-Szene simulieren</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="95"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="105"/>
         <source>Random seed</source>
         <translation>Startwert des Zufallsgenerators</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="99"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="109"/>
         <source>SAR orbit pass</source>
         <translation>SAR-Überflugrichtung</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="100"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="110"/>
         <source>SAR look side</source>
         <translation>SAR-Blickseite</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="101"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="111"/>
         <source>SAR incidence angle at the scene centre (degrees)</source>
         <translation>SAR-Einfallswinkel in der Szenenmitte (Grad)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="104"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="114"/>
         <source>SAR pixel spacing, slant range and azimuth (m)</source>
         <translation>SAR-Pixelabstand, Schrägentfernung und Azimut (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="107"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="117"/>
         <source>SAR equivalent number of looks (0: no speckle)</source>
         <translation>Äquivalente Anzahl der SAR-Looks (0: kein Speckle)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="110"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="120"/>
         <source>Despeckle the SAR image (non-local means)</source>
         <translation>SAR-Bild entspeckeln (Non-Local-Means)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="114"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="124"/>
         <source>Optical off-nadir angle (degrees)</source>
         <translation>Optischer Off-Nadir-Winkel (Grad)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="117"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="127"/>
         <source>Azimuth of the optical satellite seen from the scene (degrees from north)</source>
         <translation>Azimut des optischen Satelliten von der Szene aus (Grad ab Nord)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="121"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="131"/>
         <source>Optical ground sample distance (m)</source>
         <translation>Optische Bodenauflösung (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="124"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="134"/>
         <source>Bias injected into the optical RPC, columns (px)</source>
         <translation>Bias im optischen RPC, Spalten (px)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="127"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="137"/>
         <source>Bias injected into the optical RPC, rows (px)</source>
         <translation>Bias im optischen RPC, Zeilen (px)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="130"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="140"/>
         <source>Tie point noise, standard deviation (optical px)</source>
         <translation>Rauschen der Verknüpfungspunkte, Standardabweichung (optische px)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="133"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="143"/>
         <source>Tie point blunders</source>
         <translation>Grobe Fehler unter den Verknüpfungspunkten</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="136"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="146"/>
         <source>Output folder</source>
         <translation>Ausgabeordner</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="138"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="148"/>
         <source>SAR image (amplitude, slant range geometry)</source>
         <translation>SAR-Bild (Amplitude, Schrägentfernungsgeometrie)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="139"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="149"/>
         <source>SAR metadata (generic JSON)</source>
         <translation>SAR-Metadaten (generisches JSON)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="140"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="151"/>
         <source>Optical image with the delivered (biased) RPC</source>
         <translation>Optisches Bild mit dem gelieferten (verfälschten) RPC</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="141"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="152"/>
         <source>Optical image with the true RPC (VRT)</source>
         <translation>Optisches Bild mit dem wahren RPC (VRT)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="142"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="153"/>
         <source>Truth DSM</source>
         <translation>Wahres DOM</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="142"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="153"/>
         <source>SRTM-like DEM (EGM96 heights)</source>
         <translation>SRTM-ähnliches DGM (EGM96-Höhen)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="143"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="154"/>
         <source>LiDAR-like reference cloud (LAS)</source>
         <translation>LiDAR-ähnliche Referenzpunktwolke (LAS)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="144"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="155"/>
         <source>Tie points (CSV)</source>
         <translation>Verknüpfungspunkte (CSV)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="144"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="155"/>
         <source>Truth (JSON)</source>
         <translation>Wahrheit (JSON)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="145"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="156"/>
         <source>Geometry report (HTML)</source>
         <translation>Geometriebericht (HTML)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="153"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="164"/>
         <source>Intersection angle of the lines of sight (degrees)</source>
         <translation>Schnittwinkel der Sichtstrahlen (Grad)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="154"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="165"/>
         <source>SAR parallax (px per m of height)</source>
         <translation>SAR-Parallaxe (px je Höhenmeter)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="155"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="166"/>
         <source>Optical parallax (px per m of height)</source>
         <translation>Optische Parallaxe (px je Höhenmeter)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="156"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="167"/>
         <source>Optical px per m along a SAR pixel&apos;s epipolar curve</source>
         <translation>Optische px je Meter entlang der Epipolarkurve eines SAR-Pixels</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="157"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="168"/>
         <source>Height precision for 0.5 px matching error (m)</source>
         <translation>Höhengenauigkeit bei 0,5 px Zuordnungsfehler (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="158"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="169"/>
         <source>Fraction of the scene both sensors see</source>
         <translation>Anteil der Szene, den beide Sensoren sehen</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="159"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="170"/>
         <source>Number of tie points</source>
         <translation>Anzahl der Verknüpfungspunkte</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="187"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="198"/>
         <source>SAR {sw} x {sh} px, optical {ow} x {oh} px; intersection angle {ang:.1f} deg; parallax {sp:.3f} SAR px/m, {op:.3f} optical px/m; height precision {hp:.2f} m for 0.5 px; both sensors see {jv:.0f} % of the scene; {n} tie points; {t:.1f} s</source>
         <translation>SAR {sw} x {sh} px, optisch {ow} x {oh} px; Schnittwinkel {ang:.1f} Grad; Parallaxe {sp:.3f} SAR-px/m, {op:.3f} optische px/m; Höhengenauigkeit {hp:.2f} m bei 0,5 px; beide Sensoren sehen {jv:.0f} % der Szene; {n} Verknüpfungspunkte; {t:.1f} s</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="68"/>
-        <source>Renders a SAR image and an optical image of one digital surface model through rigorous sensor models, with every truth known: a city DSM (terrain, streets, flat and gable-roofed buildings of 5-60 m, trees; deterministic for the Random seed, SEED) or Your own DSM (DSM: a projected raster in metres).
-
-Scene size (PRESET): default (1000 m x 1500 m: SAR about 820 x 1690 px, optical about 1370 x 1700 px, 40 tie points; about 40 s) or small (200 m x 200 m: about 190 x 250 and 275 x 260 px, 16 tie points; a few seconds).
-
-The SAR image is in slant-range geometry from a ~514 km sun-synchronous orbit: SAR orbit pass (SAR_PASS: descending or ascending), SAR look side (SAR_LOOK: right or left), incidence angle and pixel spacing as chosen; layover, foreshortening, shadow, double bounce, speckle with SAR equivalent number of looks (SAR_LOOKS); its metadata is written in the plugin's generic SAR JSON. The optical pushbroom image (off-nadir angle, azimuth of the satellite seen from the scene, GSD as chosen; hidden surfaces removed, sun shading and cast shadows) has a vendor-like RPC fitted to the rigorous camera, into which the Bias injected into the optical RPC (BIAS_COL_PX, BIAS_ROW_PX, pixels) is added (optical_true.vrt carries the unbiased RPC).
-
-Truth outputs: the DSM, tie points on roof corners (Tie point noise, TIE_POINT_NOISE_PX, on the optical coordinates; Tie point blunders, N_BLUNDERS, gross errors flagged only in truth.json), a LiDAR-like LAS cloud (~6 points per m²), an SRTM-like 30 m DEM (EGM96 heights), and a geometry report: intersection angle, parallax per metre of height, expected height precision, fraction of the scene both sensors see. Planning a real acquisition? Set the angles of the offered images and read the report.</source>
-        <translation>Rendert ein SAR-Bild und ein optisches Bild eines Oberflächenmodells mit strengen Sensormodellen, bei bekannter Wahrheit: ein Stadt-DOM (Gelände, Straßen, Flach- und Satteldachgebäude von 5-60 m, Bäume; bestimmt durch den Startwert des Zufallsgenerators, SEED) oder Ihr eigenes DOM (DSM: ein projiziertes Raster in Metern).
-
-Szenengröße (PRESET): default (1000 m x 1500 m: SAR etwa 820 x 1690 px, optisch etwa 1370 x 1700 px, 40 Verknüpfungspunkte; etwa 40 s) oder small (200 m x 200 m: etwa 190 x 250 und 275 x 260 px, 16 Verknüpfungspunkte; wenige Sekunden).
-
-Das SAR-Bild liegt in Schrägentfernungsgeometrie aus einer sonnensynchronen Bahn in ~514 km Höhe: SAR-Überflugrichtung (SAR_PASS: descending oder ascending), SAR-Blickseite (SAR_LOOK: right oder left), Einfallswinkel und Pixelabstand nach Wahl; Layover, Verkürzung, Schatten, Doppelreflexion, Speckle mit Äquivalenter Anzahl der SAR-Looks (SAR_LOOKS); seine Metadaten werden im generischen SAR-JSON des Plugins geschrieben. Das optische Zeilenscanner-Bild (Off-Nadir-Winkel, Azimut des Satelliten von der Szene aus, Bodenauflösung nach Wahl; verdeckte Flächen entfernt, Sonnenschattierung und Schlagschatten) hat einen herstellerähnlichen RPC, an die strenge Kamera angepasst, dem der Bias im optischen RPC (BIAS_COL_PX, BIAS_ROW_PX, Pixel) hinzugefügt wird (optical_true.vrt trägt den unverfälschten RPC).
-
-Wahrheitsausgaben: das DOM, Verknüpfungspunkte an Dachecken (Rauschen der Verknüpfungspunkte, TIE_POINT_NOISE_PX, auf den optischen Koordinaten; Grobe Fehler unter den Verknüpfungspunkten, N_BLUNDERS, nur in truth.json markiert), eine LiDAR-ähnliche LAS-Punktwolke (~6 Punkte je m²), ein SRTM-ähnliches 30-m-DGM (EGM96-Höhen) und ein Geometriebericht: Schnittwinkel, Parallaxe je Höhenmeter, erwartete Höhengenauigkeit, Anteil der Szene, den beide Sensoren sehen. Sie planen eine echte Aufnahme? Stellen Sie die Winkel der angebotenen Bilder ein und lesen Sie den Bericht.</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="93"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="103"/>
         <source>Scene size (default: 1000 m x 1500 m; small: 200 m x 200 m)</source>
         <translation>Szenengröße (default: 1000 m x 1500 m; small: 200 m x 200 m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="97"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="107"/>
         <source>Your own DSM instead (projected CRS, metres)</source>
         <translation>Stattdessen Ihr eigenes DOM (projiziertes KBS, Meter)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="74"/>
+        <source>Renders a SAR image and an optical image of one digital surface model through rigorous sensor models, with every truth known: a city DSM (terrain, streets, flat and gable-roofed buildings of 5-60 m, trees; deterministic for the Random seed, SEED) or Your own DSM (DSM: a projected raster in metres).
+
+Scene size (PRESET): default (1000 m x 1500 m: SAR about 820 x 1690 px, optical about 1370 x 1700 px, 40 tie points; about 40 s) or small (200 m x 200 m: about 190 x 250 and 275 x 260 px, 16 tie points; a few seconds).
+
+The SAR image is in slant-range geometry from a ~514 km sun-synchronous orbit: SAR orbit pass (SAR_PASS: descending or ascending), SAR look side (SAR_LOOK: right or left), incidence angle and pixel spacing as chosen; layover, foreshortening, shadow, double bounce, speckle with SAR equivalent number of looks (SAR_LOOKS); its metadata is written in the plugin's generic SAR JSON (sar.json), and sar_rpc.vrt is the SAR image with an RPC fitted to that model, as SAR RPC from product metadata (sarstereo:sarrpc) writes it. The optical pushbroom image (off-nadir angle, azimuth of the satellite seen from the scene, GSD as chosen; hidden surfaces removed, sun shading and cast shadows) has a vendor-like RPC fitted to the rigorous camera, into which the Bias injected into the optical RPC (BIAS_COL_PX, BIAS_ROW_PX, pixels) is added (optical_true.vrt carries the unbiased RPC).
+
+Truth outputs: the DSM, tie points on roof corners (Tie point noise, TIE_POINT_NOISE_PX, on the optical coordinates; Tie point blunders, N_BLUNDERS, gross errors flagged only in truth.json), a LiDAR-like LAS cloud (~6 points per m²), an SRTM-like 30 m DEM (EGM96 heights), and a geometry report: intersection angle, parallax per metre of height, expected height precision, fraction of the scene both sensors see. Planning a real acquisition? Set the angles of the offered images and read the report.
+
+Run from its dialog, it adds sar_rpc.vrt, optical.tif and dem.tif to the project: the epipolar and tie-point dock takes the pair and the DEM at once.</source>
+        <translation>Rendert ein SAR-Bild und ein optisches Bild eines Oberflächenmodells mit strengen Sensormodellen, bei bekannter Wahrheit: ein Stadt-DOM (Gelände, Straßen, Flach- und Satteldachgebäude von 5-60 m, Bäume; bestimmt durch den Startwert des Zufallsgenerators, SEED) oder Ihr eigenes DOM (DSM: ein projiziertes Raster in Metern).
+
+Szenengröße (PRESET): default (1000 m x 1500 m: SAR etwa 820 x 1690 px, optisch etwa 1370 x 1700 px, 40 Verknüpfungspunkte; etwa 40 s) oder small (200 m x 200 m: etwa 190 x 250 und 275 x 260 px, 16 Verknüpfungspunkte; wenige Sekunden).
+
+Das SAR-Bild liegt in Schrägentfernungsgeometrie aus einer sonnensynchronen Bahn in ~514 km Höhe: SAR-Überflugrichtung (SAR_PASS: descending oder ascending), SAR-Blickseite (SAR_LOOK: right oder left), Einfallswinkel und Pixelabstand nach Wahl; Layover, Verkürzung, Schatten, Doppelreflexion, Speckle mit Äquivalenter Anzahl der SAR-Looks (SAR_LOOKS); seine Metadaten werden im generischen SAR-JSON des Plugins geschrieben (sar.json), und sar_rpc.vrt ist das SAR-Bild mit einem an dieses Modell angepassten RPC, so wie SAR-RPC aus Produktmetadaten (sarstereo:sarrpc) ihn schreibt. Das optische Zeilenscanner-Bild (Off-Nadir-Winkel, Azimut des Satelliten von der Szene aus, Bodenauflösung nach Wahl; verdeckte Flächen entfernt, Sonnenschattierung und Schlagschatten) hat einen herstellerähnlichen RPC, an die strenge Kamera angepasst, dem der Bias im optischen RPC (BIAS_COL_PX, BIAS_ROW_PX, Pixel) hinzugefügt wird (optical_true.vrt trägt den unverfälschten RPC).
+
+Wahrheitsausgaben: das DOM, Verknüpfungspunkte an Dachecken (Rauschen der Verknüpfungspunkte, TIE_POINT_NOISE_PX, auf den optischen Koordinaten; Grobe Fehler unter den Verknüpfungspunkten, N_BLUNDERS, nur in truth.json markiert), eine LiDAR-ähnliche LAS-Punktwolke (~6 Punkte je m²), ein SRTM-ähnliches 30-m-DGM (EGM96-Höhen) und ein Geometriebericht: Schnittwinkel, Parallaxe je Höhenmeter, erwartete Höhengenauigkeit, Anteil der Szene, den beide Sensoren sehen. Sie planen eine echte Aufnahme? Stellen Sie die Winkel der angebotenen Bilder ein und lesen Sie den Bericht.
+
+Aus seinem Dialog gestartet, fügt der Algorithmus sar_rpc.vrt, optical.tif und dem.tif dem Projekt hinzu: Das Dock für Epipolarkurven und Verknüpfungspunkte übernimmt das Paar und das DGM sofort.</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="150"/>
+        <source>SAR image with its RPC (VRT)</source>
+        <translation>SAR-Bild mit seinem RPC (VRT)</translation>
     </message>
 </context>
 <context>
@@ -2391,359 +2574,379 @@ Wahrheitsausgaben: das DOM, Verknüpfungspunkte an Dachecken (Rauschen der Verkn
 <context>
     <name>TiePointPanel</name>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="90"/>
+        <location filename="../plugin/tiepoints/panel.py" line="94"/>
         <source>Adjustment model</source>
         <translation>Ausgleichungsmodell</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="95"/>
+        <location filename="../plugin/tiepoints/panel.py" line="99"/>
         <source>The correction of the target image&apos;s model: shift (2 coefficients), shift_drift (a shift and a drift with the image row, 4) or affine (6); computed again after every change</source>
         <translation>Die Korrektur des Modells des Zielbildes: shift (2 Koeffizienten), shift_drift (eine Verschiebung und eine Drift mit der Bildzeile, 4) oder affine (6); nach jeder Änderung neu berechnet</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="100"/>
+        <location filename="../plugin/tiepoints/panel.py" line="104"/>
         <source>Suggest by</source>
         <translation>Vorschlag nach</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="105"/>
+        <location filename="../plugin/tiepoints/panel.py" line="109"/>
         <source>How the suggested conjugate is scored along the epipolar curve: mutual information (mi), a descriptor of oriented gradients (cfog) or both</source>
         <translation>Wie der vorgeschlagene Gegenpunkt entlang der Epipolarkurve bewertet wird: Transinformation (Mutual Information, mi), ein Deskriptor orientierter Gradienten (cfog) oder beides (mi+cfog)</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="109"/>
+        <location filename="../plugin/tiepoints/panel.py" line="113"/>
         <source>window</source>
         <translation>Fenster</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="114"/>
+        <location filename="../plugin/tiepoints/panel.py" line="118"/>
         <source> px</source>
         <translation> Pixel</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="115"/>
+        <location filename="../plugin/tiepoints/panel.py" line="119"/>
         <source>Side of the source image&apos;s window compared along the curve (odd number of pixels)</source>
         <translation>Seitenlänge des Fensters im Quellbild, das entlang der Kurve verglichen wird (ungerade Pixelzahl)</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="123"/>
+        <location filename="../plugin/tiepoints/panel.py" line="127"/>
         <source>Heights of points without h:</source>
         <translation>Höhen der Punkte ohne h:</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="126"/>
+        <location filename="../plugin/tiepoints/panel.py" line="320"/>
         <source>DEM</source>
         <translation>DGM</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="131"/>
+        <location filename="../plugin/tiepoints/panel.py" line="135"/>
         <source>A DEM (a raster layer; its vertical datum as the file declares it, else EGM96) gives the heights of the points without h; empty: none. {why}</source>
         <translation>Ein DGM (ein Rasterlayer; sein Höhenbezug wie in der Datei angegeben, sonst EGM96) liefert die Höhen der Punkte ohne h; leer: keines. {why}</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="136"/>
+        <location filename="../plugin/tiepoints/panel.py" line="140"/>
         <source>else</source>
         <translation>sonst</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="141"/>
+        <location filename="../plugin/tiepoints/panel.py" line="145"/>
         <source> m</source>
         <translation> Meter</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="144"/>
+        <location filename="../plugin/tiepoints/panel.py" line="148"/>
         <source>The constant height (m above the WGS84 ellipsoid) of the points with neither an h nor the DEM under them; at first the middle of the heights above. {why}</source>
         <translation>Die konstante Höhe (m über dem WGS84-Ellipsoid) der Punkte, die weder ein h noch das DGM unter sich haben; anfangs die Mitte des Höhenbereichs oben. {why}</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="153"/>
+        <location filename="../plugin/tiepoints/panel.py" line="162"/>
         <source>ID</source>
         <translation>Nr.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="153"/>
+        <location filename="../plugin/tiepoints/panel.py" line="162"/>
         <source>The tie point&apos;s number</source>
         <translation>Die Nummer des Verknüpfungspunkts</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="154"/>
+        <location filename="../plugin/tiepoints/panel.py" line="163"/>
         <source>On</source>
         <translation>An</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="154"/>
+        <location filename="../plugin/tiepoints/panel.py" line="163"/>
         <source>Used by the adjustment (switched off points are kept)</source>
         <translation>Von der Ausgleichung verwendet (ausgeschaltete Punkte bleiben erhalten)</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="155"/>
+        <location filename="../plugin/tiepoints/panel.py" line="164"/>
         <source>Ref col</source>
         <translation>Ref.-Spalte</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="155"/>
+        <location filename="../plugin/tiepoints/panel.py" line="164"/>
         <source>Column in the reference (source) image, px</source>
         <translation>Spalte im Referenzbild (Quellbild), px</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="156"/>
+        <location filename="../plugin/tiepoints/panel.py" line="165"/>
         <source>Ref row</source>
         <translation>Ref.-Zeile</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="156"/>
+        <location filename="../plugin/tiepoints/panel.py" line="165"/>
         <source>Row in the reference (source) image, px</source>
         <translation>Zeile im Referenzbild (Quellbild), px</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="157"/>
+        <location filename="../plugin/tiepoints/panel.py" line="166"/>
         <source>Tgt col</source>
         <translation>Zielspalte</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="157"/>
+        <location filename="../plugin/tiepoints/panel.py" line="166"/>
         <source>Column in the target image, px</source>
         <translation>Spalte im Zielbild, px</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="158"/>
+        <location filename="../plugin/tiepoints/panel.py" line="167"/>
         <source>Tgt row</source>
         <translation>Zielzeile</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="158"/>
+        <location filename="../plugin/tiepoints/panel.py" line="167"/>
         <source>Row in the target image, px</source>
         <translation>Zeile im Zielbild, px</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="159"/>
+        <location filename="../plugin/tiepoints/panel.py" line="168"/>
         <source>h (m)</source>
         <translation>Höhe h (m)</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="159"/>
+        <location filename="../plugin/tiepoints/panel.py" line="168"/>
         <source>The point&apos;s own height, m above the WGS84 ellipsoid: typed in (double-click the cell) or loaded from a file; empty: the DEM&apos;s or the constant height is used. {why}</source>
         <translation>Die eigene Höhe des Punktes, m über dem WGS84-Ellipsoid: eingegeben (Doppelklick auf die Zelle) oder aus einer Datei geladen; leer: Die Höhe aus dem DGM oder die konstante Höhe wird verwendet. {why}</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="162"/>
+        <location filename="../plugin/tiepoints/panel.py" line="174"/>
         <source>Res col</source>
         <translation>Res. Spalte</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="162"/>
+        <location filename="../plugin/tiepoints/panel.py" line="174"/>
         <source>Residual in the target image, columns (px): observed minus adjusted</source>
         <translation>Residuum im Zielbild, Spalten (px): beobachtet minus ausgeglichen</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="164"/>
+        <location filename="../plugin/tiepoints/panel.py" line="176"/>
         <source>Res row</source>
         <translation>Res. Zeile</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="164"/>
+        <location filename="../plugin/tiepoints/panel.py" line="176"/>
         <source>Residual in the target image, rows (px)</source>
         <translation>Residuum im Zielbild, Zeilen (px)</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="165"/>
+        <location filename="../plugin/tiepoints/panel.py" line="177"/>
         <source>Res (px)</source>
         <translation>Res. (px)</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="165"/>
+        <location filename="../plugin/tiepoints/panel.py" line="177"/>
         <source>Length of the residual, px of the target image</source>
         <translation>Länge des Residuums, in Pixeln des Zielbildes</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="166"/>
+        <location filename="../plugin/tiepoints/panel.py" line="178"/>
         <source>State</source>
         <translation>Status</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="166"/>
+        <location filename="../plugin/tiepoints/panel.py" line="178"/>
         <source>used, rejected (as an outlier) or off</source>
         <translation>verwendet, verworfen (als Ausreißer) oder aus</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="206"/>
+        <location filename="../plugin/tiepoints/panel.py" line="221"/>
         <source>Accept (Enter)</source>
         <translation>Übernehmen (Enter)</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="207"/>
+        <location filename="../plugin/tiepoints/panel.py" line="222"/>
         <source>Accept the suggested conjugate of the point clicked in the source image (Enter on a map does the same)</source>
         <translation>Den vorgeschlagenen Gegenpunkt des im Quellbild angeklickten Punktes übernehmen (Enter in einer Kartenansicht tut dasselbe)</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="209"/>
+        <location filename="../plugin/tiepoints/panel.py" line="224"/>
         <source>Delete</source>
         <translation>Löschen</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="210"/>
+        <location filename="../plugin/tiepoints/panel.py" line="225"/>
         <source>Delete the selected tie points (Del)</source>
         <translation>Die ausgewählten Verknüpfungspunkte löschen (Entf)</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="211"/>
+        <location filename="../plugin/tiepoints/panel.py" line="226"/>
         <source>Load…</source>
         <translation>Laden…</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="212"/>
+        <location filename="../plugin/tiepoints/panel.py" line="227"/>
         <source>Load tie points from a GeoPackage or a CSV file (fields ref_col, ref_row, tgt_col, tgt_row; id, enabled, h); they take the place of the table&apos;s points</source>
         <translation>Verknüpfungspunkte aus einem GeoPackage oder einer CSV-Datei laden (Felder ref_col, ref_row, tgt_col, tgt_row; id, enabled, h); sie ersetzen die Punkte der Tabelle</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="215"/>
+        <location filename="../plugin/tiepoints/panel.py" line="230"/>
         <source>Save as…</source>
         <translation>Speichern unter…</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="216"/>
+        <location filename="../plugin/tiepoints/panel.py" line="231"/>
         <source>Write the tie points to another GeoPackage and go on writing there</source>
         <translation>Die Verknüpfungspunkte in ein anderes GeoPackage schreiben und dort weiterschreiben</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="218"/>
+        <location filename="../plugin/tiepoints/panel.py" line="233"/>
         <source>Export CSV…</source>
         <translation>CSV exportieren…</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="219"/>
+        <location filename="../plugin/tiepoints/panel.py" line="234"/>
         <source>Write the tie points to a CSV file (with their ground points)</source>
         <translation>Die Verknüpfungspunkte in eine CSV-Datei schreiben (mit ihren Bodenpunkten)</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="220"/>
+        <location filename="../plugin/tiepoints/panel.py" line="235"/>
         <source>Run adjustment…</source>
         <translation>Ausgleichung starten…</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="221"/>
+        <location filename="../plugin/tiepoints/panel.py" line="236"/>
         <source>Open the Processing algorithm Block adjustment with these images, tie points, model and heights of the points without h (DEM, constant height): it writes the target image with the corrected RPC</source>
         <translation>Den Processing-Algorithmus Blockausgleichung mit diesen Bildern, Verknüpfungspunkten, dem Modell und den Höhen der Punkte ohne h (DGM, konstante Höhe) öffnen: Er schreibt das Zielbild mit dem korrigierten RPC</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="267"/>
+        <location filename="../plugin/tiepoints/panel.py" line="282"/>
         <source>placed: {how}</source>
         <translation>gesetzt: {how}</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="269"/>
+        <location filename="../plugin/tiepoints/panel.py" line="284"/>
         <source>, score {score:.3f}</source>
         <translation>, Bewertung {score:.3f}</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="283"/>
+        <location filename="../plugin/tiepoints/panel.py" line="298"/>
         <source>used</source>
         <translation>verwendet</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="283"/>
+        <location filename="../plugin/tiepoints/panel.py" line="298"/>
         <source>✗ rejected</source>
         <translation>✗ verworfen</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="283"/>
+        <location filename="../plugin/tiepoints/panel.py" line="298"/>
         <source>off</source>
         <translation>aus</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="302"/>
+        <location filename="../plugin/tiepoints/panel.py" line="344"/>
         <source>Its own height: {h:.2f} m (ellipsoidal).</source>
         <translation>Eigene Höhe: {h:.2f} m (ellipsoidisch).</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="304"/>
+        <location filename="../plugin/tiepoints/panel.py" line="346"/>
         <source>No height of its own (double-click to type one): the adjustment takes the DEM&apos;s, {h:.2f} m.</source>
         <translation>Keine eigene Höhe (Doppelklick zum Eingeben): Die Ausgleichung verwendet die des DGM, {h:.2f} m.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="307"/>
+        <location filename="../plugin/tiepoints/panel.py" line="349"/>
         <source>No height of its own (double-click to type one): the adjustment takes the constant height, {h:.2f} m.</source>
         <translation>Keine eigene Höhe (Doppelklick zum Eingeben): Die Ausgleichung verwendet die konstante Höhe, {h:.2f} m.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="310"/>
+        <location filename="../plugin/tiepoints/panel.py" line="352"/>
         <source>No height of its own (double-click to type one).</source>
         <translation>Keine eigene Höhe (Doppelklick zum Eingeben).</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="312"/>
+        <location filename="../plugin/tiepoints/panel.py" line="354"/>
         <source>On its epipolar curve at {h:.2f} m: for information only, the adjustment never uses it.</source>
         <translation>Auf seiner Epipolarkurve in {h:.2f} m Höhe: nur zur Information, die Ausgleichung verwendet diesen Wert nie.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="317"/>
+        <location filename="../plugin/tiepoints/panel.py" line="359"/>
         <source>the suggestion accepted</source>
         <translation>Vorschlag übernommen</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="317"/>
+        <location filename="../plugin/tiepoints/panel.py" line="359"/>
         <source>by hand</source>
         <translation>von Hand</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="318"/>
+        <location filename="../plugin/tiepoints/panel.py" line="360"/>
         <source>loaded from a file</source>
         <translation>aus einer Datei geladen</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="318"/>
+        <location filename="../plugin/tiepoints/panel.py" line="360"/>
         <source>moved or typed in</source>
         <translation>verschoben oder eingegeben</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="323"/>
+        <location filename="../plugin/tiepoints/panel.py" line="365"/>
         <source>Adjustment ({model}): {error}</source>
         <translation>Ausgleichung ({model}): {error}</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="326"/>
+        <location filename="../plugin/tiepoints/panel.py" line="368"/>
         <source>No tie points yet: click a point of the source image on the map.</source>
         <translation>Noch keine Verknüpfungspunkte: Klicken Sie in der Karte auf einen Punkt des Quellbildes.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="330"/>
+        <location filename="../plugin/tiepoints/panel.py" line="372"/>
         <source>{model}: RMS {rms:.2f} px · {used} used, {n_rej} rejected{ids} · bias at the image centre {bc:+.2f}, {br:+.2f} px (col, row)</source>
         <translation>{model}: RMS {rms:.2f} px · {used} verwendet, {n_rej} verworfen{ids} · Bias in der Bildmitte {bc:+.2f}, {br:+.2f} px (Spalte, Zeile)</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="336"/>
+        <location filename="../plugin/tiepoints/panel.py" line="378"/>
         <source> · σ0 {s:.2f} px</source>
         <translation> · Sigma0 {s:.2f} px</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="338"/>
+        <location filename="../plugin/tiepoints/panel.py" line="380"/>
         <source>{n} own</source>
         <translation>{n} eigene</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="338"/>
+        <location filename="../plugin/tiepoints/panel.py" line="380"/>
         <source>{n} DEM</source>
         <translation>{n} aus DGM</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="339"/>
+        <location filename="../plugin/tiepoints/panel.py" line="381"/>
         <source>{n} constant</source>
         <translation>{n} konstant</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="342"/>
+        <location filename="../plugin/tiepoints/panel.py" line="384"/>
         <source> · heights: {parts}</source>
         <translation> · Höhen: {parts}</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="349"/>
+        <location filename="../plugin/tiepoints/panel.py" line="410"/>
         <source>Saved as they are made to: {path}</source>
         <translation>Wird laufend gespeichert in: {path}</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="349"/>
+        <location filename="../plugin/tiepoints/panel.py" line="407"/>
         <source>Not saved: no tie point table (choose two images).</source>
         <translation>Nicht gespeichert: keine Verknüpfungspunkttabelle (wählen Sie zwei Bilder).</translation>
+    </message>
+    <message>
+        <location filename="../plugin/tiepoints/panel.py" line="171"/>
+        <source>h used (m)</source>
+        <translation>Verwendetes h (m)</translation>
+    </message>
+    <message>
+        <location filename="../plugin/tiepoints/panel.py" line="171"/>
+        <source>The height the adjustment takes for the point, m above the WGS84 ellipsoid, and where it comes from: own (the point&apos;s h), DEM, or constant (the constant height)</source>
+        <translation>Die Höhe, die die Ausgleichung für den Punkt verwendet, m über dem WGS84-Ellipsoid, und ihre Herkunft: eigene (das h des Punktes), DGM oder konstant (die konstante Höhe)</translation>
+    </message>
+    <message>
+        <location filename="../plugin/tiepoints/panel.py" line="320"/>
+        <source>own</source>
+        <translation>eigene</translation>
+    </message>
+    <message>
+        <location filename="../plugin/tiepoints/panel.py" line="320"/>
+        <source>constant</source>
+        <translation>konstant</translation>
     </message>
 </context>
 <context>
