@@ -9,8 +9,6 @@ import pytest
 from sar_optical_stereo.core.sar.generic import FORMAT_ID
 from sar_optical_stereo.core.sar.readers import find_sar_metadata, read_sar_metadata
 
-SHARED = Path(__file__).resolve().parents[2].parent / "shared" / "data"
-
 
 def _generic_json(path: Path) -> Path:
     path.write_text(f'{{"format": "{FORMAT_ID}", "version": 1}}', encoding="utf-8")
@@ -26,11 +24,11 @@ def test_simulator_json_beside_the_raster(tmp_path):
     assert find_sar_metadata(tmp_path / "sar_amplitude.vrt") == meta
 
 
-def test_optical_raster_alone_has_none(tmp_path):
+def test_optical_raster_alone_has_none(tmp_path, shared_data):
     (tmp_path / "optical.tif").write_bytes(b"")
     (tmp_path / "config.json").write_text('{"roi": 1}', encoding="utf-8")
     assert find_sar_metadata(tmp_path / "optical.tif") is None
-    assert find_sar_metadata(SHARED / "s2p_pleiades_pair" / "img_01.tif") is None
+    assert find_sar_metadata(shared_data / "s2p_pleiades_pair" / "img_01.tif") is None
 
 
 def test_two_generic_jsons_and_none_named_like_the_raster_is_ambiguous(tmp_path):
@@ -40,8 +38,8 @@ def test_two_generic_jsons_and_none_named_like_the_raster_is_ambiguous(tmp_path)
     assert find_sar_metadata(tmp_path / "b.tif") == tmp_path / "b.json"
 
 
-def test_sentinel1_measurement_raster_in_its_safe(tmp_path):
-    real = next((SHARED / "s1_annotation").glob("S1A_S3_SLC*.SAFE"))
+def test_sentinel1_measurement_raster_in_its_safe(tmp_path, shared_data):
+    real = next((shared_data / "s1_annotation").glob("S1A_S3_SLC*.SAFE"))
     safe = tmp_path / real.name
     safe.mkdir()
     (safe / "manifest.safe").symlink_to(real / "manifest.safe")

@@ -37,3 +37,18 @@ def dock_settings():
             settings.remove(key)
         else:
             settings.setValue(key, value)
+
+
+@pytest.fixture(autouse=True)
+def project_layers_as_before():
+    """The layers a test (or a dock it opens: a DEM beside the images is loaded by default) adds to the project
+    are removed after it, so that no later test finds them (a stale "dem" layer would be taken as the next
+    dock's DEM).  Layers of module-scoped fixtures were added before and stay."""
+    from qgis.core import QgsProject
+
+    project = QgsProject.instance()
+    before = set(project.mapLayers())
+    yield
+    added = [layer_id for layer_id in project.mapLayers() if layer_id not in before]
+    if added:
+        project.removeMapLayers(added)

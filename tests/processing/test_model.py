@@ -78,8 +78,8 @@ def test_the_dialog_shows_a_readable_name_the_images_first_and_the_heights_in_or
     assert names[:4] == ["SAR_RASTER", "SAR_METADATA", "OPTICAL_RASTER", "TIE_POINTS"]
     assert names.index("HEIGHT_MIN") == names.index("HEIGHT_MAX") - 1 < names.index("DEM")
     assert set(names) == {"SAR_RASTER", "SAR_METADATA", "OPTICAL_RASTER", "TIE_POINTS", "HEIGHT_MIN", "HEIGHT_MAX",
-                          "DEM", "DEM_DATUM", "REFERENCE_CLOUD", "WINDOW", "COST", "LEVELS", "P1", "P2",
-                          "DEM_THRESHOLD"}
+                          "DEM", "DEM_DATUM", "REFERENCE_CLOUD", "REFERENCE_VERTICAL_DATUM", "WINDOW",
+                          "OUTPUT_VERTICAL_DATUM", "COST", "LEVELS", "P1", "P2", "DEM_THRESHOLD"}
 
 
 def _canonical_model(path, tmp_path) -> str:
