@@ -192,6 +192,16 @@ def sarstereo_provider(qgis_processing):
     return _registered_provider()
 
 
+@pytest.fixture
+def results_loaded_without_a_layer_tree(monkeypatch):
+    """processing.runAndLoadResults (what the dialog does) adds the results to the project without the
+    layer tree view: pytest-qgis's interface returns a MagicMock for iface.layerTreeView(), which QGIS >= 3.40
+    passes to QgsProcessingGuiUtils.addResultLayers (a TypeError there).  Every QGIS guards for no iface."""
+    from processing.gui import Postprocessing
+
+    monkeypatch.setattr(Postprocessing, "iface", None, raising=False)  # QGIS 3.22 does not use it there
+
+
 @pytest.fixture(scope="module")
 def sarstereo_registered(qgis_processing):
     """Our provider registered when a module's fixture runs algorithms (tests take ``sarstereo_provider``)."""

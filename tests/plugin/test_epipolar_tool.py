@@ -663,7 +663,8 @@ def test_a_sar_raster_with_its_rpc_vrt_beside_it_offers_that_vrt(dock, scene, la
 
 
 def test_a_sar_raster_without_rpc_offers_sar_rpc_generation_filled_in(qgis_iface, qgis_canvas, scene, layers,
-                                                                      sarstereo_provider, tmp_path):
+                                                                      sarstereo_provider, tmp_path,
+                                                                      results_loaded_without_a_layer_tree):
     """The simulator's sar.tif without sar_rpc.vrt beside it: the advice is SAR RPC generation (sarstereo:sarrpc)
     with sar.json, sar.tif and dem.tif filled in; run, its VRT becomes the dock's source and curves work."""
     import shutil

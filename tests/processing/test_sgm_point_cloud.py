@@ -365,7 +365,8 @@ def test_p2_gamma_reaches_the_engine(sarstereo_provider):
     assert not alg.parameterDefinition("P2_GAMMA").checkValueIsAcceptable(-1.0)
 
 
-def test_points_chosen_by_hand_are_added_to_the_map(sarstereo_provider, pair, tmp_path):
+def test_points_chosen_by_hand_are_added_to_the_map(sarstereo_provider, pair, tmp_path,
+                                                   results_loaded_without_a_layer_tree):
     """A Points (GeoPackage) output given as a plain file name (as the dialog passes one chosen by hand while its
     "open" box is unticked) is loaded on completion like the DSM; runAndLoadResults (the dialog's way) adds it,
     coloured by height."""

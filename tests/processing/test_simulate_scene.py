@@ -88,7 +88,8 @@ def test_temporary_output_folder(sarstereo_provider, tmp_path, monkeypatch):
     assert list(tmp_path.iterdir()) == []
 
 
-def test_sar_image_with_its_rpc_and_the_layers_the_dialog_loads(sarstereo_registered, tmp_path):
+def test_sar_image_with_its_rpc_and_the_layers_the_dialog_loads(sarstereo_registered, tmp_path,
+                                                               results_loaded_without_a_layer_tree):
     """sar_rpc.vrt is an output; run as the dialog runs it (runAndLoadResults), the SAR image with its RPC, the
     optical image and the DEM come into the project; processing.run adds nothing."""
     from qgis.core import QgsProject
