@@ -11,9 +11,9 @@ import numpy as np
 
 from .._jit import jit, prange
 
-__all__ = ["aggregate_two_sweeps", "blend_costs", "census_cost_rectified", "census_transform", "hamming_cost_slice",
-           "hamming_cost_stack", "restrict_range", "right_disparity", "select_disparity", "table_cost_levels",
-           "table_cost_rectified", "table_cost_stack"]
+__all__ = ["aggregate_two_sweeps", "band_costs", "blend_costs", "census_cost_rectified", "census_transform",
+           "curve_positions", "curve_samples", "restrict_range", "right_disparity", "select_disparity", "select_ragged",
+           "table_cost_rectified"]
 
 _M1 = np.uint64(0x5555555555555555)
 _M2 = np.uint64(0x3333333333333333)
@@ -88,51 +88,6 @@ def census_cost_rectified(ref_code, ref_valid, tgt_code_rev, tgt_bad_rev, d_min,
 
 
 @jit(parallel=True, cache=True)
-def hamming_cost_stack(ref_code, ref_valid, tgt_codes, tgt_valid, scale, cost_max, out):
-    """Hamming costs against a target resampled per hypothesis: tgt_codes (n_hyp, rows, cols)."""
-    n_rows, n_cols, n_hyp = out.shape
-    for r in prange(n_rows):
-        for c in range(n_cols):
-            rv = ref_valid[r, c]
-            a = ref_code[r, c]
-            for k in range(n_hyp):
-                if rv and tgt_valid[k, r, c]:
-                    v = int(_popcount64(a ^ tgt_codes[k, r, c]) * scale + 0.5)
-                    out[r, c, k] = min(v, cost_max)
-                else:
-                    out[r, c, k] = cost_max
-
-
-@jit(parallel=True, cache=True)
-def hamming_cost_slice(ref_code, ref_valid, slice_code, slice_valid, k, scale16, cost_max, out):
-    """Hamming costs of hypothesis k against one slice of a target resampled into the reference geometry:
-    out[r, c, k] (cost_max where either code is invalid); the scaling as census_cost_rectified's."""
-    n_rows, n_cols, _ = out.shape
-    cmax = np.uint8(cost_max)
-    for r in prange(n_rows):
-        for c in range(n_cols):
-            if ref_valid[r, c] and slice_valid[r, c]:
-                bits = _popcount64(ref_code[r, c] ^ slice_code[r, c])
-                out[r, c, k] = np.uint8(min((bits * np.uint64(scale16) + np.uint64(32768)) >> np.uint64(16),
-                                            np.uint64(cmax)))
-            else:
-                out[r, c, k] = cmax
-
-
-@jit(parallel=True, cache=True)
-def table_cost_levels(ref_levels, level_stack, table, invalid, cost_max, out):
-    """Costs from a table of grey-level pairs against a stack of slice levels (n_hyp, rows, cols) of uint8,
-    ``invalid`` marking a slice pixel without target: out[r, c, k] = table[ref(r, c), stack[k, r, c]]."""
-    n_rows, n_cols, n_hyp = out.shape
-    for r in prange(n_rows):
-        for c in range(n_cols):
-            a = ref_levels[r, c]
-            for k in range(n_hyp):
-                b = level_stack[k, r, c]
-                out[r, c, k] = table[a, b] if a >= 0 and b != invalid else cost_max
-
-
-@jit(parallel=True, cache=True)
 def table_cost_rectified(ref_levels, tgt_levels, table, d_min, cost_max, out):
     """Costs read from a table of grey-level pairs (MI): out[r, c, k] = table[ref(r, c), tgt(r, c - d_min - k)];
     cost_max where either level is -1 or the target column falls outside."""
@@ -148,18 +103,6 @@ def table_cost_rectified(ref_levels, tgt_levels, table, d_min, cost_max, out):
                     if b >= 0:
                         v = table[a, b]
                 out[r, c, k] = v
-
-
-@jit(parallel=True, cache=True)
-def table_cost_stack(ref_levels, tgt_stack, table, cost_max, out):
-    """Costs read from a table against a target resampled per hypothesis: tgt_stack (n_hyp, rows, cols)."""
-    n_rows, n_cols, n_hyp = out.shape
-    for r in prange(n_rows):
-        for c in range(n_cols):
-            a = ref_levels[r, c]
-            for k in range(n_hyp):
-                b = tgt_stack[k, r, c]
-                out[r, c, k] = table[a, b] if a >= 0 and b >= 0 else cost_max
 
 
 @jit(parallel=True, cache=True)
@@ -190,15 +133,23 @@ def restrict_range(cost, k_low, k_high, cost_max):
 
 
 @jit(cache=True)
-def _sweep(cost, guide, total, lbuf, lmin, pen, pass_index, r_start, r_stop, step, dir_dy, dir_dx, p1, p2, p2_gamma,
-           add):
+def _sweep(cost, start, width, offset, guide, total, lbuf, lmin, lwidth, pen, pad, pass_index, r_start, r_stop,
+           step, dir_dy, dir_dx, p1, p2, p2_gamma, add):
     """One pass of the path aggregation over rows r_start, r_start + step, ... (not r_stop), columns in the
     same direction; the predecessor of (r, c) along path j is (r + step dy_j, c + step dx_j).
 
-    lbuf[pass, j, r % 3, c, 1:n+1] holds L_j(r, c, :) (uint8, padded with 255 at 0 and n + 1),
-    lmin[pass, j, r % 3, c] its minimum, pen[pass, j, c] the current row's adaptive P2
-    (``P2 / (1 + |dI| / gamma)``, at least P1 + 1, truncated); ``total`` gets the sum over the paths (stored,
-    or added when ``add``).
+    Ragged volumes: pixel (r, c) holds ``width[r, c]`` (>= 1) hypotheses, its costs at ``cost[start[r, c] + k]``
+    (``total`` likewise), band index k meaning hypothesis ``offset[r, c] + k`` of the whole range (a dense
+    volume: every width n, offsets 0, starts (r n_cols + c) n).  The predecessor's path costs are read at the
+    same hypothesis of the whole range, ``s = offset[r, c] - offset[pred]`` further along its band; outside its
+    band they count as 255 (only the jump from its minimum, + P2, reaches there).
+
+    lbuf[pass, j, r % 3, c, pad:pad+w] holds L_j(r, c, :) (uint8), ``pad`` cells of 255 before it and at least
+    pad after the widest band W: pad = 1 for dense volumes (s = 0), W + 2 for ragged ones (s clamped to
+    +-(pad - 1): beyond, only 255 is read).  The cells after a pixel's band are kept at 255 (``lwidth`` holds
+    how many the slot's last pixel wrote).  lmin[pass, j, r % 3, c] is its minimum, pen[pass, j, c] the current
+    row's adaptive P2 (``P2 / (1 + |dI| / gamma)``, at least P1 + 1, truncated); ``total`` gets the sum over
+    the paths (stored, or added when ``add``).
 
     Path costs fit in 8 bits: min_k L(p, k) <= COST_MAX (at the predecessor's best hypothesis the recursion adds
     nothing), so every L(p, k) lies in C(p, k) + 0..P2 <= COST_MAX + P2 <= 255; ``L + P1`` saturates at 255,
@@ -207,8 +158,10 @@ def _sweep(cost, guide, total, lbuf, lmin, pen, pass_index, r_start, r_stop, ste
     arrays are indexed in full rather than sliced into views, whose shared reference counts both threads would
     touch at every pixel.
     """
-    n_rows, n_cols, n_hyp = cost.shape
+    n_rows, n_cols = start.shape
     n_dirs = dir_dy.shape[0]
+    smax = pad - 1
+    padu = np.uint64(pad)
     c_first = 0 if step > 0 else n_cols - 1
     c_stop = n_cols if step > 0 else -1
     q1 = np.uint8(p1)
@@ -216,6 +169,7 @@ def _sweep(cost, guide, total, lbuf, lmin, pen, pass_index, r_start, r_stop, ste
     scale = np.float32(p2 * p2_gamma)
     gamma = np.float32(p2_gamma)
     floor2 = np.float32(p1 + 1)
+    fill = np.uint8(255)
     r = r_start
     while r != r_stop:
         slot = r % 3
@@ -233,6 +187,8 @@ def _sweep(cost, guide, total, lbuf, lmin, pen, pass_index, r_start, r_stop, ste
                     pen[pass_index, j, cu] = np.uint8(max(floor2, scale / (gamma + diff)))
         c = c_first
         while c != c_stop:
+            st = np.uint64(start[r, c])
+            n_hyp = width[r, c]
             for j in range(n_dirs):
                 pr = r + step * dir_dy[j]
                 pc = c + step * dir_dx[j]
@@ -242,48 +198,59 @@ def _sweep(cost, guide, total, lbuf, lmin, pen, pass_index, r_start, r_stop, ste
                     mprev = lmin[pass_index, j, ps, pc]
                     pen2 = pen[pass_index, j, c] if p2_gamma > 0.0 else p2
                     jump = np.uint8(mprev + pen2)
+                    sh = min(max(offset[r, c] - offset[pr, pc], -smax), smax)
+                    base = np.uint64(pad + sh - 1)  # >= 0: |sh| <= pad - 1
                     for k in range(n_hyp):
-                        a = lbuf[pass_index, j, ps, pc, k]
-                        b = lbuf[pass_index, j, ps, pc, k + 2]
+                        ku = np.uint64(k)
+                        a = lbuf[pass_index, j, ps, pc, base + ku]
+                        b = lbuf[pass_index, j, ps, pc, base + ku + np.uint64(2)]
                         v = np.uint8(min(np.uint8(min(a, b)), sat) + q1)
-                        v = np.uint8(min(v, lbuf[pass_index, j, ps, pc, k + 1]))
+                        v = np.uint8(min(v, lbuf[pass_index, j, ps, pc, base + ku + np.uint64(1)]))
                         v = np.uint8(min(v, jump))
-                        lr = np.uint8(cost[r, c, k] + np.uint8(v - mprev))
-                        lbuf[pass_index, j, slot, c, k + 1] = lr
+                        lr = np.uint8(cost[st + ku] + np.uint8(v - mprev))
+                        lbuf[pass_index, j, slot, c, padu + ku] = lr
                         best = min(lr, best)
                 else:
                     for k in range(n_hyp):
-                        lr = cost[r, c, k]
-                        lbuf[pass_index, j, slot, c, k + 1] = lr
+                        ku = np.uint64(k)
+                        lr = cost[st + ku]
+                        lbuf[pass_index, j, slot, c, padu + ku] = lr
                         best = min(lr, best)
+                for k in range(n_hyp, lwidth[pass_index, j, slot, c]):
+                    lbuf[pass_index, j, slot, c, pad + k] = fill
+                lwidth[pass_index, j, slot, c] = n_hyp
                 lmin[pass_index, j, slot, c] = best
                 if j == 0 and not add:
                     for k in range(n_hyp):
-                        total[r, c, k] = np.uint16(lbuf[pass_index, j, slot, c, k + 1])
+                        ku = np.uint64(k)
+                        total[st + ku] = np.uint16(lbuf[pass_index, j, slot, c, padu + ku])
                 else:
                     for k in range(n_hyp):
-                        total[r, c, k] = np.uint16(total[r, c, k] + np.uint16(lbuf[pass_index, j, slot, c, k + 1]))
+                        ku = np.uint64(k)
+                        total[st + ku] = np.uint16(total[st + ku] + np.uint16(lbuf[pass_index, j, slot, c, padu + ku]))
             c += step
         r += step
 
 
 @jit(parallel=True, cache=True)
-def aggregate_two_sweeps(cost, guide, total, lbuf, lmin, pen, dir_dy, dir_dx, p1, p2, p2_gamma, start0, stop0,
-                         start1, stop1, add):
+def aggregate_two_sweeps(cost, start, width, offset, guide, total, lbuf, lmin, lwidth, pen, pad, dir_dy, dir_dx, p1,
+                         p2, p2_gamma, start0, stop0, start1, stop1, add):
     """Semi-global aggregation along 2 x len(dir_dy) paths over a band of rows, one pass per core.
 
     Pass 0 runs top-down (left to right) over rows start0..stop0-1, pass 1 bottom-up (right to left, the
     mirrored paths) over rows start1 down to stop1+1, at once; both store their path sums into ``total``, or add
     them where ``add``.  The wrapper hands the bands so that the two passes never write the same row at the same
     time (pass 0 stores the upper half while pass 1 stores the lower one, then each adds into the other half),
-    so one aggregated volume (uint16) serves both, with no barrier per row; the path state (lbuf, lmin) carries
-    from one band to the next.
+    so one aggregated volume (uint16) serves both, with no barrier per row; the path state (lbuf, lmin, lwidth)
+    carries from one band to the next.  The volumes are ragged (see ``_sweep``).
     """
     for t in prange(2):
         if t == 0:
-            _sweep(cost, guide, total, lbuf, lmin, pen, 0, start0, stop0, 1, dir_dy, dir_dx, p1, p2, p2_gamma, add)
+            _sweep(cost, start, width, offset, guide, total, lbuf, lmin, lwidth, pen, pad, 0, start0, stop0, 1,
+                   dir_dy, dir_dx, p1, p2, p2_gamma, add)
         else:
-            _sweep(cost, guide, total, lbuf, lmin, pen, 1, start1, stop1, -1, dir_dy, dir_dx, p1, p2, p2_gamma, add)
+            _sweep(cost, start, width, offset, guide, total, lbuf, lmin, lwidth, pen, pad, 1, start1, stop1, -1,
+                   dir_dy, dir_dx, p1, p2, p2_gamma, add)
 
 
 @jit(parallel=True, cache=True)
@@ -307,6 +274,32 @@ def select_disparity(total, method, out, best_index):
                 a = np.float64(total[r, c, best - 1])
                 b = np.float64(bv)
                 cc = np.float64(total[r, c, best + 1])
+                den = a - 2.0 * b + cc if method == 1 else max(a, cc) - b
+                if den > 0.0:
+                    frac = 0.5 * (a - cc) / den
+            out[r, c] = best + frac
+
+
+@jit(parallel=True, cache=True)
+def select_ragged(total, start, width, method, out, best_index):
+    """``select_disparity`` on a ragged volume (see ``_sweep``): band indices of each pixel's own band."""
+    n_rows, n_cols = start.shape
+    for r in prange(n_rows):
+        for c in range(n_cols):
+            st = start[r, c]
+            n_hyp = width[r, c]
+            bv = total[st]
+            for k in range(1, n_hyp):
+                bv = min(bv, total[st + k])
+            best = 0
+            while total[st + best] != bv:
+                best += 1
+            best_index[r, c] = best
+            frac = 0.0
+            if method > 0 and best > 0 and best < n_hyp - 1:
+                a = np.float64(total[st + best - 1])
+                b = np.float64(bv)
+                cc = np.float64(total[st + best + 1])
                 den = a - 2.0 * b + cc if method == 1 else max(a, cc) - b
                 if den > 0.0:
                     frac = 0.5 * (a - cc) / den
@@ -338,3 +331,209 @@ def right_disparity(total, d_min, work, out_rev):
                 w = work[r, j]
                 work[r, j] = min(v, w)
                 out_rev[r, j] = np.int32(k) if v < w else out_rev[r, j]
+
+
+@jit(cache=True)
+def _curve_nodes(lat_c, lat_r, inv_g, i, j, node_c, node_r):
+    """Target (col, row) of grid pixel (i, j) at every hypothesis node of the lattice (bilinear in the image)."""
+    n_k, n_i, n_j = lat_c.shape
+    v = i * inv_g
+    a = min(int(v), n_i - 2)
+    t = v - a
+    u = j * inv_g
+    b = min(int(u), n_j - 2)
+    s = u - b
+    w00 = (1.0 - t) * (1.0 - s)
+    w01 = (1.0 - t) * s
+    w10 = t * (1.0 - s)
+    w11 = t * s
+    for n in range(n_k):
+        node_c[n] = (w00 * lat_c[n, a, b] + w01 * lat_c[n, a, b + 1]
+                     + w10 * lat_c[n, a + 1, b] + w11 * lat_c[n, a + 1, b + 1])
+        node_r[n] = (w00 * lat_r[n, a, b] + w01 * lat_r[n, a, b + 1]
+                     + w10 * lat_r[n, a + 1, b] + w11 * lat_r[n, a + 1, b + 1])
+
+
+@jit(cache=True)
+def _sample_curve(node_c, node_r, inv_m, k, image, x0, y0, inv_f):
+    """The image's bilinear sample (NaN outside or next to an invalid pixel of weight > 0) at fractional
+    hypothesis k of a curve given at the lattice's hypothesis nodes; image coordinates (col - x0) inv_f - 0.5
+    (corner-based level-0 positions on a window read at a pyramid level)."""
+    w = k * inv_m
+    n = min(int(w), node_c.shape[0] - 2)
+    q = w - n
+    x = ((1.0 - q) * node_c[n] + q * node_c[n + 1] - x0) * inv_f - 0.5
+    y = ((1.0 - q) * node_r[n] + q * node_r[n + 1] - y0) * inv_f - 0.5
+    if not (np.isfinite(x) and np.isfinite(y)):
+        return np.float32(np.nan)
+    ix = int(np.floor(x))
+    iy = int(np.floor(y))
+    fx = np.float32(x - ix)
+    fy = np.float32(y - iy)
+    # the next pixel is needed only where its weight is not 0 (a sample on the last column or row)
+    ix1 = ix + 1 if fx > 0 else ix
+    iy1 = iy + 1 if fy > 0 else iy
+    if ix < 0 or iy < 0 or ix1 >= image.shape[1] or iy1 >= image.shape[0]:
+        return np.float32(np.nan)
+    top = image[iy, ix] if fx == 0 else (np.float32(1.0) - fx) * image[iy, ix] + fx * image[iy, ix1]
+    bottom = image[iy1, ix] if fx == 0 else (np.float32(1.0) - fx) * image[iy1, ix] + fx * image[iy1, ix1]
+    return top if fy == 0 else (np.float32(1.0) - fy) * top + fy * bottom
+
+
+@jit(parallel=True, cache=True)
+def band_costs(ref_code, ref_valid, ref_levels, image, x0, y0, inv_f, lat_c, lat_r, inv_g, inv_m, start, width,
+               offset, block, half_r, half_c, scale16, q_low, q_span, bins, table, cost_max, census_out, table_out,
+               seen):
+    """Matching costs of a height sweep into a ragged volume (see ``_sweep``), the target sampled along each
+    pixel's epipolar curve.
+
+    Blocks of ``block`` x ``block`` grid pixels run in parallel: for each hypothesis k some pixel of the block
+    holds, the target is sampled (``_sample_curve``) at k over the block and a margin of the Census
+    half-window; for every pixel whose band holds k, the samples' Census code (bit order, validity and scaling
+    as ``census_transform``, ``hamming_cost_slice``: the window inside the grid and all of it sampled) against
+    ``ref_code`` goes to ``census_out`` (where it is not empty), and the table cost
+    ``table[ref_levels, level(sample)]`` (level ``floor((v - q_low) / q_span bins)`` clipped to 0..bins-1, as
+    ``mi.Quantiser``) to ``table_out`` (where it is not empty); cost_max where either side is invalid.
+    ``seen[r, c]`` is set where some hypothesis sampled the target at the pixel itself.
+    """
+    n_rows, n_cols = ref_valid.shape
+    want_census = census_out.shape[0] > 0
+    want_table = table_out.shape[0] > 0
+    nbi = (n_rows + block - 1) // block
+    nbj = (n_cols + block - 1) // block
+    n_k = lat_c.shape[0]
+    cmax = np.uint8(cost_max)
+    hr = half_r if want_census else 0
+    hc = half_c if want_census else 0
+    for bid in prange(nbi * nbj):
+        bi = bid // nbj
+        bj = bid % nbj
+        r0 = bi * block
+        c0 = bj * block
+        r1 = min(r0 + block, n_rows)
+        c1 = min(c0 + block, n_cols)
+        k_first = offset[r0, c0]
+        k_last = offset[r0, c0] + width[r0, c0]
+        for r in range(r0, r1):
+            for c in range(c0, c1):
+                k_first = min(k_first, offset[r, c])
+                k_last = max(k_last, offset[r, c] + width[r, c])
+        pr0 = max(r0 - hr, 0)
+        pc0 = max(c0 - hc, 0)
+        pr1 = min(r1 + hr, n_rows)
+        pc1 = min(c1 + hc, n_cols)
+        ph = pr1 - pr0
+        pw = pc1 - pc0
+        nodes_c = np.empty((ph, pw, n_k))
+        nodes_r = np.empty((ph, pw, n_k))
+        for pi in range(ph):
+            for pj in range(pw):
+                _curve_nodes(lat_c, lat_r, inv_g, pr0 + pi, pc0 + pj, nodes_c[pi, pj], nodes_r[pi, pj])
+        patch = np.empty((ph, pw), np.float32)
+        codes = np.empty((r1 - r0, c1 - c0), np.uint64)
+        ok = np.empty((r1 - r0, c1 - c0), np.bool_)
+        holes = np.zeros((ph + 1, pw + 1), np.int32)
+        for k in range(k_first, k_last):
+            for pi in range(ph):
+                for pj in range(pw):
+                    patch[pi, pj] = _sample_curve(nodes_c[pi, pj], nodes_r[pi, pj], inv_m, np.float64(k), image,
+                                                  x0, y0, inv_f)
+            for r in range(r0, r1):
+                for c in range(c0, c1):
+                    if np.isfinite(patch[r - pr0, c - pc0]):
+                        seen[r, c] = True
+            if want_census:
+                # validity: the whole window inside the grid and sampled (a box sum of the unsampled cells)
+                for pi in range(ph):
+                    run = 0
+                    for pj in range(pw):
+                        run += 0 if np.isfinite(patch[pi, pj]) else 1
+                        holes[pi + 1, pj + 1] = holes[pi, pj + 1] + run
+                for r in range(r0, r1):
+                    for c in range(c0, c1):
+                        codes[r - r0, c - c0] = np.uint64(0)
+                        inside = r >= half_r and r < n_rows - half_r and c >= half_c and c < n_cols - half_c
+                        if inside and ref_valid[r, c]:
+                            a0 = r - half_r - pr0
+                            a1 = r + half_r + 1 - pr0
+                            b0 = c - half_c - pc0
+                            b1 = c + half_c + 1 - pc0
+                            ok[r - r0, c - c0] = (holes[a1, b1] - holes[a0, b1] - holes[a1, b0] + holes[a0, b0]) == 0
+                        else:
+                            ok[r - r0, c - c0] = False
+                # codes: one vector loop over the columns per window cell, as census_transform
+                bit = np.uint64(0)
+                for dr in range(-half_r, half_r + 1):
+                    for dc in range(-half_c, half_c + 1):
+                        if dr == 0 and dc == 0:
+                            continue
+                        for r in range(max(r0, pr0 - dr), min(r1, pr1 - dr)):
+                            rr = np.uint64(r + dr - pr0)
+                            rc_ = np.uint64(r - pr0)
+                            ro = np.uint64(r - r0)
+                            for c in range(max(c0, pc0 - dc), min(c1, pc1 - dc)):
+                                darker = patch[rr, np.uint64(c + dc - pc0)] < patch[rc_, np.uint64(c - pc0)]
+                                codes[ro, np.uint64(c - c0)] |= np.uint64(darker) << bit
+                        bit += np.uint64(1)
+            for r in range(r0, r1):
+                for c in range(c0, c1):
+                    b = k - offset[r, c]
+                    if b < 0 or b >= width[r, c]:
+                        continue
+                    at = start[r, c] + b
+                    if want_census:
+                        if ok[r - r0, c - c0]:
+                            bits = _popcount64(ref_code[r, c] ^ codes[r - r0, c - c0])
+                            census_out[at] = np.uint8(min((bits * np.uint64(scale16) + np.uint64(32768))
+                                                          >> np.uint64(16), np.uint64(cmax)))
+                        else:
+                            census_out[at] = cmax
+                    if want_table:
+                        v = patch[r - pr0, c - pc0]
+                        a = ref_levels[r, c]
+                        if a >= 0 and np.isfinite(v):
+                            q = np.floor((np.float64(v) - q_low) / q_span * bins)
+                            q = min(max(q, 0.0), bins - 1.0)
+                            table_out[at] = table[a, int(q)]
+                        else:
+                            table_out[at] = cmax
+
+
+@jit(parallel=True, cache=True)
+def curve_positions(lat_c, lat_r, inv_g, inv_m, hypothesis, out_c, out_r):
+    """Target (col, row) of every grid pixel at its own fractional hypothesis (NaN where it is NaN), from the
+    lattice as ``SweepGeometry.positions`` interpolates it."""
+    n_rows, n_cols = hypothesis.shape
+    n_k = lat_c.shape[0]
+    for i in prange(n_rows):
+        node_c = np.empty(n_k)
+        node_r = np.empty(n_k)
+        for j in range(n_cols):
+            k = hypothesis[i, j]
+            if not np.isfinite(k):
+                out_c[i, j] = np.nan
+                out_r[i, j] = np.nan
+                continue
+            _curve_nodes(lat_c, lat_r, inv_g, i, j, node_c, node_r)
+            w = np.float64(k) * inv_m
+            n = min(int(w), n_k - 2)
+            q = w - n
+            out_c[i, j] = (1.0 - q) * node_c[n] + q * node_c[n + 1]
+            out_r[i, j] = (1.0 - q) * node_r[n] + q * node_r[n + 1]
+
+
+@jit(parallel=True, cache=True)
+def curve_samples(lat_c, lat_r, inv_g, inv_m, hypothesis, image, x0, y0, inv_f, out):
+    """The image sampled (``_sample_curve``) at every grid pixel's own fractional hypothesis (NaN where NaN)."""
+    n_rows, n_cols = hypothesis.shape
+    n_k = lat_c.shape[0]
+    for i in prange(n_rows):
+        node_c = np.empty(n_k)
+        node_r = np.empty(n_k)
+        for j in range(n_cols):
+            k = hypothesis[i, j]
+            if not np.isfinite(k):
+                out[i, j] = np.nan
+                continue
+            _curve_nodes(lat_c, lat_r, inv_g, i, j, node_c, node_r)
+            out[i, j] = _sample_curve(node_c, node_r, inv_m, np.float64(k), image, x0, y0, inv_f)

@@ -7,15 +7,12 @@
 * **Mutual information** (Hirschmueller 2008): see :mod:`.mi`.
 * their **weighted sum** ``alpha * MI + (1 - alpha) * Census`` (both on 0..COST_MAX).
 
-Two ways to give the target: a rectified pair (hypothesis k = disparity d_min + k, target
-column ``col - d``: :func:`census_cost_rectified`), or a target resampled into the reference
-geometry per hypothesis (a stack, or a callable yielding the k-th slice with its validity:
-:func:`census_cost_stack`), which is how the height sweep along epipolar curves feeds the engine.
+Here the target of a rectified pair (hypothesis k = disparity d_min + k, target column
+``col - d``: :func:`census_cost_rectified`); the height sweep along epipolar curves samples the
+target along each pixel's curve and computes the same costs in its bands (:mod:`.band`).
 """
 
 from __future__ import annotations
-
-from collections.abc import Callable
 
 import numpy as np
 from scipy import ndimage
@@ -25,7 +22,7 @@ from ..errors import InputError
 from . import _kernels
 from .sgm import COST_MAX
 
-__all__ = ["census", "census_cost_rectified", "census_cost_stack", "combine_costs"]
+__all__ = ["census", "census_cost_rectified", "combine_costs"]
 
 
 def _window(window) -> tuple[int, int]:
@@ -73,40 +70,6 @@ def census_cost_rectified(reference: np.ndarray, target: np.ndarray, d_min: int,
     with PARALLEL_LOCK:
         _kernels.census_cost_rectified(rc, rv, np.ascontiguousarray(tc[:, ::-1]), tgt_bad_rev, int(d_min),
                                        int(round(COST_MAX / bits * 65536)), COST_MAX, out)
-    return out
-
-
-def census_cost_stack(reference: np.ndarray, target_slices, n_hyp: int | None = None, window=(7, 7),
-                      out: np.ndarray | None = None) -> np.ndarray:
-    """Census costs against a target resampled into the reference geometry per hypothesis.
-
-    Args:
-        target_slices: (n_hyp, rows, cols) float array (NaN: no target there), or a callable
-            ``k -> (rows, cols) array`` (NaN where invalid) with ``n_hyp`` given.
-    """
-    rc, rv, bits = census(reference, window)
-    if callable(target_slices):
-        if n_hyp is None:
-            raise InputError("Give n_hyp with a callable of target slices.")
-        get: Callable = target_slices
-    else:
-        stack = np.asarray(target_slices)
-        n_hyp = stack.shape[0]
-
-        def get(k):
-            return stack[k]
-
-    codes = np.empty((n_hyp,) + reference.shape, np.uint64)
-    valid = np.empty((n_hyp,) + reference.shape, np.bool_)
-    for k in range(n_hyp):
-        sl = np.asarray(get(k), np.float32)
-        if sl.shape != reference.shape:
-            raise InputError(f"Target slice {k} is {sl.shape}, the reference {reference.shape}.")
-        codes[k], valid[k], _ = census(sl, window)
-    if out is None:
-        out = np.empty(reference.shape + (int(n_hyp),), np.uint8)
-    with PARALLEL_LOCK:
-        _kernels.hamming_cost_stack(rc, rv, codes, valid, COST_MAX / bits, COST_MAX, out)
     return out
 
 

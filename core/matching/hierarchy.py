@@ -24,6 +24,7 @@ from ..errors import InputError
 from ..progress import SubProgress, check_cancelled, ensure_progress
 from . import _kernels, sgm
 from .costs import census_cost_rectified, combine_costs
+from .filters import finish
 from .mi import Quantiser, joint_histogram, mi_cost_rectified, mi_table, random_correspondences, rectified_pairs
 from .sgm import COST_MAX, Workspace
 
@@ -94,8 +95,6 @@ def match_hierarchical(ref, tgt, d_min: int, d_max: int, *, cost: str, census_wi
     ``diagnostics``, where given, gets one dict per matched level and iteration (level, scale, range, hypotheses,
     valid fraction, MI sample size).
     """
-    from .rectified import finish
-
     progress = ensure_progress(progress)
     if mi_iterations < 1:
         raise InputError(f"mi_iterations = {mi_iterations}: use at least 1.")

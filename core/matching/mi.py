@@ -28,7 +28,7 @@ from ..errors import InputError
 from . import _kernels
 from .sgm import COST_MAX
 
-__all__ = ["MI_BINS", "MITable", "Quantiser", "joint_histogram", "mi_cost_rectified", "mi_cost_stack",
+__all__ = ["MI_BINS", "MITable", "Quantiser", "joint_histogram", "mi_cost_rectified",
            "mi_table", "random_correspondences"]
 
 #: grey levels of the quantised images
@@ -139,19 +139,4 @@ def mi_cost_rectified(ref_levels: np.ndarray, tgt_levels: np.ndarray, d_min: int
         _kernels.table_cost_rectified(np.ascontiguousarray(ref_levels, np.int16),
                                       np.ascontiguousarray(tgt_levels, np.int16),
                                       np.ascontiguousarray(table.cost), int(d_min), COST_MAX, out)
-    return out
-
-
-def mi_cost_stack(ref_levels: np.ndarray, tgt_level_stack: np.ndarray, table: MITable,
-                  out: np.ndarray | None = None) -> np.ndarray:
-    """MI costs against a target resampled into the reference geometry per hypothesis:
-    ``tgt_level_stack`` (n_hyp, rows, cols) of levels (-1: no target there)."""
-    stack = np.ascontiguousarray(tgt_level_stack, np.int16)
-    if stack.ndim != 3 or stack.shape[1:] != ref_levels.shape:
-        raise InputError(f"The target stack is {stack.shape}, the reference {ref_levels.shape}.")
-    if out is None:
-        out = np.empty(ref_levels.shape + (stack.shape[0],), np.uint8)
-    with PARALLEL_LOCK:
-        _kernels.table_cost_stack(np.ascontiguousarray(ref_levels, np.int16), stack,
-                                  np.ascontiguousarray(table.cost), COST_MAX, out)
     return out

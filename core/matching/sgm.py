@@ -37,12 +37,18 @@ from ..errors import InputError
 from ..progress import check_cancelled, ensure_progress
 from . import _kernels
 
-__all__ = ["COST_MAX", "MAX_P2", "PATHS", "Workspace", "aggregate", "lr_consistent", "select"]
+__all__ = ["Bands", "COSTS", "COST_MAX", "DEFAULT_PENALTIES", "MAX_P2", "PATHS", "Workspace", "aggregate",
+           "aggregate_bands", "lr_consistent", "select", "select_bands"]
 
 #: costs are uint8 in 0..COST_MAX (Census: scaled bit counts; MI: scaled -mi)
 COST_MAX = 63
 #: the largest P2 with which path costs stay within 8 bits (COST_MAX + P2 <= 255)
 MAX_P2 = 255 - COST_MAX
+#: the matching costs
+COSTS = ("census", "mi", "weighted")
+#: (P1, P2, p2_gamma) that suit each cost on 0..COST_MAX: the best of a grid on the synthetic pairs (steps, city,
+#: smooth; 240 x 320, disparities 0..48), see benchmarks/bench_sgm.py --tune
+DEFAULT_PENALTIES = {"census": (30, 120, 0.3), "mi": (20, 80, 0.3), "weighted": (20, 80, 0.3)}
 #: predecessors (dy, dx) of the top-down pass; the bottom-up pass uses the mirrored ones
 PATHS = {
     8: ((0, -1), (-1, -1), (-1, 0), (-1, 1)),
@@ -101,6 +107,32 @@ def check_penalties(p1, p2, p2_gamma: float = 0.0) -> Penalties:
     return Penalties(p1, p2, float(p2_gamma))
 
 
+@dataclass(frozen=True)
+class Bands:
+    """The layout of a ragged volume: pixel (r, c) holds ``width[r, c]`` (>= 1) consecutive hypotheses of the
+    whole range from ``offset[r, c]`` on, at ``start[r, c]`` of the flat volume (``size`` cells in all)."""
+
+    start: np.ndarray  #: int64 (rows, cols)
+    width: np.ndarray  #: int32 (rows, cols)
+    offset: np.ndarray  #: int32 (rows, cols)
+
+    @classmethod
+    def of(cls, low: np.ndarray, high: np.ndarray) -> Bands:
+        """Bands from per-pixel inclusive bounds (an empty range, high < low, gets one hypothesis at low)."""
+        low = np.asarray(low, np.int64)
+        width = np.maximum(np.asarray(high, np.int64) - low + 1, 1)
+        start = np.concatenate([[0], np.cumsum(width.ravel())[:-1]]).reshape(width.shape)
+        return cls(start.astype(np.int64), width.astype(np.int32), low.astype(np.int32))
+
+    @property
+    def size(self) -> int:
+        return int(self.start.flat[-1] + self.width.flat[-1]) if self.start.size else 0
+
+    @property
+    def widest(self) -> int:
+        return int(self.width.max()) if self.width.size else 0
+
+
 def aggregate(cost: np.ndarray, guide: np.ndarray, paths: int = 16, p1: int = 7, p2: int = 100,
               p2_gamma: float = 0.0, workspace: Workspace | None = None, progress=None) -> np.ndarray:
     """Aggregated costs (uint16, the shape of ``cost``) along ``paths`` (8 or 16) paths.
@@ -113,34 +145,66 @@ def aggregate(cost: np.ndarray, guide: np.ndarray, paths: int = 16, p1: int = 7,
     Returns:
         a view of the workspace's buffer: valid until the next call with the same workspace.
     """
+    cost = np.ascontiguousarray(cost, np.uint8)
+    if cost.ndim != 3 or cost.shape[2] < 1:
+        raise InputError(f"The cost volume must be (rows, cols, hypotheses), not {cost.shape}.")
+    n_rows, n_cols, n_hyp = cost.shape
+    ws = workspace or Workspace.get()
+    start = ws.array("start", (n_rows, n_cols), np.int64)
+    start[...] = (np.arange(n_rows * n_cols, dtype=np.int64) * n_hyp).reshape(n_rows, n_cols)
+    width = ws.array("width", (n_rows, n_cols), np.int32)
+    width[...] = n_hyp
+    offset = ws.array("offset", (n_rows, n_cols), np.int32)
+    offset[...] = 0
+    total = _aggregate(cost.reshape(-1), start, width, offset, n_hyp, 1, guide, paths, p1, p2, p2_gamma, ws, progress)
+    return total.reshape(n_rows, n_cols, n_hyp)
+
+
+def aggregate_bands(cost: np.ndarray, bands: Bands, guide: np.ndarray, paths: int = 16, p1: int = 7, p2: int = 100,
+                    p2_gamma: float = 0.0, workspace: Workspace | None = None, progress=None) -> np.ndarray:
+    """:func:`aggregate` of a ragged volume (flat uint8, ``bands.size`` cells; see :class:`Bands`): each pixel's
+    path costs are compared with its neighbours' at the same hypothesis of the whole range; outside a
+    neighbour's band only the jump from its minimum (+ P2) reaches.  Returns the flat aggregated costs."""
+    cost = np.ascontiguousarray(cost, np.uint8).reshape(-1)
+    if cost.size != bands.size:
+        raise InputError(f"The ragged volume holds {cost.size} costs, its bands {bands.size}.")
+    if int(bands.width.min(initial=1)) < 1:
+        raise InputError("Every pixel's band needs at least one hypothesis.")
+    ws = workspace or Workspace.get()
+    widest = bands.widest
+    return _aggregate(cost, np.ascontiguousarray(bands.start, np.int64), np.ascontiguousarray(bands.width, np.int32),
+                      np.ascontiguousarray(bands.offset, np.int32), widest, widest + 2, guide, paths, p1, p2, p2_gamma,
+                      ws, progress)
+
+
+def _aggregate(cost, start, width, offset, widest, pad, guide, paths, p1, p2, p2_gamma, ws, progress):
     progress = ensure_progress(progress)
     if paths not in PATHS:
         raise InputError(f"SGM aggregates along 8 or 16 paths, not {paths}.")
     penalties = check_penalties(p1, p2, p2_gamma)
-    cost = np.ascontiguousarray(cost, np.uint8)
-    if cost.ndim != 3 or cost.shape[2] < 1:
-        raise InputError(f"The cost volume must be (rows, cols, hypotheses), not {cost.shape}.")
     if int(cost.max(initial=0)) > COST_MAX:
         raise InputError(f"Costs must lie in 0..{COST_MAX}.")
-    n_rows, n_cols, n_hyp = cost.shape
+    n_rows, n_cols = start.shape
     guide = np.ascontiguousarray(guide, np.float32)
     if guide.shape != (n_rows, n_cols):
-        raise InputError(f"The guide image is {guide.shape}, the cost volume {cost.shape[:2]}.")
+        raise InputError(f"The guide image is {guide.shape}, the cost volume {(n_rows, n_cols)}.")
     guide = _relative_grey(guide)
-    ws = workspace or Workspace.get()
     dirs = np.array(PATHS[paths], np.int64)
-    total = ws.array("total", (n_rows, n_cols, n_hyp), np.uint16)
-    lbuf = ws.array("lbuf", (2, dirs.shape[0], 3, n_cols, n_hyp + 2), np.uint8)
+    total = ws.array("total", (cost.size,), np.uint16)
+    lbuf = ws.array("lbuf", (2, dirs.shape[0], 3, n_cols, widest + 2 * pad), np.uint8)
     lbuf[...] = 255
     lmin = ws.array("lmin", (2, dirs.shape[0], 3, n_cols), np.uint8)
+    lwidth = ws.array("lwidth", (2, dirs.shape[0], 3, n_cols), np.int32)
+    lwidth[...] = 0
     pen = ws.array("pen", (2, dirs.shape[0], n_cols), np.uint8)
     dy, dx = dirs[:, 0].copy(), dirs[:, 1].copy()
-    bands = list(_bands(n_rows, max(1, BAND_CELLS // max(1, n_cols * n_hyp * dirs.shape[0]))))
+    mean_width = max(1, cost.size // max(1, n_rows * n_cols))
+    bands = list(_bands(n_rows, max(1, BAND_CELLS // max(1, n_cols * mean_width * dirs.shape[0]))))
     for i, (s0, e0, s1, e1, add) in enumerate(bands):
         check_cancelled(progress)
         with PARALLEL_LOCK:
-            _kernels.aggregate_two_sweeps(cost, guide, total, lbuf, lmin, pen, dy, dx, penalties.p1, penalties.p2,
-                                          penalties.p2_gamma, s0, e0, s1, e1, add)
+            _kernels.aggregate_two_sweeps(cost, start, width, offset, guide, total, lbuf, lmin, lwidth, pen, int(pad),
+                                          dy, dx, penalties.p1, penalties.p2, penalties.p2_gamma, s0, e0, s1, e1, add)
         progress((i + 1) / len(bands))
     return total
 
@@ -197,6 +261,16 @@ def select(total: np.ndarray, subpixel=True) -> tuple[np.ndarray, np.ndarray]:
     with PARALLEL_LOCK:
         _kernels.select_disparity(total, SUBPIXEL[subpixel_method(subpixel)], out, best)
     return out, best
+
+
+def select_bands(total: np.ndarray, bands: Bands, subpixel=True) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`select` of a ragged volume: (float32 hypothesis index, int32 index) of the whole range."""
+    n_rows, n_cols = bands.start.shape
+    out = np.empty((n_rows, n_cols), np.float32)
+    best = np.empty((n_rows, n_cols), np.int32)
+    with PARALLEL_LOCK:
+        _kernels.select_ragged(total, bands.start, bands.width, SUBPIXEL[subpixel_method(subpixel)], out, best)
+    return (out + bands.offset).astype(np.float32), (best + bands.offset).astype(np.int32)
 
 
 def lr_consistent(total: np.ndarray, hypothesis: np.ndarray, d_min: int, threshold: float) -> np.ndarray:

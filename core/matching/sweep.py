@@ -33,16 +33,18 @@ RPCs, grid, heights, parameters), so that tiles run in this process or on a Dask
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 
 import numpy as np
 from osgeo import gdal
+from scipy import ndimage
 
 from .._jit import PARALLEL_LOCK, jit, prange
 from ..errors import InputError, NoOverlapError, ValidityError
 from ..progress import SubProgress, check_cancelled, ensure_progress
-from .engine import match_stack
-from .hierarchy import pixel_ranges
+from .band import curve_positions, curve_samples, match_band
+from .filters import remove_small_regions
+from .hierarchy import RANGE_WINDOW
 
 __all__ = ["Grid", "Heights", "SweepGeometry", "SweepParams", "TileJob", "TileResult", "height_step", "match_tile"]
 
@@ -326,27 +328,6 @@ class TargetWindow:
             data[data == nodata] = np.nan
         self.data = data
 
-    def sample(self, tcol: np.ndarray, trow: np.ndarray) -> np.ndarray:
-        """Bilinear samples at target image coordinates (corner-based, level-0 pixels); NaN outside."""
-        import cv2  # an optional dependency: the plugin loads without it (core.dependencies)
-
-        x = ((tcol - self.x0) / self.factor - 0.5).astype(np.float32)
-        y = ((trow - self.y0) / self.factor - 0.5).astype(np.float32)
-        x = np.where(np.isfinite(x), x, -1e6).astype(np.float32)
-        y = np.where(np.isfinite(y), y, -1e6).astype(np.float32)
-        return cv2.remap(self.data, x, y, interpolation=cv2.INTER_LINEAR, borderMode=cv2.BORDER_CONSTANT,
-                         borderValue=float("nan"))
-
-    def sample_points(self, tcol: np.ndarray, trow: np.ndarray) -> np.ndarray:
-        """:meth:`sample` of 1-D point lists (OpenCV's remap takes images of fewer than 32767 rows)."""
-        n = int(np.size(tcol))
-        width = 1024
-        rows = max(1, -(-n // width))
-        pad = rows * width - n
-        c = np.concatenate([np.ravel(tcol), np.full(pad, np.nan)]).reshape(rows, width)
-        r = np.concatenate([np.ravel(trow), np.full(pad, np.nan)]).reshape(rows, width)
-        return self.sample(c, r).ravel()[:n]
-
 
 # --- one tile ---------------------------------------------------------------------------------------------
 
@@ -419,29 +400,50 @@ def _level_heights(heights: Heights, factor: int) -> Heights:
     return Heights(heights.h0, heights.step * (heights.n - 1) / (n - 1), n)
 
 
-def _sweep_once(ref_model, tgt_model, ref_img, grid, heights, tgt_path, tgt_band, params, k_low, k_high, prior,
-                progress, stats, role):
-    """One sweep on one grid: geometry, target slices, the engine.  Returns (StackMatch, geometry, window)."""
-    geom = SweepGeometry(ref_model, tgt_model, grid, heights, tolerance_px=params.tolerance_px)
-    stats.setdefault("interpolation_error_px", []).append(geom.error_px)
+def _open_window(geom: SweepGeometry, path: str, band: int, role: str) -> TargetWindow:
+    """The other image's window that every curve of the geometry stays in, at the pyramid level of its scale."""
     bounds = geom.target_bounds()
     if bounds is None:
         raise NoOverlapError(f"No pixel of the {role} tile projects into the other image at any height.",
                              "Check the window, the height range and that the images overlap.")
     scale = geom.scale()
     level = max(0, int(math.floor(math.log2(scale)))) if scale >= 2.0 else 0
-    window = TargetWindow(tgt_path, tgt_band, bounds, level)
+    return TargetWindow(path, band, bounds, level)
 
-    def slice_k(k):
-        tc, tr = geom.positions(k)
-        return window.sample(tc, tr)
 
-    valid = np.isfinite(ref_img)
-    match = match_stack(ref_img, slice_k, heights.n, valid=valid, cost=params.cost,
-                        census_window=params.census_window, alpha=params.alpha, paths=params.paths, p1=params.p1,
-                        p2=params.p2, p2_gamma=params.p2_gamma, subpixel=params.subpixel, k_low=k_low,
-                        k_high=k_high, prior=prior, mi_iterations=params.mi_iterations, progress=progress)
-    return match, geom, window
+def _match_level(ref_img, geom, window, heights, params, k_low, k_high, prior, progress, quantisers=None,
+                 histogram=None):
+    return match_band(ref_img, geom, window, heights.n, cost=params.cost, census_window=params.census_window,
+                      alpha=params.alpha, paths=params.paths, p1=params.p1, p2=params.p2, p2_gamma=params.p2_gamma,
+                      subpixel=params.subpixel, k_low=k_low, k_high=k_high, prior=prior,
+                      mi_iterations=params.mi_iterations, quantisers=quantisers, histogram=histogram,
+                      progress=progress)
+
+
+def band_bounds(prior: np.ndarray, n: int, margin: int, window: int = RANGE_WINDOW):
+    """Each pixel's hypothesis bounds (int32 low, high) from a prior hypothesis map (NaN unknown): the lowest
+    and highest prior within ``window`` pixels, widened by ``margin``, clipped to 0..n-1.  Unknown priors are
+    skipped; a pixel with none in its window takes the nearest known ones (windows of 2, 4, ... times the
+    size), or the whole range where the map holds none.  (The rectified hierarchy's :func:`.hierarchy.pixel_ranges`
+    gives such pixels the whole range: here that would widen every block's band to all hypotheses.)"""
+    finite = np.isfinite(prior)
+    low = np.zeros(prior.shape, np.int64)
+    high = np.full(prior.shape, n - 1, np.int64)
+    if not finite.any():
+        return low.astype(np.int32), high.astype(np.int32)
+    todo = np.ones(prior.shape, bool)
+    size = int(window)
+    while todo.any():
+        lo = ndimage.minimum_filter(np.where(finite, prior, np.inf), size=size, mode="nearest")
+        hi = ndimage.maximum_filter(np.where(finite, prior, -np.inf), size=size, mode="nearest")
+        known = todo & np.isfinite(lo)
+        low[known] = np.floor(lo[known]) - margin
+        high[known] = np.ceil(hi[known]) + margin
+        todo &= ~known
+        if size > 2 * max(prior.shape):
+            break
+        size *= 2
+    return np.clip(low, 0, n - 1).astype(np.int32), np.clip(high, 0, n - 1).astype(np.int32)
 
 
 def _index_bounds(heights: Heights, h_low, h_high, shape):
@@ -496,11 +498,11 @@ def match_tile(job: TileJob, progress=None) -> TileResult:
     progress = ensure_progress(progress)
     params = job.params
     ref_model, tgt_model = _models(job)
-    stats: dict = {}
+    stats: dict = {"band_width": []}
     n_levels = max(1, int(params.levels))
     while n_levels > 1 and min(job.grid.coarser(2 ** (n_levels - 1)).shape) < 16:
         n_levels -= 1
-    lr_share = 0.45 if params.lr_check else 0.0
+    lr_share = 0.4 if params.lr_check else 0.0
     prior_h = None  # heights (m) of the coarser level on this level's grid
     result = None
     weights = np.array([4.0 ** -lvl for lvl in range(n_levels - 1, -1, -1)])
@@ -522,19 +524,25 @@ def match_tile(job: TileJob, progress=None) -> TileResult:
         prior = None
         if prior_h is not None:
             prior = heights.index(prior_h).astype(np.float32)
-            _, _, lo, hi = pixel_ranges(prior, 0, heights.n - 1, params.range_margin)
+            lo, hi = band_bounds(prior, heights.n, params.range_margin)
             k_low = lo if k_low is None else np.maximum(k_low, lo)
             k_high = hi if k_high is None else np.minimum(k_high, hi)
             k_high = np.maximum(k_high, k_low)
-        match, geom, window = _sweep_once(ref_model, tgt_model, ref_img, grid, heights, job.target_path,
-                                          job.target_band, params, k_low, k_high,
-                                          prior if params.cost != "census" else None,
-                                          SubProgress(sub, 0.0, 1.0 - lr_share), stats, "reference")
-        h = heights.at(match.hypothesis).astype(np.float32)
+        geom = SweepGeometry(ref_model, tgt_model, grid, heights, tolerance_px=params.tolerance_px)
+        stats.setdefault("interpolation_error_px", []).append(geom.error_px)
+        window = _open_window(geom, job.target_path, job.target_band, "reference")
         last = lvl == 0
-        if params.lr_check or not last:
-            keep = _lr_keep(job, params, ref_model, tgt_model, grid, heights, geom, match, stats,
+        check = params.lr_check or not last
+        match = _match_level(ref_img, geom, window, heights, params, k_low, k_high,
+                             prior if params.cost != "census" else None,
+                             SubProgress(sub, 0.0, 1.0 - lr_share) if check else sub)
+        stats["band_width"].append(match.mean_width)
+        h = heights.at(match.hypothesis).astype(np.float32)
+        if check:
+            keep = _lr_keep(job, params, ref_model, tgt_model, geom, heights, match,
                             SubProgress(sub, 1.0 - lr_share, 1.0))
+            finite = np.isfinite(h)
+            stats.setdefault("lr_rejected", []).append(float((finite & ~keep).sum() / max(finite.sum(), 1)))
             h[~keep] = np.nan
         if last:
             result = (grid, heights, geom, window, match, h, ref_img)
@@ -543,14 +551,11 @@ def match_tile(job: TileJob, progress=None) -> TileResult:
             prior_h = _resize_nearest(h, finer.shape)
     grid, heights, geom, window, match, h, ref_img = result
     if params.min_region_size > 0:
-        from .rectified import remove_small_regions
-
         # regions connected within one hypothesis step
         idx = heights.index(h).astype(np.float32)
         h[~np.isfinite(remove_small_regions(idx, int(params.min_region_size)))] = np.nan
     # the target's grey value at each pixel's height
-    frac = heights.index(np.where(np.isfinite(h), h, job.heights.h0))
-    tgt_val = _sample_at_heights(geom, window, frac)
+    tgt_val = curve_samples(geom, window, np.where(np.isfinite(h), heights.index(h), np.nan).astype(np.float32))
     tgt_val[~np.isfinite(h)] = np.nan
     i0, j0, hh, ww = job.inner if job.inner is not None else (0, 0, grid.height, grid.width)
     cut = (slice(i0, i0 + hh), slice(j0, j0 + ww))
@@ -561,36 +566,26 @@ def match_tile(job: TileJob, progress=None) -> TileResult:
     stats["range_end_count"], stats["range_end_expected"] = range_end_counts(h[cut], heights, h_low, h_high)
     stats["hypotheses"] = heights.n
     stats["height_step_m"] = heights.step
-    stats["cells"] = int(grid.width * grid.height * heights.n)
+    stats["cells"] = int(round(grid.width * grid.height * match.mean_width))
     return TileResult(job.inner or (0, 0, grid.height, grid.width), h[cut].copy(),
                       match.cost[cut].copy(), ref_img[cut].copy(), tgt_val[cut].astype(np.float32), stats)
 
 
-def _sample_at_heights(geom: SweepGeometry, window: TargetWindow, frac: np.ndarray) -> np.ndarray:
-    """Target grey values at fractional hypotheses per pixel (positions linear between neighbouring slices)."""
-    k0 = np.clip(np.floor(frac).astype(np.int64), 0, geom.heights.n - 1)
-    out = np.full(frac.shape, np.nan, np.float32)
-    for k in np.unique(k0):
-        sel = k0 == k
-        c0, r0 = geom.positions(float(k))
-        c1, r1 = geom.positions(float(min(k + 1, geom.heights.n - 1)))
-        t = (frac - k)[sel]
-        tc = c0[sel] + t * (c1[sel] - c0[sel])
-        tr = r0[sel] + t * (r1[sel] - r0[sel])
-        out[sel] = window.sample_points(tc, tr)
-    return out
-
-
-def _lr_keep(job, params, ref_model, tgt_model, grid, heights, geom, match, stats, progress) -> np.ndarray:
-    """The left-right check: the sweep with the roles swapped on a grid over the target, same hypotheses."""
+def _lr_keep(job, params, ref_model, tgt_model, geom, heights, fwd, progress) -> np.ndarray:
+    """The left-right check: the sweep with the roles swapped on a grid over the target, same hypotheses,
+    each target pixel's band from the forward heights that land within ``RANGE_WINDOW`` of it (+- the range
+    margin), the forward match's MI quantisers and table (transposed).  A reference pixel keeps its height
+    where the target pixel it lands on chose a height within ``lr_threshold`` steps."""
+    hyp = fwd.hypothesis
+    keep = np.zeros(hyp.shape, bool)
+    finite = np.isfinite(hyp)
     bounds = geom.target_bounds(margin=2.0)
     ds = gdal.Open(job.target_path)
     x0 = max(0, int(math.floor(bounds[0])))
     y0 = max(0, int(math.floor(bounds[1])))
     x1 = min(ds.RasterXSize, int(math.ceil(bounds[2])))
     y1 = min(ds.RasterYSize, int(math.ceil(bounds[3])))
-    keep = np.zeros(grid.shape, bool)
-    if x1 <= x0 or y1 <= y0:
+    if x1 <= x0 or y1 <= y0 or not finite.any():
         return keep
     # about the grid's ground spacing: geom.scale() is target pixels per grid pixel
     step = max(1.0, float(round(geom.scale())))
@@ -598,32 +593,33 @@ def _lr_keep(job, params, ref_model, tgt_model, grid, heights, geom, match, stat
     timg = read_grid_image(job.target_path, job.target_band, tgrid)
     if not np.isfinite(timg).any():
         return keep
-    try:
-        back, bgeom, _ = _sweep_once(tgt_model, ref_model, timg, tgrid, heights, job.reference_path,
-                                     job.reference_band, replace(params, levels=1), None, None, None, progress, stats,
-                                     "target")
-    except (InputError, NoOverlapError):  # the target's pixels see no valid reference pixel: nothing is confirmed
-        stats.setdefault("lr_rejected", []).append(1.0)
-        return keep
-    hyp = match.hypothesis
-    finite = np.isfinite(hyp)
-    frac = np.where(finite, hyp, 0.0)
-    # target position of each reference pixel at its own height
-    k0 = np.clip(np.floor(frac).astype(np.int64), 0, heights.n - 1)
-    tc = np.full(grid.shape, np.nan)
-    tr = np.full(grid.shape, np.nan)
-    for k in np.unique(k0[finite]):
-        sel = finite & (k0 == k)
-        c0, r0 = geom.positions(float(k))
-        c1, r1 = geom.positions(float(min(k + 1, heights.n - 1)))
-        t = (frac - k)[sel]
-        tc[sel] = c0[sel] + t * (c1[sel] - c0[sel])
-        tr[sel] = r0[sel] + t * (r1[sel] - r0[sel])
+    tc, tr = curve_positions(geom, hyp)
     tj, ti = tgrid.index_of(tc, tr)
     inside = finite & (tj > -0.5) & (ti > -0.5) & (tj < tgrid.width - 0.5) & (ti < tgrid.height - 0.5)
     tj = np.clip(np.rint(np.where(inside, tj, 0)).astype(np.int64), 0, tgrid.width - 1)
     ti = np.clip(np.rint(np.where(inside, ti, 0)).astype(np.int64), 0, tgrid.height - 1)
+    landed = np.full(tgrid.shape, np.nan, np.float32)
+    lo = np.full(tgrid.shape, np.inf)
+    hi = np.full(tgrid.shape, -np.inf)
+    np.minimum.at(lo, (ti[inside], tj[inside]), np.floor(hyp[inside]))
+    np.maximum.at(hi, (ti[inside], tj[inside]), np.ceil(hyp[inside]))
+    hit = np.isfinite(lo)
+    lo_w = ndimage.minimum_filter(lo, size=RANGE_WINDOW, mode="nearest")
+    hi_w = ndimage.maximum_filter(hi, size=RANGE_WINDOW, mode="nearest")
+    near = np.isfinite(lo_w)
+    k_low = np.where(near, lo_w - params.range_margin, 1)  # no forward height near: an empty range
+    k_high = np.where(near, hi_w + params.range_margin, 0)
+    k_low = np.clip(k_low, 0, heights.n - 1).astype(np.int32)
+    k_high = np.clip(k_high, -1, heights.n - 1).astype(np.int32)
+    del landed, hit
+    try:
+        bgeom = SweepGeometry(tgt_model, ref_model, tgrid, heights, tolerance_px=params.tolerance_px)
+        bwindow = _open_window(bgeom, job.reference_path, job.reference_band, "target")
+        quantisers = (fwd.quantisers[1], fwd.quantisers[0]) if fwd.quantisers is not None else None
+        histogram = fwd.histogram.T.copy() if fwd.histogram is not None else None
+        back = _match_level(timg, bgeom, bwindow, heights, params, k_low, k_high, None, progress, quantisers,
+                            histogram)
+    except (InputError, NoOverlapError):  # the target's pixels see no valid reference pixel: nothing is confirmed
+        return keep
     other = back.hypothesis[ti, tj]
-    keep = inside & np.isfinite(other) & (np.abs(other - hyp) <= params.lr_threshold)
-    stats.setdefault("lr_rejected", []).append(float((finite & ~keep).sum() / max(finite.sum(), 1)))
-    return keep
+    return inside & np.isfinite(other) & (np.abs(other - hyp) <= params.lr_threshold)

@@ -1,4 +1,4 @@
-"""The SGM engine's public entries: match_rectified, match_stack, mutual information, the hierarchy.
+"""The SGM engine's public entries: match_rectified, mutual information, the hierarchy.
 
 Truth: analytic cases (a constant shift, identical and independent images for MI) and the
 synthetic pairs of core.matching.synthetic, whose disparity is exact (tests in
@@ -13,7 +13,6 @@ from scipy import ndimage
 
 from sar_optical_stereo.core.errors import Cancelled, InputError
 from sar_optical_stereo.core.matching import match_rectified, mi
-from sar_optical_stereo.core.matching.engine import match_stack
 from sar_optical_stereo.core.matching.evaluate import disparity_errors
 from sar_optical_stereo.core.matching.opencv_baseline import opencv_sgbm
 from sar_optical_stereo.core.matching.synthetic import rectified_pair
@@ -217,48 +216,6 @@ def test_weighted_cost_sits_between(pairs):
     assert w["bad"] < 0.012  # measured 0.83 % (both passes)
 
 
-# --- the stack entry -------------------------------------------------------------------------------------------
-
-
-def test_match_stack_equals_the_rectified_match_on_shifted_slices(pairs):
-    pair = pairs[("steps", "same")]
-    tgt = pair.right.astype(np.float32)
-    n = D_RANGE[1] + 1
-
-    def slice_k(k):
-        out = np.full(tgt.shape, np.nan, np.float32)
-        out[:, k:] = tgt[:, : tgt.shape[1] - k]
-        return out
-
-    stack = match_stack(pair.left, slice_k, n, cost="census")
-    rect = match_rectified(pair.left, pair.right, *D_RANGE, cost="census", lr_check=False)
-    both = np.isfinite(stack.hypothesis) & np.isfinite(rect)
-    assert both.mean() > 0.99  # measured 100 % (no left-right check here)
-    # the same integer cost volume, then the same selection kernel (an integer argmin and one IEEE division of
-    # integers for the parabola): equal bit for bit on any processor
-    np.testing.assert_array_equal(stack.hypothesis[both], rect[both])
-    mi_run = match_stack(pair.left, np.stack([slice_k(k) for k in range(n)]), cost="mi")
-    assert _bad(mi_run.hypothesis, pair)["bad"] < 0.01  # measured 0.43 % (both passes)
-
-
-def test_match_stack_bounds_and_validity():
-    ref, tgt = _shifted()
-    n = 32
-    stack = np.stack([np.roll(tgt, k, axis=1) for k in range(n)])
-    valid = np.ones(ref.shape, bool)
-    valid[:10] = False
-    lo = np.full(ref.shape, 12, np.int32)
-    res = match_stack(ref, stack, valid=valid, k_low=lo, k_high=lo + 5, subpixel=False)
-    assert np.isnan(res.hypothesis[:10]).all()
-    assert (res.best[:10] == -1).all()
-    inner = res.hypothesis[15:-5, 5:-5]
-    assert inner.min() >= 12 and inner.max() <= 17
-    with pytest.raises(InputError, match="n_hyp"):
-        match_stack(ref, lambda k: stack[k])
-    with pytest.raises(InputError, match="slice 0"):
-        match_stack(ref, lambda k: stack[k][:-1], 3)
-
-
 def _small_regions_reference(values, min_size, max_diff=1.0):
     """A plain breadth-first flood fill: 4-neighbours whose values differ by at most max_diff are connected;
     regions of fewer than min_size pixels become NaN."""
@@ -291,7 +248,7 @@ def _small_regions_reference(values, min_size, max_diff=1.0):
 def test_small_regions_are_removed_whatever_the_values(offset, spread):
     """Hypothesis indices across and above 2047 (offset) and spans beyond int16 at 1/16 (3,000: spread)
     filter as small ones do.  Before, index x 16 overflowed int16 (2100 x 16 -> -31936)."""
-    from sar_optical_stereo.core.matching.rectified import remove_small_regions
+    from sar_optical_stereo.core.matching.filters import remove_small_regions
 
     rng = np.random.default_rng(5)
     values = offset + np.repeat(np.repeat(rng.integers(0, spread, (8, 8)), 5, axis=0), 5, axis=1).astype(np.float32)
@@ -307,7 +264,7 @@ def test_small_regions_are_removed_whatever_the_values(offset, spread):
 
 def test_small_regions_refuse_a_span_int16_cannot_hold():
     from sar_optical_stereo.core.errors import InputError
-    from sar_optical_stereo.core.matching.rectified import remove_small_regions
+    from sar_optical_stereo.core.matching.filters import remove_small_regions
 
     with pytest.raises(InputError, match="at most 32766"):
         remove_small_regions(np.array([[0.0, 40000.0]], np.float32), 2)

@@ -39,9 +39,17 @@ def census_reference(image, wr, wc):
     return codes, valid
 
 
-def sgm_reference(cost, guide, dirs, p1, p2, gamma):
-    """Sum of the path costs L_r over the top-down directions ``dirs`` and their mirrors, in int64."""
+def sgm_reference(cost, guide, dirs, p1, p2, gamma, offset=None, width=None):
+    """Sum of the path costs L_r over the top-down directions ``dirs`` and their mirrors, in int64.
+
+    ``offset``, ``width``: each pixel's band (hypothesis k < width[p] of pixel p is offset[p] + k of the whole
+    range; the cells beyond are ignored); the predecessor's path costs are taken at the same hypothesis of the
+    whole range, infinite outside its band."""
     rows, cols, n = cost.shape
+    if offset is None:
+        offset = np.zeros((rows, cols), np.int64)
+    if width is None:
+        width = np.full((rows, cols), n, np.int64)
     c64 = cost.astype(np.int64)
     total = np.zeros((rows, cols, n), np.int64)
     for sign in (1, -1):
@@ -52,20 +60,27 @@ def sgm_reference(cost, guide, dirs, p1, p2, gamma):
             path = np.zeros((rows, cols, n), np.int64)
             for r in order_r:
                 for c in order_c:
+                    w = int(width[r, c])
                     pr, pc = r + dy, c + dx
                     if not (0 <= pr < rows and 0 <= pc < cols):
-                        path[r, c] = c64[r, c]
+                        path[r, c, :w] = c64[r, c, :w]
                         continue
-                    prev = path[pr, pc]
-                    m = prev.min()
+                    wp = int(width[pr, pc])
+                    own = path[pr, pc, :wp]
+                    m = own.min()
+                    shift = int(offset[r, c]) - int(offset[pr, pc])
+                    # the predecessor at hypotheses -1..w of this pixel's band (the ends feed up and down)
+                    ext = np.full(w + 2, 10**9, np.int64)
+                    for k in range(-1, w + 1):
+                        if 0 <= k + shift < wp:
+                            ext[k + 1] = own[k + shift]
+                    prev, up, down = ext[1:-1], ext[2:] + p1, ext[:-2] + p1
                     pen2 = p2
                     if gamma > 0:  # P2 / (1 + |dI| / gamma), in float32 as the kernel computes it, truncated
                         diff = np.abs(np.float32(guide[r, c]) - np.float32(guide[pr, pc]))
                         pen2 = int(max(np.float32(p1 + 1), np.float32(p2 * gamma) / (np.float32(gamma) + diff)))
-                    up = np.concatenate([prev[1:], [10**9]]) + p1
-                    down = np.concatenate([[10**9], prev[:-1]]) + p1
                     best = np.minimum(np.minimum(prev, up), np.minimum(down, m + pen2))
-                    path[r, c] = c64[r, c] + best - m
+                    path[r, c, :w] = c64[r, c, :w] + best - m
             total += path
     return total
 
@@ -110,21 +125,6 @@ def test_census_cost_rectified_matches_hamming_definition(rng):
     np.testing.assert_array_equal(out, expect)
 
 
-def test_hamming_cost_stack_matches_rectified_for_shifted_slices(rng):
-    ref = rng.random((10, 25)).astype(np.float32)
-    tgt = rng.random((10, 25)).astype(np.float32)
-    n = 6
-    stack = np.full((n, 10, 25), np.nan, np.float32)
-    for k in range(n):
-        stack[k, :, k:] = tgt[:, : 25 - k]
-    a = costs.census_cost_stack(ref, stack, window=(3, 3))
-    b = costs.census_cost_rectified(ref, tgt, 0, n, (3, 3))
-    # the stack's slices lose the target's Census validity where the shift exposes NaN: compare where both valid
-    both = (a < COST_MAX) & (b < COST_MAX)
-    assert both.mean() > 0.6
-    np.testing.assert_array_equal(a[both], b[both])
-
-
 def test_table_costs_match_fancy_indexing(rng):
     bins = 8
     table = rng.integers(0, COST_MAX + 1, (bins, bins)).astype(np.uint8)
@@ -140,11 +140,6 @@ def test_table_costs_match_fancy_indexing(rng):
                 okk = (lref[:, c] >= 0) & (ltgt[:, ct] >= 0)
                 expect = np.where(okk, table[np.maximum(lref[:, c], 0), np.maximum(ltgt[:, ct], 0)], COST_MAX)
             np.testing.assert_array_equal(out[:, c, k], expect)
-    stack = rng.integers(-1, bins, (4, 7, 15)).astype(np.int16)
-    out = mi.mi_cost_stack(lref, stack, t)
-    expect = np.where((lref[None] >= 0) & (stack >= 0), table[np.maximum(lref[None], 0), np.maximum(stack, 0)],
-                      COST_MAX)
-    np.testing.assert_array_equal(out, np.moveaxis(expect, 0, -1))
 
 
 def test_restrict_range(rng):
@@ -167,6 +162,36 @@ def test_aggregation_matches_path_recurrence(rng, paths, gamma, shape):
     got = sgm.aggregate(cost, guide, paths=paths, p1=9, p2=70, p2_gamma=gamma).astype(np.int64)
     expect = sgm_reference(cost, relative_grey_reference(guide), PATHS[paths], 9, 70, gamma)
     np.testing.assert_array_equal(got, expect)
+
+
+@pytest.mark.parametrize("paths", [8, 16])
+@pytest.mark.parametrize("spread", [3, 12])
+def test_ragged_aggregation_matches_path_recurrence(rng, paths, spread):
+    # per-pixel bands of 1..6 hypotheses from offsets 0..spread: neighbours overlap partly (3) or often not at all
+    shape = (9, 11)
+    low = rng.integers(0, spread + 1, shape)
+    width = rng.integers(1, 7, shape)
+    bands = sgm.Bands.of(low, low + width - 1)
+    flat = rng.integers(0, COST_MAX + 1, bands.size).astype(np.uint8)
+    guide = rng.random(shape).astype(np.float32)
+    got = sgm.aggregate_bands(flat, bands, guide, paths=paths, p1=9, p2=70, p2_gamma=0.3).astype(np.int64)
+    # the reference on a dense volume whose cells beyond each band cost "infinity"
+    big = 10**6
+    dense = np.full(shape + (6,), big, np.int64)
+    for (r, c), st in np.ndenumerate(bands.start):
+        dense[r, c, : width[r, c]] = flat[st: st + width[r, c]]
+    expect = sgm_reference(dense, relative_grey_reference(guide), PATHS[paths], 9, 70, 0.3, low, width)
+    for (r, c), st in np.ndenumerate(bands.start):
+        np.testing.assert_array_equal(got[st: st + width[r, c]], expect[r, c, : width[r, c]])
+    hyp, best = sgm.select_bands(got.astype(np.uint16), bands, subpixel=False)
+    for (r, c), st in np.ndenumerate(bands.start):
+        assert best[r, c] == low[r, c] + int(np.argmin(got[st: st + width[r, c]]))
+    # one band for all: the dense aggregation
+    cost = rng.integers(0, COST_MAX + 1, shape + (6,)).astype(np.uint8)
+    same = sgm.Bands.of(np.full(shape, 4), np.full(shape, 9))
+    np.testing.assert_array_equal(
+        sgm.aggregate_bands(cost.ravel(), same, guide, paths=paths, p1=9, p2=70, p2_gamma=0.3).reshape(cost.shape),
+        sgm.aggregate(cost, guide, paths=paths, p1=9, p2=70, p2_gamma=0.3))
 
 
 def test_aggregation_at_the_largest_penalties_does_not_overflow(rng):

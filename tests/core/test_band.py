@@ -1,0 +1,171 @@
+"""The sweep's banded level (core.matching.band): its cost kernel against a per-slice numpy reference, and the
+whole level against the rectified engine where the curves are rows.
+
+The geometries here are affine maps with dyadic coefficients and the images hold small integers, so that every
+position, bilinear weight and sample is exact in floating point: the kernel and the references agree bit for bit
+on any processor (FMA or not), and any difference is a bug.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from scipy import ndimage
+
+from sar_optical_stereo.core.errors import InputError
+from sar_optical_stereo.core.matching import _kernels, costs, mi
+from sar_optical_stereo.core.matching.band import curve_positions, match_band
+from sar_optical_stereo.core.matching.evaluate import disparity_errors
+from sar_optical_stereo.core.matching.rectified import match_rectified
+from sar_optical_stereo.core.matching.sgm import COST_MAX, Bands
+from sar_optical_stereo.core.matching.synthetic import rectified_pair
+
+
+class AffineGeometry:
+    """What match_band reads of a SweepGeometry: a lattice of target (col, row) every ``g`` grid pixels and
+    ``m`` hypotheses, here target = (a_c + j b_cj + i b_ci + k b_ck, a_r + ...) at grid pixel (i, j),
+    hypothesis k (the pixel's centre j + 0.5 in corner-based coordinates is folded into a_c, a_r)."""
+
+    def __init__(self, shape, n, coef_c, coef_r, g=4, m=2):
+        rows, cols = shape
+        ni = -(-(rows - 1) // g) + 1
+        nj = -(-(cols - 1) // g) + 1
+        nk = -(-(n - 1) // m) + 1
+        k, i, j = np.meshgrid(np.arange(nk) * m, np.arange(ni) * g, np.arange(nj) * g, indexing="ij")
+        tc = coef_c[0] + coef_c[1] * j + coef_c[2] * i + coef_c[3] * k
+        tr = coef_r[0] + coef_r[1] * j + coef_r[2] * i + coef_r[3] * k
+        self.lattice = np.stack([tc, tr], axis=-1).astype(np.float64)
+        self._g, self._m = g, float(m)
+        self.coef_c, self.coef_r = coef_c, coef_r
+
+    def at(self, i, j, k):
+        c, r = self.coef_c, self.coef_r
+        return c[0] + c[1] * j + c[2] * i + c[3] * k, r[0] + r[1] * j + r[2] * i + r[3] * k
+
+
+class Window:
+    def __init__(self, data):
+        self.data, self.x0, self.y0, self.factor = np.asarray(data, np.float32), 0, 0, 1
+
+
+def _bilinear(image, tc, tr):
+    """The kernel's sample in numpy: corner-based positions, NaN outside or beside an invalid pixel (a neighbour
+    of weight 0 is not needed: a sample on the last column or row)."""
+    x, y = np.asarray(tc, np.float64) - 0.5, np.asarray(tr, np.float64) - 0.5
+    ix, iy = np.floor(x).astype(int), np.floor(y).astype(int)
+    fx, fy = (x - ix).astype(np.float32), (y - iy).astype(np.float32)
+    ix1, iy1 = np.where(fx > 0, ix + 1, ix), np.where(fy > 0, iy + 1, iy)
+    out = np.full(np.shape(tc), np.nan, np.float32)
+    ok = (ix >= 0) & (iy >= 0) & (ix1 < image.shape[1]) & (iy1 < image.shape[0])
+    one = np.float32(1.0)
+    for idx in zip(*np.nonzero(ok)):
+        a, b = image[iy[idx], ix[idx]], image[iy[idx], ix1[idx]]
+        c, d = image[iy1[idx], ix[idx]], image[iy1[idx], ix1[idx]]
+        top = a if fx[idx] == 0 else (one - fx[idx]) * a + fx[idx] * b
+        bottom = c if fx[idx] == 0 else (one - fx[idx]) * c + fx[idx] * d
+        out[idx] = top if fy[idx] == 0 else (one - fy[idx]) * top + fy[idx] * bottom
+    return out
+
+
+@pytest.mark.parametrize("window", [(3, 3), (5, 7)])
+def test_band_costs_match_the_per_slice_definition(window):
+    rng = np.random.default_rng(20261224)
+    shape, n = (37, 45), 23
+    # target moves 1.25 columns and 0.5 rows per hypothesis, the grid is sheared and scaled into it
+    geom = AffineGeometry(shape, n, (6.5, 1.5, 0.25, 1.25), (3.75, 0.25, 1.0, 0.5))
+    image = rng.integers(0, 200, (90, 120)).astype(np.float32)
+    image[40:43, 60:62] = np.nan
+    ref = rng.integers(0, 200, shape).astype(np.float32)
+    ref[5, 9] = np.nan
+    low = rng.integers(0, n - 6, shape)
+    width = rng.integers(1, 7, shape)
+    bands = Bands.of(low, low + width - 1)
+    rc, rv, bits = costs.census(ref, window)
+    q_ref = mi.Quantiser.of(ref, bins=16)
+    q_tgt = mi.Quantiser.of(image, bins=16)
+    ref_levels = q_ref(ref).astype(np.int16)
+    table = rng.integers(0, COST_MAX + 1, (16, 16)).astype(np.uint8)
+    census_out = np.full(bands.size, 255, np.uint8)
+    table_out = np.full(bands.size, 255, np.uint8)
+    seen = np.zeros(shape, bool)
+    lat_c = np.ascontiguousarray(geom.lattice[..., 0])
+    lat_r = np.ascontiguousarray(geom.lattice[..., 1])
+    scale16 = int(round(COST_MAX / bits * 65536))
+    _kernels.band_costs(rc, rv, ref_levels, image, 0.0, 0.0, 1.0, lat_c, lat_r, 1 / geom._g, 1 / geom._m,
+                        bands.start, bands.width, bands.offset, 8, window[0] // 2, window[1] // 2, scale16,
+                        q_tgt.low, q_tgt.high - q_tgt.low, 16, table, COST_MAX, census_out, table_out, seen)
+    ii, jj = np.meshgrid(np.arange(shape[0]), np.arange(shape[1]), indexing="ij")
+    expect_census = np.full(bands.size, 255, np.int64)
+    expect_table = np.full(bands.size, 255, np.int64)
+    expect_seen = np.zeros(shape, bool)
+    for k in range(n):
+        holds = (low <= k) & (k < low + width)
+        sl = _bilinear(image, *geom.at(ii, jj, k))
+        expect_seen |= holds & np.isfinite(sl)  # the kernel samples a block's whole span: compare where held
+        sc, sv, _ = costs.census(sl, window)
+        ham = np.array([bin(int(v)).count("1") for v in (rc ^ sc).ravel()]).reshape(shape)
+        cen = np.where(rv & sv, np.minimum((ham * scale16 + 32768) >> 16, COST_MAX), COST_MAX)
+        lv = q_tgt(sl)
+        tab = np.where((ref_levels >= 0) & (lv >= 0), table[np.maximum(ref_levels, 0), np.maximum(lv, 0)], COST_MAX)
+        at = (bands.start + (k - low))[holds]
+        expect_census[at] = cen[holds]
+        expect_table[at] = tab[holds]
+    np.testing.assert_array_equal(census_out, expect_census)
+    np.testing.assert_array_equal(table_out, expect_table)
+    assert np.all(seen[expect_seen])
+
+
+def test_curve_positions_follow_the_lattice():
+    geom = AffineGeometry((20, 30), 15, (2.5, 1.5, 0.25, 1.25), (1.75, 0.25, 1.0, 0.5))
+    hyp = np.random.default_rng(1).integers(0, 57, (20, 30)).astype(np.float32) / 4  # quarter steps, 0..14
+    hyp[3, 4] = np.nan
+    tc, tr = curve_positions(geom, hyp)
+    ii, jj = np.meshgrid(np.arange(20), np.arange(30), indexing="ij")
+    ec, er = geom.at(ii, jj, hyp.astype(np.float64))
+    np.testing.assert_array_equal(tc, ec)
+    np.testing.assert_array_equal(tr, er)
+
+
+D_RANGE = (0, 48)
+
+
+def _row_geometry(shape, n):
+    """Hypothesis k pairs grid pixel (i, j) with target pixel (i, j - k): a rectified pair's disparity k."""
+    return AffineGeometry(shape, n, (0.5, 1.0, 0.0, -1.0), (0.5, 0.0, 1.0, 0.0))
+
+
+def test_match_band_equals_the_rectified_match_where_the_curves_are_rows():
+    pair = rectified_pair("steps", shape=(240, 320), d_range=D_RANGE, radiometry="same", seed=0)
+    n = D_RANGE[1] + 1
+    band = match_band(pair.left, _row_geometry(pair.left.shape, n), Window(pair.right), n, cost="census")
+    rect = match_rectified(pair.left, pair.right, *D_RANGE, cost="census", lr_check=False)
+    both = np.isfinite(band.hypothesis) & np.isfinite(rect)
+    assert both.mean() > 0.999  # measured 100 % (no left-right check here)
+    # the same integer cost volume, then the same aggregation and selection: equal bit for bit on any processor
+    np.testing.assert_array_equal(band.hypothesis[both], rect[both])
+    mi_run = match_band(pair.left, _row_geometry(pair.left.shape, n), Window(pair.right), n, cost="mi")
+    bad = disparity_errors(mi_run.hypothesis, pair.disparity, pair.occluded, d_range=D_RANGE)["bad"]
+    assert bad < 0.015  # measured 0.62 % (MI from a random start, 3 rounds on one level)
+
+
+def test_match_band_bounds_and_validity():
+    rng = np.random.default_rng(3)
+    ref = ndimage.gaussian_filter(rng.random((80, 120)), 1.0).astype(np.float32)
+    tgt = np.roll(ref, -14, axis=1)
+    ref[:10] = np.nan
+    n = 32
+    geom = _row_geometry(ref.shape, n)
+    lo = np.full(ref.shape, 12, np.int32)
+    res = match_band(ref, geom, Window(tgt), n, k_low=lo, k_high=lo + 5, subpixel=False)
+    assert np.isnan(res.hypothesis[:10]).all() and (res.best[:10] == -1).all()
+    inner = res.hypothesis[15:-5, 20:-5]  # columns 0..17 see no target at 12..17
+    assert inner.min() >= 12 and inner.max() <= 17
+    assert res.mean_width == 6 and res.widest == 6
+    assert np.mean(inner == 14) > 0.99  # the shift, where the band holds it
+    # an empty range (high < low) leaves the pixel without a height
+    res = match_band(ref, geom, Window(tgt), n, k_low=lo, k_high=np.where(np.arange(120) < 60, lo + 5, lo - 1))
+    assert np.isnan(res.hypothesis[:, 60:]).all() and np.isfinite(res.hypothesis[15:-5, 20:50]).all()
+    with pytest.raises(InputError, match="no valid pixel"):
+        match_band(np.full((8, 8), np.nan, np.float32), geom, Window(tgt), n)
+    with pytest.raises(InputError, match="Unknown cost"):
+        match_band(ref, geom, Window(tgt), n, cost="ssd")
