@@ -25,6 +25,7 @@ given; it closes only the client it made itself.
 
 from __future__ import annotations
 
+import functools
 import inspect
 import math
 import os
@@ -250,7 +251,8 @@ def _run_on_cluster(func, jobs, scheduler, progress, bounds, timeout) -> list:
             return []
         run_id = uuid.uuid4().hex[:12]
         name = getattr(func, "__name__", "job")
-        futures = [client.submit(func, job, key=f"sarstereo-{name}-{run_id}-{i}", pure=False)
+        task = functools.partial(_on_worker, func, thread_budgets(client))
+        futures = [client.submit(task, job, key=f"sarstereo-{name}-{run_id}-{i}", pure=False)
                    for i, job in enumerate(jobs)]
         index = {f.key: i for i, f in enumerate(futures)}
         results: list = [None] * len(jobs)
@@ -276,6 +278,35 @@ def _run_on_cluster(func, jobs, scheduler, progress, bounds, timeout) -> list:
     finally:
         if made_here:
             client.close()
+
+
+def thread_budgets(client) -> dict[str, int]:
+    """{worker address: kernel threads per job}: a machine's cores shared among the job threads of all the
+    workers on it (two single-thread workers on two cores: 1 each; one on eight: 8).  Without it every job
+    would run its numba kernels on a thread per core, in every worker at once, and the workers of one machine
+    would fight over its cores (measured: a 2-worker LocalCluster on 2 cores 1.26x the in-process time,
+    0.91x with one kernel thread per job; benchmarks/bench_cluster.py)."""
+    workers = client.scheduler_info().get("workers", {})
+    cores = client.run(os.cpu_count)
+    per_host: dict[str, int] = {}
+    for address, info in workers.items():
+        host = info.get("host", address)
+        per_host[host] = per_host.get(host, 0) + max(1, int(info.get("nthreads", 1)))
+    return {address: max(1, int(cores.get(address) or 1) // per_host[info.get("host", address)])
+            for address, info in workers.items()}
+
+
+def _on_worker(func, budgets: dict[str, int], job):
+    """Run ``func(job)`` on a Dask worker with its share of the machine's cores for the numba kernels."""
+    try:
+        import distributed
+        import numba
+
+        address = distributed.get_worker().address
+        numba.set_num_threads(max(1, min(budgets.get(address, 1), numba.config.NUMBA_NUM_THREADS)))
+    except (ImportError, ValueError):  # no numba, or not on a worker: the kernels keep their threads
+        pass
+    return func(job)
 
 
 def _next_finished(finished_in_order) -> list:
@@ -325,3 +356,11 @@ def _sleep_job(job: float) -> tuple[float, int]:
     """Sleep ``job`` seconds; return it and the process id (the tests see where it ran, and cancel it)."""
     time.sleep(job)
     return job, os.getpid()
+
+
+def worker_environment(threads: int = 1) -> dict[str, str]:
+    """Environment variables for Dask worker processes that each run ``threads`` jobs at once: the numba
+    kernels, OpenMP and BLAS on that many threads (by default every one of them would start a thread per core
+    in every worker, and the workers of one machine would fight over its cores)."""
+    n = str(max(1, int(threads)))
+    return {"NUMBA_NUM_THREADS": n, "OMP_NUM_THREADS": n, "OPENBLAS_NUM_THREADS": n, "MKL_NUM_THREADS": n}

@@ -22,6 +22,7 @@ def local_cluster():
     import distributed  # an optional dependency of the plugin, but the test environment has it
 
     import sar_optical_stereo
+    from sar_optical_stereo.core.parallel import worker_environment
 
     link_root = str(Path(sar_optical_stereo.__file__).parent.parent)  # not resolved: the symlink's folder
     with pytest.MonkeyPatch.context() as mp:
@@ -31,7 +32,7 @@ def local_cluster():
         # start a cluster, and the second would find 8787 taken
         cluster = distributed.LocalCluster(n_workers=2, processes=True, threads_per_worker=1,
                                            dashboard_address=None, scheduler_kwargs={"dashboard_address": ":0"},
-                                           silence_logs=logging.ERROR)
+                                           silence_logs=logging.ERROR, env=worker_environment(threads=1))
         cluster.sarstereo_startup_s = time.perf_counter() - start
         try:
             yield cluster

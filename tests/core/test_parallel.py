@@ -212,6 +212,8 @@ def test_jobs_really_run_in_the_worker_processes_and_a_given_cluster_stays_up(lo
     with distributed.Client(local_cluster, set_as_default=False) as client:
         worker_pids = set(client.run(os.getpid).values())
         assert len(worker_pids) == 2
+        # worker_environment(threads=1): the kernels run on the worker's one thread, not a thread per core each
+        assert set(client.run(lambda: __import__("numba").get_num_threads()).values()) == {1}
         paths = parallel.check_workers(client)
         assert set(paths.values()) == {str(about.PLUGIN_DIR)}
         results = parallel.run_jobs(parallel._sleep_job, [0.2] * 6, scheduler=client)
@@ -222,6 +224,13 @@ def test_jobs_really_run_in_the_worker_processes_and_a_given_cluster_stays_up(lo
     # nor a cluster it was given
     assert parallel.run_jobs(abs, [-3, 4], scheduler=local_cluster) == [3, 4]
     assert local_cluster.status.name == "running"
+
+
+def test_worker_environment_sets_every_thread_pool():
+    env = parallel.worker_environment(threads=3)
+    assert env == {"NUMBA_NUM_THREADS": "3", "OMP_NUM_THREADS": "3", "OPENBLAS_NUM_THREADS": "3",
+                   "MKL_NUM_THREADS": "3"}
+    assert parallel.worker_environment(threads=0)["NUMBA_NUM_THREADS"] == "1"
 
 
 def test_a_job_error_on_a_worker_comes_back_as_raised(local_cluster):
