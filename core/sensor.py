@@ -97,6 +97,10 @@ class SensorModel(Protocol):
     def ground_valid(self, lon, lat, h) -> np.ndarray:
         """True where a ground point lies inside the model's validity volume."""
 
+    def localise_on_dem(self, col, row, dem, tol_m: float = 1e-3, max_iter: int = 60, on_failure: str = "raise"):
+        """Image (col, row) -> the ground point (lon, lat, h) where its line of sight meets a DEM
+        (:func:`localise_on_dem`, which every model's method calls)."""
+
 
 class Failure(IntEnum):
     """Why a point has no answer (codes of :func:`screen_pixels` and :func:`settle_failures`)."""

@@ -355,8 +355,9 @@ class SweepParams:
 
 @dataclass(frozen=True)
 class TileJob:
-    """Everything one tile needs, picklable: the rasters by name, their RPCs as GDAL metadata, the grid (with
-    its overlap), the hypotheses, per-pixel height bounds (or None) and the parameters."""
+    """Everything one tile needs, picklable: the rasters by name, their RPCs as GDAL metadata (or the sensor
+    models themselves), the grid (with its overlap), the hypotheses, per-pixel height bounds (or None) and the
+    parameters."""
 
     reference_path: str
     target_path: str
@@ -370,6 +371,9 @@ class TileJob:
     h_low: np.ndarray | None = None  # (grid rows, cols) lowest height of each pixel (m), or None
     h_high: np.ndarray | None = None
     inner: tuple[int, int, int, int] | None = None  # (i0, j0, height, width) of the tile's own part
+    #: sensor models (core.sensor.SensorModel) to match with instead of the RPCs, or None
+    reference_model: object | None = None
+    target_model: object | None = None
 
 
 @dataclass
@@ -386,9 +390,12 @@ class TileResult:
 
 
 def _models(job: TileJob):
+    """The job's two sensor models: those it carries, else its RPCs."""
     from ..rpc.model import Rpc
 
-    return Rpc.from_gdal_metadata(job.reference_rpc), Rpc.from_gdal_metadata(job.target_rpc)
+    ref = job.reference_model if job.reference_model is not None else Rpc.from_gdal_metadata(job.reference_rpc)
+    tgt = job.target_model if job.target_model is not None else Rpc.from_gdal_metadata(job.target_rpc)
+    return ref, tgt
 
 
 def _level_heights(heights: Heights, factor: int) -> Heights:
@@ -588,7 +595,7 @@ def _lr_keep(job, params, ref_model, tgt_model, geom, heights, fwd, progress) ->
     if x1 <= x0 or y1 <= y0 or not finite.any():
         return keep
     # about the grid's ground spacing: geom.scale() is target pixels per grid pixel
-    step = max(1.0, float(round(geom.scale())))
+    step = max(1.0, float(geom.scale()))
     tgrid = Grid(float(x0), float(y0), float(step), max(1, int((x1 - x0) / step)), max(1, int((y1 - y0) / step)))
     timg = read_grid_image(job.target_path, job.target_band, tgrid)
     if not np.isfinite(timg).any():

@@ -24,6 +24,7 @@ from osgeo import gdal
 from ..errors import InputError, NoOverlapError, ValidityError
 from ..progress import SubProgress, check_cancelled, ensure_progress
 from ..sensor import domain_note
+from .sgm import Workspace
 from .sweep import Grid, Heights, SweepParams, TileJob, height_step, match_tile
 
 __all__ = ["BASE_MB", "BYTES_PER_CELL", "DEFAULT_MEMORY_MB", "HeightRange", "SweepPlan", "SweepResult",
@@ -163,6 +164,22 @@ def tile_memory_mb(width: int, height: int, n_hyp: int, cost: str = "census") ->
     return BASE_MB + BYTES_PER_CELL.get(cost, 14.0) * width * height * n_hyp / 2 ** 20
 
 
+def _open_model(path: str, role: str, model=None):
+    """(sensor model, RPC metadata or {}, raster size): the given model, or the raster's RPC."""
+    if model is None:
+        return _open_rpc(path, role)
+    from ..sensor import SensorModel
+
+    if not isinstance(model, SensorModel):
+        raise InputError(f"The {role} model {type(model).__name__} is not a sensor model (project, localise, "
+                         "localise_on_dem, height_range, image_size, ground_valid).")
+    try:
+        ds = gdal.Open(str(path))
+    except RuntimeError as exc:
+        raise InputError(f"The {role} raster {path} cannot be opened: {exc}") from None
+    return model, dict(ds.GetMetadata("RPC") or {}), (ds.RasterXSize, ds.RasterYSize)
+
+
 def _open_rpc(path: str, role: str):
     from ..rpc.model import Rpc
 
@@ -293,7 +310,8 @@ def plan_sweep(reference_path: str, target_path: str, *, h_min: float | None = N
                dem=None, dem_margin: float = 20.0, window=None, lonlat_box=None, grid_step: float = 1.0,
                params: SweepParams | None = None, memory_limit_mb: float = DEFAULT_MEMORY_MB,
                tile_size: int | None = None, overlap: int | None = None, reference_band: int = 1,
-               target_band: int = 1, hypothesis_px: float = 1.0, grid_spacing_m: float | None = None) -> SweepPlan:
+               target_band: int = 1, hypothesis_px: float = 1.0, grid_spacing_m: float | None = None,
+               reference_model=None, target_model=None) -> SweepPlan:
     """Check a run and cut it into tiles; nothing is matched yet.
 
     Args:
@@ -311,12 +329,15 @@ def plan_sweep(reference_path: str, target_path: str, *, h_min: float | None = N
         hypothesis_px: target pixels between consecutive hypotheses, at the window's centre.
         grid_spacing_m: instead of ``grid_step``: the matching grid's spacing on the ground (m)
             (:func:`grid_step_for_spacing`).
+        reference_model, target_model: any :class:`core.sensor.SensorModel` (picklable: the tiles carry it) to
+            match with instead of the raster's RPC, e.g. the rigorous SAR model an RPC was fitted to; the
+            raster then needs no RPC (the height map gets the raster's RPC only where it has one).
     Raises:
         InputError, ValidityError, NoOverlapError: before any work, saying what is wrong and how to fix it.
     """
     params = params or SweepParams()
-    ref, ref_md, ref_size = _open_rpc(reference_path, "reference")
-    tgt, tgt_md, _ = _open_rpc(target_path, "target")
+    ref, ref_md, ref_size = _open_model(reference_path, "reference", reference_model)
+    tgt, tgt_md, _ = _open_model(target_path, "target", target_model)
     if not (math.isfinite(grid_step) and grid_step > 0):
         raise InputError(f"The grid step {grid_step} is not a positive number of reference pixels.")
     if not (math.isfinite(memory_limit_mb) and memory_limit_mb > 0):
@@ -416,7 +437,8 @@ def plan_sweep(reference_path: str, target_path: str, *, h_min: float | None = N
             lo, hi = hr.bounds_on(sub.shape, a0, b0)
             jobs.append(TileJob(str(reference_path), str(target_path), ref_md, tgt_md, sub, heights, params,
                                 int(reference_band), int(target_band), lo, hi,
-                                inner=(i0 - a0, j0 - b0, i1 - i0, j1 - j0)))
+                                inner=(i0 - a0, j0 - b0, i1 - i0, j1 - j0), reference_model=reference_model,
+                                target_model=target_model))
     biggest = max(j.grid.width * j.grid.height for j in jobs)
     memory = BASE_MB + BYTES_PER_CELL.get(params.cost, 14.0) * biggest * heights.n / 2 ** 20
     return SweepPlan(grid, heights, hr, params, jobs, tile_size, overlap, memory, ref_size, notes)
@@ -451,8 +473,13 @@ def run_sweep(plan: SweepPlan, progress=None, scheduler=None) -> SweepResult:
     progress = ensure_progress(progress)
     check_cancelled(progress)
     weights = [j.grid.width * j.grid.height for j in plan.jobs]
-    results = run_jobs(match_tile, plan.jobs, scheduler=scheduler, progress=SubProgress(progress, 0.0, 1.0),
-                       weights=weights)
+    try:
+        results = run_jobs(match_tile, plan.jobs, scheduler=scheduler, progress=SubProgress(progress, 0.0, 1.0),
+                           weights=weights)
+    finally:
+        # the tiles' work buffers (cost volumes, path costs) stay with the thread between tiles, not after the run:
+        # in QGIS the thread is Processing's worker, which lives on
+        Workspace.get().release()
     shape = plan.grid.shape
     height = np.full(shape, np.nan, np.float32)
     cost = np.full(shape, np.nan, np.float32)

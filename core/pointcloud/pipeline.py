@@ -94,7 +94,9 @@ def sgm_point_cloud(plan, outputs: PointCloudOutputs, *, crs=None, dsm_resolutio
     sweep = run_sweep(plan, SubProgress(progress, 0.0, 0.9), scheduler=scheduler)
     t_match = time.perf_counter() - t0
     check_cancelled(progress)
-    ref = Rpc.from_gdal_metadata(plan.jobs[0].reference_rpc, source=plan.jobs[0].reference_path)
+    job = plan.jobs[0]
+    ref = job.reference_model if job.reference_model is not None else \
+        Rpc.from_gdal_metadata(job.reference_rpc, source=job.reference_path)
     if not np.isfinite(sweep.height).any():
         for name, values in (("reference", sweep.reference), ("target", sweep.target)):
             if values is not None and not np.isfinite(np.asarray(values, np.float64)).any():
@@ -129,7 +131,8 @@ def sgm_point_cloud(plan, outputs: PointCloudOutputs, *, crs=None, dsm_resolutio
         files["dsm"] = str(write_dsm(outputs.dsm, dsm, metadata=meta))
     if outputs.height:
         files["height"] = str(write_height_map(outputs.height, sweep.height, window=(plan.grid.col0, plan.grid.row0),
-                                               reference_rpc=ref, metadata=meta, step=plan.grid.step))
+                                               reference_rpc=ref if isinstance(ref, Rpc) else None, metadata=meta,
+                                               step=plan.grid.step))
     if outputs.points:
         files["points"] = str(write_points_gpkg(outputs.points, points))
     progress(1.0)

@@ -590,6 +590,13 @@ class SarGeometry:
         t, r = self.geo2rdr(lon, lat, h)
         return self.radar_to_image(t, r)
 
+    def localise_on_dem(self, col, row, dem, tol_m: float = 1e-3, max_iter: int = 60, on_failure: str = "raise"):
+        """Intersect the lines of sight of (col, row) with a DEM; returns lon, lat, h
+        (:func:`core.sensor.localise_on_dem`)."""
+        from ..sensor import localise_on_dem
+
+        return localise_on_dem(self, col, row, dem, tol_m=tol_m, max_iter=max_iter, on_failure=on_failure)
+
     def localise(self, col, row, h, on_failure: str = "raise"):
         """Ground points ``(lon, lat)`` (degrees) of image coordinates at ellipsoidal heights ``h`` (m).
 

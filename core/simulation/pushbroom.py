@@ -168,6 +168,13 @@ class PushbroomCamera:
         with np.errstate(invalid="ignore"):
             return np.isfinite(lon) & np.isfinite(lat) & (h >= EARTH_HEIGHTS[0]) & (h <= EARTH_HEIGHTS[1])
 
+    def localise_on_dem(self, col, row, dem, tol_m: float = 1e-3, max_iter: int = 60, on_failure: str = "raise"):
+        """Intersect the lines of sight of (col, row) with a DEM; returns lon, lat, h
+        (:func:`core.sensor.localise_on_dem`)."""
+        from ..sensor import localise_on_dem
+
+        return localise_on_dem(self, col, row, dem, tol_m=tol_m, max_iter=max_iter, on_failure=on_failure)
+
     def localise(self, col, row, h, on_failure: str = "raise", tol_m: float = 1e-6, max_iter: int = 30):
         """Image (col, row) at height h (m) -> ground (lon, lat) degrees (``on_failure`` as in core.sensor)."""
         check_on_failure(on_failure)

@@ -18,6 +18,7 @@ from osgeo import gdal
 from sar_optical_stereo.core.errors import InputError, NoOverlapError, ValidityError
 from sar_optical_stereo.core.io.dem import Dem
 from sar_optical_stereo.core.matching.draped import drape_target
+from sar_optical_stereo.core.matching.sgm import Workspace
 from sar_optical_stereo.core.matching.sweep import Grid, Heights, SweepGeometry, SweepParams, height_step
 from sar_optical_stereo.core.matching.tiles import (
     plan_sweep,
@@ -180,13 +181,16 @@ def test_draped_target_matches_the_exact_chain(draped):
 
 
 @pytest.mark.parametrize("cost, levels, median_m, q90_m, over_1m, valid", [
-    # measured (median / 90 % / over 1 m / valid on the grid, valid of the 3000 samples; both passes the same):
-    # census 0.174 / 0.460 / 1.43 % / 99.957 %, 100 %; mi (3 levels) 0.264 / 0.674 / 1.70 % / 99.736 %, 99.733 %;
-    # weighted 0.183 / 0.479 / 0.43 % / 99.982 %, 99.967 % (1 of 3000).  Height step 1.909 m: a median of
-    # 0.09-0.14 step.  Ceilings 2-2.4x the errors; the floors leave 2.3-3x the larger invalid fraction.
-    ("census", 1, 0.35, 0.9, 0.03, 0.999),
-    ("mi", 3, 0.5, 1.3, 0.04, 0.994),
-    ("weighted", 3, 0.35, 0.95, 0.01, 0.999),
+    # measured (median / 90 % / over 1 m / valid on the grid, valid of the 3000 samples), the banded sweep:
+    # census 0.177 / 0.464 / 1.47 % / 99.930 %, 100 %; mi (3 levels) 0.262 / 0.654 / 1.47 % / 99.477 %, 99.667 %;
+    # weighted 0.188 / 0.481 / 0.37 % / 99.876 %, 100 %.  (The full volume per slice before it: 0.174, 0.264,
+    # 0.183 m, valid 99.957, 99.736, 99.982 %: its left-right grid was the target's own pixels, now the
+    # reference grid's ground spacing, which rejects a few more here and fewer wrong heights on SAR-optical.)
+    # Height step 1.909 m: a median of 0.09-0.14 step.  Ceilings 2-2.4x the errors; the floors leave 2.3-3x the
+    # invalid fraction.
+    ("census", 1, 0.35, 0.9, 0.03, 0.998),
+    ("mi", 3, 0.5, 1.3, 0.04, 0.985),
+    ("weighted", 3, 0.35, 0.95, 0.01, 0.997),
 ])
 def test_sweep_recovers_the_draped_surface(draped, cost, levels, median_m, q90_m, over_1m, valid):
     ref_path, target, dem, ref = draped
@@ -236,7 +240,7 @@ def test_dem_range_narrows_each_pixel_and_keeps_the_truth(draped):
     # m: twice the margin plus the relief between lattice nodes 16 px (8 m) apart (measured median 15.2 m)
     assert np.median(hi - lo) < 2 * 6.0 + 5.0
     err, _ = _errors(run_sweep(plan), dem, ref)
-    assert np.median(err) <= 0.35  # m, as with the full range; measured 0.173 (both passes)
+    assert np.median(err) <= 0.35  # m, as with the full range; measured 0.176
 
 
 def test_tiles_agree_with_one_tile(draped):
@@ -246,15 +250,16 @@ def test_tiles_agree_with_one_tile(draped):
     assert plan.n_tiles == 9
     fractions = []
     tiled = run_sweep(plan, CallbackProgress(on_progress=fractions.append))
+    assert Workspace.get()._arrays == {}  # the tiles' buffers are released after the run
     # progress never goes back: fractions are sums of tile shares in [0, 1], so round-off is a few ulp of 1
     # (2e-16 each); -1e-12 allows that on any processor and still catches a real step back
     assert fractions[-1] == pytest.approx(1.0) and np.all(np.diff(fractions) >= -1e-12)
     both = np.isfinite(one.height) & np.isfinite(tiled.height)
-    assert both.mean() > 0.999  # measured 99.957 % (both passes)
+    assert both.mean() > 0.998  # measured 99.930 %
     diff = np.abs(one.height - tiled.height)[both]
     assert np.mean(diff <= plan.heights.step) > 0.999  # measured 100 % within one step (both passes)
     err, _ = _errors(tiled, dem, ref)
-    assert np.median(err) <= 0.35  # m; measured 0.174 (both passes)
+    assert np.median(err) <= 0.35  # m; measured 0.177
 
 
 def test_grid_spacing_gives_exact_points_on_a_coarser_grid(draped):
@@ -418,3 +423,28 @@ def test_cancelled_point_cloud_run_leaves_no_file(draped, tmp_path):
         sgm_point_cloud(plan, PointCloudOutputs(str(tmp_path / "pc.las"), str(tmp_path / "dsm.tif")),
                         progress=progress)
     assert list(tmp_path.iterdir()) == []
+
+
+def test_the_sweep_takes_any_sensor_model(small_scene_folder):
+    """The rigorous range-Doppler model in place of the RPC fitted to it (to 1e-9 px): the same heights, but
+    for the last bits of a few samples; a model that is not one is refused before any work."""
+    from sar_optical_stereo.core.sar import read_sar_metadata
+    from sar_optical_stereo.core.sensor import SensorModel
+
+    folder = small_scene_folder
+    sar = read_sar_metadata(folder / "sar.json")
+    assert isinstance(sar, SensorModel) and hasattr(sar, "localise_on_dem")
+    kw = dict(h_min=550.0, h_max=590.0, params=SweepParams(cost="mi", levels=2))
+    with_rpc = run_sweep(plan_sweep(str(folder / "sar_rpc.vrt"), str(folder / "optical_true.vrt"), **kw))
+    plan = plan_sweep(str(folder / "sar_rpc.vrt"), str(folder / "optical_true.vrt"), reference_model=sar, **kw)
+    assert plan.jobs[0].reference_model is sar
+    with_model = run_sweep(plan)
+    both = np.isfinite(with_rpc.height) & np.isfinite(with_model.height)
+    either = np.isfinite(with_rpc.height) | np.isfinite(with_model.height)
+    # positions differ by the RPC's fit error, 1e-9 px: a bilinear sample's last bits, rarely a Census bit or an
+    # MI level, and then a height.  Measured: all 7,973 pixels with a height in one have it in both, at most
+    # 6.1e-5 m apart (float32 heights near 570 m: half an ulp is 3.1e-5 m)
+    assert both.sum() >= 0.99 * either.sum()
+    assert np.mean(np.abs(with_rpc.height[both] - with_model.height[both]) <= 1e-3) >= 0.99  # m
+    with pytest.raises(InputError, match="not a sensor model"):
+        plan_sweep(str(folder / "sar_rpc.vrt"), str(folder / "optical_true.vrt"), reference_model=object(), **kw)
