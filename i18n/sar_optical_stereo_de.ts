@@ -2038,11 +2038,6 @@ Bildausschnitt (WINDOW, col_off,row_off,width,height in Pixeln des Produkts; ein
         <translation>Gitter {w} x {h} (Schritt {s:g} Referenzpixel) ab ({c0:g}, {r0:g}); {n} Höhen {lo:.1f}..{hi:.1f} m alle {dh:.3f} m; {t} Kachel(n) von höchstens {ts} px + {ov} px Überlappung, je etwa {mb:.0f} MB.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="396"/>
-        <source>The reference carries a SAR RPC (sarstereo:sarrpc). Census compares SAR speckle with optical texture poorly: on the sample scene it gave a median height error of 14 m, mutual information (COST=mi LEVELS=3 P1=30 P2=192) 0.87 m. Consider those settings for SAR-optical pairs.</source>
-        <translation>Das Referenzbild trägt einen SAR-RPC (sarstereo:sarrpc). Census vergleicht SAR-Speckle nur schlecht mit optischer Textur: In der Beispielszene ergab es einen Median-Höhenfehler von 14 m, Transinformation (COST=mi LEVELS=3 P1=30 P2=192) 0,87 m. Erwägen Sie diese Einstellungen für SAR-Optik-Paare.</translation>
-    </message>
-    <message>
         <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="441"/>
         <source>DSM: {res:g} m cells, {f:.1f} % of them with points.</source>
         <translation>DOM: Zellen von {res:g} m, {f:.1f} % davon mit Punkten.</translation>
@@ -2061,27 +2056,6 @@ Bildausschnitt (WINDOW, col_off,row_off,width,height in Pixeln des Produkts; ein
         <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="248"/>
         <source>LAS files (*.las);;LAZ files (*.laz)</source>
         <translation>LAS-Dateien (*.las);;LAZ-Dateien (*.laz)</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="142"/>
-        <source>Dense matching of a Reference image (REFERENCE_RASTER) against a Target image (TARGET_RASTER), both with RPCs (usually the SAR RPC VRT of sarstereo:sarrpc as the reference and the corrected optical VRT of sarstereo:blockadjustment as the target), without normal images: each reference pixel is matched over height hypotheses along its epipolar curve (the target position of every pixel and height comes from the RPC chain, interpolated to &lt;= 0.02 px), one target pixel apart, by semi-global matching; the winning hypothesis is the pixel&apos;s height.
-
-Heights: Lowest and Highest height (HEIGHT_MIN, HEIGHT_MAX; m, WGS84 ellipsoidal) for every pixel, or a DEM (DEM, its Vertical datum DEM_DATUM: auto, ellipsoid, egm96 or egm2008) +- DEM margin (DEM_MARGIN, m, default 20 as in the paper) per pixel. Both must lie inside both RPCs&apos; height validity. Where: the whole reference image, a Window (WINDOW: col_off,row_off,width,height in reference pixels) or an Area of interest (AOI, an extent in any CRS, mapped into the reference through its RPC). Grid spacing (GRID_SPACING, m; 0 = the reference&apos;s own pixels) matches on a coarser grid (the paper used 1 m); heights and points stay exact in the original geometry.
-
-Matching: Cost (COST): census (Census transform, Hamming distance; Census window CENSUS_WINDOW, px, 3, 5 or 7, default 7: the codes have 64 bits), mi (hierarchical mutual information: for very different radiometry) or weighted (ALPHA x MI + (1 - ALPHA) x Census; ALPHA 0..1); Paths (PATHS: 16 or 8 aggregation directions); Hierarchy levels (LEVELS, 1 = none; each level halves the grid and narrows the next one&apos;s heights); Small and large penalty (P1, P2, on the cost scale 0..63, P2 at most 192; empty = the engine&apos;s defaults: census 30 and 120, mi and weighted 20 and 80); P2 adaptation (P2_GAMMA, default 0.3, a fraction of the reference&apos;s robust grey range): P2 is lowered across the reference&apos;s edges, P2 / (1 + |dI| / P2_GAMMA), never below P1 + 1, whether P2 is given or not; 0 keeps P2 constant; Left-right check (LR_CHECK) with its threshold (LR_THRESHOLD, in height steps; the log gives a step in metres, the same over the whole window, and its length in target pixels): the same sweep in the target&apos;s geometry must agree; Sub-pixel refinement (SUBPIXEL: parabola, equiangular or none); Minimum region size (MIN_REGION_SIZE, px; 0 = keep all) removes small islands of heights. For SAR-optical pairs use COST=mi with LEVELS=3, P1=30, P2=192 (on the sample scene: median height error 0.87 m, against 14 m with census, which suits optical pairs).
-
-Running: tiles with an overlap, each at most Memory limit (MEMORY_LIMIT_MB, MB, default 2048) by estimate; progress per tile, cancel between and inside tiles. With a Dask scheduler address (DASK_SCHEDULER, e.g. tcp://host:8786) the tiles run on that cluster (the workers need this plugin on their PYTHONPATH and dask/distributed installed); empty: in QGIS.
-
-Outputs: Point cloud (OUTPUT_LAS, LAS 1.4, or LAZ where the name ends in .laz, in the Output CRS, OUTPUT_CRS, default the scene&apos;s UTM zone; z in m in the Output vertical datum, OUTPUT_VERTICAL_DATUM: ellipsoid (default, WGS84 ellipsoidal heights; the LAS CRS is 3-D with an ellipsoidal height axis), egm96 or egm2008 (geoid heights through PROJ&apos;s grid; the LAS CRS is compound with EGM96 height EPSG:5773 or EGM2008 height EPSG:3855, egm2008 needs us_nga_egm08_25.tif in PROJ&apos;s data folder); intensity from the reference; extra dimensions cost and target_intensity), DSM (OUTPUT_DSM, GeoTIFF in the same vertical datum, which its metadata and, for geoid heights, its CRS say, median height per cell of DSM resolution DSM_RESOLUTION in CRS units, default the matching grid&apos;s ground spacing; no-data where no point falls; DSM_FILL_HOLES fills holes of at most that many cells, default 0), Height map (OUTPUT_HEIGHT, float32 GeoTIFF in the reference&apos;s geometry with its RPC, no-data where no height; always ellipsoidal heights, as the RPCs take them), and optionally Points (OUTPUT_POINTS, GeoPackage PointZ, z in the output vertical datum). The DSM is added to the map; the LAS opens as a point cloud layer where QGIS has a PDAL provider, otherwise the GeoPackage layer is added. Results: N_POINTS, VALID_FRACTION (of the reference pixels that have data), RANGE_END_FRACTION (of the heights in the outer 5 % of their pixel&apos;s range at either end: where it exceeds 1.25 x an even spread&apos;s 10 %, or the heights spread as evenly as noise while fewer than half of the pixels kept one, the range probably misses the terrain and a warning says so).</source>
-        <translation>Dichte Bildzuordnung eines Referenzbildes (REFERENCE_RASTER) mit einem Zielbild (TARGET_RASTER), beide mit RPCs (meist das SAR-RPC-VRT aus sarstereo:sarrpc als Referenz und das korrigierte optische VRT aus sarstereo:blockadjustment als Ziel), ohne Normalbilder: Jedes Referenzpixel wird über Höhenhypothesen entlang seiner Epipolarkurve zugeordnet (die Zielposition jedes Pixels in jeder Höhe liefert die RPC-Kette, auf &lt;= 0,02 px genau interpoliert), im Abstand von einem Zielpixel, mit Semi-Global Matching; die siegreiche Hypothese ist die Höhe des Pixels.
-
-Höhen: Niedrigste und Größte Höhe (HEIGHT_MIN, HEIGHT_MAX; m, ellipsoidisch über WGS84) für jedes Pixel oder ein DGM (DEM, sein Höhenbezug DEM_DATUM: auto, ellipsoid, egm96 oder egm2008) +- Zuschlag zum DGM (DEM_MARGIN, m, Vorgabe 20 wie im Artikel) je Pixel. Beides muss im Höhen-Gültigkeitsbereich beider RPCs liegen. Bereich: das ganze Referenzbild, ein Bildausschnitt (WINDOW: col_off,row_off,width,height in Referenzpixeln) oder ein Untersuchungsgebiet (AOI, eine Ausdehnung in einem beliebigen KBS, über seinen RPC ins Referenzbild abgebildet). Gitterweite (GRID_SPACING, m; 0 = die eigenen Pixel des Referenzbildes) ordnet auf einem gröberen Gitter zu (der Artikel verwendete 1 m); Höhen und Punkte bleiben in der Originalgeometrie exakt.
-
-Zuordnung: Zuordnungskosten (COST): census (Census-Transformation, Hamming-Distanz; Census-Fenster CENSUS_WINDOW, px, 3, 5 oder 7, Vorgabe 7: die Codes haben 64 Bit), mi (hierarchische Transinformation: für sehr unterschiedliche Radiometrie) oder weighted (ALPHA x MI + (1 - ALPHA) x Census; ALPHA 0..1); Aggregationspfade (PATHS: 16 oder 8 Aggregationsrichtungen); Hierarchiestufen (LEVELS, 1 = keine; jede Stufe halbiert das Gitter und grenzt die Höhen der nächsten ein); Kleiner und Großer Strafterm (P1, P2, auf der Kostenskala 0..63, P2 höchstens 192; leer = die Vorgaben des Rechenkerns: census 30 und 120, mi und weighted 20 und 80); Anpassung von P2 (P2_GAMMA, Vorgabe 0,3, ein Anteil des robusten Grauwertumfangs des Referenzbildes): P2 wird an Kanten des Referenzbildes abgesenkt, P2 / (1 + |dI| / P2_GAMMA), nie unter P1 + 1, ob P2 angegeben ist oder nicht; 0 hält P2 konstant; Links-Rechts-Prüfung (LR_CHECK) mit ihrer Schwelle (LR_THRESHOLD, in Höhenschritten; das Protokoll gibt einen Schritt in Metern an, im ganzen Bildausschnitt gleich, und seine Länge in Zielpixeln): Derselbe Durchlauf in der Geometrie des Zielbildes muss übereinstimmen; Subpixel-Verfeinerung (SUBPIXEL: parabola, equiangular oder none); Mindestgröße der Regionen (MIN_REGION_SIZE, px; 0 = alle behalten) entfernt kleine Höheninseln. Für SAR-Optik-Paare verwenden Sie COST=mi mit LEVELS=3, P1=30, P2=192 (in der Beispielszene: Median-Höhenfehler 0,87 m gegenüber 14 m mit census, das sich für optische Paare eignet).
-
-Ausführung: Kacheln mit Überlappung, jede nach Schätzung höchstens so groß wie die Speichergrenze je Kachel (MEMORY_LIMIT_MB, MB, Vorgabe 2048); Fortschritt je Kachel, Abbruch zwischen und innerhalb der Kacheln. Mit einer Adresse des Dask-Schedulers (DASK_SCHEDULER, z. B. tcp://host:8786) laufen die Kacheln auf diesem Cluster (die Worker brauchen dieses Plugin in ihrem PYTHONPATH und ein installiertes dask/distributed); leer: in QGIS.
-
-Ausgaben: Punktwolke (OUTPUT_LAS, LAS 1.4 oder LAZ, wenn der Name auf .laz endet, im Ausgabe-KBS, OUTPUT_CRS, Vorgabe die UTM-Zone der Szene; z in m im Höhenbezug der Ausgabe, OUTPUT_VERTICAL_DATUM: ellipsoid (Vorgabe, ellipsoidische Höhen über WGS84; das LAS-KBS ist dreidimensional mit einer ellipsoidischen Höhenachse), egm96 oder egm2008 (Geoidhöhen über das Gitter von PROJ; das LAS-KBS ist zusammengesetzt mit EGM96 height EPSG:5773 oder EGM2008 height EPSG:3855, egm2008 braucht us_nga_egm08_25.tif im Datenordner von PROJ); Intensität aus dem Referenzbild; Zusatzdimensionen cost und target_intensity), DOM (OUTPUT_DSM, GeoTIFF im selben Höhenbezug, den seine Metadaten und bei Geoidhöhen sein KBS angeben, Median der Höhen je Zelle der DOM-Auflösung DSM_RESOLUTION in KBS-Einheiten, Vorgabe die Bodenweite des Zuordnungsgitters; NoData, wo kein Punkt hineinfällt; DSM_FILL_HOLES füllt Lücken von höchstens so vielen Zellen, Vorgabe 0), Höhenkarte (OUTPUT_HEIGHT, float32-GeoTIFF in der Geometrie des Referenzbildes mit dessen RPC, NoData, wo keine Höhe vorliegt; stets ellipsoidische Höhen, wie die RPCs sie verwenden) und optional Punkte (OUTPUT_POINTS, GeoPackage PointZ, z im Höhenbezug der Ausgabe). Das DOM wird der Karte hinzugefügt; die LAS-Datei öffnet sich als Punktwolkenlayer, wenn QGIS einen PDAL-Provider hat, sonst wird der GeoPackage-Layer hinzugefügt. Ergebnisse: N_POINTS, VALID_FRACTION (Anteil an den Referenzpixeln, die Daten haben), RANGE_END_FRACTION (Anteil der Höhen in den äußeren 5 % des Bereichs ihres Pixels an einem der beiden Enden: Übersteigt er das 1,25-Fache der 10 % einer gleichmäßigen Verteilung oder verteilen sich die Höhen so gleichmäßig wie Rauschen, während weniger als die Hälfte der Pixel eine Höhe behalten hat, verfehlt der Bereich wahrscheinlich das Gelände, und eine Warnung weist darauf hin).</translation>
     </message>
     <message>
         <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="224"/>
@@ -2148,6 +2122,32 @@ Ausgaben: Punktwolke (OUTPUT_LAS, LAS 1.4 oder LAZ, wenn der Name auf .laz endet
         <source>point cloud</source>
         <translation>Punktwolke</translation>
     </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="142"/>
+        <source>Dense matching of a Reference image (REFERENCE_RASTER) against a Target image (TARGET_RASTER), both with RPCs (usually the SAR RPC VRT of sarstereo:sarrpc as the reference and the corrected optical VRT of sarstereo:blockadjustment as the target), without normal images: each reference pixel is matched over height hypotheses along its epipolar curve (the target position of every pixel and height comes from the RPC chain, interpolated to &lt;= 0.02 px), one target pixel apart, by semi-global matching; the winning hypothesis is the pixel&apos;s height.
+
+Heights: Lowest and Highest height (HEIGHT_MIN, HEIGHT_MAX; m, WGS84 ellipsoidal) for every pixel, or a DEM (DEM, its Vertical datum DEM_DATUM: auto, ellipsoid, egm96 or egm2008) +- DEM margin (DEM_MARGIN, m, default 20 as in the paper) per pixel. Both must lie inside both RPCs&apos; height validity. Where: the whole reference image, a Window (WINDOW: col_off,row_off,width,height in reference pixels) or an Area of interest (AOI, an extent in any CRS, mapped into the reference through its RPC). Grid spacing (GRID_SPACING, m; 0 = the reference&apos;s own pixels) matches on a coarser grid (the paper used 1 m); heights and points stay exact in the original geometry.
+
+Matching: Cost (COST): census (Census transform, Hamming distance; Census window CENSUS_WINDOW, px, 3, 5 or 7, default 7: the codes have 64 bits), mi (hierarchical mutual information: for very different radiometry) or weighted (ALPHA x MI + (1 - ALPHA) x Census; ALPHA 0..1); Paths (PATHS: 16 or 8 aggregation directions); Hierarchy levels (LEVELS, 1 = none; each level halves the grid and narrows the next one&apos;s heights); Small and large penalty (P1, P2, on the cost scale 0..63, P2 at most 192; empty = the engine&apos;s defaults: census 30 and 120, mi and weighted 20 and 80); P2 adaptation (P2_GAMMA, default 0.3, a fraction of the reference&apos;s robust grey range): P2 is lowered across the reference&apos;s edges, P2 / (1 + |dI| / P2_GAMMA), never below P1 + 1, whether P2 is given or not; 0 keeps P2 constant; Left-right check (LR_CHECK) with its threshold (LR_THRESHOLD, in height steps; the log gives a step in metres, the same over the whole window, and its length in target pixels): the same sweep in the target&apos;s geometry must agree; Sub-pixel refinement (SUBPIXEL: parabola, equiangular or none); Minimum region size (MIN_REGION_SIZE, px; 0 = keep all) removes small islands of heights. For SAR-optical pairs use COST=mi with LEVELS=3, P1=30, P2=192 (on the sample scene: median height error 1.1 m, against 13 m with census, which suits optical pairs).
+
+Running: tiles with an overlap, each at most Memory limit (MEMORY_LIMIT_MB, MB, default 2048) by estimate; progress per tile, cancel between and inside tiles. With a Dask scheduler address (DASK_SCHEDULER, e.g. tcp://host:8786) the tiles run on that cluster (the workers need this plugin on their PYTHONPATH and dask/distributed installed); empty: in QGIS.
+
+Outputs: Point cloud (OUTPUT_LAS, LAS 1.4, or LAZ where the name ends in .laz, in the Output CRS, OUTPUT_CRS, default the scene&apos;s UTM zone; z in m in the Output vertical datum, OUTPUT_VERTICAL_DATUM: ellipsoid (default, WGS84 ellipsoidal heights; the LAS CRS is 3-D with an ellipsoidal height axis), egm96 or egm2008 (geoid heights through PROJ&apos;s grid; the LAS CRS is compound with EGM96 height EPSG:5773 or EGM2008 height EPSG:3855, egm2008 needs us_nga_egm08_25.tif in PROJ&apos;s data folder); intensity from the reference; extra dimensions cost and target_intensity), DSM (OUTPUT_DSM, GeoTIFF in the same vertical datum, which its metadata and, for geoid heights, its CRS say, median height per cell of DSM resolution DSM_RESOLUTION in CRS units, default the matching grid&apos;s ground spacing; no-data where no point falls; DSM_FILL_HOLES fills holes of at most that many cells, default 0), Height map (OUTPUT_HEIGHT, float32 GeoTIFF in the reference&apos;s geometry with its RPC, no-data where no height; always ellipsoidal heights, as the RPCs take them), and optionally Points (OUTPUT_POINTS, GeoPackage PointZ, z in the output vertical datum). The DSM is added to the map; the LAS opens as a point cloud layer where QGIS has a PDAL provider, otherwise the GeoPackage layer is added. Results: N_POINTS, VALID_FRACTION (of the reference pixels that have data), RANGE_END_FRACTION (of the heights in the outer 5 % of their pixel&apos;s range at either end: where it exceeds 1.25 x an even spread&apos;s 10 %, or the heights spread as evenly as noise while fewer than half of the pixels kept one, the range probably misses the terrain and a warning says so).</source>
+        <translation>Dichte Bildzuordnung eines Referenzbildes (REFERENCE_RASTER) mit einem Zielbild (TARGET_RASTER), beide mit RPCs (meist das SAR-RPC-VRT aus sarstereo:sarrpc als Referenz und das korrigierte optische VRT aus sarstereo:blockadjustment als Ziel), ohne Normalbilder: Jedes Referenzpixel wird über Höhenhypothesen entlang seiner Epipolarkurve zugeordnet (die Zielposition jedes Pixels in jeder Höhe liefert die RPC-Kette, auf &lt;= 0,02 px genau interpoliert), im Abstand von einem Zielpixel, mit Semi-Global Matching; die siegreiche Hypothese ist die Höhe des Pixels.
+
+Höhen: Niedrigste und Größte Höhe (HEIGHT_MIN, HEIGHT_MAX; m, ellipsoidisch über WGS84) für jedes Pixel oder ein DGM (DEM, sein Höhenbezug DEM_DATUM: auto, ellipsoid, egm96 oder egm2008) +- Zuschlag zum DGM (DEM_MARGIN, m, Vorgabe 20 wie im Artikel) je Pixel. Beides muss im Höhen-Gültigkeitsbereich beider RPCs liegen. Bereich: das ganze Referenzbild, ein Bildausschnitt (WINDOW: col_off,row_off,width,height in Referenzpixeln) oder ein Untersuchungsgebiet (AOI, eine Ausdehnung in einem beliebigen KBS, über seinen RPC ins Referenzbild abgebildet). Gitterweite (GRID_SPACING, m; 0 = die eigenen Pixel des Referenzbildes) ordnet auf einem gröberen Gitter zu (der Artikel verwendete 1 m); Höhen und Punkte bleiben in der Originalgeometrie exakt.
+
+Zuordnung: Zuordnungskosten (COST): census (Census-Transformation, Hamming-Distanz; Census-Fenster CENSUS_WINDOW, px, 3, 5 oder 7, Vorgabe 7: die Codes haben 64 Bit), mi (hierarchische Transinformation: für sehr unterschiedliche Radiometrie) oder weighted (ALPHA x MI + (1 - ALPHA) x Census; ALPHA 0..1); Aggregationspfade (PATHS: 16 oder 8 Aggregationsrichtungen); Hierarchiestufen (LEVELS, 1 = keine; jede Stufe halbiert das Gitter und grenzt die Höhen der nächsten ein); Kleiner und Großer Strafterm (P1, P2, auf der Kostenskala 0..63, P2 höchstens 192; leer = die Vorgaben des Rechenkerns: census 30 und 120, mi und weighted 20 und 80); Anpassung von P2 (P2_GAMMA, Vorgabe 0,3, ein Anteil des robusten Grauwertumfangs des Referenzbildes): P2 wird an Kanten des Referenzbildes abgesenkt, P2 / (1 + |dI| / P2_GAMMA), nie unter P1 + 1, ob P2 angegeben ist oder nicht; 0 hält P2 konstant; Links-Rechts-Prüfung (LR_CHECK) mit ihrer Schwelle (LR_THRESHOLD, in Höhenschritten; das Protokoll gibt einen Schritt in Metern an, im ganzen Bildausschnitt gleich, und seine Länge in Zielpixeln): Derselbe Durchlauf in der Geometrie des Zielbildes muss übereinstimmen; Subpixel-Verfeinerung (SUBPIXEL: parabola, equiangular oder none); Mindestgröße der Regionen (MIN_REGION_SIZE, px; 0 = alle behalten) entfernt kleine Höheninseln. Für SAR-Optik-Paare verwenden Sie COST=mi mit LEVELS=3, P1=30, P2=192 (in der Beispielszene: Median-Höhenfehler 1,1 m gegenüber 13 m mit census, das sich für optische Paare eignet).
+
+Ausführung: Kacheln mit Überlappung, jede nach Schätzung höchstens so groß wie die Speichergrenze je Kachel (MEMORY_LIMIT_MB, MB, Vorgabe 2048); Fortschritt je Kachel, Abbruch zwischen und innerhalb der Kacheln. Mit einer Adresse des Dask-Schedulers (DASK_SCHEDULER, z. B. tcp://host:8786) laufen die Kacheln auf diesem Cluster (die Worker brauchen dieses Plugin in ihrem PYTHONPATH und ein installiertes dask/distributed); leer: in QGIS.
+
+Ausgaben: Punktwolke (OUTPUT_LAS, LAS 1.4 oder LAZ, wenn der Name auf .laz endet, im Ausgabe-KBS, OUTPUT_CRS, Vorgabe die UTM-Zone der Szene; z in m im Höhenbezug der Ausgabe, OUTPUT_VERTICAL_DATUM: ellipsoid (Vorgabe, ellipsoidische Höhen über WGS84; das LAS-KBS ist dreidimensional mit einer ellipsoidischen Höhenachse), egm96 oder egm2008 (Geoidhöhen über das Gitter von PROJ; das LAS-KBS ist zusammengesetzt mit EGM96 height EPSG:5773 oder EGM2008 height EPSG:3855, egm2008 braucht us_nga_egm08_25.tif im Datenordner von PROJ); Intensität aus dem Referenzbild; Zusatzdimensionen cost und target_intensity), DOM (OUTPUT_DSM, GeoTIFF im selben Höhenbezug, den seine Metadaten und bei Geoidhöhen sein KBS angeben, Median der Höhen je Zelle der DOM-Auflösung DSM_RESOLUTION in KBS-Einheiten, Vorgabe die Bodenweite des Zuordnungsgitters; NoData, wo kein Punkt hineinfällt; DSM_FILL_HOLES füllt Lücken von höchstens so vielen Zellen, Vorgabe 0), Höhenkarte (OUTPUT_HEIGHT, float32-GeoTIFF in der Geometrie des Referenzbildes mit dessen RPC, NoData, wo keine Höhe vorliegt; stets ellipsoidische Höhen, wie die RPCs sie verwenden) und optional Punkte (OUTPUT_POINTS, GeoPackage PointZ, z im Höhenbezug der Ausgabe). Das DOM wird der Karte hinzugefügt; die LAS-Datei öffnet sich als Punktwolkenlayer, wenn QGIS einen PDAL-Provider hat, sonst wird der GeoPackage-Layer hinzugefügt. Ergebnisse: N_POINTS, VALID_FRACTION (Anteil an den Referenzpixeln, die Daten haben), RANGE_END_FRACTION (Anteil der Höhen in den äußeren 5 % des Bereichs ihres Pixels an einem der beiden Enden: Übersteigt er das 1,25-Fache der 10 % einer gleichmäßigen Verteilung oder verteilen sich die Höhen so gleichmäßig wie Rauschen, während weniger als die Hälfte der Pixel eine Höhe behalten hat, verfehlt der Bereich wahrscheinlich das Gelände, und eine Warnung weist darauf hin).</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="396"/>
+        <source>The reference carries a SAR RPC (sarstereo:sarrpc). Census compares SAR speckle with optical texture poorly: on the sample scene it gave a median height error of 13 m, mutual information (COST=mi LEVELS=3 P1=30 P2=192) 1.1 m. Consider those settings for SAR-optical pairs.</source>
+        <translation>Das Referenzbild trägt einen SAR-RPC (sarstereo:sarrpc). Census vergleicht SAR-Speckle nur schlecht mit optischer Textur: In der Beispielszene ergab es einen Median-Höhenfehler von 13 m, Transinformation (COST=mi LEVELS=3 P1=30 P2=192) 1,1 m. Erwägen Sie diese Einstellungen für SAR-Optik-Paare.</translation>
+    </message>
 </context>
 <context>
     <name>SimulateSceneAlgorithm</name>
@@ -2157,185 +2157,190 @@ Ausgaben: Punktwolke (OUTPUT_LAS, LAS 1.4 oder LAZ, wenn der Name auf .laz endet
         <translation>SAR-Optik-Szene simulieren</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="105"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="108"/>
         <source>Random seed</source>
         <translation>Startwert des Zufallsgenerators</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="109"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="112"/>
         <source>SAR orbit pass</source>
         <translation>SAR-Überflugrichtung</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="110"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="113"/>
         <source>SAR look side</source>
         <translation>SAR-Blickseite</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="111"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="114"/>
         <source>SAR incidence angle at the scene centre (degrees)</source>
         <translation>SAR-Einfallswinkel in der Szenenmitte (Grad)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="114"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="117"/>
         <source>SAR pixel spacing, slant range and azimuth (m)</source>
         <translation>SAR-Pixelabstand, Schrägentfernung und Azimut (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="117"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="120"/>
         <source>SAR equivalent number of looks (0: no speckle)</source>
         <translation>Äquivalente Anzahl der SAR-Looks (0: kein Speckle)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="120"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="123"/>
         <source>Despeckle the SAR image (non-local means)</source>
         <translation>SAR-Bild entspeckeln (Non-Local-Means)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="124"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="127"/>
         <source>Optical off-nadir angle (degrees)</source>
         <translation>Optischer Off-Nadir-Winkel (Grad)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="127"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="130"/>
         <source>Azimuth of the optical satellite seen from the scene (degrees from north)</source>
         <translation>Azimut des optischen Satelliten von der Szene aus (Grad ab Nord)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="131"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="134"/>
         <source>Optical ground sample distance (m)</source>
         <translation>Optische Bodenauflösung (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="134"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="137"/>
         <source>Bias injected into the optical RPC, columns (px)</source>
         <translation>Bias im optischen RPC, Spalten (px)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="137"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="140"/>
         <source>Bias injected into the optical RPC, rows (px)</source>
         <translation>Bias im optischen RPC, Zeilen (px)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="140"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="143"/>
         <source>Tie point noise, standard deviation (optical px)</source>
         <translation>Rauschen der Verknüpfungspunkte, Standardabweichung (optische px)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="143"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="146"/>
         <source>Tie point blunders</source>
         <translation>Grobe Fehler unter den Verknüpfungspunkten</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="146"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="149"/>
         <source>Output folder</source>
         <translation>Ausgabeordner</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="148"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="151"/>
         <source>SAR image (amplitude, slant range geometry)</source>
         <translation>SAR-Bild (Amplitude, Schrägentfernungsgeometrie)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="149"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="152"/>
         <source>SAR metadata (generic JSON)</source>
         <translation>SAR-Metadaten (generisches JSON)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="151"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="154"/>
         <source>Optical image with the delivered (biased) RPC</source>
         <translation>Optisches Bild mit dem gelieferten (verfälschten) RPC</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="152"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="155"/>
         <source>Optical image with the true RPC (VRT)</source>
         <translation>Optisches Bild mit dem wahren RPC (VRT)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="153"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="156"/>
         <source>Truth DSM</source>
         <translation>Wahres DOM</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="153"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="156"/>
         <source>SRTM-like DEM (EGM96 heights)</source>
         <translation>SRTM-ähnliches DGM (EGM96-Höhen)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="154"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="157"/>
         <source>LiDAR-like reference cloud (LAS)</source>
         <translation>LiDAR-ähnliche Referenzpunktwolke (LAS)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="155"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="158"/>
         <source>Tie points (CSV)</source>
         <translation>Verknüpfungspunkte (CSV)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="155"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="158"/>
         <source>Truth (JSON)</source>
         <translation>Wahrheit (JSON)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="156"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="159"/>
         <source>Geometry report (HTML)</source>
         <translation>Geometriebericht (HTML)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="164"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="167"/>
         <source>Intersection angle of the lines of sight (degrees)</source>
         <translation>Schnittwinkel der Sichtstrahlen (Grad)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="165"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="168"/>
         <source>SAR parallax (px per m of height)</source>
         <translation>SAR-Parallaxe (px je Höhenmeter)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="166"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="169"/>
         <source>Optical parallax (px per m of height)</source>
         <translation>Optische Parallaxe (px je Höhenmeter)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="167"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="170"/>
         <source>Optical px per m along a SAR pixel&apos;s epipolar curve</source>
         <translation>Optische px je Meter entlang der Epipolarkurve eines SAR-Pixels</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="168"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="171"/>
         <source>Height precision for 0.5 px matching error (m)</source>
         <translation>Höhengenauigkeit bei 0,5 px Zuordnungsfehler (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="169"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="172"/>
         <source>Fraction of the scene both sensors see</source>
         <translation>Anteil der Szene, den beide Sensoren sehen</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="170"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="173"/>
         <source>Number of tie points</source>
         <translation>Anzahl der Verknüpfungspunkte</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="198"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="201"/>
         <source>SAR {sw} x {sh} px, optical {ow} x {oh} px; intersection angle {ang:.1f} deg; parallax {sp:.3f} SAR px/m, {op:.3f} optical px/m; height precision {hp:.2f} m for 0.5 px; both sensors see {jv:.0f} % of the scene; {n} tie points; {t:.1f} s</source>
         <translation>SAR {sw} x {sh} px, optisch {ow} x {oh} px; Schnittwinkel {ang:.1f} Grad; Parallaxe {sp:.3f} SAR-px/m, {op:.3f} optische px/m; Höhengenauigkeit {hp:.2f} m bei 0,5 px; beide Sensoren sehen {jv:.0f} % der Szene; {n} Verknüpfungspunkte; {t:.1f} s</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="103"/>
-        <source>Scene size (default: 1000 m x 1500 m; small: 200 m x 200 m)</source>
-        <translation>Szenengröße (default: 1000 m x 1500 m; small: 200 m x 200 m)</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="107"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="110"/>
         <source>Your own DSM instead (projected CRS, metres)</source>
         <translation>Stattdessen Ihr eigenes DOM (projiziertes KBS, Meter)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="153"/>
+        <source>SAR image with its RPC (VRT)</source>
+        <translation>SAR-Bild mit seinem RPC (VRT)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="105"/>
+        <source>Scene size (default: 1000 m x 1500 m; small: 200 m x 200 m; large: 4 km x 4 km)</source>
+        <translation>Szenengröße (default: 1000 m x 1500 m; small: 200 m x 200 m; large: 4 km x 4 km)</translation>
     </message>
     <message>
         <location filename="../processing_provider/algorithms/simulate_scene.py" line="74"/>
         <source>Renders a SAR image and an optical image of one digital surface model through rigorous sensor models, with every truth known: a city DSM (terrain, streets, flat and gable-roofed buildings of 5-60 m, trees; deterministic for the Random seed, SEED) or Your own DSM (DSM: a projected raster in metres).
 
-Scene size (PRESET): default (1000 m x 1500 m: SAR about 820 x 1690 px, optical about 1370 x 1700 px, 40 tie points; about 40 s) or small (200 m x 200 m: about 190 x 250 and 275 x 260 px, 16 tie points; a few seconds).
+Scene size (PRESET): default (1000 m x 1500 m: SAR about 820 x 1690 px, optical about 1370 x 1700 px, 40 tie points; about 40 s), small (200 m x 200 m: about 190 x 250 and 275 x 260 px, 16 tie points; a few seconds) or large (4 km x 4 km on a 1 m DSM: SAR about 2830 x 4750 px, optical about 4880 x 4800 px, 60 tie points; about 1.5 min and 14 GB of memory: the scale test bed of the matching).
 
 The SAR image is in slant-range geometry from a ~514 km sun-synchronous orbit: SAR orbit pass (SAR_PASS: descending or ascending), SAR look side (SAR_LOOK: right or left), incidence angle and pixel spacing as chosen; layover, foreshortening, shadow, double bounce, speckle with SAR equivalent number of looks (SAR_LOOKS); its metadata is written in the plugin's generic SAR JSON (sar.json), and sar_rpc.vrt is the SAR image with an RPC fitted to that model, as SAR RPC from product metadata (sarstereo:sarrpc) writes it. The optical pushbroom image (off-nadir angle, azimuth of the satellite seen from the scene, GSD as chosen; hidden surfaces removed, sun shading and cast shadows) has a vendor-like RPC fitted to the rigorous camera, into which the Bias injected into the optical RPC (BIAS_COL_PX, BIAS_ROW_PX, pixels) is added (optical_true.vrt carries the unbiased RPC).
 
@@ -2344,18 +2349,13 @@ Truth outputs: the DSM, tie points on roof corners (Tie point noise, TIE_POINT_N
 Run from its dialog, it adds sar_rpc.vrt, optical.tif and dem.tif to the project: the epipolar and tie-point dock takes the pair and the DEM at once.</source>
         <translation>Rendert ein SAR-Bild und ein optisches Bild eines Oberflächenmodells mit strengen Sensormodellen, bei bekannter Wahrheit: ein Stadt-DOM (Gelände, Straßen, Flach- und Satteldachgebäude von 5-60 m, Bäume; bestimmt durch den Startwert des Zufallsgenerators, SEED) oder Ihr eigenes DOM (DSM: ein projiziertes Raster in Metern).
 
-Szenengröße (PRESET): default (1000 m x 1500 m: SAR etwa 820 x 1690 px, optisch etwa 1370 x 1700 px, 40 Verknüpfungspunkte; etwa 40 s) oder small (200 m x 200 m: etwa 190 x 250 und 275 x 260 px, 16 Verknüpfungspunkte; wenige Sekunden).
+Szenengröße (PRESET): default (1000 m x 1500 m: SAR etwa 820 x 1690 px, optisch etwa 1370 x 1700 px, 40 Verknüpfungspunkte; etwa 40 s), small (200 m x 200 m: etwa 190 x 250 und 275 x 260 px, 16 Verknüpfungspunkte; wenige Sekunden) oder large (4 km x 4 km auf einem 1-m-DOM: SAR etwa 2830 x 4750 px, optisch etwa 4880 x 4800 px, 60 Verknüpfungspunkte; etwa 1,5 min und 14 GB Speicher: der Prüfstand der Zuordnung für große Szenen).
 
 Das SAR-Bild liegt in Schrägentfernungsgeometrie aus einer sonnensynchronen Bahn in ~514 km Höhe: SAR-Überflugrichtung (SAR_PASS: descending oder ascending), SAR-Blickseite (SAR_LOOK: right oder left), Einfallswinkel und Pixelabstand nach Wahl; Layover, Verkürzung, Schatten, Doppelreflexion, Speckle mit Äquivalenter Anzahl der SAR-Looks (SAR_LOOKS); seine Metadaten werden im generischen SAR-JSON des Plugins geschrieben (sar.json), und sar_rpc.vrt ist das SAR-Bild mit einem an dieses Modell angepassten RPC, so wie SAR-RPC aus Produktmetadaten (sarstereo:sarrpc) ihn schreibt. Das optische Zeilenscanner-Bild (Off-Nadir-Winkel, Azimut des Satelliten von der Szene aus, Bodenauflösung nach Wahl; verdeckte Flächen entfernt, Sonnenschattierung und Schlagschatten) hat einen herstellerähnlichen RPC, an die strenge Kamera angepasst, dem der Bias im optischen RPC (BIAS_COL_PX, BIAS_ROW_PX, Pixel) hinzugefügt wird (optical_true.vrt trägt den unverfälschten RPC).
 
 Wahrheitsausgaben: das DOM, Verknüpfungspunkte an Dachecken (Rauschen der Verknüpfungspunkte, TIE_POINT_NOISE_PX, auf den optischen Koordinaten; Grobe Fehler unter den Verknüpfungspunkten, N_BLUNDERS, nur in truth.json markiert), eine LiDAR-ähnliche LAS-Punktwolke (~6 Punkte je m²), ein SRTM-ähnliches 30-m-DGM (EGM96-Höhen) und ein Geometriebericht: Schnittwinkel, Parallaxe je Höhenmeter, erwartete Höhengenauigkeit, Anteil der Szene, den beide Sensoren sehen. Sie planen eine echte Aufnahme? Stellen Sie die Winkel der angebotenen Bilder ein und lesen Sie den Bericht.
 
 Aus seinem Dialog gestartet, fügt der Algorithmus sar_rpc.vrt, optical.tif und dem.tif dem Projekt hinzu: Das Dock für Epipolarkurven und Verknüpfungspunkte übernimmt das Paar und das DGM sofort.</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="150"/>
-        <source>SAR image with its RPC (VRT)</source>
-        <translation>SAR-Bild mit seinem RPC (VRT)</translation>
     </message>
 </context>
 <context>

@@ -41,6 +41,9 @@ PRESETS = {
                 "lidar_m": 300.0},
     "small": {"width_m": 200.0, "height_m": 200.0, "margin_m": 70.0, "res_m": 0.5, "n_tie_points": 16,
               "lidar_m": 120.0},
+    # the scale test bed of the matching (benchmarks/bench_scale.py): 4 km x 4 km on a 1 m DSM
+    "large": {"width_m": 4000.0, "height_m": 4000.0, "margin_m": 150.0, "res_m": 1.0, "n_tie_points": 60,
+              "lidar_m": 400.0},
 }
 
 

@@ -167,7 +167,7 @@ class SgmPointCloudAlgorithm(SarStereoAlgorithm):
             "in the target's geometry must agree; Sub-pixel refinement (SUBPIXEL: "
             "parabola, equiangular or none); Minimum region size (MIN_REGION_SIZE, px; 0 = keep all) removes "
             "small islands of heights. For SAR-optical pairs use COST=mi with LEVELS=3, P1=30, P2=192 (on the sample "
-            "scene: median height error 0.87 m, against 14 m with census, which suits optical pairs).\n\n"
+            "scene: median height error 1.1 m, against 13 m with census, which suits optical pairs).\n\n"
             "Running: tiles with an overlap, each at most Memory limit (MEMORY_LIMIT_MB, MB, default 2048) "
             "by estimate; progress per tile, cancel between and inside tiles. With a Dask scheduler address "
             "(DASK_SCHEDULER, e.g. tcp://host:8786) the tiles run on that cluster (the workers need this plugin "
@@ -395,8 +395,8 @@ class SgmPointCloudAlgorithm(SarStereoAlgorithm):
         if params.cost == "census" and _is_sar_rpc(ref_path):
             feedback.pushWarning(self.tr(
                 "The reference carries a SAR RPC (sarstereo:sarrpc). Census compares SAR speckle with optical texture "
-                "poorly: on the sample scene it gave a median height error of 14 m, mutual information (COST=mi "
-                "LEVELS=3 P1=30 P2=192) 0.87 m. Consider those settings for SAR-optical pairs."))
+                "poorly: on the sample scene it gave a median height error of 13 m, mutual information (COST=mi "
+                "LEVELS=3 P1=30 P2=192) 1.1 m. Consider those settings for SAR-optical pairs."))
         scheduler = self.parameterAsString(parameters, self.DASK_SCHEDULER, context).strip() or None
         feedback.pushInfo(self._datum_note(datum))
         dsm_res = optional_number(self, parameters, self.DSM_RESOLUTION, context)

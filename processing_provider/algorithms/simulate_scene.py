@@ -77,8 +77,10 @@ class SimulateSceneAlgorithm(SarStereoAlgorithm):
             "of 5-60 m, trees; deterministic for the Random seed, SEED) or Your own DSM (DSM: a projected "
             "raster in metres).\n\n"
             "Scene size (PRESET): default (1000 m x 1500 m: SAR about 820 x 1690 px, optical about "
-            "1370 x 1700 px, 40 tie points; about 40 s) or small (200 m x 200 m: about 190 x 250 and "
-            "275 x 260 px, 16 tie points; a few seconds).\n\n"
+            "1370 x 1700 px, 40 tie points; about 40 s), small (200 m x 200 m: about 190 x 250 and "
+            "275 x 260 px, 16 tie points; a few seconds) or large (4 km x 4 km on a 1 m DSM: SAR about "
+            "2830 x 4750 px, optical about 4880 x 4800 px, 60 tie points; about 1.5 min and 14 GB of memory: the "
+            "scale test bed of the matching).\n\n"
             "The SAR image is in slant-range geometry from a ~514 km sun-synchronous orbit: SAR orbit pass "
             "(SAR_PASS: descending or ascending), SAR look side (SAR_LOOK: right or left), incidence angle and "
             "pixel spacing as chosen; layover, foreshortening, shadow, double bounce, speckle with SAR "
@@ -100,8 +102,9 @@ class SimulateSceneAlgorithm(SarStereoAlgorithm):
         )
 
     def initAlgorithm(self, config=None):  # noqa: N802
-        self.addParameter(enum_parameter(self.PRESET, self.tr("Scene size (default: 1000 m x 1500 m; small: "
-                                                              "200 m x 200 m)"), list(PRESETS), "default"))
+        self.addParameter(enum_parameter(
+            self.PRESET, self.tr("Scene size (default: 1000 m x 1500 m; small: 200 m x 200 m; large: 4 km x 4 km)"),
+            list(PRESETS), "default"))
         self.addParameter(QgsProcessingParameterNumber(
             self.SEED, self.tr("Random seed"), type=NUMBER_INTEGER, defaultValue=42, minValue=0))
         self.addParameter(QgsProcessingParameterRasterLayer(
