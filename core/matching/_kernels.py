@@ -12,7 +12,7 @@ import numpy as np
 from .._jit import jit, prange
 
 __all__ = ["aggregate_two_sweeps", "band_costs", "blend_costs", "census_cost_rectified", "census_transform",
-           "curve_positions", "curve_samples", "restrict_range", "right_disparity", "select_disparity", "select_ragged",
+           "curve_points", "restrict_range", "right_disparity", "select_disparity", "select_ragged",
            "table_cost_rectified"]
 
 _M1 = np.uint64(0x5555555555555555)
@@ -500,11 +500,13 @@ def band_costs(ref_code, ref_valid, ref_levels, image, x0, y0, inv_f, lat_c, lat
 
 
 @jit(parallel=True, cache=True)
-def curve_positions(lat_c, lat_r, inv_g, inv_m, hypothesis, out_c, out_r):
-    """Target (col, row) of every grid pixel at its own fractional hypothesis (NaN where it is NaN), from the
-    lattice as ``SweepGeometry.positions`` interpolates it."""
+def curve_points(lat_c, lat_r, inv_g, inv_m, hypothesis, image, x0, y0, inv_f, out_c, out_r, out_v):
+    """Every grid pixel's curve at its own fractional hypothesis (NaN where it is NaN), from the lattice as
+    ``SweepGeometry.positions`` interpolates it: target (col, row) into ``out_c``, ``out_r`` and, where
+    ``out_v`` is not empty, the image's sample there (``_sample_curve``)."""
     n_rows, n_cols = hypothesis.shape
     n_k = lat_c.shape[0]
+    want_values = out_v.size > 0
     for i in prange(n_rows):
         node_c = np.empty(n_k)
         node_r = np.empty(n_k)
@@ -513,6 +515,8 @@ def curve_positions(lat_c, lat_r, inv_g, inv_m, hypothesis, out_c, out_r):
             if not np.isfinite(k):
                 out_c[i, j] = np.nan
                 out_r[i, j] = np.nan
+                if want_values:
+                    out_v[i, j] = np.nan
                 continue
             _curve_nodes(lat_c, lat_r, inv_g, i, j, node_c, node_r)
             w = np.float64(k) * inv_m
@@ -520,20 +524,5 @@ def curve_positions(lat_c, lat_r, inv_g, inv_m, hypothesis, out_c, out_r):
             q = w - n
             out_c[i, j] = (1.0 - q) * node_c[n] + q * node_c[n + 1]
             out_r[i, j] = (1.0 - q) * node_r[n] + q * node_r[n + 1]
-
-
-@jit(parallel=True, cache=True)
-def curve_samples(lat_c, lat_r, inv_g, inv_m, hypothesis, image, x0, y0, inv_f, out):
-    """The image sampled (``_sample_curve``) at every grid pixel's own fractional hypothesis (NaN where NaN)."""
-    n_rows, n_cols = hypothesis.shape
-    n_k = lat_c.shape[0]
-    for i in prange(n_rows):
-        node_c = np.empty(n_k)
-        node_r = np.empty(n_k)
-        for j in range(n_cols):
-            k = hypothesis[i, j]
-            if not np.isfinite(k):
-                out[i, j] = np.nan
-                continue
-            _curve_nodes(lat_c, lat_r, inv_g, i, j, node_c, node_r)
-            out[i, j] = _sample_curve(node_c, node_r, inv_m, np.float64(k), image, x0, y0, inv_f)
+            if want_values:
+                out_v[i, j] = _sample_curve(node_c, node_r, inv_m, np.float64(k), image, x0, y0, inv_f)

@@ -1,18 +1,19 @@
-"""One level of the height sweep in per-block bands of hypotheses: costs sampled along the curves, SGM.
+"""One level of the height sweep in per-pixel bands of hypotheses: costs sampled along the curves, SGM.
 
 The sweep's hypotheses are heights shared by a tile's pixels (:class:`.sweep.Heights`); a pixel needs only
-those its bounds allow (a DEM +- margin, the coarser level's heights +- ``range_margin``).  Here each block of
-``BLOCK`` x ``BLOCK`` grid pixels holds a band of ``w`` consecutive hypotheses, ``offset + 0..w-1``, w the
-widest of the blocks' needs: the cost volume and the aggregated costs are (rows, cols, w), not
-(rows, cols, n), and the work shrinks with them.
+those its bounds allow (a DEM +- margin, the coarser level's heights +- ``range_margin``).  Here each pixel
+holds its own band of consecutive hypotheses, ``low..high``, in a ragged volume (:class:`.sgm.Bands`: one run
+of cells per pixel): the cost volume and the aggregated costs hold the sum of the bands' widths, not
+rows x cols x n, and the work shrinks with them.
 
-* **Costs** (:func:`._kernels.band_costs`): for each block and band hypothesis, the target is sampled along
-  each pixel's epipolar curve (the lattice of :class:`.sweep.SweepGeometry`, bilinear in the image, linear
-  in height) over the block and the Census half-window around it; Census codes of those samples against the
-  reference's, and the MI table's cost of the sample's grey level, as the per-slice sweep computed them for
-  the same hypothesis (to the bilinear sample: float here, OpenCV's 5-bit fixed point there).
-* **Aggregation**: :func:`.sgm.aggregate` with the per-pixel offsets: neighbours' path costs are compared at
-  the same height, whatever their bands.
+* **Costs** (:func:`._kernels.band_costs`): blocks of ``BLOCK`` x ``BLOCK`` grid pixels in parallel; for each
+  hypothesis some pixel of a block holds, the target is sampled along each pixel's epipolar curve (the
+  lattice of :class:`.sweep.SweepGeometry`, bilinear in the image, linear in height) over the block and the
+  Census half-window around it; the Census codes of those samples against the reference's, and the MI
+  table's cost of the sample's grey level, go to the pixels whose band holds that hypothesis: the costs a
+  whole resampled slice would give them (``tests/core/test_band.py``: bit for bit).
+* **Aggregation**: :func:`.sgm.aggregate_bands`: neighbours' path costs are compared at the same height,
+  whatever their bands; outside a neighbour's band only the jump from its minimum (+ P2) reaches.
 * **MI**: the table from the pixel pairs of a prior (the coarser level's heights) or, without one,
   ``mi_iterations`` rounds from a random field; the quantisers and the table may be given (the left-right
   check reuses the forward match's, transposed).
@@ -36,7 +37,7 @@ from .sgm import COST_MAX, COSTS, DEFAULT_PENALTIES, Bands, Workspace
 
 __all__ = ["BLOCK", "BandMatch", "curve_positions", "curve_samples", "match_band"]
 
-#: side of the blocks (grid pixels) that share a band of hypotheses
+#: side of the blocks (grid pixels) whose target samples are taken together (with the Census halo)
 BLOCK = 16
 
 
@@ -58,27 +59,32 @@ def _lattice(geom):
             1.0 / float(geom._g), 1.0 / float(geom._m))
 
 
-def curve_positions(geom, hypothesis: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Target (col, row) (float64) of every grid pixel at its own fractional hypothesis (NaN where NaN)."""
+def _curve_points(geom, hypothesis, window=None):
     lat_c, lat_r, inv_g, inv_m = _lattice(geom)
     hyp = np.ascontiguousarray(hypothesis, np.float32)
     out_c = np.empty(hyp.shape)
     out_r = np.empty(hyp.shape)
+    if window is None:
+        image, frame, out_v = np.zeros((1, 1), np.float32), (0.0, 0.0, 1.0), np.empty((0, 0), np.float32)
+    else:
+        image = np.ascontiguousarray(window.data, np.float32)
+        frame = (float(window.x0), float(window.y0), 1.0 / float(window.factor))
+        out_v = np.empty(hyp.shape, np.float32)
     with PARALLEL_LOCK:
-        _kernels.curve_positions(lat_c, lat_r, inv_g, inv_m, hyp, out_c, out_r)
+        _kernels.curve_points(lat_c, lat_r, inv_g, inv_m, hyp, image, *frame, out_c, out_r, out_v)
+    return out_c, out_r, out_v
+
+
+def curve_positions(geom, hypothesis: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Target (col, row) (float64) of every grid pixel at its own fractional hypothesis (NaN where NaN)."""
+    out_c, out_r, _ = _curve_points(geom, hypothesis)
     return out_c, out_r
 
 
 def curve_samples(geom, window, hypothesis: np.ndarray) -> np.ndarray:
     """The window's grey values (float32) where every grid pixel's curve is at its own fractional hypothesis
     (NaN where it is NaN or the sample falls outside), sampled as the costs sample them."""
-    lat_c, lat_r, inv_g, inv_m = _lattice(geom)
-    hyp = np.ascontiguousarray(hypothesis, np.float32)
-    out = np.empty(hyp.shape, np.float32)
-    with PARALLEL_LOCK:
-        _kernels.curve_samples(lat_c, lat_r, inv_g, inv_m, hyp, np.ascontiguousarray(window.data, np.float32),
-                               float(window.x0), float(window.y0), 1.0 / float(window.factor), out)
-    return out
+    return _curve_points(geom, hypothesis, window)[2]
 
 
 def match_band(reference: np.ndarray, geom, window, n: int, *, cost: str = "census", census_window=(7, 7),

@@ -3,9 +3,8 @@
 No normal (epipolar-resampled) images: every reference pixel p is matched over height
 hypotheses h_k = h_0 + k dh, shared by a tile's pixels; hypothesis k pairs p with the target
 position ``target.project(reference.localise(p, h_k), h_k)``, a point of p's epipolar curve.  The
-target is resampled at those positions, one slice per hypothesis, and the SGM engine
-(:func:`.engine.match_stack`) aggregates over the hypotheses as over disparities; each pixel's
-winner is its height.
+target is sampled at those positions for the hypotheses of each pixel's own band, and the SGM engine
+aggregates over them as over disparities (:func:`.band.match_band`); each pixel's winner is its height.
 
 * **Geometry** (:class:`SweepGeometry`): the RPC chain is evaluated exactly on a lattice every
   ``node_px`` grid pixels and every ``node_hyp`` hypotheses, and interpolated (bilinear in the
@@ -14,19 +13,20 @@ winner is its height.
   points, and the miss is reported.
 * **Height step** (:func:`height_step`): consecutive hypotheses move the target position by one
   target pixel along the curve, at the tile's centre.
-* **Range**: a constant height range, or a DEM +- margin (each pixel's hypotheses outside its own
-  range cost the maximum).
+* **Range**: a constant height range, or a DEM +- margin: each pixel's band (only its hypotheses are
+  costed and aggregated).
 * **Grid** (:class:`Grid`): the reference pixels matched: the image's own, or a coarser grid of
   any spacing (the paper resampled both images to 1 m); heights and points stay exact in the
   original geometry, since the grid's nodes are positions in it.
-* **Left-right check**: the same sweep with the roles swapped, on a grid over the target, with the
-  same hypotheses; a reference pixel keeps its height where the target pixel its match lands on
-  chose a height within ``lr_threshold`` steps.
+* **Left-right check**: the same sweep with the roles swapped, on a grid over the target at the
+  grid's ground spacing, with the same hypotheses, bands from the forward heights and the forward MI
+  table; a reference pixel keeps its height where the target pixel its match lands on chose a height
+  within ``lr_threshold`` steps.
 * **Hierarchy**: coarser grids (factor 2 per level) with doubled steps; each level's heights
-  narrow the next level's per-pixel ranges, and MI's table comes from them.
+  narrow the next level's per-pixel bands (:func:`band_bounds`), and MI's table comes from them.
 
 One tile (:func:`match_tile`) is a pure function of a picklable :class:`TileJob` (file names,
-RPCs, grid, heights, parameters), so that tiles run in this process or on a Dask cluster
+RPCs or sensor models, grid, heights, parameters), so that tiles run in this process or on a Dask cluster
 (:mod:`.tiles`).
 """
 

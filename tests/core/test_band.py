@@ -14,7 +14,7 @@ from scipy import ndimage
 
 from sar_optical_stereo.core.errors import InputError
 from sar_optical_stereo.core.matching import _kernels, costs, mi
-from sar_optical_stereo.core.matching.band import curve_positions, match_band
+from sar_optical_stereo.core.matching.band import curve_positions, curve_samples, match_band
 from sar_optical_stereo.core.matching.evaluate import disparity_errors
 from sar_optical_stereo.core.matching.rectified import match_rectified
 from sar_optical_stereo.core.matching.sgm import COST_MAX, Bands
@@ -115,7 +115,7 @@ def test_band_costs_match_the_per_slice_definition(window):
     assert np.all(seen[expect_seen])
 
 
-def test_curve_positions_follow_the_lattice():
+def test_curve_positions_and_samples_follow_the_lattice():
     geom = AffineGeometry((20, 30), 15, (2.5, 1.5, 0.25, 1.25), (1.75, 0.25, 1.0, 0.5))
     hyp = np.random.default_rng(1).integers(0, 57, (20, 30)).astype(np.float32) / 4  # quarter steps, 0..14
     hyp[3, 4] = np.nan
@@ -124,6 +124,9 @@ def test_curve_positions_follow_the_lattice():
     ec, er = geom.at(ii, jj, hyp.astype(np.float64))
     np.testing.assert_array_equal(tc, ec)
     np.testing.assert_array_equal(tr, er)
+    image = np.random.default_rng(2).integers(0, 200, (40, 60)).astype(np.float32)
+    values = curve_samples(geom, Window(image), hyp)
+    np.testing.assert_array_equal(values, _bilinear(image, ec, er))
 
 
 D_RANGE = (0, 48)
