@@ -162,6 +162,7 @@ def _sweep(cost, start, width, offset, guide, total, lbuf, lmin, lwidth, pen, pa
     n_dirs = dir_dy.shape[0]
     smax = pad - 1
     padu = np.uint64(pad)
+    ragged = pad > 1  # dense volumes (pad 1): every band the same, no shifts, nothing to refill
     c_first = 0 if step > 0 else n_cols - 1
     c_stop = n_cols if step > 0 else -1
     q1 = np.uint8(p1)
@@ -189,6 +190,7 @@ def _sweep(cost, start, width, offset, guide, total, lbuf, lmin, lwidth, pen, pa
         while c != c_stop:
             st = np.uint64(start[r, c])
             n_hyp = width[r, c]
+            off_rc = offset[r, c]
             for j in range(n_dirs):
                 pr = r + step * dir_dy[j]
                 pc = c + step * dir_dx[j]
@@ -198,7 +200,7 @@ def _sweep(cost, start, width, offset, guide, total, lbuf, lmin, lwidth, pen, pa
                     mprev = lmin[pass_index, j, ps, pc]
                     pen2 = pen[pass_index, j, c] if p2_gamma > 0.0 else p2
                     jump = np.uint8(mprev + pen2)
-                    sh = min(max(offset[r, c] - offset[pr, pc], -smax), smax)
+                    sh = min(max(off_rc - offset[pr, pc], -smax), smax) if ragged else 0
                     base = np.uint64(pad + sh - 1)  # >= 0: |sh| <= pad - 1
                     for k in range(n_hyp):
                         ku = np.uint64(k)
@@ -216,9 +218,10 @@ def _sweep(cost, start, width, offset, guide, total, lbuf, lmin, lwidth, pen, pa
                         lr = cost[st + ku]
                         lbuf[pass_index, j, slot, c, padu + ku] = lr
                         best = min(lr, best)
-                for k in range(n_hyp, lwidth[pass_index, j, slot, c]):
-                    lbuf[pass_index, j, slot, c, pad + k] = fill
-                lwidth[pass_index, j, slot, c] = n_hyp
+                if ragged:
+                    for k in range(n_hyp, lwidth[pass_index, j, slot, c]):
+                        lbuf[pass_index, j, slot, c, pad + k] = fill
+                    lwidth[pass_index, j, slot, c] = n_hyp
                 lmin[pass_index, j, slot, c] = best
                 if j == 0 and not add:
                     for k in range(n_hyp):
