@@ -234,7 +234,8 @@ def test_block_adjustment_and_point_cloud_on_the_window(chain_scene, chain_run):
     note = "its pixel (0, 0) is pixel (12000, 560) there"
     assert note in html.unescape((run.folder / "ba.html").read_text(encoding="utf-8"))
     # the cloud against the DSM's truth: mutual information on 10 m SAR against 10 m optical over hills; measured
-    # median |dz| 5.86 m, q25 2.59 m (about a pixel of disparity: 5.7 m), points on 22.8 % of the window
+    # median |dz| 6.50 m, q25 3.04 m (about a pixel of disparity: 5.7 m), points on 49.6 % of the window (before
+    # the banded sweep 5.86 m, 2.59 m, 22.8 %)
     dz, inside = height_errors(run.folder / "cloud.las", s.folder / "truth_dsm.tif")
     assert inside > 0.99
     assert np.median(dz) < 15.0 and np.percentile(dz, 25) < 6.5  # m

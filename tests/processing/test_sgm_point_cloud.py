@@ -271,9 +271,9 @@ def test_sample_scene_sar_optical_accuracy(sarstereo_provider, default_scene_fol
                                           tmp_path):
     """The issue's check, on the default sample scene: SAR reference, optical target with the RPC corrected by
     sarstereo:blockadjustment, Census, against the simulator's truth DSM, on the middle half of the SAR image
-    (rows 423-1268 of 1691, all columns).  Measured there (this processor and the generic pass alike): median
-    |dz| 13.1 m, q25 2.08 m, 15.4 % of the points within 1 m, 17.6 % of the window's pixels (the whole scene:
-    14.0 m, 2.49 m, 13.7 %, 16.9 %; benchmarks/bench_sweep.py prints it).  The issue's goal (median <= 1 m,
+    (rows 423-1268 of 1691, all columns).  Measured there with the banded sweep: median |dz| 12.0 m, q25 1.85 m,
+    16.3 % of the points within 1 m, 16.5 % of the window's pixels (before it: 13.1 m, 2.08 m, 15.4 %, 17.6 %;
+    the whole scene now 13.0 m, 2.22 m, 14.6 %, 15.4 %: benchmarks/bench_sweep.py prints it).  The issue's goal (median <= 1 m,
     q25 <= 0.3 m, points on >= 50 % of the area both see) is missed; see the README.  The bounds below are
     goals near the measured figures (errors capped, fractions floored): an improvement passes, a regression
     fails.  Mutual information on the same chain is checked on the shipped model's cloud (test_model.py, the
@@ -289,9 +289,9 @@ def test_sample_scene_sar_optical_accuracy(sarstereo_provider, default_scene_fol
         "OUTPUT_LAS": str(tmp_path / "census.las")})
     err = errors_against_truth(tmp_path / "census.las", scene / "truth_dsm.tif")
     # Census misses the goal on this SAR-optical pair (README); these only keep it from getting worse
-    assert np.median(err) < 28.0  # m (measured 13.1; goal <= 1 m)
-    assert np.percentile(err, 25) < 5.0  # m (measured 2.08; goal <= 0.3 m)
-    assert census["VALID_FRACTION"] > 0.12  # (measured 0.176; goal >= 0.5 of the area both see)
+    assert np.median(err) < 28.0  # m (measured 12.0; goal <= 1 m)
+    assert np.percentile(err, 25) < 5.0  # m (measured 1.85; goal <= 0.3 m)
+    assert census["VALID_FRACTION"] > 0.12  # (measured 0.165; goal >= 0.5 of the area both see)
 
 
 def test_a_laz_point_cloud(sarstereo_provider, pair, tmp_path, find_leftovers):
