@@ -16,7 +16,8 @@ def test_outputs_are_loaded_into_the_project(desktop_state):
     from qgis.core import QgsMapLayerType
 
     assert "error" not in desktop_state, desktop_state["error"]
-    assert desktop_state["results"]["N_POINTS"] > 400_000  # 472,004 measured on s2p's ROI (473,086 before the banded sweep)
+    # 472,004 measured on s2p's ROI (473,086 before the banded sweep)
+    assert desktop_state["results"]["N_POINTS"] > 400_000
     layers = {source.rsplit("/", 1)[-1]: kind for _, kind, source in desktop_state["layers"]}
     assert layers["dsm.tif"] == QgsMapLayerType.RasterLayer
     assert layers["height.tif"] == QgsMapLayerType.RasterLayer

@@ -273,11 +273,11 @@ def test_sample_scene_sar_optical_accuracy(sarstereo_provider, default_scene_fol
     sarstereo:blockadjustment, Census, against the simulator's truth DSM, on the middle half of the SAR image
     (rows 423-1268 of 1691, all columns).  Measured there with the banded sweep: median |dz| 12.0 m, q25 1.85 m,
     16.3 % of the points within 1 m, 16.5 % of the window's pixels (before it: 13.1 m, 2.08 m, 15.4 %, 17.6 %;
-    the whole scene now 13.0 m, 2.22 m, 14.6 %, 15.4 %: benchmarks/bench_sweep.py prints it).  The issue's goal (median <= 1 m,
-    q25 <= 0.3 m, points on >= 50 % of the area both see) is missed; see the README.  The bounds below are
-    goals near the measured figures (errors capped, fractions floored): an improvement passes, a regression
-    fails.  Mutual information on the same chain is checked on the shipped model's cloud (test_model.py, the
-    whole scene)."""
+    the whole scene now 13.0 m, 2.22 m, 14.6 %, 15.4 %: benchmarks/bench_sweep.py prints it).  The issue's goal
+    (median <= 1 m, q25 <= 0.3 m, points on >= 50 % of the area both see) is missed; see the README.  The
+    bounds below are goals near the measured figures (errors capped, fractions floored): an improvement passes,
+    a regression fails.  Mutual information on the same chain is checked on the shipped model's cloud
+    (test_model.py, the whole scene)."""
     scene = default_scene_folder
     processing.run("sarstereo:blockadjustment", {
         "REFERENCE_RASTER": str(scene / "sar_rpc.vrt"), "TARGET_RASTER": str(scene / "optical.tif"),
