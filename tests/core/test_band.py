@@ -52,6 +52,8 @@ def _bilinear(image, tc, tr):
     """The kernel's sample in numpy: corner-based positions, NaN outside or beside an invalid pixel (a neighbour
     of weight 0 is not needed: a sample on the last column or row)."""
     x, y = np.asarray(tc, np.float64) - 0.5, np.asarray(tr, np.float64) - 0.5
+    finite = np.isfinite(x) & np.isfinite(y)
+    x, y = np.where(finite, x, -10.0), np.where(finite, y, -10.0)  # NaN: outside (no cast of NaN to int)
     ix, iy = np.floor(x).astype(int), np.floor(y).astype(int)
     fx, fy = (x - ix).astype(np.float32), (y - iy).astype(np.float32)
     ix1, iy1 = np.where(fx > 0, ix + 1, ix), np.where(fy > 0, iy + 1, iy)
