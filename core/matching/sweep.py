@@ -605,12 +605,10 @@ def _lr_keep(job, params, ref_model, tgt_model, geom, heights, fwd, progress) ->
     inside = finite & (tj > -0.5) & (ti > -0.5) & (tj < tgrid.width - 0.5) & (ti < tgrid.height - 0.5)
     tj = np.clip(np.rint(np.where(inside, tj, 0)).astype(np.int64), 0, tgrid.width - 1)
     ti = np.clip(np.rint(np.where(inside, ti, 0)).astype(np.int64), 0, tgrid.height - 1)
-    landed = np.full(tgrid.shape, np.nan, np.float32)
     lo = np.full(tgrid.shape, np.inf)
     hi = np.full(tgrid.shape, -np.inf)
     np.minimum.at(lo, (ti[inside], tj[inside]), np.floor(hyp[inside]))
     np.maximum.at(hi, (ti[inside], tj[inside]), np.ceil(hyp[inside]))
-    hit = np.isfinite(lo)
     lo_w = ndimage.minimum_filter(lo, size=RANGE_WINDOW, mode="nearest")
     hi_w = ndimage.maximum_filter(hi, size=RANGE_WINDOW, mode="nearest")
     near = np.isfinite(lo_w)
@@ -618,7 +616,6 @@ def _lr_keep(job, params, ref_model, tgt_model, geom, heights, fwd, progress) ->
     k_high = np.where(near, hi_w + params.range_margin, 0)
     k_low = np.clip(k_low, 0, heights.n - 1).astype(np.int32)
     k_high = np.clip(k_high, -1, heights.n - 1).astype(np.int32)
-    del landed, hit
     try:
         bgeom = SweepGeometry(tgt_model, ref_model, tgrid, heights, tolerance_px=params.tolerance_px)
         bwindow = _open_window(bgeom, job.reference_path, job.reference_band, "target")

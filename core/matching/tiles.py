@@ -173,20 +173,21 @@ def _open_model(path: str, role: str, model=None):
     if not isinstance(model, SensorModel):
         raise InputError(f"The {role} model {type(model).__name__} is not a sensor model (project, localise, "
                          "localise_on_dem, height_range, image_size, ground_valid).")
+    ds = _open_raster(path, role)
+    return model, dict(ds.GetMetadata("RPC") or {}), (ds.RasterXSize, ds.RasterYSize)
+
+
+def _open_raster(path: str, role: str):
     try:
-        ds = gdal.Open(str(path))
+        return gdal.Open(str(path))
     except RuntimeError as exc:
         raise InputError(f"The {role} raster {path} cannot be opened: {exc}") from None
-    return model, dict(ds.GetMetadata("RPC") or {}), (ds.RasterXSize, ds.RasterYSize)
 
 
 def _open_rpc(path: str, role: str):
     from ..rpc.model import Rpc
 
-    try:
-        ds = gdal.Open(str(path))
-    except RuntimeError as exc:
-        raise InputError(f"The {role} raster {path} cannot be opened: {exc}") from None
+    ds = _open_raster(path, role)
     md = ds.GetMetadata("RPC") or {}
     if not md:
         raise InputError(f"The {role} raster {path} carries no RPC.",
