@@ -59,8 +59,13 @@ def run_jobs(
     progress: Progress | None = None,
     weights: Sequence[float] | None = None,
     timeout: float = CONNECT_TIMEOUT,
+    on_result: Callable[[int, Any], None] | None = None,
 ) -> list:
     """``[func(job) for job in jobs]``, here or on a Dask cluster; the results in job order.
+
+    With ``on_result``, each result is handed to ``on_result(i, result)`` in job order as soon as it and those
+    before it are done, and not kept (the list returned holds None): a caller streams them to files, with no
+    more of them in memory than have come back out of order (on a cluster).
 
     Args:
         func: a pure function of one job, defined at the top level of an importable module
@@ -77,6 +82,7 @@ def run_jobs(
             seconds on a cluster, where outstanding jobs are then cancelled.
         weights: the relative cost of each job, for the progress (default: equal).
         timeout: seconds to wait for the scheduler to answer.
+        on_result: see above; what it raises ends the run (outstanding jobs on a cluster are cancelled).
 
     Raises:
         Cancelled: the user cancelled.
@@ -89,8 +95,8 @@ def run_jobs(
     progress = ensure_progress(progress)
     bounds = _bounds(len(jobs), weights)
     if scheduler is None or (isinstance(scheduler, str) and not scheduler.strip()):
-        return _run_here(func, jobs, progress, bounds)
-    return _run_on_cluster(func, jobs, scheduler, progress, bounds, timeout)
+        return _run_here(func, jobs, progress, bounds, on_result)
+    return _run_on_cluster(func, jobs, scheduler, progress, bounds, timeout, on_result)
 
 
 def _bounds(n: int, weights: Sequence[float] | None) -> list[float]:
@@ -123,15 +129,19 @@ def _takes_progress(func: Callable) -> bool:
                for p in params)
 
 
-def _run_here(func, jobs, progress, bounds) -> list:
+def _run_here(func, jobs, progress, bounds, on_result=None) -> list:
     with_progress = _takes_progress(func)
     results = []
     for i, job in enumerate(jobs):
         check_cancelled(progress)
         if with_progress:
-            results.append(func(job, progress=SubProgress(progress, bounds[i], bounds[i + 1])))
+            result = func(job, progress=SubProgress(progress, bounds[i], bounds[i + 1]))
         else:
-            results.append(func(job))
+            result = func(job)
+        if on_result is not None:
+            on_result(i, result)
+            result = None
+        results.append(result)
         progress(bounds[i + 1])
     return results
 
@@ -239,7 +249,7 @@ def check_workers(client, timeout: float = CONNECT_TIMEOUT) -> dict[str, str]:
     return {w: a["path"] for w, a in answers.items()}
 
 
-def _run_on_cluster(func, jobs, scheduler, progress, bounds, timeout) -> list:
+def _run_on_cluster(func, jobs, scheduler, progress, bounds, timeout, on_result=None) -> list:
     distributed = _import_distributed()
     check_cancelled(progress)
     client, made_here = _connect(distributed, scheduler, timeout)
@@ -258,6 +268,7 @@ def _run_on_cluster(func, jobs, scheduler, progress, bounds, timeout) -> list:
         results: list = [None] * len(jobs)
         pending = set(range(len(jobs)))
         done_weight = 0.0
+        handed = 0  # results before this index went to on_result
         finished_in_order = distributed.as_completed(futures, loop=client.loop)
         try:
             while pending:
@@ -269,6 +280,10 @@ def _run_on_cluster(func, jobs, scheduler, progress, bounds, timeout) -> list:
                     results[i] = _result(distributed, future, client)
                     pending.discard(i)
                     done_weight += bounds[i + 1] - bounds[i]
+                while on_result is not None and handed < len(jobs) and handed not in pending:
+                    on_result(handed, results[handed])
+                    results[handed] = None
+                    handed += 1
                 if finished:
                     progress(min(done_weight, 1.0) if pending else 1.0)
         finally:

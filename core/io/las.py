@@ -16,7 +16,7 @@ import numpy as np
 from ..errors import DependencyError, InputError, OutputError
 from .outputs import atomic_output
 
-__all__ = ["LAS_EXTENSIONS", "write_las"]
+__all__ = ["LAS_EXTENSIONS", "LasStream", "write_las"]
 
 #: ASPRS classification codes used here
 GROUND, HIGH_VEGETATION, BUILDING = 2, 5, 6
@@ -107,3 +107,76 @@ def write_las(path: str | os.PathLike, x, y, z, crs, classification=None, intens
     with atomic_output(path) as tmp:
         las.write(str(tmp), do_compress=compress)
     return Path(path)
+
+
+class LasStream:
+    """A LAS 1.4 file (point format 6, LAZ where the name ends in .laz) written in parts: made empty with its
+    header, CRS and extra dimensions, then points appended part by part; after every part the file is a complete
+    cloud of the points so far (header counts and bounds updated), which any reader opens.  Writes where it is
+    told: the caller gives a temporary name (:class:`core.io.outputs.OutputSet`) and renames it when done.
+
+    Args:
+        path: the file to make (any existing file is replaced).
+        crs: the CRS that says what the heights are (3-D or compound), pyproj CRS or what pyproj takes.
+        offsets: the header's x, y, z offsets (m): near the points (1 mm integers reach +-2147 km from them).
+        extra: names of float32 extra dimensions.
+        scale_m: coordinate resolution (m).
+    """
+
+    def __init__(self, path: str | os.PathLike, crs, offsets, extra=(), scale_m: float = 0.001):
+        laspy = _laspy()
+        import pyproj
+
+        self.path = str(path)
+        self.extra = [str(e) for e in extra]
+        header = laspy.LasHeader(point_format=laspy.PointFormat(6), version="1.4")
+        header.scales = np.array([scale_m] * 3, np.float64)
+        header.offsets = np.asarray(offsets, np.float64)
+        header.add_crs(crs if isinstance(crs, pyproj.CRS) else pyproj.CRS(crs))
+        for name in self.extra:
+            header.add_extra_dim(laspy.ExtraBytesParams(name=name, type=np.dtype(np.float32)))
+        self.header = header
+        self.count = 0
+        self._write(None)  # the file exists from the start (an empty cloud), its bounds set by the first part
+
+    def _write(self, points) -> None:
+        """A new file of ``points`` (None: none), or ``points`` appended to the file."""
+        laspy = _laspy()
+        try:
+            if points is not None and self.count:
+                with laspy.open(self.path, mode="a") as appender:
+                    appender.append_points(points)
+                return
+            # the first part makes the file anew: an appender only widens the header's bounds, from an empty
+            # file's zeros
+            with laspy.open(self.path, mode="w", header=self.header,
+                            do_compress=self.path.lower().endswith(".laz")) as writer:
+                if points is not None:
+                    writer.write_points(points)
+        except OSError as err:
+            raise OutputError(f"Cannot write the point cloud {self.path}: {err}.",
+                              "Choose a folder you can write to, with room for the cloud.") from err
+
+    def append(self, x, y, z, intensity=None, extra: Mapping[str, np.ndarray] | None = None) -> None:
+        """Append points (x, y, z finite, in the file's CRS; intensity 0 .. 65535; the extra dimensions)."""
+        laspy = _laspy()
+        x, y, z = (np.asarray(v, np.float64).ravel() for v in (x, y, z))
+        n = x.size
+        if n == 0:
+            return
+        if not (np.isfinite(x) & np.isfinite(y) & np.isfinite(z)).all():
+            raise OutputError("Some points have non-finite coordinates; LAS cannot hold them.", "Remove them first.")
+        points = laspy.ScaleAwarePointRecord.zeros(n, header=self.header)
+        points.x, points.y, points.z = x, y, z
+        points.return_number = np.ones(n, np.uint8)
+        points.number_of_returns = np.ones(n, np.uint8)
+        if intensity is not None:
+            points.intensity = np.asarray(intensity).ravel().astype(np.uint16)
+        extra = dict(extra or {})
+        for name in self.extra:
+            values = np.asarray(extra.get(name, np.full(n, np.nan)), np.float32).ravel()
+            if values.size != n:
+                raise InputError(f"The extra dimension {name!r} has {values.size} values for {n} points.")
+            points[name] = values
+        self._write(points)
+        self.count += n

@@ -19,7 +19,7 @@ from osgeo import gdal, osr
 from ..errors import InputError, OutputError
 from .outputs import atomic_output
 
-__all__ = ["is_gdal_connection", "open_raster", "raster_size", "read_raster", "write_geotiff"]
+__all__ = ["create_geotiff", "is_gdal_connection", "open_raster", "raster_size", "read_raster", "write_geotiff"]
 
 _CONNECTION = re.compile(r"^(/vsi[a-z0-9_]+/|[A-Za-z][A-Za-z0-9_]+:)")
 
@@ -69,10 +69,43 @@ _GDAL_TYPES = {
 }
 
 
+def create_geotiff(path: str | os.PathLike, width: int, height: int, dtype=np.float32, bands: int = 1,
+                   geotransform=None, crs=None, nodata=None, metadata: dict[str, str] | None = None, rpc=None,
+                   description: str = "", compress: str = "DEFLATE"):
+    """A new tiled, compressed GeoTIFF opened for writing (GDAL dataset), written where it is told (no
+    temporary name: see :func:`write_geotiff`, or the caller's :class:`core.io.outputs.OutputSet`).  Blocks
+    never written read as ``nodata``.  Arguments as :func:`write_geotiff`."""
+    dtype = np.dtype(dtype)
+    if dtype not in _GDAL_TYPES:
+        raise OutputError(f"Cannot write a raster of type {dtype}.")
+    predictor = "3" if dtype.kind == "f" else "2"
+    options = [f"COMPRESS={compress}", f"PREDICTOR={predictor}", "TILED=YES", "BIGTIFF=IF_SAFER"]
+    ds = gdal.GetDriverByName("GTiff").Create(str(path), int(width), int(height), int(bands), _GDAL_TYPES[dtype],
+                                              options)
+    if ds is None:
+        raise OutputError(f"GDAL could not create {path}.")
+    if geotransform is not None:
+        ds.SetGeoTransform(tuple(float(v) for v in geotransform))
+    if crs is not None:
+        srs = osr.SpatialReference()
+        srs.SetFromUserInput(str(crs))
+        ds.SetSpatialRef(srs)
+    if metadata:
+        ds.SetMetadata({str(k): str(v) for k, v in metadata.items()})
+    if description:
+        ds.SetDescription(description)
+    if rpc is not None:
+        ds.SetMetadata(rpc.to_gdal_metadata(), "RPC")
+    if nodata is not None:
+        for i in range(int(bands)):
+            ds.GetRasterBand(i + 1).SetNoDataValue(float(nodata))
+    return ds
+
+
 def write_geotiff(path: str | os.PathLike, array: np.ndarray, geotransform=None, crs=None, nodata=None,
                   metadata: dict[str, str] | None = None, rpc=None, description: str = "",
                   compress: str = "DEFLATE") -> Path:
-    """Write a single- or multi-band GeoTIFF (bands first for 3-D arrays).
+    """Write a single- or multi-band GeoTIFF (bands first for 3-D arrays), atomically.
 
     Args:
         geotransform: GDAL geotransform, or None for an image in pixel space.
@@ -84,30 +117,11 @@ def write_geotiff(path: str | os.PathLike, array: np.ndarray, geotransform=None,
     if arr.dtype not in _GDAL_TYPES:
         raise OutputError(f"Cannot write a raster of type {arr.dtype}.")
     bands = arr[None] if arr.ndim == 2 else arr
-    predictor = "3" if arr.dtype.kind == "f" else "2"
-    options = [f"COMPRESS={compress}", f"PREDICTOR={predictor}", "TILED=YES", "BIGTIFF=IF_SAFER"]
     with atomic_output(path) as tmp:
-        ds = gdal.GetDriverByName("GTiff").Create(str(tmp), bands.shape[2], bands.shape[1], bands.shape[0],
-                                                  _GDAL_TYPES[arr.dtype], options)
-        if ds is None:
-            raise OutputError(f"GDAL could not create {path}.")
-        if geotransform is not None:
-            ds.SetGeoTransform(tuple(float(v) for v in geotransform))
-        if crs is not None:
-            srs = osr.SpatialReference()
-            srs.SetFromUserInput(str(crs))
-            ds.SetSpatialRef(srs)
-        if metadata:
-            ds.SetMetadata({str(k): str(v) for k, v in metadata.items()})
-        if description:
-            ds.SetDescription(description)
-        if rpc is not None:
-            ds.SetMetadata(rpc.to_gdal_metadata(), "RPC")
+        ds = create_geotiff(tmp, bands.shape[2], bands.shape[1], arr.dtype, bands.shape[0], geotransform, crs,
+                            nodata, metadata, rpc, description, compress)
         for i in range(bands.shape[0]):
-            band = ds.GetRasterBand(i + 1)
-            if nodata is not None:
-                band.SetNoDataValue(float(nodata))
-            band.WriteArray(bands[i])
+            ds.GetRasterBand(i + 1).WriteArray(bands[i])
         ds.FlushCache()
         ds = None
     return Path(path)

@@ -117,24 +117,35 @@ RANGE_PILE_UP, RANGE_NOISE, RANGE_NOISE_VALID, RANGE_END_FLOOR = 1.25, 0.9, 0.5,
 @dataclass
 class SweepResult:
     """The mosaic of the tiles' own parts on the run's grid: heights (m, NaN invalid), the winner's
-    aggregated cost, the reference and target grey values, and per-tile statistics."""
+    aggregated cost, the reference and target grey values (all None where the tiles went to a writer,
+    :func:`run_sweep`'s ``on_tile``), and per-tile statistics (``seen``: pixels with a reference value,
+    ``valid``: those of them with a height, ``found``: heights, ``target_seen``: pixels with a target value)."""
 
     grid: Grid
-    height: np.ndarray
-    cost: np.ndarray
-    reference: np.ndarray
-    target: np.ndarray
+    height: np.ndarray | None
+    cost: np.ndarray | None
+    reference: np.ndarray | None
+    target: np.ndarray | None
     tile_stats: list[dict]
+
+    def _total(self, key: str) -> int:
+        return int(sum(s.get(key, 0) for s in self.tile_stats))
+
+    @property
+    def n_heights(self) -> int:
+        """Grid pixels with a height."""
+        return self._total("found")
 
     @property
     def valid_fraction(self) -> float:
-        seen = np.isfinite(self.reference)
-        return float(np.isfinite(self.height)[seen].mean()) if seen.any() else 0.0
+        """The share of the grid pixels with a reference value that got a height."""
+        seen = self._total("seen")
+        return self._total("valid") / seen if seen else 0.0
 
     def range_ends(self) -> tuple[float, float]:
         """(share of the heights within one step of an end of their pixel's range, the share an even spread
         over each range would put there): see :func:`.sweep.range_end_counts`."""
-        n = int(np.isfinite(self.height).sum())
+        n = self.n_heights
         if n == 0:
             return 0.0, 0.0
         near = sum(s.get("range_end_count", 0) for s in self.tile_stats)
@@ -462,40 +473,50 @@ def _tile_origin(plan: SweepPlan, job: TileJob) -> tuple[int, int]:
     return gi + job.inner[0], gj + job.inner[1]
 
 
-def run_sweep(plan: SweepPlan, progress=None, scheduler=None) -> SweepResult:
-    """Run every tile of a plan and mosaic their own parts.
+def run_sweep(plan: SweepPlan, progress=None, scheduler=None, on_tile=None) -> SweepResult:
+    """Run every tile of a plan and mosaic their own parts, or hand each to ``on_tile``.
 
     Args:
         scheduler: None or "": tiles in this process, one after the other (each parallel inside); a Dask
             scheduler address ("tcp://host:8786") or a ``distributed.Client``: tiles on that cluster.
+        on_tile: None: the result holds the mosaics; else ``on_tile(job, result, (gi, gj))`` gets each tile's
+            :class:`.sweep.TileResult` with its own part's origin on the run's grid, in tile order as they come
+            (a writer that streams them to files), and the result holds only the tiles' statistics (its arrays
+            None): memory for the tiles, not for the scene.
     """
     from ..parallel import run_jobs
 
     progress = ensure_progress(progress)
     check_cancelled(progress)
     weights = [j.grid.width * j.grid.height for j in plan.jobs]
+    shape = plan.grid.shape
+    mosaics = None if on_tile is not None else [np.full(shape, np.nan, np.float32) for _ in range(4)]
+    stats = []
+
+    def take(index: int, res) -> None:
+        job = plan.jobs[index]
+        gi, gj = _tile_origin(plan, job)
+        hh, ww = res.height.shape
+        seen = np.isfinite(res.reference)
+        found = np.isfinite(res.height)
+        stats.append(dict(res.stats, origin=(gi, gj), shape=(hh, ww), seen=int(seen.sum()),
+                          valid=int((found & seen).sum()), found=int(found.sum()),
+                          target_seen=int(np.isfinite(res.target).sum())))
+        if mosaics is None:
+            on_tile(job, res, (gi, gj))
+            return
+        cut = (slice(gi, gi + hh), slice(gj, gj + ww))
+        for mosaic, part in zip(mosaics, (res.height, res.cost, res.reference, res.target)):
+            mosaic[cut] = part
+
     try:
-        results = run_jobs(match_tile, plan.jobs, scheduler=scheduler, progress=SubProgress(progress, 0.0, 1.0),
-                           weights=weights)
+        run_jobs(match_tile, plan.jobs, scheduler=scheduler, progress=SubProgress(progress, 0.0, 1.0),
+                 weights=weights, on_result=take)
     finally:
         # the tiles' work buffers (cost volumes, path costs) stay with the thread between tiles, not after the run:
         # in QGIS the thread is Processing's worker, which lives on
         Workspace.get().release()
-    shape = plan.grid.shape
-    height = np.full(shape, np.nan, np.float32)
-    cost = np.full(shape, np.nan, np.float32)
-    reference = np.full(shape, np.nan, np.float32)
-    target = np.full(shape, np.nan, np.float32)
-    stats = []
-    for job, res in zip(plan.jobs, results):
-        gi, gj = _tile_origin(plan, job)
-        hh, ww = res.height.shape
-        cut = (slice(gi, gi + hh), slice(gj, gj + ww))
-        height[cut] = res.height
-        cost[cut] = res.cost
-        reference[cut] = res.reference
-        target[cut] = res.target
-        stats.append(dict(res.stats, origin=(gi, gj), shape=(hh, ww)))
+    height, cost, reference, target = mosaics if mosaics is not None else (None,) * 4
     return SweepResult(plan.grid, height, cost, reference, target, stats)
 
 

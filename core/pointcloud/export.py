@@ -51,6 +51,7 @@ __all__ = [
     "point_cloud_summary",
     "points_from_heights",
     "rasterise_dsm",
+    "stretch_between",
     "stretch_to_uint16",
     "utm_crs",
     "write_dsm",
@@ -171,9 +172,16 @@ def _median_lonlat(lon: np.ndarray, lat: np.ndarray) -> tuple[float, float]:
     return float(np.median(rel) + lon[0]), float(np.median(lat))
 
 
+def _no_points(crs, attrs: Mapping, vertical: str) -> PointSet:
+    target = _as_crs(crs)
+    vertical = _check_vertical(vertical, target)
+    e = [np.zeros(0) for _ in range(8)]
+    return PointSet(*e, target, {k: np.asarray(v).ravel()[:0] for k, v in attrs.items()}, vertical)
+
+
 def points_from_heights(model, height_map, window=(0, 0), crs=None, attributes: Mapping | None = None,
                         pixel_cols=None, pixel_rows=None, vertical: str = "ellipsoid",
-                        on_failure: str = "raise") -> PointSet:
+                        on_failure: str = "raise", allow_empty: bool = False) -> PointSet:
     """Localise every finite height of a height map into a point.
 
     Pixel ``(i, j)`` of ``height_map`` is the reference pixel centred at
@@ -196,6 +204,8 @@ def points_from_heights(model, height_map, window=(0, 0), crs=None, attributes: 
             where it is missing).  ``h`` stays the ellipsoidal height.
         on_failure: "raise": a pixel the model cannot localise raises its typed error (see
             :mod:`core.sensor`); "drop": such pixels are left out.
+        allow_empty: False: no point to make raises InputError; True: an empty PointSet (one tile of many;
+            ``crs`` must then be given).
     Returns:
         the points in row-major order of the height map.
     """
@@ -222,6 +232,8 @@ def points_from_heights(model, height_map, window=(0, 0), crs=None, attributes: 
                              "Give per-pixel arrays of the height map's shape.")
         attrs[str(name)] = values
     rows_i, cols_j = np.nonzero(keep)
+    if rows_i.size == 0 and allow_empty and crs is not None:
+        return _no_points(crs, attrs, vertical)
     if rows_i.size == 0:
         raise InputError("The height map has no valid height: no point to make.",
                          "Check the matching result (every pixel is NaN) and the window.")
@@ -238,6 +250,8 @@ def points_from_heights(model, height_map, window=(0, 0), crs=None, attributes: 
     ok = np.isfinite(lon) & np.isfinite(lat)
     if not ok.all():
         rows_i, cols_j, col, row, h, lon, lat = (a[ok] for a in (rows_i, cols_j, col, row, h, lon, lat))
+        if h.size == 0 and allow_empty and crs is not None:
+            return _no_points(crs, attrs, vertical)
         if h.size == 0:
             raise InputError("No valid height of the height map could be localised by the sensor model.",
                              "Check that the heights lie in the model's height range and the window in its image.")
@@ -260,12 +274,20 @@ def stretch_to_uint16(values, percentiles: tuple[float, float] = INTENSITY_PERCE
     65535, values beyond clip, non-finite values -> 0.  All finite values equal (or none): all 0.
     """
     v = np.asarray(values, np.float64)
-    out = np.zeros(v.shape, np.uint16)
     finite = np.isfinite(v)
     if not finite.any():
-        return out
+        return np.zeros(v.shape, np.uint16)
     lo, hi = np.percentile(v[finite], percentiles)
-    if not hi > lo:
+    return stretch_between(v, lo, hi)
+
+
+def stretch_between(values, lo: float, hi: float) -> np.ndarray:
+    """Values mapped linearly onto 0 .. 65535 from ``lo`` to ``hi`` (beyond: clipped; non-finite: 0; all 0 where
+    ``hi <= lo``): :func:`stretch_to_uint16` with its percentiles given (a cloud written tile by tile)."""
+    v = np.asarray(values, np.float64)
+    out = np.zeros(v.shape, np.uint16)
+    finite = np.isfinite(v)
+    if not (finite.any() and hi > lo):
         return out
     scaled = np.clip((v[finite] - lo) * (65535.0 / (hi - lo)), 0.0, 65535.0)
     out[finite] = np.rint(scaled).astype(np.uint16)
@@ -478,19 +500,50 @@ def _vertical_label(datum: str) -> str:
             "egm2008": "EGM2008 geoid (EPSG:3855)"}[datum]
 
 
+def dsm_metadata(datum: str, metadata: Mapping[str, str] | None = None) -> dict:
+    """The metadata a DSM GeoTIFF carries: what it holds and its vertical datum (and ``metadata``)."""
+    md = {"SARSTEREO_CONTENT": f"DSM, median height per cell (m, {DATUM_NAMES[datum]})",
+          "SARSTEREO_VERTICAL": _vertical_label(datum)}
+    md.update(metadata or {})
+    return md
+
+
 def write_dsm(path: str | os.PathLike, dsm: Dsm, metadata: Mapping[str, str] | None = None) -> Path:
     """Write a DSM as a float32 GeoTIFF (no-data ``dsm.nodata`` in empty cells, its CRS), atomically.  Geoid
     heights get the compound CRS (horizontal + EGM96 / EGM2008 height); ``SARSTEREO_VERTICAL`` says the datum."""
     datum = check_datum(dsm.vertical_datum, "the DSM")
-    md = {"SARSTEREO_CONTENT": f"DSM, median height per cell (m, {DATUM_NAMES[datum]})",
-          "SARSTEREO_VERTICAL": _vertical_label(datum)}
-    md.update(metadata or {})
+    md = dsm_metadata(datum, metadata)
     return write_geotiff(path, dsm.with_nodata(), geotransform=dsm.geotransform,
                          crs=_raster_crs(dsm.crs, datum).to_wkt(),
                          nodata=dsm.nodata, metadata=md, description="height")
 
 
 # --- height map in image geometry -----------------------------------------------------------------------
+def height_map_georeference(shape, window=(0, 0), reference_rpc=None, step: float = 1.0,
+                            metadata: Mapping[str, str] | None = None):
+    """(RPC or None, metadata) of a height map of ``shape`` (rows, cols) at ``window`` on a grid of ``step``: see
+    :func:`write_height_map` (also what the tile-by-tile writer gives its height map)."""
+    step = float(step)
+    if not (math.isfinite(step) and step > 0):
+        raise InputError(f"The grid step {step} is not positive.")
+    col_off, row_off = (float(v) for v in window)
+    rpc = None
+    if reference_rpc is not None:
+        rows, cols = (int(v) for v in shape)
+        # RPC image coordinates are pixel-centre based (corner-based col = sample + 0.5, see Rpc.project), and
+        # corner-based file x = (corner-based image col - col_off) / step
+        rpc = reference_rpc.copy(samp_off=(reference_rpc.samp_off + 0.5 - col_off) / step - 0.5,
+                                 line_off=(reference_rpc.line_off + 0.5 - row_off) / step - 0.5,
+                                 samp_scale=reference_rpc.samp_scale / step,
+                                 line_scale=reference_rpc.line_scale / step, image_size=(cols, rows))
+    md = {"SARSTEREO_CONTENT": "height map in reference image geometry (m, WGS84 ellipsoidal)",
+          "SARSTEREO_WINDOW": f"{col_off:g} {row_off:g}", "SARSTEREO_VERTICAL": "WGS84 ellipsoid"}
+    if step != 1.0:
+        md["SARSTEREO_GRID_STEP"] = f"{step:g}"
+    md.update(metadata or {})
+    return rpc, md
+
+
 def write_height_map(path: str | os.PathLike, height_map, window=(0, 0), reference_rpc=None,
                      nodata: float = DSM_NODATA, metadata: Mapping[str, str] | None = None,
                      step: float = 1.0) -> Path:
@@ -509,26 +562,9 @@ def write_height_map(path: str | os.PathLike, height_map, window=(0, 0), referen
             by it accordingly.
     """
     heights = np.asarray(height_map, np.float32)
-    step = float(step)
-    if not (math.isfinite(step) and step > 0):
-        raise InputError(f"The grid step {step} is not positive.")
     if heights.ndim != 2:
         raise InputError(f"The height map must be a 2-D array, not {heights.ndim}-D.")
-    col_off, row_off = (float(v) for v in window)
-    rpc = None
-    if reference_rpc is not None:
-        rows, cols = heights.shape
-        # RPC image coordinates are pixel-centre based (corner-based col = sample + 0.5, see Rpc.project), and
-        # corner-based file x = (corner-based image col - col_off) / step
-        rpc = reference_rpc.copy(samp_off=(reference_rpc.samp_off + 0.5 - col_off) / step - 0.5,
-                                 line_off=(reference_rpc.line_off + 0.5 - row_off) / step - 0.5,
-                                 samp_scale=reference_rpc.samp_scale / step,
-                                 line_scale=reference_rpc.line_scale / step, image_size=(cols, rows))
-    md = {"SARSTEREO_CONTENT": "height map in reference image geometry (m, WGS84 ellipsoidal)",
-          "SARSTEREO_WINDOW": f"{col_off:g} {row_off:g}", "SARSTEREO_VERTICAL": "WGS84 ellipsoid"}
-    if step != 1.0:
-        md["SARSTEREO_GRID_STEP"] = f"{step:g}"
-    md.update(metadata or {})
+    rpc, md = height_map_georeference(heights.shape, window, reference_rpc, step, metadata)
     out = np.where(np.isfinite(heights), heights, np.float32(nodata)).astype(np.float32)
     return write_geotiff(path, out, nodata=nodata, metadata=md, rpc=rpc, description="height")
 

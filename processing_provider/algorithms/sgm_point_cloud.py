@@ -190,6 +190,10 @@ class SgmPointCloudAlgorithm(SarStereoAlgorithm):
             "heights in the outer 5 % of their pixel's range at either end: where it exceeds 1.25 x an even "
             "spread's 10 %, or the heights spread as evenly as noise while fewer than half of the pixels kept one, "
             "the range probably misses the terrain and a warning says so)."
+        ) + "\n\n" + self.tr(
+            "The outputs are written tile by tile as the tiles come: memory follows the tile, not the scene, and "
+            "the LAS, under its temporary name (with .partial- in it) until the run ends, opens at any time as the "
+            "cloud of the tiles done so far."
         )
 
     def initAlgorithm(self, config=None):  # noqa: N802

@@ -226,6 +226,28 @@ def test_jobs_really_run_in_the_worker_processes_and_a_given_cluster_stays_up(lo
     assert local_cluster.status.name == "running"
 
 
+@pytest.mark.parametrize("where", ["here", "cluster"])
+def test_on_result_gets_each_result_in_job_order_as_it_comes(where, request):
+    """Streamed results: in job order even where they finish out of order (a long first job on a cluster), none
+    kept in the list returned."""
+    scheduler = request.getfixturevalue("local_cluster") if where == "cluster" else None
+    jobs = [0.6, 0.05, 0.05, 0.05, 0.3]
+    got = []
+    out = parallel.run_jobs(parallel._sleep_job, jobs, scheduler=scheduler,
+                            on_result=lambda i, result: got.append((i, result[0])))
+    assert got == list(enumerate(jobs))
+    assert out == [None] * len(jobs)
+
+
+def test_an_error_in_on_result_ends_the_run():
+    def take(i, result):
+        if i == 1:
+            raise errors.OutputError("disk full")
+
+    with pytest.raises(errors.OutputError):
+        parallel.run_jobs(abs, [1, 2, 3], on_result=take)
+
+
 def test_worker_environment_sets_every_thread_pool():
     env = parallel.worker_environment(threads=3)
     assert env == {"NUMBA_NUM_THREADS": "3", "OMP_NUM_THREADS": "3", "OPENBLAS_NUM_THREADS": "3",

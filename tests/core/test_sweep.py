@@ -355,6 +355,17 @@ def _gdal_lonlat(path, col, row, h):
     return lon, lat
 
 
+def _whole_cloud(plan, ref, crs):
+    """The points of the plan's mosaic (run_sweep without a writer) made all at once: the whole-cloud path."""
+    from sar_optical_stereo.core.pointcloud.export import points_from_heights
+
+    mosaic = run_sweep(plan)
+    cols, rows = mosaic.pixel_positions()
+    attrs = {"cost": mosaic.cost, "reference_intensity": mosaic.reference, "target_intensity": mosaic.target}
+    return mosaic, points_from_heights(ref, mosaic.height, crs=crs, attributes=attrs, pixel_cols=cols,
+                                       pixel_rows=rows, on_failure="drop")
+
+
 @pytest.mark.parametrize("spacing", [None, 1.0])
 def test_point_cloud_run_writes_consistent_outputs(draped, tmp_path, spacing):
     import laspy
@@ -368,7 +379,8 @@ def test_point_cloud_run_writes_consistent_outputs(draped, tmp_path, spacing):
                              str(tmp_path / "points.gpkg"))
     run = sgm_point_cloud(plan, outs)
     n = run.summary["count"]
-    assert n == int(np.isfinite(run.sweep.height).sum())
+    mosaic, points = _whole_cloud(plan, ref, run.summary["epsg"])
+    assert n == int(np.isfinite(mosaic.height).sum()) == len(points) == run.sweep.n_heights
     las = laspy.read(tmp_path / "pc.las")
     assert (las.header.version.major, las.header.version.minor) == (1, 4)
     assert len(las.points) == n
@@ -378,8 +390,8 @@ def test_point_cloud_run_writes_consistent_outputs(draped, tmp_path, spacing):
     assert declared_datum(las_crs) == "ellipsoid"
     assert {"cost", "target_intensity"} <= set(las.point_format.extra_dimension_names)
     # m: LAS stores 1 mm integers, half a millimetre off at most, plus 1 um (physically negligible) for the
-    # round-off of the scaling (measured 0.5 mm + 1e-13 m, both passes)
-    np.testing.assert_allclose(np.asarray(las.z), run.points.z, rtol=0, atol=0.5e-3 + 1e-6)
+    # round-off of the scaling (measured 0.5 mm + 1e-13 m, both passes); one tile: the same order
+    np.testing.assert_allclose(np.asarray(las.z), points.z, rtol=0, atol=0.5e-3 + 1e-6)
     # the DSM against the surface at its cell centres
     ds = gdal.Open(str(tmp_path / "dsm.tif"))
     dsm = ds.GetRasterBand(1).ReadAsArray()
@@ -398,17 +410,75 @@ def test_point_cloud_run_writes_consistent_outputs(draped, tmp_path, spacing):
     hmap = gdal.Open(str(tmp_path / "height.tif")).ReadAsArray()
     assert hmap.shape == plan.grid.shape
     for k in np.random.default_rng(2).choice(n, 5, replace=False):
-        j = int(round((run.points.col[k] - plan.grid.col0) / plan.grid.step - 0.5))
-        i = int(round((run.points.row[k] - plan.grid.row0) / plan.grid.step - 0.5))
+        j = int(round((points.col[k] - plan.grid.col0) / plan.grid.step - 0.5))
+        i = int(round((points.row[k] - plan.grid.row0) / plan.grid.step - 0.5))
         # m: float32 storage (half an ulp at 2320 m: 1.2e-4 m); measured 0
-        assert hmap[i, j] == pytest.approx(run.points.h[k], abs=1e-3)
-        lon, lat = _gdal_lonlat(tmp_path / "height.tif", j + 0.5, i + 0.5, run.points.h[k])
+        assert hmap[i, j] == pytest.approx(points.h[k], abs=1e-3)
+        lon, lat = _gdal_lonlat(tmp_path / "height.tif", j + 0.5, i + 0.5, points.h[k])
         # deg: 1e-9 deg (~0.1 mm) is physically negligible; measured 3.6e-14 (both passes)
-        assert abs(lon - run.points.lon[k]) < 1e-9 and abs(lat - run.points.lat[k]) < 1e-9
+        assert abs(lon - points.lon[k]) < 1e-9 and abs(lat - points.lat[k]) < 1e-9
     from osgeo import ogr
 
     gpkg = ogr.Open(str(tmp_path / "points.gpkg"))  # kept: a layer dies with its data source
     assert gpkg.GetLayer(0).GetFeatureCount() == n
+
+
+@pytest.mark.parametrize(("fill", "suffix"), [(0, ".las"), (4, ".laz")])
+def test_outputs_streamed_tile_by_tile_equal_the_whole_cloud(draped, tmp_path, fill, suffix):
+    """Nine tiles written as they come: the LAS a complete, growing cloud after every tile (read while the run
+    goes on), and in the end the same points, DSM (medians per cell, holes filled alike), height map and
+    GeoPackage as the whole-cloud writers make from the run's mosaic."""
+    import laspy
+    from osgeo import ogr
+
+    from sar_optical_stereo.core.io.outputs import partial_marker
+    from sar_optical_stereo.core.pointcloud.export import rasterise_dsm
+    from sar_optical_stereo.core.pointcloud.pipeline import PointCloudOutputs, sgm_point_cloud
+
+    ref_path, target, _, ref = draped
+    plan = plan_sweep(ref_path, str(target.path), h_min=H_MIN, h_max=H_MAX, window=WINDOW, tile_size=90)
+    assert plan.n_tiles >= 4
+    seen = []
+
+    def look(_fraction):
+        partial = [p for p in tmp_path.iterdir() if partial_marker() in p.name and p.suffix == suffix]
+        if partial:
+            seen.append(len(laspy.read(partial[0]).points))
+
+    outs = PointCloudOutputs(str(tmp_path / f"pc{suffix}"), str(tmp_path / "dsm.tif"), str(tmp_path / "height.tif"),
+                             str(tmp_path / "points.gpkg"))
+    run = sgm_point_cloud(plan, outs, dsm_resolution=0.7, fill_holes=fill,
+                          progress=CallbackProgress(on_progress=look))
+    mosaic, points = _whole_cloud(plan, ref, run.summary["epsg"])
+    n = len(points)
+    las = laspy.read(tmp_path / f"pc{suffix}")
+    assert len(las.points) == run.summary["count"] == n
+    # the file grew tile by tile and was a readable cloud each time
+    assert len(set(seen)) >= plan.n_tiles - 1 and seen == sorted(seen) and max(seen) == n
+    # the same points (another order: tile by tile); m: 1 mm LAS integers, as above
+    for got, want in ((las.x, points.x), (las.y, points.y), (las.z, points.z)):
+        np.testing.assert_allclose(np.sort(np.asarray(got)), np.sort(want), rtol=0, atol=0.5e-3 + 1e-6)
+    # the header's bounds are the points' (not widened from an empty file's zeros); m, as above
+    np.testing.assert_allclose(las.header.mins, [points.x.min(), points.y.min(), points.z.min()], atol=0.5e-3 + 1e-6)
+    np.testing.assert_allclose(las.header.maxs, [points.x.max(), points.y.max(), points.z.max()], atol=0.5e-3 + 1e-6)
+    # the DSM: exactly the whole cloud's (float32 medians of the same values, the same cells)
+    want = rasterise_dsm(points, 0.7, fill_holes=fill)
+    ds = gdal.Open(str(tmp_path / "dsm.tif"))
+    got = ds.GetRasterBand(1).ReadAsArray()
+    assert ds.GetGeoTransform() == pytest.approx(want.geotransform, abs=1e-9)
+    np.testing.assert_array_equal(got, want.with_nodata())
+    assert run.summary["dsm_filled_fraction"] == pytest.approx(float(np.isfinite(want.array).mean()), abs=1e-12)
+    # the height map: the mosaic, pixel for pixel
+    hmap = gdal.Open(str(tmp_path / "height.tif")).ReadAsArray()
+    np.testing.assert_array_equal(hmap, np.where(np.isfinite(mosaic.height), mosaic.height, np.float32(-9999.0)))
+    gpkg = ogr.Open(str(tmp_path / "points.gpkg"))
+    assert gpkg.GetLayer(0).GetFeatureCount() == n
+    # the summary's quantiles from a 1 cm histogram: within one bin of numpy's (m)
+    for q in (1, 50, 99):
+        assert run.summary["z_quantiles"][f"p{q}"] == pytest.approx(float(np.percentile(points.z, q)), abs=0.011)
+    assert run.summary["bounds"] == pytest.approx((points.x.min(), points.y.min(), points.x.max(), points.y.max()),
+                                                  abs=1e-9)
+    assert [p.name for p in tmp_path.iterdir() if partial_marker() in p.name] == []
 
 
 def test_cancelled_point_cloud_run_leaves_no_file(draped, tmp_path):
