@@ -285,6 +285,24 @@ def test_tiles_on_a_local_dask_cluster_are_bit_identical(draped, local_cluster):
         assert a.tobytes() == b.tobytes(), name
 
 
+def test_a_cloud_streamed_from_a_dask_cluster_is_the_in_process_one_byte_for_byte(draped, local_cluster, tmp_path):
+    """The tiles come back out of order from two workers; the writer gets them in tile order: the same files."""
+    from sar_optical_stereo.core.pointcloud.pipeline import PointCloudOutputs, sgm_point_cloud
+
+    ref_path, target, _, _ = draped
+    plan = plan_sweep(ref_path, str(target.path), h_min=H_MIN, h_max=H_MAX, window=(300, 300, 160, 120),
+                      tile_size=64)
+    files = {}
+    for where, scheduler in (("here", None), ("there", local_cluster)):
+        (tmp_path / where).mkdir()
+        sgm_point_cloud(plan, PointCloudOutputs(str(tmp_path / where / "pc.las"), str(tmp_path / where / "dsm.tif")),
+                        scheduler=scheduler)
+        files[where] = [(tmp_path / where / name).read_bytes() for name in ("pc.las", "dsm.tif")]
+    assert files["here"][0] == files["there"][0]
+    here, there = (gdal.Open(str(tmp_path / w / "dsm.tif")).ReadAsArray() for w in ("here", "there"))
+    assert here.tobytes() == there.tobytes()
+
+
 # --- checks before any work -----------------------------------------------------------------------------
 
 
