@@ -57,14 +57,16 @@ def census_transform(image, half_rows, half_cols, out):
 
 
 @jit(parallel=True, cache=True)
-def census_cost_rectified(ref_code, ref_valid, tgt_code_rev, tgt_bad_rev, d_min, scale16, cost_max, out):
+def census_cost_rectified(ref_code, ref_valid, tgt_code_rev, tgt_bad_rev, d_min, inner_mask, extra, scale16, cost_max,
+                          out):
     """Hamming costs of a rectified pair: out[r, c, k] for disparity d = d_min + k (target column c - d).
 
     The target comes with its columns reversed (``tgt_code_rev[r, j]`` is column n_cols - 1 - j), so that the
     hypothesis loop reads it forwards, with unsigned indices (numba checks signed ones for wrap-around at every
     access, which keeps LLVM from vectorising the loop); ``tgt_bad_rev`` (uint8) is cost_max where the target's
-    code is invalid, else 0.  ``scale16`` maps the bit count to 0..cost_max in 1/65536 steps; invalid pairs cost
-    cost_max.  The hypothesis loop has no branch, so it runs on vectors (with the CPU's popcount where it has one).
+    code is invalid, else 0.  The distance counts the bits of ``inner_mask`` (the nearest neighbours)
+    1 + ``extra`` times; ``scale16`` maps it to 0..cost_max in 1/65536 steps; invalid pairs cost cost_max.
+    The hypothesis loop has no branch, so it runs on vectors (with the CPU's popcount where it has one).
     """
     n_rows, n_cols, n_hyp = out.shape
     cmax = np.uint8(cost_max)
@@ -80,7 +82,8 @@ def census_cost_rectified(ref_code, ref_valid, tgt_code_rev, tgt_bad_rev, d_min,
             j0 = n_cols - 1 - c + d_min
             for k in range(k_lo, k_hi + 1):
                 j = np.uint64(j0 + k)
-                bits = _popcount64(a ^ tgt_code_rev[r, j])
+                x = a ^ tgt_code_rev[r, j]
+                bits = _popcount64(x) + np.uint64(extra) * _popcount64(x & np.uint64(inner_mask))
                 v = np.uint8(min((bits * np.uint64(scale16) + np.uint64(32768)) >> np.uint64(16), np.uint64(cmax)))
                 out[r, c, np.uint64(k)] = max(v, tgt_bad_rev[r, j])
             for k in range(max(k_hi + 1, k_lo), n_hyp):
@@ -385,16 +388,17 @@ def _sample_curve(node_c, node_r, inv_m, k, image, x0, y0, inv_f):
 
 @jit(parallel=True, cache=True)
 def band_costs(ref_code, ref_valid, ref_levels, image, x0, y0, inv_f, lat_c, lat_r, inv_g, inv_m, start, width,
-               offset, block, half_r, half_c, scale16, q_low, q_span, bins, table, cost_max, census_out, table_out,
-               seen):
+               offset, block, half_r, half_c, inner_mask, extra, scale16, q_low, q_span, bins, table, cost_max,
+               census_out, table_out, seen):
     """Matching costs of a height sweep into a ragged volume (see ``_sweep``), the target sampled along each
     pixel's epipolar curve.
 
     Blocks of ``block`` x ``block`` grid pixels run in parallel: for each hypothesis k some pixel of the block
     holds, the target is sampled (``_sample_curve``) at k over the block and a margin of the Census
     half-window; for every pixel whose band holds k, the samples' Census code (bit order, validity and scaling
-    as ``census_transform``, ``hamming_cost_slice``: the window inside the grid and all of it sampled) against
-    ``ref_code`` goes to ``census_out`` (where it is not empty), and the table cost
+    as ``census_transform``, the nearest neighbours' bits weighted as ``census_cost_rectified``: the window
+    inside the grid and all of it sampled) against ``ref_code`` goes to ``census_out`` (where it is not empty),
+    and the table cost
     ``table[ref_levels, level(sample)]`` (level ``floor((v - q_low) / q_span bins)`` clipped to 0..bins-1, as
     ``mi.Quantiser``) to ``table_out`` (where it is not empty); cost_max where either side is invalid.
     ``seen[r, c]`` is set where some hypothesis sampled the target at the pixel itself.
@@ -486,7 +490,8 @@ def band_costs(ref_code, ref_valid, ref_levels, image, x0, y0, inv_f, lat_c, lat
                     at = start[r, c] + b
                     if want_census:
                         if ok[r - r0, c - c0]:
-                            bits = _popcount64(ref_code[r, c] ^ codes[r - r0, c - c0])
+                            x = ref_code[r, c] ^ codes[r - r0, c - c0]
+                            bits = _popcount64(x) + np.uint64(extra) * _popcount64(x & np.uint64(inner_mask))
                             census_out[at] = np.uint8(min((bits * np.uint64(scale16) + np.uint64(32768))
                                                           >> np.uint64(16), np.uint64(cmax)))
                         else:

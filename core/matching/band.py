@@ -31,7 +31,7 @@ from .._jit import PARALLEL_LOCK
 from ..errors import InputError
 from ..progress import SubProgress, check_cancelled, ensure_progress
 from . import _kernels, sgm
-from .costs import census, combine_costs
+from .costs import census, census_scale16, census_weighting, combine_costs
 from .mi import Quantiser, joint_histogram, mi_table, random_correspondences
 from .sgm import COST_MAX, COSTS, DEFAULT_PENALTIES, Bands, Workspace
 
@@ -140,12 +140,13 @@ def match_band(reference: np.ndarray, geom, window, n: int, *, cost: str = "cens
     cen = None
     if want_census:
         wr, wc = census_window
-        rc, rv, bits = census(ref, census_window)
+        rc, rv, _ = census(ref, census_window)
+        mask, extra, total_bits = census_weighting(census_window)
         cen = ws.array("cost_census" if want_mi else "cost", (bands.size,), np.uint8)
         with PARALLEL_LOCK:
             _kernels.band_costs(rc, rv, no_levels, data, *frame, lat_c, lat_r, inv_g, inv_m, *layout, wr // 2,
-                                wc // 2, int(round(COST_MAX / bits * 65536)), 0.0, 1.0, 1, no_table, COST_MAX, cen,
-                                empty_volume, seen)
+                                wc // 2, np.uint64(mask), int(extra), census_scale16(total_bits), 0.0, 1.0, 1,
+                                no_table, COST_MAX, cen, empty_volume, seen)
     progress(0.2)
     check_cancelled(progress)
     qref = qtgt = ref_levels = None
@@ -170,7 +171,8 @@ def match_band(reference: np.ndarray, geom, window, n: int, *, cost: str = "cens
             volume = ws.array("cost", (bands.size,), np.uint8)
             with PARALLEL_LOCK:
                 _kernels.band_costs(np.zeros((1, 1), np.uint64), ok, ref_levels, data, *frame, lat_c, lat_r, inv_g,
-                                    inv_m, *layout, 0, 0, 0, float(qtgt.low), float(qtgt.high - qtgt.low),
+                                    inv_m, *layout, 0, 0, np.uint64(0), 0, 0, float(qtgt.low),
+                                    float(qtgt.high - qtgt.low),
                                     int(qtgt.bins), np.ascontiguousarray(table), COST_MAX, empty_volume, volume,
                                     seen)
             if cen is not None:

@@ -82,7 +82,8 @@ def test_band_costs_match_the_per_slice_definition(window):
     low = rng.integers(0, n - 6, shape)
     width = rng.integers(1, 7, shape)
     bands = Bands.of(low, low + width - 1)
-    rc, rv, bits = costs.census(ref, window)
+    rc, rv, _ = costs.census(ref, window)
+    mask, extra, total = costs.census_weighting(window)
     q_ref = mi.Quantiser.of(ref, bins=16)
     q_tgt = mi.Quantiser.of(image, bins=16)
     ref_levels = q_ref(ref).astype(np.int16)
@@ -92,9 +93,10 @@ def test_band_costs_match_the_per_slice_definition(window):
     seen = np.zeros(shape, bool)
     lat_c = np.ascontiguousarray(geom.lattice[..., 0])
     lat_r = np.ascontiguousarray(geom.lattice[..., 1])
-    scale16 = int(round(COST_MAX / bits * 65536))
+    scale16 = int(round(COST_MAX / total * 65536))
     _kernels.band_costs(rc, rv, ref_levels, image, 0.0, 0.0, 1.0, lat_c, lat_r, 1 / geom._g, 1 / geom._m,
-                        bands.start, bands.width, bands.offset, 8, window[0] // 2, window[1] // 2, scale16,
+                        bands.start, bands.width, bands.offset, 8, window[0] // 2, window[1] // 2, np.uint64(mask),
+                        extra, scale16,
                         q_tgt.low, q_tgt.high - q_tgt.low, 16, table, COST_MAX, census_out, table_out, seen)
     ii, jj = np.meshgrid(np.arange(shape[0]), np.arange(shape[1]), indexing="ij")
     expect_census = np.full(bands.size, 255, np.int64)
@@ -105,7 +107,14 @@ def test_band_costs_match_the_per_slice_definition(window):
         sl = _bilinear(image, *geom.at(ii, jj, k))
         expect_seen |= holds & np.isfinite(sl)  # the kernel samples a block's whole span: compare where held
         sc, sv, _ = costs.census(sl, window)
-        ham = np.array([bin(int(v)).count("1") for v in (rc ^ sc).ravel()]).reshape(shape)
+        # the samples' windows: inside the grid (the sweep samples no target beyond it; the reference's edge
+        # pixels repeat)
+        inside = np.zeros(shape, bool)
+        inside[window[0] // 2:shape[0] - window[0] // 2, window[1] // 2:shape[1] - window[1] // 2] = True
+        sv = sv & inside
+        x = rc ^ sc
+        ham = np.array([bin(int(v)).count("1") + extra * bin(int(v) & mask).count("1") for v in x.ravel()]
+                       ).reshape(shape)
         cen = np.where(rv & sv, np.minimum((ham * scale16 + 32768) >> 16, COST_MAX), COST_MAX)
         lv = q_tgt(sl)
         tab = np.where((ref_levels >= 0) & (lv >= 0), table[np.maximum(ref_levels, 0), np.maximum(lv, 0)], COST_MAX)
@@ -142,10 +151,13 @@ def _row_geometry(shape, n):
 def test_match_band_equals_the_rectified_match_where_the_curves_are_rows():
     pair = rectified_pair("steps", shape=(240, 320), d_range=D_RANGE, radiometry="same", seed=0)
     n = D_RANGE[1] + 1
-    band = match_band(pair.left, _row_geometry(pair.left.shape, n), Window(pair.right), n, cost="census")
-    rect = match_rectified(pair.left, pair.right, *D_RANGE, cost="census", lr_check=False)
+    # a frame of no-data around both images, where the two engines' edge rules differ: the rectified one repeats
+    # an image's edge pixels beyond it, the sweep samples no target beyond its grid
+    left, right = (np.pad(v[3:-3, 3:-3], 3, constant_values=np.nan) for v in (pair.left, pair.right))
+    band = match_band(left, _row_geometry(left.shape, n), Window(right), n, cost="census")
+    rect = match_rectified(left, right, *D_RANGE, cost="census", lr_check=False)
     both = np.isfinite(band.hypothesis) & np.isfinite(rect)
-    assert both.mean() > 0.999  # measured 100 % (no left-right check here)
+    assert both.mean() > 0.95  # measured 95.7 % (no left-right check here; the frame and its windows: 4.3 %)
     # the same integer cost volume, then the same aggregation and selection: equal bit for bit on any processor
     np.testing.assert_array_equal(band.hypothesis[both], rect[both])
     mi_run = match_band(pair.left, _row_geometry(pair.left.shape, n), Window(pair.right), n, cost="mi")

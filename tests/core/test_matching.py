@@ -172,13 +172,15 @@ def test_mi_copes_with_inverted_radiometry_where_census_cannot(pairs):
 # bad-pixel rates (error > 1 px, invalid counted bad, occlusions and the left strip without every hypothesis
 # excluded) measured on these pairs: (ours census 16 paths + LR, OpenCV HH default penalties, OpenCV HH with ours)
 MEASURED = {
-    ("smooth", "same"): (0.0092, 0.0072, 0.0059),
-    ("smooth", "nonlinear"): (0.0136, 0.0174, 0.0079),
-    ("steps", "same"): (0.0176, 0.0197, 0.0213),
-    ("steps", "nonlinear"): (0.0192, 0.0900, 0.0440),
-    ("city", "same"): (0.0442, 0.0255, 0.0315),
-    ("city", "nonlinear"): (0.0473, 0.3466, 0.0580),
+    ("smooth", "same"): (0.0020, 0.0072, 0.0059),
+    ("smooth", "nonlinear"): (0.0068, 0.0174, 0.0079),
+    ("steps", "same"): (0.0111, 0.0197, 0.0213),
+    ("steps", "nonlinear"): (0.0129, 0.0900, 0.0440),
+    ("city", "same"): (0.0263, 0.0255, 0.0315),
+    ("city", "nonlinear"): (0.0299, 0.3466, 0.0580),
 }
+# (before the nearest neighbours' Census bits counted 3 times and the images' edge pixels repeated beyond them:
+# ours 0.92, 1.36, 1.76, 1.92, 4.42, 4.73 %)
 
 
 @pytest.mark.parametrize("key", sorted(MEASURED))
@@ -198,16 +200,13 @@ def test_census_16_paths_next_to_opencv_hh(pairs, key):
     for got, want in ((ours["bad"], m_ours), (cv_default["bad"], m_cv), (cv_same["bad"], m_cv_same)):
         assert got < 1.2 * want + 0.002
     best_cv = min(cv_default["bad"], cv_same["bad"])
-    if key in (("steps", "same"), ("steps", "nonlinear"), ("city", "nonlinear")):
-        # the goal: fewer bad pixels than OpenCV HH, with its own penalties and with ours
-        assert ours["bad"] < best_cv
-    elif key[0] == "smooth":
-        # a slanted smooth surface: OpenCV's pixel-wise cost is ahead by 0.3-0.6 points
-        assert ours["bad"] < best_cv + 0.008
+    # the goal: fewer bad pixels than OpenCV HH with the same penalties and LR threshold, on every pair
+    assert ours["bad"] < cv_same["bad"]
+    if key == ("city", "same"):
+        # OpenCV's own penalties keep its pixel-wise cost 0.08 points ahead at the city's many roof edges
+        assert ours["bad"] < best_cv + 0.003
     else:
-        # city, same radiometry: OpenCV's pixel-wise cost keeps the many roof edges sharper than a 7 x 7 Census
-        # window (errors within 2 px of an edge: 12 % against 7.8 %); we lose by 1.9 points here
-        assert ours["bad"] < 2.0 * best_cv
+        assert ours["bad"] < best_cv
 
 
 def test_weighted_cost_sits_between(pairs):

@@ -18,25 +18,39 @@ from sar_optical_stereo.core.matching import _kernels, costs, hierarchy, mi, sgm
 from sar_optical_stereo.core.matching.sgm import COST_MAX, MAX_P2, PATHS
 
 
-def _popcount(x: np.ndarray) -> np.ndarray:
-    x = np.asarray(x, np.uint64)
-    return np.unpackbits(x.view(np.uint8).reshape(x.shape + (8,)), axis=-1).sum(axis=-1)
-
-
 def census_reference(image, wr, wc):
-    """Census codes and validity by the definition, pixel by pixel."""
+    """Census codes and validity by the definition, pixel by pixel: a neighbour beyond the image's edge is the
+    nearest pixel inside it (index clamped); a window holding an invalid pixel is invalid."""
     rows, cols = image.shape
     hr, hc = wr // 2, wc // 2
     codes = np.zeros((rows, cols), np.uint64)
     valid = np.zeros((rows, cols), bool)
     ok = np.isfinite(image)
-    for r in range(hr, rows - hr):
-        for c in range(hc, cols - hc):
-            win = image[r - hr:r + hr + 1, c - hc:c + hc + 1]
-            valid[r, c] = bool(ok[r - hr:r + hr + 1, c - hc:c + hc + 1].all())
+    for r in range(rows):
+        for c in range(cols):
+            rr = np.clip(np.arange(r - hr, r + hr + 1), 0, rows - 1)
+            cc = np.clip(np.arange(c - hc, c + hc + 1), 0, cols - 1)
+            win = image[np.ix_(rr, cc)]
+            valid[r, c] = bool(ok[np.ix_(rr, cc)].all())
             bits = [win.flat[i] < image[r, c] for i in range(wr * wc) if i != (wr * wc) // 2]
             codes[r, c] = np.uint64(sum(1 << b for b, on in enumerate(bits) if on)) if valid[r, c] else 0
     return codes, valid
+
+
+def weighted_hamming(x: int, window, weight: int = costs.CENSUS_CENTRE_WEIGHT) -> tuple[int, int]:
+    """(distance, its maximum) by the definition: the bits of the 8 nearest neighbours (|dr|, |dc| <= 1) count
+    ``weight`` times, the others once."""
+    wr, wc = window
+    total = dist = bit = 0
+    for dr in range(-(wr // 2), wr // 2 + 1):
+        for dc in range(-(wc // 2), wc // 2 + 1):
+            if dr == 0 and dc == 0:
+                continue
+            w = weight if abs(dr) <= 1 and abs(dc) <= 1 else 1
+            dist += w * ((int(x) >> bit) & 1)
+            total += w
+            bit += 1
+    return dist, total
 
 
 def sgm_reference(cost, guide, dirs, p1, p2, gamma, offset=None, width=None):
@@ -112,7 +126,7 @@ def test_census_cost_rectified_matches_hamming_definition(rng):
     tgt[3, 4] = np.nan
     d_min, n = -3, 9
     out = costs.census_cost_rectified(ref, tgt, d_min, n, (5, 5))
-    rc, rv, bits = costs.census(ref, (5, 5))
+    rc, rv, _ = costs.census(ref, (5, 5))
     tc, tv, _ = costs.census(tgt, (5, 5))
     expect = np.full(out.shape, COST_MAX, np.int64)
     for r in range(12):
@@ -120,9 +134,24 @@ def test_census_cost_rectified_matches_hamming_definition(rng):
             for k in range(n):
                 ct = c - (d_min + k)
                 if rv[r, c] and 0 <= ct < 30 and tv[r, ct]:
-                    h = int(_popcount(np.array([rc[r, c] ^ tc[r, ct]]))[0])
-                    expect[r, c, k] = min(int(np.floor(h * COST_MAX / bits + 0.5)), COST_MAX)
+                    h, total = weighted_hamming(rc[r, c] ^ tc[r, ct], (5, 5))
+                    # the kernel's 1/65536 fixed point: at most half a unit of COST_MAX off the exact rounding
+                    expect[r, c, k] = min((h * int(round(COST_MAX / total * 65536)) + 32768) >> 16, COST_MAX)
     np.testing.assert_array_equal(out, expect)
+    assert (out[:, 8:, 0] < COST_MAX).mean() > 0.5  # the borders too: the edge pixels repeat beyond the image
+
+
+def test_census_weighting_counts_the_nearest_neighbours_three_times():
+    for window in ((3, 3), (5, 5), (7, 7), (9, 7), (3, 9)):
+        mask, extra, total = costs.census_weighting(window)
+        bits = window[0] * window[1] - 1
+        assert bin(mask).count("1") == 8 and extra == costs.CENSUS_CENTRE_WEIGHT - 1
+        assert total == bits + 8 * extra == weighted_hamming((1 << bits) - 1, window)[1]
+        for b in range(bits):  # each bit's weight against the definition
+            assert weighted_hamming(1 << b, window)[0] == 1 + extra * ((mask >> b) & 1)
+    assert costs.census_weighting((7, 7))[2] == 64  # 40 + 8 x 3: the 7 x 7 code's distance still fits 0..64
+    with pytest.raises(InputError):
+        costs.census_weighting((7, 7), centre_weight=0)
 
 
 def test_table_costs_match_fancy_indexing(rng):
