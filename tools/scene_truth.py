@@ -23,3 +23,52 @@ def height_errors(las_path: Path | str, truth_path: Path | str):
     ok = (i >= 0) & (j >= 0) & (i < truth.shape[0]) & (j < truth.shape[1])
     dz = np.abs(np.asarray(las.z)[ok] - truth[i[ok], j[ok]])
     return dz, (float(ok.mean()) if ok.size else 0.0)
+
+
+def coverage(las_path: Path | str, scene_folder: Path | str, cell_m: float = 1.0, tolerance_m: float = 1.0) -> dict:
+    """How much of the imaged area a point cloud reconstructs, from the scene's ``truth_dsm.tif`` and
+    ``visibility.tif`` (the simulator's flags: 1 seen by the SAR, 2 by the optical camera, 4 SAR layover, 8 roof,
+    16 imaged area).
+
+    On cells of ``cell_m`` (blocks of the truth grid; a block takes a flag that most of its truth cells have): the
+    share of the imaged area's cells with a point within ``tolerance_m`` of the truth (the truth cell under the
+    point), of all of them (``area``), of those both sensors see (seen by both, not in layover: ``joint``) and of
+    the roof cells (``roof``), and the median abs(dz) of the points inside the imaged area."""
+    import laspy
+    import numpy as np
+    from osgeo import gdal
+
+    folder = Path(scene_folder)
+    tds = gdal.Open(str(folder / "truth_dsm.tif"))
+    truth = tds.ReadAsArray().astype(np.float64)
+    gt = tds.GetGeoTransform()
+    flags = gdal.Open(str(folder / "visibility.tif")).ReadAsArray().astype(np.uint8)
+    f = max(1, int(round(cell_m / gt[1])))
+    rows, cols = truth.shape[0] // f, truth.shape[1] // f
+
+    def block_majority(mask):
+        m = mask[:rows * f, :cols * f].reshape(rows, f, cols, f).sum(axis=(1, 3))
+        return 2 * m > f * f
+
+    inner = block_majority((flags & 16) > 0)
+    joint = inner & block_majority(((flags & 1) > 0) & ((flags & 2) > 0) & ((flags & 4) == 0))
+    roof = inner & block_majority((flags & 8) > 0)
+    las = laspy.read(str(las_path))
+    j = np.floor((np.asarray(las.x) - gt[0]) / gt[1]).astype(np.int64)
+    i = np.floor((np.asarray(las.y) - gt[3]) / gt[5]).astype(np.int64)
+    ok = (i >= 0) & (j >= 0) & (i < rows * f) & (j < cols * f)
+    i, j = i[ok], j[ok]
+    dz = np.abs(np.asarray(las.z)[ok] - truth[i, j])
+    bi, bj = i // f, j // f
+    in_area = inner[bi, bj]
+    good = np.zeros((rows, cols), bool)
+    good[bi[dz <= tolerance_m], bj[dz <= tolerance_m]] = True
+    good &= inner
+
+    def share(mask):
+        return float(good[mask].sum() / max(int(mask.sum()), 1))
+
+    return {"points": int(in_area.sum()), "median_abs_dz_m": float(np.median(dz[in_area])) if in_area.any() else
+            float("nan"), "area": share(inner), "joint": share(joint), "roof": share(roof),
+            "joint_of_area": float(joint.sum() / max(int(inner.sum()), 1)),
+            "roof_of_area": float(roof.sum() / max(int(inner.sum()), 1)), "cell_m": f * gt[1]}

@@ -4,8 +4,8 @@
 :func:`write_simulation` writes the sample-scene folder the issue specifies:
 ``sar.tif``, ``sar.json``, ``sar_rpc.vrt`` (``sar.tif`` with its RPC fitted to the
 rigorous SAR model, as ``sarstereo:sarrpc`` writes it), ``optical.tif`` (biased RPC), ``optical_true.vrt``,
-``truth_dsm.tif``, ``dem.tif``, ``reference.las``, ``tiepoints.csv``,
-``truth.json``, ``report.html`` and quicklook PNGs.  All pixel coordinates are
+``truth_dsm.tif``, ``visibility.tif`` (which sensor sees each DSM cell), ``dem.tif``, ``reference.las``,
+``tiepoints.csv``, ``truth.json``, ``report.html`` and quicklook PNGs.  All pixel coordinates are
 GDAL's; heights are WGS84 ellipsoidal except ``dem.tif``, which holds EGM96
 geoid heights like SRTM (its metadata says so).
 """
@@ -108,6 +108,8 @@ class Simulation:
     figures: dict = field(default_factory=dict)
     timings: dict = field(default_factory=dict)
     quicklooks: dict = field(default_factory=dict)  # name -> path of the quicklook PNGs once written
+    #: uint8 per DSM cell, the ``VISIBILITY_*`` flags (``visibility.tif``), or None
+    visibility: np.ndarray | None = None
 
     def to_lonlat(self, e, n):
         return _transformers(self.scene.epsg)[0].transform(e, n)
@@ -237,6 +239,7 @@ def simulate(params: SimulationParameters, progress: Progress | None = None) -> 
     sim.dem = _srtm_like(sim)
     timings["reference cloud and DEM"] = time.perf_counter() - t
     progress(0.9)
+    sim.visibility = visibility_flags(sim, samples)
     sim.figures = geometry_figures(sim, samples)
     timings["total"] = time.perf_counter() - t0
     progress(1.0)
@@ -418,6 +421,32 @@ def _los(point_ecef, sensor_ecef):
     return v / np.linalg.norm(v)
 
 
+#: ``visibility.tif`` flags of a DSM cell: seen by the SAR (not in its shadow), seen by the optical camera (the
+#: nearest surface in its pixel), in the SAR's layover (its pixel mixes heights), a roof (>= ``ROOF_MIN_M`` above
+#: the terrain), inside the imaged area
+VISIBILITY_SAR, VISIBILITY_OPTICAL, VISIBILITY_LAYOVER, VISIBILITY_ROOF, VISIBILITY_INNER = 1, 2, 4, 8, 16
+ROOF_MIN_M = 3.0
+
+
+def visibility_flags(sim: Simulation, samples) -> np.ndarray:
+    """The ``VISIBILITY_*`` flags (uint8) of every DSM cell, from the renderers' visibility of its (non-wall)
+    surface samples."""
+    scene = sim.scene
+    cells = ~samples.wall
+    idx = samples.cell[cells]
+    flags = np.zeros(scene.dsm.size, np.uint8)
+    flags[idx[sim.sar_render.visible[cells].astype(bool)]] |= VISIBILITY_SAR
+    flags[idx[sim.optical_render.visible[cells].astype(bool)]] |= VISIBILITY_OPTICAL
+    n_cols, n_rows = sim.sar.image_size
+    pc = np.clip(np.floor(sim.sar_render.col[cells]).astype(np.int64), 0, n_cols - 1)
+    pr = np.clip(np.floor(sim.sar_render.row[cells]).astype(np.int64), 0, n_rows - 1)
+    flags[idx[sim.sar_render.layover[pr, pc].astype(bool)]] |= VISIBILITY_LAYOVER
+    flags = flags.reshape(scene.dsm.shape)
+    flags[(scene.dsm - scene.terrain) >= ROOF_MIN_M] |= VISIBILITY_ROOF
+    flags[_inner_mask(scene, sim.inner_en)] |= VISIBILITY_INNER
+    return flags
+
+
 def geometry_figures(sim: Simulation, samples=None) -> dict:
     """The figures of the geometry report (angles in degrees, parallaxes in px per m)."""
     from ..geodesy import enu_basis, geodetic_to_ecef
@@ -470,21 +499,14 @@ def geometry_figures(sim: Simulation, samples=None) -> dict:
         "optical_holes_px": sim.optical_render.holes,
         "render_model_error_px": max(sim.sar_render.model_error_px, sim.optical_render.model_error_px),
     }
-    if samples is not None:
-        scene = sim.scene
-        inner = _inner_mask(scene, sim.inner_en).ravel()
-        cells = ~samples.wall
-        idx = samples.cell[cells]
-        sar_vis = np.zeros(scene.dsm.size, bool)
-        sar_vis[idx] = sim.sar_render.visible[cells]
-        opt_vis = np.zeros(scene.dsm.size, bool)
-        opt_vis[idx] = sim.optical_render.visible[cells]
-        # layover: the cell's SAR pixel mixes heights
-        n_cols, n_rows = sim.sar.image_size
-        pc = np.clip(np.floor(sim.sar_render.col[cells]).astype(np.int64), 0, n_cols - 1)
-        pr = np.clip(np.floor(sim.sar_render.row[cells]).astype(np.int64), 0, n_rows - 1)
-        lay = np.zeros(scene.dsm.size, bool)
-        lay[idx] = sim.sar_render.layover[pr, pc]
+    flags = sim.visibility if sim.visibility is not None else (
+        visibility_flags(sim, samples) if samples is not None else None)
+    if flags is not None:
+        flags = flags.ravel()
+        inner = (flags & VISIBILITY_INNER) > 0
+        sar_vis = (flags & VISIBILITY_SAR) > 0
+        opt_vis = (flags & VISIBILITY_OPTICAL) > 0
+        lay = (flags & VISIBILITY_LAYOVER) > 0
         joint = sar_vis & ~lay & opt_vis
         figures.update({
             "sar_shadow_fraction": float(1.0 - sar_vis[inner].mean()),
@@ -529,6 +551,12 @@ def write_simulation(sim: Simulation, folder, progress: Progress | None = None) 
         write_rpc_vrt(out("optical.tif"), sim.optical_rpc_true, out("optical_true.vrt"))
         write_geotiff(out("truth_dsm.tif"), scene.dsm.astype(np.float32), geotransform=scene.geotransform,
                       crs=f"EPSG:{scene.epsg}", metadata={"VERTICAL_DATUM": "WGS84 ellipsoid"})
+        if sim.visibility is not None:
+            write_geotiff(out("visibility.tif"), sim.visibility, geotransform=scene.geotransform,
+                          crs=f"EPSG:{scene.epsg}", nodata=None,
+                          metadata={"SARSTEREO_CONTENT": "visibility flags of the truth DSM's cells: 1 seen by "
+                                    "the SAR, 2 seen by the optical camera, 4 SAR layover, 8 roof (3 m or more "
+                                    "above the terrain), 16 inside the imaged area"})
         write_geotiff(out("dem.tif"), sim.dem["height"], geotransform=sim.dem["geotransform"],
                       crs="EPSG:4326+5773", nodata=-9999.0,
                       metadata={"VERTICAL_DATUM": "EGM96 geoid (as SRTM)",

@@ -438,3 +438,35 @@ def test_user_dsm_instead_of_the_generated_city(folder, tmp_path):
     gdal.Translate(str(geographic), str(folder / "dem.tif")).FlushCache()
     with pytest.raises(InputError, match="projected CRS"):
         simulate(SimulationParameters(preset="small", dsm_path=str(geographic)))
+
+
+def test_visibility_flags_say_what_each_cell_is(sim, folder):
+    from osgeo import gdal
+
+    from sar_optical_stereo.core.simulation import simulate as simmod
+
+    ds = gdal.Open(str(folder / "visibility.tif"))
+    flags = ds.ReadAsArray()
+    np.testing.assert_array_equal(flags, sim.visibility)
+    assert ds.GetGeoTransform() == pytest.approx(sim.scene.geotransform, abs=1e-9)
+    truth = gdal.Open(str(folder / "truth_dsm.tif")).ReadAsArray().astype(np.float64)
+    # roofs: 3 m or more above the terrain, from the truth DSM written beside it (float32: 1e-4 m at 600 m)
+    above = truth - sim.scene.terrain
+    clear = np.abs(above - simmod.ROOF_MIN_M) > 1e-3
+    np.testing.assert_array_equal(((flags & simmod.VISIBILITY_ROOF) > 0)[clear], (above >= simmod.ROOF_MIN_M)[clear])
+    # the imaged area: the preset's 200 m x 200 m on 0.5 m cells (its edges: one cell row or column)
+    inner = (flags & simmod.VISIBILITY_INNER) > 0
+    assert abs(int(inner.sum()) - 400 * 400) <= 2 * 401
+    # every cell on the ground far from buildings is seen by both sensors (no shadow, no occlusion): the ground of
+    # the imaged area without the 30 m around any roof (buildings up to ~25 m high, 35 deg incidence: shadows reach
+    # 18-36 m).  Layover may be there: terrain slopes facing the SAR (seed 42: a strip of 352 of 7388 cells)
+    from scipy import ndimage
+
+    roof = (flags & simmod.VISIBILITY_ROOF) > 0
+    open_ground = inner & ~ndimage.binary_dilation(roof, iterations=60)
+    if open_ground.sum() > 100:
+        both = simmod.VISIBILITY_SAR | simmod.VISIBILITY_OPTICAL
+        assert ((flags[open_ground] & both) == both).mean() > 0.99  # measured 1.0 (seeds 19, 42)
+    doc = json.loads((folder / "truth.json").read_text())
+    joint = inner & ((flags & 3) == 3) & ((flags & 4) == 0)
+    assert doc["geometry"]["joint_visibility_fraction"] == pytest.approx(joint[inner].mean(), abs=1e-12)
