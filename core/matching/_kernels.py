@@ -534,3 +534,82 @@ def curve_points(lat_c, lat_r, inv_g, inv_m, hypothesis, image, x0, y0, inv_f, o
             out_r[i, j] = (1.0 - q) * node_r[n] + q * node_r[n + 1]
             if want_values:
                 out_v[i, j] = _sample_curve(node_c, node_r, inv_m, np.float64(k), image, x0, y0, inv_f)
+
+
+@jit(cache=True)
+def _sample_vector(node_c, node_r, inv_m, k, image, x0, y0, inv_f, out):
+    """As ``_sample_curve``, for an image of vectors (rows, cols, n): the bilinear sample into ``out``; False
+    (``out`` undefined) outside or next to an invalid (NaN) vector of weight > 0."""
+    w = k * inv_m
+    n = min(int(w), node_c.shape[0] - 2)
+    q = w - n
+    x = ((1.0 - q) * node_c[n] + q * node_c[n + 1] - x0) * inv_f - 0.5
+    y = ((1.0 - q) * node_r[n] + q * node_r[n + 1] - y0) * inv_f - 0.5
+    if not (np.isfinite(x) and np.isfinite(y)):
+        return False
+    ix = int(np.floor(x))
+    iy = int(np.floor(y))
+    fx = np.float32(x - ix)
+    fy = np.float32(y - iy)
+    ix1 = ix + 1 if fx > 0 else ix
+    iy1 = iy + 1 if fy > 0 else iy
+    if ix < 0 or iy < 0 or ix1 >= image.shape[1] or iy1 >= image.shape[0]:
+        return False
+    w00 = (np.float32(1.0) - fx) * (np.float32(1.0) - fy)
+    w01 = fx * (np.float32(1.0) - fy)
+    w10 = (np.float32(1.0) - fx) * fy
+    w11 = fx * fy
+    for o in range(out.shape[0]):
+        v = w00 * image[iy, ix, o]
+        if w01 > 0:
+            v += w01 * image[iy, ix1, o]
+        if w10 > 0:
+            v += w10 * image[iy1, ix, o]
+        if w11 > 0:
+            v += w11 * image[iy1, ix1, o]
+        if not np.isfinite(v):
+            return False
+        out[o] = v
+    return True
+
+
+@jit(parallel=True, cache=True)
+def band_descriptor_costs(ref_desc, ref_valid, image, x0, y0, inv_f, lat_c, lat_r, inv_g, inv_m, start, width,
+                          offset, cost_max, out, seen):
+    """Structure costs of a height sweep into a ragged volume: for every grid pixel and hypothesis of its band,
+    the target's descriptor (``image``: (rows, cols, n) float32, NaN invalid) sampled bilinearly along the
+    pixel's curve, and ``cost_max (1 - rho) / 2`` rounded, rho the dot product of the reference's unit
+    descriptor with the sample over its length (the middle where the sample has no length); cost_max where
+    either side is invalid.  ``seen`` as ``band_costs``."""
+    n_rows, n_cols = ref_valid.shape
+    n_k = lat_c.shape[0]
+    n_o = ref_desc.shape[2]
+    cmax = np.uint8(cost_max)
+    half = np.float32(0.5) * np.float32(cost_max)
+    for r in prange(n_rows):
+        node_c = np.empty(n_k)
+        node_r = np.empty(n_k)
+        b = np.empty(n_o, np.float32)
+        for c in range(n_cols):
+            _curve_nodes(lat_c, lat_r, inv_g, r, c, node_c, node_r)
+            s0 = start[r, c]
+            k0 = offset[r, c]
+            for q in range(width[r, c]):
+                if not _sample_vector(node_c, node_r, inv_m, np.float64(k0 + q), image, x0, y0, inv_f, b):
+                    out[s0 + q] = cmax
+                    continue
+                seen[r, c] = True
+                if not ref_valid[r, c]:
+                    out[s0 + q] = cmax
+                    continue
+                dot = np.float32(0.0)
+                nn = np.float32(0.0)
+                for o in range(n_o):
+                    dot += ref_desc[r, c, o] * b[o]
+                    nn += b[o] * b[o]
+                if nn <= np.float32(1e-12):
+                    out[s0 + q] = np.uint8(int(half + np.float32(0.5)))
+                    continue
+                rho = dot / np.sqrt(nn)
+                rho = min(max(rho, np.float32(-1.0)), np.float32(1.0))
+                out[s0 + q] = np.uint8(int(half * (np.float32(1.0) - rho) + np.float32(0.5)))

@@ -33,7 +33,7 @@ from ..progress import SubProgress, check_cancelled, ensure_progress
 from . import _kernels, sgm
 from .costs import census, census_scale16, census_weighting, combine_costs
 from .mi import Quantiser, joint_histogram, mi_table, random_correspondences
-from .sgm import COST_MAX, COSTS, DEFAULT_PENALTIES, Bands, Workspace
+from .sgm import COST_MAX, DEFAULT_PENALTIES, SWEEP_COSTS, Bands, Workspace
 
 __all__ = ["BLOCK", "BandMatch", "curve_positions", "curve_samples", "match_band"]
 
@@ -87,11 +87,46 @@ def curve_samples(geom, window, hypothesis: np.ndarray) -> np.ndarray:
     return _curve_points(geom, hypothesis, window)[2]
 
 
+def window_jacobian(geom, window) -> np.ndarray:
+    """d(window col, row) / d(grid col, row) (2 x 2) at the middle hypothesis: the median of the lattice's
+    differences (the curves' lattice is in level-0 target pixels, the window at its pyramid level)."""
+    lat = geom.lattice[geom.lattice.shape[0] // 2]  # (n_i, n_j, 2)
+    g = float(geom._g) * float(window.factor)
+    jac = np.eye(2)
+    if lat.shape[1] > 1:
+        d = (lat[:, 1:] - lat[:, :-1]).reshape(-1, 2) / g
+        d = d[np.isfinite(d).all(axis=1)]
+        if len(d):
+            jac[:, 0] = np.median(d, axis=0)
+    if lat.shape[0] > 1:
+        d = (lat[1:] - lat[:-1]).reshape(-1, 2) / g
+        d = d[np.isfinite(d).all(axis=1)]
+        if len(d):
+            jac[:, 1] = np.median(d, axis=0)
+    return jac
+
+
+def _structure_costs(ref, ok, geom, window, data, frame, bands, gradients, params, ws, name, seen):
+    """The structure costs of the bands (:func:`._kernels.band_descriptor_costs`)."""
+    from .structure import descriptors
+
+    rdesc, rvalid = descriptors(ref, gradients[0], params)
+    tdesc, tvalid = descriptors(data, gradients[1], params, jacobian=window_jacobian(geom, window))
+    tdesc[~tvalid] = np.nan
+    lat_c, lat_r, inv_g, inv_m = _lattice(geom)
+    out = ws.array(name, (bands.size,), np.uint8)
+    with PARALLEL_LOCK:
+        _kernels.band_descriptor_costs(rdesc, rvalid & ok, tdesc, *frame, lat_c, lat_r, inv_g, inv_m, bands.start,
+                                       bands.width, bands.offset, COST_MAX, out, seen)
+    return out
+
+
 def match_band(reference: np.ndarray, geom, window, n: int, *, cost: str = "census", census_window=(7, 7),
                alpha: float = 0.5, paths: int = 16, p1: int | None = None, p2: int | None = None,
                p2_gamma: float | None = None, subpixel: bool | str = True, k_low=None, k_high=None,
                prior: np.ndarray | None = None, mi_iterations: int = 3, quantisers: tuple | None = None,
                histogram: np.ndarray | None = None, block: int = BLOCK, seed: int = 0,
+               gradients: tuple[str, str] = ("ratio", "difference"), structure=None,
                progress=None) -> BandMatch:
     """Semi-global matching of a height sweep's grid in per-block bands (see the module).
 
@@ -104,12 +139,14 @@ def match_band(reference: np.ndarray, geom, window, n: int, *, cost: str = "cens
         prior: (rows, cols) hypothesis map (NaN unknown) the MI table is estimated from.
         quantisers: (reference, target) grey-level maps of MI (default: of the reference and the window).
         histogram: a joint histogram to take the MI table from (no estimation, one round).
+        gradients: the structure descriptors' gradient of the reference and of the target ("ratio" for SAR,
+            "difference" for optical, :mod:`.structure`); structure: their :class:`.structure.StructureParams`.
         cost, census_window, alpha, paths, p1, p2, p2_gamma, subpixel, mi_iterations: as
             :func:`.rectified.match_rectified`.
     """
     progress = ensure_progress(progress)
-    if cost not in COSTS:
-        raise InputError(f"Unknown cost {cost!r}.", f"Use one of {', '.join(COSTS)}.")
+    if cost not in SWEEP_COSTS:
+        raise InputError(f"Unknown cost {cost!r}.", f"Use one of {', '.join(SWEEP_COSTS)}.")
     ref = np.asarray(reference, np.float32)
     ok = np.isfinite(ref)
     if not ok.any():
@@ -122,7 +159,8 @@ def match_band(reference: np.ndarray, geom, window, n: int, *, cost: str = "cens
     if mi_iterations < 1:
         raise InputError(f"mi_iterations = {mi_iterations}: use at least 1.")
     want_census = cost in ("census", "weighted")
-    want_mi = cost in ("mi", "weighted")
+    want_mi = cost in ("mi", "weighted", "structure+mi")
+    want_structure = cost in ("structure", "structure+mi")
     shape = ref.shape
     low = np.zeros(shape, np.int64) if k_low is None else np.clip(np.asarray(k_low, np.int64), 0, n - 1)
     high = np.full(shape, n - 1, np.int64) if k_high is None else np.clip(np.asarray(k_high, np.int64), -1, n - 1)
@@ -147,6 +185,9 @@ def match_band(reference: np.ndarray, geom, window, n: int, *, cost: str = "cens
             _kernels.band_costs(rc, rv, no_levels, data, *frame, lat_c, lat_r, inv_g, inv_m, *layout, wr // 2,
                                 wc // 2, np.uint64(mask), int(extra), census_scale16(total_bits), 0.0, 1.0, 1,
                                 no_table, COST_MAX, cen, empty_volume, seen)
+    if want_structure:
+        cen = _structure_costs(ref, ok, geom, window, data, frame, bands, gradients, structure, ws,
+                               "cost_structure" if want_mi else "cost", seen)
     progress(0.2)
     check_cancelled(progress)
     qref = qtgt = ref_levels = None

@@ -37,8 +37,8 @@ from ..errors import InputError
 from ..progress import check_cancelled, ensure_progress
 from . import _kernels
 
-__all__ = ["Bands", "COSTS", "COST_MAX", "DEFAULT_PENALTIES", "MAX_P2", "PATHS", "Workspace", "aggregate",
-           "aggregate_bands", "lr_consistent", "select", "select_bands"]
+__all__ = ["Bands", "COSTS", "COST_MAX", "DEFAULT_PENALTIES", "MAX_P2", "PATHS", "SWEEP_COSTS", "Workspace",
+           "aggregate", "aggregate_bands", "lr_consistent", "select", "select_bands"]
 
 #: costs are uint8 in 0..COST_MAX (Census: scaled bit counts; MI: scaled -mi)
 COST_MAX = 63
@@ -46,9 +46,12 @@ COST_MAX = 63
 MAX_P2 = 255 - COST_MAX
 #: the matching costs
 COSTS = ("census", "mi", "weighted")
+#: the height sweep's costs: those and the structure descriptors (:mod:`.structure`), alone or weighted with MI
+SWEEP_COSTS = COSTS + ("structure", "structure+mi")
 #: (P1, P2, p2_gamma) that suit each cost on 0..COST_MAX: the best of a grid on the synthetic pairs (steps, city,
 #: smooth; 240 x 320, disparities 0..48), see benchmarks/bench_sgm.py --tune
-DEFAULT_PENALTIES = {"census": (30, 120, 0.3), "mi": (20, 80, 0.3), "weighted": (20, 80, 0.3)}
+DEFAULT_PENALTIES = {"census": (30, 120, 0.3), "mi": (20, 80, 0.3), "weighted": (20, 80, 0.3),
+                     "structure": (20, 80, 0.3), "structure+mi": (20, 80, 0.3)}
 #: predecessors (dy, dx) of the top-down pass; the bottom-up pass uses the mirrored ones
 PATHS = {
     8: ((0, -1), (-1, -1), (-1, 0), (-1, 1)),

@@ -351,6 +351,10 @@ class SweepParams:
     mi_iterations: int = 3
     range_margin: int = 8
     tolerance_px: float = 0.02
+    #: the structure costs' gradient of the reference and of the target ("ratio": SAR, "difference": optical)
+    gradients: tuple[str, str] = ("ratio", "difference")
+    #: the structure descriptors' parameters (:class:`.structure.StructureParams`), None: the defaults
+    structure: object | None = None
 
 
 @dataclass(frozen=True)
@@ -419,12 +423,13 @@ def _open_window(geom: SweepGeometry, path: str, band: int, role: str) -> Target
 
 
 def _match_level(ref_img, geom, window, heights, params, k_low, k_high, prior, progress, quantisers=None,
-                 histogram=None):
+                 histogram=None, swapped=False):
+    gradients = tuple(params.gradients)[::-1] if swapped else tuple(params.gradients)
     return match_band(ref_img, geom, window, heights.n, cost=params.cost, census_window=params.census_window,
                       alpha=params.alpha, paths=params.paths, p1=params.p1, p2=params.p2, p2_gamma=params.p2_gamma,
                       subpixel=params.subpixel, k_low=k_low, k_high=k_high, prior=prior,
                       mi_iterations=params.mi_iterations, quantisers=quantisers, histogram=histogram,
-                      progress=progress)
+                      gradients=gradients, structure=params.structure, progress=progress)
 
 
 def band_bounds(prior: np.ndarray, n: int, margin: int, window: int = RANGE_WINDOW):
@@ -541,7 +546,7 @@ def match_tile(job: TileJob, progress=None) -> TileResult:
         last = lvl == 0
         check = params.lr_check or not last
         match = _match_level(ref_img, geom, window, heights, params, k_low, k_high,
-                             prior if params.cost != "census" else None,
+                             prior if params.cost not in ("census", "structure") else None,
                              SubProgress(sub, 0.0, 1.0 - lr_share) if check else sub)
         stats["band_width"].append(match.mean_width)
         h = heights.at(match.hypothesis).astype(np.float32)
@@ -622,7 +627,7 @@ def _lr_keep(job, params, ref_model, tgt_model, geom, heights, fwd, progress) ->
         quantisers = (fwd.quantisers[1], fwd.quantisers[0]) if fwd.quantisers is not None else None
         histogram = fwd.histogram.T.copy() if fwd.histogram is not None else None
         back = _match_level(timg, bgeom, bwindow, heights, params, k_low, k_high, None, progress, quantisers,
-                            histogram)
+                            histogram, swapped=True)
     except (InputError, NoOverlapError):  # the target's pixels see no valid reference pixel: nothing is confirmed
         return keep
     other = back.hypothesis[ti, tj]

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from band_geometry import AffineGeometry, Window, _bilinear, row_geometry
 from scipy import ndimage
 
 from sar_optical_stereo.core.errors import InputError
@@ -19,54 +20,6 @@ from sar_optical_stereo.core.matching.evaluate import disparity_errors
 from sar_optical_stereo.core.matching.rectified import match_rectified
 from sar_optical_stereo.core.matching.sgm import COST_MAX, Bands
 from sar_optical_stereo.core.matching.synthetic import rectified_pair
-
-
-class AffineGeometry:
-    """What match_band reads of a SweepGeometry: a lattice of target (col, row) every ``g`` grid pixels and
-    ``m`` hypotheses, here target = (a_c + j b_cj + i b_ci + k b_ck, a_r + ...) at grid pixel (i, j),
-    hypothesis k (the pixel's centre j + 0.5 in corner-based coordinates is folded into a_c, a_r)."""
-
-    def __init__(self, shape, n, coef_c, coef_r, g=4, m=2):
-        rows, cols = shape
-        ni = -(-(rows - 1) // g) + 1
-        nj = -(-(cols - 1) // g) + 1
-        nk = -(-(n - 1) // m) + 1
-        k, i, j = np.meshgrid(np.arange(nk) * m, np.arange(ni) * g, np.arange(nj) * g, indexing="ij")
-        tc = coef_c[0] + coef_c[1] * j + coef_c[2] * i + coef_c[3] * k
-        tr = coef_r[0] + coef_r[1] * j + coef_r[2] * i + coef_r[3] * k
-        self.lattice = np.stack([tc, tr], axis=-1).astype(np.float64)
-        self._g, self._m = g, float(m)
-        self.coef_c, self.coef_r = coef_c, coef_r
-
-    def at(self, i, j, k):
-        c, r = self.coef_c, self.coef_r
-        return c[0] + c[1] * j + c[2] * i + c[3] * k, r[0] + r[1] * j + r[2] * i + r[3] * k
-
-
-class Window:
-    def __init__(self, data):
-        self.data, self.x0, self.y0, self.factor = np.asarray(data, np.float32), 0, 0, 1
-
-
-def _bilinear(image, tc, tr):
-    """The kernel's sample in numpy: corner-based positions, NaN outside or beside an invalid pixel (a neighbour
-    of weight 0 is not needed: a sample on the last column or row)."""
-    x, y = np.asarray(tc, np.float64) - 0.5, np.asarray(tr, np.float64) - 0.5
-    finite = np.isfinite(x) & np.isfinite(y)
-    x, y = np.where(finite, x, -10.0), np.where(finite, y, -10.0)  # NaN: outside (no cast of NaN to int)
-    ix, iy = np.floor(x).astype(int), np.floor(y).astype(int)
-    fx, fy = (x - ix).astype(np.float32), (y - iy).astype(np.float32)
-    ix1, iy1 = np.where(fx > 0, ix + 1, ix), np.where(fy > 0, iy + 1, iy)
-    out = np.full(np.shape(tc), np.nan, np.float32)
-    ok = (ix >= 0) & (iy >= 0) & (ix1 < image.shape[1]) & (iy1 < image.shape[0])
-    one = np.float32(1.0)
-    for idx in zip(*np.nonzero(ok)):
-        a, b = image[iy[idx], ix[idx]], image[iy[idx], ix1[idx]]
-        c, d = image[iy1[idx], ix[idx]], image[iy1[idx], ix1[idx]]
-        top = a if fx[idx] == 0 else (one - fx[idx]) * a + fx[idx] * b
-        bottom = c if fx[idx] == 0 else (one - fx[idx]) * c + fx[idx] * d
-        out[idx] = top if fy[idx] == 0 else (one - fy[idx]) * top + fy[idx] * bottom
-    return out
 
 
 @pytest.mark.parametrize("window", [(3, 3), (5, 7)])
@@ -143,24 +96,19 @@ def test_curve_positions_and_samples_follow_the_lattice():
 D_RANGE = (0, 48)
 
 
-def _row_geometry(shape, n):
-    """Hypothesis k pairs grid pixel (i, j) with target pixel (i, j - k): a rectified pair's disparity k."""
-    return AffineGeometry(shape, n, (0.5, 1.0, 0.0, -1.0), (0.5, 0.0, 1.0, 0.0))
-
-
 def test_match_band_equals_the_rectified_match_where_the_curves_are_rows():
     pair = rectified_pair("steps", shape=(240, 320), d_range=D_RANGE, radiometry="same", seed=0)
     n = D_RANGE[1] + 1
     # a frame of no-data around both images, where the two engines' edge rules differ: the rectified one repeats
     # an image's edge pixels beyond it, the sweep samples no target beyond its grid
     left, right = (np.pad(v[3:-3, 3:-3], 3, constant_values=np.nan) for v in (pair.left, pair.right))
-    band = match_band(left, _row_geometry(left.shape, n), Window(right), n, cost="census")
+    band = match_band(left, row_geometry(left.shape, n), Window(right), n, cost="census")
     rect = match_rectified(left, right, *D_RANGE, cost="census", lr_check=False)
     both = np.isfinite(band.hypothesis) & np.isfinite(rect)
     assert both.mean() > 0.95  # measured 95.7 % (no left-right check here; the frame and its windows: 4.3 %)
     # the same integer cost volume, then the same aggregation and selection: equal bit for bit on any processor
     np.testing.assert_array_equal(band.hypothesis[both], rect[both])
-    mi_run = match_band(pair.left, _row_geometry(pair.left.shape, n), Window(pair.right), n, cost="mi")
+    mi_run = match_band(pair.left, row_geometry(pair.left.shape, n), Window(pair.right), n, cost="mi")
     bad = disparity_errors(mi_run.hypothesis, pair.disparity, pair.occluded, d_range=D_RANGE)["bad"]
     assert bad < 0.015  # measured 0.62 % (MI from a random start, 3 rounds on one level)
 
@@ -171,7 +119,7 @@ def test_match_band_bounds_and_validity():
     tgt = np.roll(ref, -14, axis=1)
     ref[:10] = np.nan
     n = 32
-    geom = _row_geometry(ref.shape, n)
+    geom = row_geometry(ref.shape, n)
     lo = np.full(ref.shape, 12, np.int32)
     res = match_band(ref, geom, Window(tgt), n, k_low=lo, k_high=lo + 5, subpixel=False)
     assert np.isnan(res.hypothesis[:10]).all() and (res.best[:10] == -1).all()
