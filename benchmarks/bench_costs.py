@@ -15,14 +15,12 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
-import subprocess
 import sys
 import tempfile
 import time
 from pathlib import Path
 
-REPO = Path(__file__).resolve().parents[1]
+from _children import REPO, link, runner
 
 #: the settings compared: name -> (cost, levels, SweepParams keywords)
 SETTINGS = {
@@ -34,14 +32,8 @@ SETTINGS = {
 }
 
 
-def _link() -> str:
-    root = Path(tempfile.mkdtemp(prefix="sarstereo-bench-"))
-    (root / "sar_optical_stereo").symlink_to(REPO, target_is_directory=True)
-    return str(root)
-
-
 def simulate_child(folder: Path, seed: int, looks: float) -> dict:
-    sys.path.insert(0, _link())
+    sys.path.insert(0, link())
     from sar_optical_stereo.core.simulation.simulate import SimulationParameters, simulate, write_simulation
 
     t0 = time.perf_counter()
@@ -51,7 +43,7 @@ def simulate_child(folder: Path, seed: int, looks: float) -> dict:
 
 
 def match_child(folder: Path, setting: str) -> dict:
-    sys.path.insert(0, _link())
+    sys.path.insert(0, link())
     sys.path.insert(0, str(REPO / "tools"))
     from scene_truth import coverage
 
@@ -88,15 +80,7 @@ def main(argv=None) -> int:
     if a.child == "match":
         print(json.dumps(match_child(a.folder, a.setting)))
         return 0
-    env = dict(os.environ)
-    env.setdefault("PROJ_DATA", "/usr/share/proj")
-    env.setdefault("SARSTEREO_NUMBA_CACHE_DIR", str(REPO / "build" / "numba-cache"))
-
-    def run(*args):
-        proc = subprocess.run([sys.executable, __file__, *args], capture_output=True, text=True, env=env)
-        if proc.returncode != 0:
-            raise SystemExit(proc.stdout + proc.stderr)
-        return json.loads(proc.stdout.strip().splitlines()[-1])
+    run = runner(__file__)
 
     print("scene                 cost           points   median_m  area   joint  roof   time_s")
     for seed in a.seeds:

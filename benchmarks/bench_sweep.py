@@ -16,25 +16,17 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import resource
-import subprocess
 import sys
 import tempfile
 import time
 from pathlib import Path
 
-REPO = Path(__file__).resolve().parents[1]
-
-
-def _link() -> str:
-    root = Path(tempfile.mkdtemp(prefix="sarstereo-bench-"))
-    (root / "sar_optical_stereo").symlink_to(REPO, target_is_directory=True)
-    return str(root)
+from _children import REPO, link, runner
 
 
 def child(scene: Path, cost: str, runs: int) -> dict:
-    sys.path.insert(0, _link())
+    sys.path.insert(0, link())
     from sar_optical_stereo.core.matching.sweep import SweepGeometry, SweepParams
     from sar_optical_stereo.core.matching.tiles import _open_rpc, plan_sweep
     from sar_optical_stereo.core.pointcloud.pipeline import PointCloudOutputs, sgm_point_cloud
@@ -118,15 +110,7 @@ def main(argv=None) -> int:
     if not (a.scene / "sar_rpc.vrt").is_file() or not (a.scene / "optical_adjusted.vrt").is_file():
         print(f"{a.scene} lacks sar_rpc.vrt / optical_adjusted.vrt: run `make demo` first.")
         return 1
-    env = dict(os.environ)
-    env.setdefault("PROJ_DATA", "/usr/share/proj")
-    env.setdefault("SARSTEREO_NUMBA_CACHE_DIR", str(REPO / "build" / "numba-cache"))
-
-    def run(*args):
-        proc = subprocess.run([sys.executable, __file__, *args], capture_output=True, text=True, env=env)
-        if proc.returncode != 0:
-            raise SystemExit(proc.stdout + proc.stderr)
-        return json.loads(proc.stdout.strip().splitlines()[-1])
+    run = runner(__file__)
 
     cv = run("--child", "opencv")
     r = run("--child", "sweep", "--scene", str(a.scene), "--cost", a.cost, "--runs", str(a.runs))

@@ -361,25 +361,42 @@ def _curve_nodes(lat_c, lat_r, inv_g, i, j, node_c, node_r):
 
 
 @jit(cache=True)
-def _sample_curve(node_c, node_r, inv_m, k, image, x0, y0, inv_f):
-    """The image's bilinear sample (NaN outside or next to an invalid pixel of weight > 0) at fractional
-    hypothesis k of a curve given at the lattice's hypothesis nodes; image coordinates (col - x0) inv_f - 0.5
-    (corner-based level-0 positions on a window read at a pyramid level)."""
+def _curve_position(node_c, node_r, inv_m, k, x0, y0, inv_f):
+    """Image (x, y) of fractional hypothesis k of a curve given at the lattice's hypothesis nodes (linear in k
+    between them), on a window at (x0, y0) read at the pyramid level of 1 / inv_f: (col - x0) inv_f - 0.5."""
     w = k * inv_m
     n = min(int(w), node_c.shape[0] - 2)
     q = w - n
     x = ((1.0 - q) * node_c[n] + q * node_c[n + 1] - x0) * inv_f - 0.5
     y = ((1.0 - q) * node_r[n] + q * node_r[n + 1] - y0) * inv_f - 0.5
+    return x, y
+
+
+@jit(cache=True)
+def _bilinear_cell(x, y, n_rows, n_cols):
+    """(inside, ix, iy, ix1, iy1, fx, fy) of a bilinear sample at image (x, y) (pixel centres at integers):
+    the cell's corners and float32 weights; the next pixel only where its weight is not 0 (a sample on the last
+    column or row); inside False for a NaN position or a cell not wholly in the image."""
     if not (np.isfinite(x) and np.isfinite(y)):
-        return np.float32(np.nan)
+        return False, 0, 0, 0, 0, np.float32(0.0), np.float32(0.0)
     ix = int(np.floor(x))
     iy = int(np.floor(y))
     fx = np.float32(x - ix)
     fy = np.float32(y - iy)
-    # the next pixel is needed only where its weight is not 0 (a sample on the last column or row)
     ix1 = ix + 1 if fx > 0 else ix
     iy1 = iy + 1 if fy > 0 else iy
-    if ix < 0 or iy < 0 or ix1 >= image.shape[1] or iy1 >= image.shape[0]:
+    inside = ix >= 0 and iy >= 0 and ix1 < n_cols and iy1 < n_rows
+    return inside, ix, iy, ix1, iy1, fx, fy
+
+
+@jit(cache=True)
+def _sample_curve(node_c, node_r, inv_m, k, image, x0, y0, inv_f):
+    """The image's bilinear sample (NaN outside or next to an invalid pixel of weight > 0) at fractional
+    hypothesis k of a curve given at the lattice's hypothesis nodes; image coordinates (col - x0) inv_f - 0.5
+    (corner-based level-0 positions on a window read at a pyramid level)."""
+    x, y = _curve_position(node_c, node_r, inv_m, k, x0, y0, inv_f)
+    inside, ix, iy, ix1, iy1, fx, fy = _bilinear_cell(x, y, image.shape[0], image.shape[1])
+    if not inside:
         return np.float32(np.nan)
     top = image[iy, ix] if fx == 0 else (np.float32(1.0) - fx) * image[iy, ix] + fx * image[iy, ix1]
     bottom = image[iy1, ix] if fx == 0 else (np.float32(1.0) - fx) * image[iy1, ix] + fx * image[iy1, ix1]
@@ -540,20 +557,9 @@ def curve_points(lat_c, lat_r, inv_g, inv_m, hypothesis, image, x0, y0, inv_f, o
 def _sample_vector(node_c, node_r, inv_m, k, image, x0, y0, inv_f, out):
     """As ``_sample_curve``, for an image of vectors (rows, cols, n): the bilinear sample into ``out``; False
     (``out`` undefined) outside or next to an invalid (NaN) vector of weight > 0."""
-    w = k * inv_m
-    n = min(int(w), node_c.shape[0] - 2)
-    q = w - n
-    x = ((1.0 - q) * node_c[n] + q * node_c[n + 1] - x0) * inv_f - 0.5
-    y = ((1.0 - q) * node_r[n] + q * node_r[n + 1] - y0) * inv_f - 0.5
-    if not (np.isfinite(x) and np.isfinite(y)):
-        return False
-    ix = int(np.floor(x))
-    iy = int(np.floor(y))
-    fx = np.float32(x - ix)
-    fy = np.float32(y - iy)
-    ix1 = ix + 1 if fx > 0 else ix
-    iy1 = iy + 1 if fy > 0 else iy
-    if ix < 0 or iy < 0 or ix1 >= image.shape[1] or iy1 >= image.shape[0]:
+    x, y = _curve_position(node_c, node_r, inv_m, k, x0, y0, inv_f)
+    inside, ix, iy, ix1, iy1, fx, fy = _bilinear_cell(x, y, image.shape[0], image.shape[1])
+    if not inside:
         return False
     w00 = (np.float32(1.0) - fx) * (np.float32(1.0) - fy)
     w01 = fx * (np.float32(1.0) - fy)
