@@ -22,13 +22,15 @@ from pathlib import Path
 
 from _children import REPO, link, runner
 
-#: the settings compared: name -> (cost, levels, SweepParams keywords)
+#: the settings compared: name -> (cost, levels, SweepParams keywords[, whose pixels are matched]); all but the
+#: last on the SAR image's pixels
 SETTINGS = {
     "census": ("census", 1, {}),
     "mi": ("mi", 3, {"p1": 30, "p2": 192}),
     "weighted": ("weighted", 3, {"p1": 30, "p2": 192}),
     "structure": ("structure", 3, {"p1": 30, "p2": 192, "p2_gamma": 0.0}),
     "structure+mi": ("structure+mi", 3, {"p1": 30, "p2": 192, "alpha": 0.7}),
+    "mi, optical grid": ("mi", 3, {"p1": 30, "p2": 192}, "auto"),
 }
 
 
@@ -52,12 +54,12 @@ def match_child(folder: Path, setting: str) -> dict:
     from sar_optical_stereo.core.matching.tiles import plan_sweep
     from sar_optical_stereo.core.pointcloud.pipeline import PointCloudOutputs, sgm_point_cloud
 
-    cost, levels, extra = SETTINGS[setting]
+    cost, levels, extra, *grid = SETTINGS[setting]
     out = Path(tempfile.mkdtemp(prefix="sarstereo-bench-costs-"))
     t0 = time.perf_counter()
     plan = plan_sweep(str(folder / "sar_rpc.vrt"), str(folder / "optical_true.vrt"),
                       dem=Dem.open(str(folder / "dem.tif")), dem_margin=20.0,
-                      params=SweepParams(cost=cost, levels=levels, **extra))
+                      params=SweepParams(cost=cost, levels=levels, **extra), grid_image=(grid or ["reference"])[0])
     sgm_point_cloud(plan, PointCloudOutputs(las=str(out / "pc.las")))
     return {"s": time.perf_counter() - t0, **coverage(out / "pc.las", folder)}
 
@@ -82,7 +84,7 @@ def main(argv=None) -> int:
         return 0
     run = runner(__file__)
 
-    print("scene                 cost           points   median_m  area   joint  roof   time_s")
+    print("scene                 cost              points   median_m  area   joint  roof   time_s")
     for seed in a.seeds:
         for looks in a.looks:
             folder = a.cache / f"default-seed{seed}-looks{looks:g}"
@@ -91,7 +93,7 @@ def main(argv=None) -> int:
                 print(f"# simulated {folder.name} in {sim['s']:.0f} s; both sensors see {sim['joint']:.0%}")
             for setting in a.costs:
                 r = run("--child", "match", "--folder", str(folder), "--setting", setting)
-                print(f"{folder.name:21s} {setting:13s} {r['points']:8d} {r['median_abs_dz_m']:8.2f} "
+                print(f"{folder.name:21s} {setting:16s} {r['points']:8d} {r['median_abs_dz_m']:8.2f} "
                       f"{r['area']:6.1%} {r['joint']:6.1%} {r['roof']:6.1%} {r['s']:7.1f}")
     print("(shares: 1 m cells of the imaged area / of those both sensors see / of the roofs, with a point within "
           "1 m of the truth; the optical image's true RPC)")

@@ -67,8 +67,8 @@ def build_model():
     model.setHelpContent({
         "ALG_DESC": "SAR-optical stereo from the files a user has: the SAR RPC is fitted to the rigorous SAR "
                     "model, the optical RPC is corrected with the tie points (block adjustment), SGM matches "
-                    "the pair into a point cloud, DSM and height map; with a reference cloud (LiDAR) the "
-                    "cloud's accuracy is measured, with a DEM its outliers are removed.",
+                    "the pair (on the optical image's pixels) into a point cloud, DSM and height map; with a "
+                    "reference cloud (LiDAR) the cloud's accuracy is measured, with a DEM its outliers are removed.",
         "ALG_CREATOR": "SAR-Optical Stereo plugin (tools/make_model.py)",
         "HEIGHT_MIN": "Lowest height of the scene (m, ellipsoidal); with HEIGHT_MAX it sets the RPC fit range "
                       "and the matching range.  Leave both empty to take the range from the DEM.",
@@ -77,7 +77,8 @@ def build_model():
                "reference of the DEM outlier filter (the filter step runs only with a DEM).",
         "REFERENCE_CLOUD": "Optional reference point cloud (LiDAR; LAS, LAZ, PLY, CSV, XYZ, GeoPackage): the "
                            "accuracy step runs only with one.",
-        "WINDOW": "Optional window of the SAR image to match (col_off,row_off,width,height in SAR pixels).",
+        "WINDOW": "Optional window of the SAR image whose ground is matched (col_off,row_off,width,height in SAR "
+                  "pixels; the optical image's pixels over it are matched).",
         "COST": "Matching cost; mutual information (mi) suits SAR-optical pairs (README).",
         "REFERENCE_VERTICAL_DATUM": "Heights of the reference cloud: auto (as its CRS declares, else ellipsoidal), "
                                     "ellipsoid, egm96 or egm2008 (LiDAR often comes in geoid heights).",
@@ -192,7 +193,7 @@ def build_model():
         "P1": Src.fromExpression("coalesce(@P1, 30)"), "P2": Src.fromExpression("coalesce(@P2, 192)"),
         "OUTPUT_VERTICAL_DATUM": Src.fromExpression("coalesce(@OUTPUT_VERTICAL_DATUM, 'ellipsoid')"),
     }, {"point_cloud": ("OUTPUT_LAS", "Point cloud (LAS)"), "dsm": ("OUTPUT_DSM", "DSM"),
-        "height_map": ("OUTPUT_HEIGHT", "Height map in SAR geometry")})
+        "height_map": ("OUTPUT_HEIGHT", "Height map in the optical image's geometry")})
     branch("if_reference", "Reference cloud given?", "has_reference", HAS_REFERENCE, 480, 640)
     branch("if_dem", "DEM given?", "has_dem", HAS_DEM, 480, 820)
     child("accuracy", "sarstereo:pointcloudaccuracy", "Point cloud accuracy", 760, 700, {

@@ -351,8 +351,9 @@ class SweepParams:
     mi_iterations: int = 3
     range_margin: int = 8
     tolerance_px: float = 0.02
-    #: the structure costs' gradient of the reference and of the target ("ratio": SAR, "difference": optical)
-    gradients: tuple[str, str] = ("ratio", "difference")
+    #: the structure costs' gradient of the reference and of the target ("ratio": SAR, "difference": optical);
+    #: None: :func:`.tiles.plan_sweep` takes them from the images (a SAR RPC or model: "ratio")
+    gradients: tuple[str, str] | None = None
     #: the structure descriptors' parameters (:class:`.structure.StructureParams`), None: the defaults
     structure: object | None = None
 
@@ -424,7 +425,8 @@ def _open_window(geom: SweepGeometry, path: str, band: int, role: str) -> Target
 
 def _match_level(ref_img, geom, window, heights, params, k_low, k_high, prior, progress, quantisers=None,
                  histogram=None, swapped=False):
-    gradients = tuple(params.gradients)[::-1] if swapped else tuple(params.gradients)
+    gradients = tuple(params.gradients or ("ratio", "difference"))
+    gradients = gradients[::-1] if swapped else gradients
     return match_band(ref_img, geom, window, heights.n, cost=params.cost, census_window=params.census_window,
                       alpha=params.alpha, paths=params.paths, p1=params.p1, p2=params.p2, p2_gamma=params.p2_gamma,
                       subpixel=params.subpixel, k_low=k_low, k_high=k_high, prior=prior,

@@ -27,9 +27,9 @@ from ..sensor import domain_note
 from .sgm import Workspace
 from .sweep import Grid, Heights, SweepParams, TileJob, height_step, match_tile
 
-__all__ = ["BASE_MB", "BYTES_PER_CELL", "DEFAULT_MEMORY_MB", "HeightRange", "SweepPlan", "SweepResult",
-           "grid_step_for_spacing", "plan_sweep", "pixel_spacing", "run_sweep", "tile_memory_mb", "window_from_lonlat",
-           "with_params"]
+__all__ = ["BASE_MB", "BYTES_PER_CELL", "DEFAULT_MEMORY_MB", "GRID_IMAGES", "HeightRange", "SweepPlan", "SweepResult",
+           "grid_step_for_spacing", "is_sar_image", "lonlat_of_window", "plan_sweep", "pixel_spacing", "run_sweep",
+           "tile_memory_mb", "window_from_lonlat", "with_params"]
 
 gdal.UseExceptions()
 
@@ -235,6 +235,18 @@ def window_from_lonlat(model, lon_min: float, lat_min: float, lon_max: float, la
     return int(c0), int(r0), int(c1 - c0), int(r1 - r0)
 
 
+def lonlat_of_window(model, window, h: float, n: int = 11) -> tuple[float, float, float, float]:
+    """(lon_min, lat_min, lon_max, lat_max) of a window's edges localised at height h."""
+    c0, r0, ww, hh = window
+    t = np.linspace(0.0, 1.0, n)
+    cols = np.concatenate([c0 + ww * t, np.full(n, c0 + ww), c0 + ww * t, np.full(n, c0)])
+    rows = np.concatenate([np.full(n, r0), r0 + hh * t, np.full(n, r0 + hh), r0 + hh * t])
+    lon, lat = model.localise(cols, rows, np.full(cols.size, float(h)), on_failure="nan")
+    if not (np.isfinite(lon).any() and np.isfinite(lat).any()):
+        raise NoOverlapError("The window cannot be localised on the ground.", "Check the window and the heights.")
+    return float(np.nanmin(lon)), float(np.nanmin(lat)), float(np.nanmax(lon)), float(np.nanmax(lat))
+
+
 def pixel_spacing(model, col: float, row: float, h: float) -> tuple[float, float]:
     """Ground distance (m) between the pixel (col, row) and its right and lower neighbours at height h."""
     from ..geodesy import geodetic_to_ecef
@@ -318,12 +330,31 @@ def _dem_range(ref, grid: Grid, dem, margin: float, spacing: int) -> HeightRange
     return HeightRange(lo, hi, nodes, spacing, float(margin))
 
 
+#: whose pixels the sweep matches (:func:`plan_sweep`)
+GRID_IMAGES = ("reference", "target", "auto")
+
+
+def is_sar_image(path: str, model=None) -> bool:
+    """True for a SAR image: a rigorous SAR model given for it, or a raster that :func:`core.io.stretch.sar_evidence`
+    takes for SAR (an RPC fitted by ``sarstereo:sarrpc``, complex pixels, SAR metadata or file names)."""
+    if model is not None:
+        from ..sar.geometry import SarGeometry
+
+        return isinstance(model, SarGeometry)
+    from ..io.stretch import sar_evidence
+
+    try:
+        return bool(sar_evidence(path))
+    except InputError:
+        return False
+
+
 def plan_sweep(reference_path: str, target_path: str, *, h_min: float | None = None, h_max: float | None = None,
                dem=None, dem_margin: float = 20.0, window=None, lonlat_box=None, grid_step: float = 1.0,
                params: SweepParams | None = None, memory_limit_mb: float = DEFAULT_MEMORY_MB,
                tile_size: int | None = None, overlap: int | None = None, reference_band: int = 1,
                target_band: int = 1, hypothesis_px: float = 1.0, grid_spacing_m: float | None = None,
-               reference_model=None, target_model=None) -> SweepPlan:
+               reference_model=None, target_model=None, grid_image: str = "reference") -> SweepPlan:
     """Check a run and cut it into tiles; nothing is matched yet.
 
     Args:
@@ -344,12 +375,20 @@ def plan_sweep(reference_path: str, target_path: str, *, h_min: float | None = N
         reference_model, target_model: any :class:`core.sensor.SensorModel` (picklable: the tiles carry it) to
             match with instead of the raster's RPC, e.g. the rigorous SAR model an RPC was fitted to; the
             raster then needs no RPC (the height map gets the raster's RPC only where it has one).
+        grid_image: whose pixels are matched: "reference", "target" (the roles swap: the target's pixels over
+            the window's ground, the window (or the whole reference) taken to lon/lat at the range's middle), or
+            "auto" (the optical image of a SAR-optical pair, :func:`is_sar_image`; else the reference).  On the
+            sample scene the optical image's grid finds 2.5-2.8 x the points within 1 m of the SAR's (README).
     Raises:
         InputError, ValidityError, NoOverlapError: before any work, saying what is wrong and how to fix it.
     """
     params = params or SweepParams()
     ref, ref_md, ref_size = _open_model(reference_path, "reference", reference_model)
     tgt, tgt_md, _ = _open_model(target_path, "target", target_model)
+    if params.gradients is None:  # the structure costs' gradients: a log ratio on SAR images, differences else
+        params = replace(params, gradients=tuple("ratio" if is_sar_image(path, model) else "difference"
+                                                 for path, model in ((reference_path, reference_model),
+                                                                     (target_path, target_model))))
     if not (math.isfinite(grid_step) and grid_step > 0):
         raise InputError(f"The grid step {grid_step} is not a positive number of reference pixels.")
     if not (math.isfinite(memory_limit_mb) and memory_limit_mb > 0):
@@ -368,6 +407,33 @@ def plan_sweep(reference_path: str, target_path: str, *, h_min: float | None = N
             raise InputError(f"The DEM margin {dem_margin} m is not positive.",
                              "Give the +- range around the DEM height, e.g. 20 m.")
         guess_lo, guess_hi = dem.height_range[0] - dem_margin, dem.height_range[1] + dem_margin
+    if grid_image not in GRID_IMAGES:
+        raise InputError(f"Unknown grid image {grid_image!r}.", f"Use one of {', '.join(GRID_IMAGES)}.")
+    if grid_image == "auto":
+        ref_sar, tgt_sar = is_sar_image(reference_path, reference_model), is_sar_image(target_path, target_model)
+        grid_image = "target" if ref_sar and not tgt_sar else "reference"
+    if grid_image == "target":
+        if window is not None and lonlat_box is not None:
+            raise InputError("Both a window and an area of interest were given.", "Give one of them.")
+        if lonlat_box is None:  # the reference's window (or all of it) on the ground, at the range's middle
+            h_mid = 0.5 * (max(guess_lo, ref.height_range[0]) + min(guess_hi, ref.height_range[1]))
+            try:
+                lonlat_box = lonlat_of_window(ref, _check_window(window, ref_size), h_mid)
+            except NoOverlapError:  # not on the ground: the reference's own checks say why
+                return plan_sweep(reference_path, target_path, h_min=h_min, h_max=h_max, dem=dem,
+                                  dem_margin=dem_margin, window=window, grid_step=grid_step, params=params,
+                                  memory_limit_mb=memory_limit_mb, tile_size=tile_size, overlap=overlap,
+                                  reference_band=reference_band, target_band=target_band,
+                                  hypothesis_px=hypothesis_px, grid_spacing_m=grid_spacing_m,
+                                  reference_model=reference_model, target_model=target_model)
+        plan = plan_sweep(target_path, reference_path, h_min=h_min, h_max=h_max, dem=dem, dem_margin=dem_margin,
+                          lonlat_box=lonlat_box, grid_step=grid_step, params=params, memory_limit_mb=memory_limit_mb,
+                          tile_size=tile_size, overlap=overlap, reference_band=target_band,
+                          target_band=reference_band, hypothesis_px=hypothesis_px, grid_spacing_m=grid_spacing_m,
+                          reference_model=target_model, target_model=reference_model)
+        plan.notes.insert(0, f"matched on the pixels of {target_path} (the given target; the other image is "
+                             "sampled along their curves)")
+        return plan
     for model, role in ((ref, "reference"), (tgt, "target")):
         lo, hi = model.height_range
         if dem is None and (guess_lo < lo - 1e-6 or guess_hi > hi + 1e-6):

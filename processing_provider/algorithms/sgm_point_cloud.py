@@ -32,7 +32,7 @@ from qgis.core import (
 from ...core.io.dem import Dem
 from ...core.io.outputs import OutputSet, refuse_overwrite
 from ...core.matching.sweep import SweepParams
-from ...core.matching.tiles import DEFAULT_MEMORY_MB, plan_sweep
+from ...core.matching.tiles import DEFAULT_MEMORY_MB, is_sar_image, plan_sweep
 from ...core.pointcloud.pipeline import PointCloudOutputs, sgm_point_cloud
 from ...core.progress import SubProgress, check_cancelled
 from ...core.rpc.io import pixel_grid_note
@@ -46,6 +46,8 @@ COSTS = ["census", "mi", "weighted"]
 PATHS = ["16", "8"]
 SUBPIXEL = ["parabola", "equiangular", "none"]
 DATUMS = ["auto", "ellipsoid", "egm96", "egm2008"]
+#: whose pixels are matched (core.matching.tiles.GRID_IMAGES)
+MATCH_GRIDS = ["auto", "reference", "target"]
 #: the vertical datums the outputs may be written in
 OUTPUT_DATUMS = ["ellipsoid", "egm96", "egm2008"]
 
@@ -82,16 +84,6 @@ class PointStyle(QgsProcessingLayerPostProcessorInterface):
         layer.triggerRepaint()
 
 
-def _is_sar_rpc(path: str) -> bool:
-    """True where the raster's RPC was made by sarstereo:sarrpc (the VRT it writes says so)."""
-    from osgeo import gdal
-
-    try:
-        return "SARSTEREO_RPC" in (gdal.Open(path).GetMetadata() or {})
-    except RuntimeError:
-        return False
-
-
 def has_pdal() -> bool:
     """True where this QGIS has the PDAL provider (point cloud layers from LAS files)."""
     return "pdal" in QgsProviderRegistry.instance().providerList()
@@ -124,6 +116,7 @@ class SgmPointCloudAlgorithm(SarStereoAlgorithm):
     LR_THRESHOLD = "LR_THRESHOLD"
     SUBPIXEL = "SUBPIXEL"
     MIN_REGION_SIZE = "MIN_REGION_SIZE"
+    MATCH_GRID = "MATCH_GRID"
     OUTPUT_CRS = "OUTPUT_CRS"
     OUTPUT_VERTICAL_DATUM = "OUTPUT_VERTICAL_DATUM"
     DSM_RESOLUTION = "DSM_RESOLUTION"
@@ -194,6 +187,12 @@ class SgmPointCloudAlgorithm(SarStereoAlgorithm):
             "The outputs are written tile by tile as the tiles come: memory follows the tile, not the scene, and "
             "the LAS, under its temporary name (with .partial- in it) until the run ends, opens at any time as the "
             "cloud of the tiles done so far."
+        ) + "\n\n" + self.tr(
+            "Matched grid (MATCH_GRID): whose pixels are matched: auto (default: the optical image of a SAR-optical "
+            "pair, else the reference), reference or target (the roles swap; WINDOW and AOI still choose the "
+            "ground, the height map and VALID_FRACTION follow the matched image). On the sample scene, with mutual "
+            "information, the optical image's pixels gave 2.65 x the points within 1 m of the truth at a lower "
+            "median error (0.97 against 1.08 m)."
         )
 
     def initAlgorithm(self, config=None):  # noqa: N802
@@ -215,6 +214,8 @@ class SgmPointCloudAlgorithm(SarStereoAlgorithm):
         self.addParameter(QgsProcessingParameterExtent(self.AOI, self.tr("Area of interest"), optional=True))
         self.addParameter(num(self.GRID_SPACING, self.tr("Grid spacing (m; 0 = the reference's pixels)"),
                               type=num.Double, defaultValue=0.0, minValue=0.0))
+        self.addParameter(enum_parameter(self.MATCH_GRID, self.tr("Matched grid (whose pixels are matched)"),
+                                         MATCH_GRIDS, "auto"))
         self.addParameter(enum_parameter(self.COST, self.tr("Matching cost"), COSTS, "census"))
         self.addParameter(num(self.ALPHA, self.tr("Weight of MI in the weighted cost (0..1)"), type=num.Double,
                               defaultValue=0.5, minValue=0.0, maxValue=1.0))
@@ -383,7 +384,8 @@ class SgmPointCloudAlgorithm(SarStereoAlgorithm):
         plan = plan_sweep(ref_path, tgt_path, h_min=h_min, h_max=h_max, dem=dem,
                           dem_margin=self.parameterAsDouble(parameters, self.DEM_MARGIN, context),
                           window=window, lonlat_box=box, grid_spacing_m=spacing or None, params=params,
-                          memory_limit_mb=self.parameterAsDouble(parameters, self.MEMORY_LIMIT_MB, context))
+                          memory_limit_mb=self.parameterAsDouble(parameters, self.MEMORY_LIMIT_MB, context),
+                          grid_image=enum_value(self, parameters, self.MATCH_GRID, context))
         for note in plan.notes:
             feedback.pushInfo(note)
         feedback.pushInfo(self.tr(
@@ -396,11 +398,11 @@ class SgmPointCloudAlgorithm(SarStereoAlgorithm):
             feedback.pushInfo(self.tr(
                 "Left-right check: LR_THRESHOLD {t:g} height step(s) = {m:.3f} m, the same everywhere in the "
                 "window.").format(t=params.lr_threshold, m=params.lr_threshold * plan.heights.step))
-        if params.cost == "census" and _is_sar_rpc(ref_path):
+        if params.cost == "census" and (is_sar_image(ref_path) or is_sar_image(tgt_path)):
             feedback.pushWarning(self.tr(
-                "The reference carries a SAR RPC (sarstereo:sarrpc). Census compares SAR speckle with optical texture "
+                "The pair holds a SAR image. Census compares SAR speckle with optical texture "
                 "poorly: on the sample scene it gave a median height error of 13 m, mutual information (COST=mi "
-                "LEVELS=3 P1=30 P2=192) 1.1 m. Consider those settings for SAR-optical pairs."))
+                "LEVELS=3 P1=30 P2=192) 0.97 m. Consider those settings for SAR-optical pairs."))
         scheduler = self.parameterAsString(parameters, self.DASK_SCHEDULER, context).strip() or None
         feedback.pushInfo(self._datum_note(datum))
         dsm_res = optional_number(self, parameters, self.DSM_RESOLUTION, context)

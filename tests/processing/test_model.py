@@ -124,7 +124,7 @@ def test_the_optional_steps_are_skipped_without_their_inputs(sarstereo_provider,
                                         "WINDOW": "40,40,60,60",
                                         **{key: str(tmp_path / name) for key, name in OUTPUTS.items()}})
     assert (tmp_path / "point_cloud.las").is_file()
-    assert laspy.read(str(tmp_path / "point_cloud.las")).header.point_count > 300  # measured 838 of 3600 px
+    assert laspy.read(str(tmp_path / "point_cloud.las")).header.point_count > 3_000  # measured 7,936 (838 on SAR px)
     assert not (tmp_path / "accuracy.csv").exists() and not (tmp_path / "point_cloud_filtered.las").exists()
     assert "accuracy:accuracy_table" not in results or not results["accuracy:accuracy_table"]
 
@@ -148,12 +148,13 @@ def test_the_model_through_processing_run(sarstereo_provider, default_scene_fold
     assert ba["BIAS_ROW_PX"] == pytest.approx(truth["row_px"], abs=0.15)
     # the cloud (mutual information, the model's default) against the truth: goals near the measured figures
     err = errors_against_truth(tmp_path / "point_cloud.las", scene / "truth_dsm.tif")
-    # (measured with the banded sweep: 283,035 points, median 1.08 m, q25 0.42 m, 47.8 % within 1 m, valid 0.203;
-    # before it 176,858 points, 0.85 m, 0.34 m, 54.4 %, 0.127: more points, more of them good, a worse median)
-    assert np.median(err) < 1.2  # m (measured 1.08)
-    assert np.percentile(err, 25) < 0.5  # m (measured 0.42)
-    assert np.mean(err <= 1.0) > 0.45  # (measured 0.478)
-    assert results["CHILD_RESULTS"]["sgm"]["VALID_FRACTION"] > 0.1  # of the SAR pixels (measured 0.203)
+    # (measured on the optical image's pixels, MATCH_GRID auto: 703,175 points, median 0.97 m, q25 0.39 m, 51.0 %
+    # within 1 m, valid 0.301; on the SAR's pixels 283,035 points, 1.08 m, 0.42 m, 47.8 %, 0.203)
+    assert n_points > 400_000
+    assert np.median(err) < 1.1  # m (measured 0.97)
+    assert np.percentile(err, 25) < 0.45  # m (measured 0.39)
+    assert np.mean(err <= 1.0) > 0.47  # (measured 0.510)
+    assert results["CHILD_RESULTS"]["sgm"]["VALID_FRACTION"] > 0.2  # of the optical pixels (measured 0.301)
 
 
 @pytest.mark.slow
@@ -172,7 +173,7 @@ def test_the_model_through_qgis_process(qgis_profile, default_scene_folder, tmp_
     assert proc.returncode == 0, proc.stdout[-4000:] + proc.stderr[-4000:]
     results = json.loads(proc.stdout[proc.stdout.find("{"):])["results"]
     n_points, rows = _check_outputs(tmp_path, results)
-    assert n_points > 3_000  # measured 10,270 of the 40,000 px (MI keeps ground and streets: README)
+    assert n_points > 25_000  # measured 66,846 on the optical pixels (10,270 on the SAR grid; README)
 
 
 @pytest.mark.slow

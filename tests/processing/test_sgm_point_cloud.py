@@ -271,9 +271,10 @@ def test_sample_scene_sar_optical_accuracy(sarstereo_provider, default_scene_fol
                                           tmp_path):
     """The issue's check, on the default sample scene: SAR reference, optical target with the RPC corrected by
     sarstereo:blockadjustment, Census, against the simulator's truth DSM, on the middle half of the SAR image
-    (rows 423-1268 of 1691, all columns).  Measured there with the banded sweep: median |dz| 12.0 m, q25 1.85 m,
-    16.3 % of the points within 1 m, 16.5 % of the window's pixels (before it: 13.1 m, 2.08 m, 15.4 %, 17.6 %;
-    the whole scene now 13.0 m, 2.22 m, 14.6 %, 15.4 %: benchmarks/bench_sweep.py prints it).  The issue's goal
+    (rows 423-1268 of 1691, all columns), matched on the optical image's pixels over it (MATCH_GRID auto).
+    Measured: median |dz| 12.1 m, q25 2.09 m, 14.7 % of the points within 1 m, 19.9 % of the optical pixels (on the
+    SAR's own pixels: 12.0 m, 1.85 m, 16.3 %, 16.5 % of the window's pixels; before the banded sweep 13.1 m,
+    2.08 m, 15.4 %, 17.6 %).  The issue's goal
     (median <= 1 m, q25 <= 0.3 m, points on >= 50 % of the area both see) is missed; see the README.  The
     bounds below are goals near the measured figures (errors capped, fractions floored): an improvement passes,
     a regression fails.  Mutual information on the same chain is checked on the shipped model's cloud
@@ -289,9 +290,9 @@ def test_sample_scene_sar_optical_accuracy(sarstereo_provider, default_scene_fol
         "OUTPUT_LAS": str(tmp_path / "census.las")})
     err = errors_against_truth(tmp_path / "census.las", scene / "truth_dsm.tif")
     # Census misses the goal on this SAR-optical pair (README); these only keep it from getting worse
-    assert np.median(err) < 28.0  # m (measured 12.0; goal <= 1 m)
-    assert np.percentile(err, 25) < 5.0  # m (measured 1.85; goal <= 0.3 m)
-    assert census["VALID_FRACTION"] > 0.12  # (measured 0.165; goal >= 0.5 of the area both see)
+    assert np.median(err) < 28.0  # m (measured 12.1; goal <= 1 m)
+    assert np.percentile(err, 25) < 5.0  # m (measured 2.09; goal <= 0.3 m)
+    assert census["VALID_FRACTION"] > 0.12  # (measured 0.199; goal >= 0.5 of the area both see)
 
 
 def test_a_laz_point_cloud(sarstereo_provider, pair, tmp_path, find_leftovers):
@@ -332,8 +333,9 @@ def _logged_run(params):
 def test_a_height_range_that_misses_the_terrain_is_warned_about(sarstereo_provider, small_scene_folder, tmp_path,
                                                                h_min, h_max, warned):
     """The small scene's terrain is 547.6-593.2 m.  Before: 600..612 m "succeeded" with heights 600..612 m, all
-    wrong, no warning.  Measured (COST=mi LEVELS=3 P1=30 P2=192, the SAR-optical settings): RANGE_END_FRACTION
-    0.014 inside the terrain; 0.55 and 0.89 for the two ranges that miss most of it (an even spread: 0.10)."""
+    wrong, no warning.  Measured (COST=mi LEVELS=3 P1=30 P2=192, the SAR-optical settings, on the optical pixels):
+    RANGE_END_FRACTION 0.0 inside the terrain; 0.56 and 0.69 for the two ranges that miss most of it (an even
+    spread: 0.10; on the SAR's pixels 0.014, 0.55 and 0.89)."""
     folder = small_scene_folder
     result, log = _logged_run({
         "REFERENCE_RASTER": str(folder / "sar_rpc.vrt"), "TARGET_RASTER": str(folder / "optical_true.vrt"),
@@ -452,3 +454,31 @@ def test_layers_of_temporary_outputs_get_plain_names(sarstereo_provider, stem, n
     from sar_optical_stereo.processing_provider.algorithms.sgm_point_cloud import _layer_name
 
     assert _layer_name(stem, "points") == name
+
+
+def test_match_grid_chooses_whose_pixels_are_matched(sarstereo_provider, small_scene_folder, tmp_path):
+    """MATCH_GRID auto matches a SAR-optical pair on the optical image's pixels (the log says so, the height map is
+    in its geometry); reference keeps the SAR's; with the optical image as the reference auto keeps it."""
+    from osgeo import gdal
+
+    folder = small_scene_folder
+    sar, opt = str(folder / "sar_rpc.vrt"), str(folder / "optical_true.vrt")
+    common = {"HEIGHT_MIN": 545, "HEIGHT_MAX": 600, "COST": "mi", "LEVELS": 2, "P1": 30, "P2": 192}
+    sizes = {}
+    for grid in ("auto", "reference"):
+        out = tmp_path / f"h_{grid}.tif"
+        result, log = _logged_run({"REFERENCE_RASTER": sar, "TARGET_RASTER": opt, "MATCH_GRID": grid,
+                                   "OUTPUT_HEIGHT": str(out), **common})
+        ds = gdal.Open(str(out))
+        sizes[grid] = (ds.RasterXSize, ds.RasterYSize)
+        noted = [line for line in log["info"] if "matched on the pixels of" in line]
+        assert bool(noted) is (grid == "auto"), log["info"]
+        assert result["N_POINTS"] > 0
+    sar_size = gdal.Open(sar).RasterXSize, gdal.Open(sar).RasterYSize
+    assert sizes["reference"] == sar_size
+    # the optical grid over the SAR image's ground: larger (1 m optical pixels, the footprint's lon/lat box)
+    opt_size = gdal.Open(opt).RasterXSize, gdal.Open(opt).RasterYSize
+    assert sizes["auto"] != sar_size and sizes["auto"][0] <= opt_size[0] and sizes["auto"][1] <= opt_size[1]
+    result, log = _logged_run({"REFERENCE_RASTER": opt, "TARGET_RASTER": sar, "MATCH_GRID": "auto",
+                               "OUTPUT_HEIGHT": str(tmp_path / "h_opt.tif"), **common})
+    assert not [line for line in log["info"] if "matched on the pixels of" in line]  # already the optical's
