@@ -24,7 +24,7 @@ MODEL_PATH = REPO / "processing_provider" / "models" / "sar_optical_stereo.model
 MODEL_NAME = "sar_optical_stereo"
 MODEL_GROUP = "Workflows"
 DATUMS = ["auto", "ellipsoid", "egm96", "egm2008"]
-COSTS = ["census", "mi", "weighted"]
+COSTS = ["census", "mi", "weighted", "auto"]
 OUTPUT_DATUMS = ["ellipsoid", "egm96", "egm2008"]
 
 #: the expressions of the two conditional branches
@@ -79,7 +79,8 @@ def build_model():
                            "accuracy step runs only with one.",
         "WINDOW": "Optional window of the SAR image whose ground is matched (col_off,row_off,width,height in SAR "
                   "pixels; the optical image's pixels over it are matched).",
-        "COST": "Matching cost; mutual information (mi) suits SAR-optical pairs (README).",
+        "COST": "Matching cost; auto (the default) is mutual information (mi) for a SAR-optical pair, as "
+                "sarstereo:sgmpointcloud chooses (README).",
         "REFERENCE_VERTICAL_DATUM": "Heights of the reference cloud: auto (as its CRS declares, else ellipsoidal), "
                                     "ellipsoid, egm96 or egm2008 (LiDAR often comes in geoid heights).",
         "OUTPUT_VERTICAL_DATUM": "Heights of the point cloud, DSM and filtered cloud: ellipsoid (WGS84), egm96 "
@@ -120,7 +121,7 @@ def build_model():
               320, 600)
     add_param(QgsProcessingParameterString("WINDOW", "SAR window to match (col_off,row_off,width,height; "
                                                      "empty: whole image)", optional=True), 120, 600)
-    add_param(advanced(QgsProcessingParameterEnum("COST", "Matching cost", options=COSTS, defaultValue="mi",
+    add_param(advanced(QgsProcessingParameterEnum("COST", "Matching cost", options=COSTS, defaultValue="auto",
                                                   usesStaticStrings=True)), 120, 660)
     add_param(advanced(num("LEVELS", "Hierarchy levels", type=num.Integer, defaultValue=3, minValue=1,
                            maxValue=6)), 120, 720)
@@ -189,7 +190,7 @@ def build_model():
         "DEM": dem_if_no_range, "DEM_DATUM": p("DEM_DATUM"), "WINDOW": p("WINDOW"),
         # expressions with the defaults: a model input left out (qgis_process, processing.run) reaches a child as
         # "not set" in QGIS 3.22, which would then take its own default (census), not the model's
-        "COST": Src.fromExpression("coalesce(@COST, 'mi')"), "LEVELS": Src.fromExpression("coalesce(@LEVELS, 3)"),
+        "COST": Src.fromExpression("coalesce(@COST, 'auto')"), "LEVELS": Src.fromExpression("coalesce(@LEVELS, 3)"),
         "P1": Src.fromExpression("coalesce(@P1, 30)"), "P2": Src.fromExpression("coalesce(@P2, 192)"),
         "OUTPUT_VERTICAL_DATUM": Src.fromExpression("coalesce(@OUTPUT_VERTICAL_DATUM, 'ellipsoid')"),
     }, {"point_cloud": ("OUTPUT_LAS", "Point cloud (LAS)"), "dsm": ("OUTPUT_DSM", "DSM"),

@@ -344,9 +344,9 @@ class SweepParams:
     p2: int | None = None
     p2_gamma: float | None = None
     lr_check: bool = True
-    lr_threshold: float = 1.0
+    lr_threshold: float | None = 1.0  # None: as the cost "auto" chooses (:func:`.tiles.plan_sweep`), else 1
     subpixel: bool | str = True
-    levels: int = 1
+    levels: int | None = 1  # None: as the cost "auto" chooses, else 1
     min_region_size: int = 0
     mi_iterations: int = 3
     range_margin: int = 8

@@ -27,9 +27,9 @@ from ..sensor import domain_note
 from .sgm import Workspace
 from .sweep import Grid, Heights, SweepParams, TileJob, height_step, match_tile
 
-__all__ = ["BASE_MB", "BYTES_PER_CELL", "DEFAULT_MEMORY_MB", "GRID_IMAGES", "HeightRange", "SweepPlan", "SweepResult",
-           "grid_step_for_spacing", "is_sar_image", "lonlat_of_window", "plan_sweep", "pixel_spacing", "run_sweep",
-           "tile_memory_mb", "window_from_lonlat", "with_params"]
+__all__ = ["AUTO_SETTINGS", "BASE_MB", "BYTES_PER_CELL", "DEFAULT_MEMORY_MB", "GRID_IMAGES", "HeightRange",
+           "SweepPlan", "SweepResult", "grid_step_for_spacing", "is_sar_image", "lonlat_of_window", "pixel_spacing",
+           "plan_sweep", "resolve_auto", "run_sweep", "tile_memory_mb", "window_from_lonlat", "with_params"]
 
 gdal.UseExceptions()
 
@@ -332,6 +332,27 @@ def _dem_range(ref, grid: Grid, dem, margin: float, spacing: int) -> HeightRange
 
 #: whose pixels the sweep matches (:func:`plan_sweep`)
 GRID_IMAGES = ("reference", "target", "auto")
+#: what the cost "auto" chooses, where the parameters leave it open (None): for a pair with a SAR image, and for
+#: others.  Measured on the simulated default scenes (seeds 19 and 42, 1 and 4 looks; on the optical image's
+#: pixels, benchmarks/bench_costs.py) and the Pleiades pair: README, "Which cost when"
+AUTO_SETTINGS = {
+    "sar": {"cost": "mi", "levels": 3, "p1": 30, "p2": 192, "lr_threshold": 1.0},
+    "optical": {"cost": "census", "levels": 1, "lr_threshold": 1.0},
+}
+
+
+def resolve_auto(params: SweepParams, sar_pair: bool) -> tuple[SweepParams, str | None]:
+    """The parameters with the cost "auto" and the open (None) levels and left-right threshold filled in (see
+    :data:`AUTO_SETTINGS`; P1 and P2 too where "auto" chose MI and they are open), and a note of what was chosen
+    (None where nothing was)."""
+    if params.cost != "auto":
+        return replace(params, levels=1 if params.levels is None else params.levels,
+                       lr_threshold=1.0 if params.lr_threshold is None else params.lr_threshold), None
+    kind = "sar" if sar_pair else "optical"
+    chosen = {k: v for k, v in AUTO_SETTINGS[kind].items() if k == "cost" or getattr(params, k) is None}
+    params = replace(params, **chosen)
+    return params, ("COST=auto, a pair with a SAR image: " if sar_pair else "COST=auto, an optical pair: ") + \
+        ", ".join(f"{k} {v}" for k, v in chosen.items())
 
 
 def is_sar_image(path: str, model=None) -> bool:
@@ -385,15 +406,16 @@ def plan_sweep(reference_path: str, target_path: str, *, h_min: float | None = N
     params = params or SweepParams()
     ref, ref_md, ref_size = _open_model(reference_path, "reference", reference_model)
     tgt, tgt_md, _ = _open_model(target_path, "target", target_model)
+    ref_sar, tgt_sar = is_sar_image(reference_path, reference_model), is_sar_image(target_path, target_model)
+    params, auto_note = resolve_auto(params, ref_sar or tgt_sar)
     if params.gradients is None:  # the structure costs' gradients: a log ratio on SAR images, differences else
-        params = replace(params, gradients=tuple("ratio" if is_sar_image(path, model) else "difference"
-                                                 for path, model in ((reference_path, reference_model),
-                                                                     (target_path, target_model))))
+        params = replace(params, gradients=("ratio" if ref_sar else "difference",
+                                             "ratio" if tgt_sar else "difference"))
     if not (math.isfinite(grid_step) and grid_step > 0):
         raise InputError(f"The grid step {grid_step} is not a positive number of reference pixels.")
     if not (math.isfinite(memory_limit_mb) and memory_limit_mb > 0):
         raise InputError(f"The memory limit {memory_limit_mb} MB is not positive.")
-    notes: list[str] = []
+    notes: list[str] = [auto_note] if auto_note else []
     # heights first (the AOI's window depends on them)
     if dem is None:
         if h_min is None or h_max is None:
@@ -410,7 +432,6 @@ def plan_sweep(reference_path: str, target_path: str, *, h_min: float | None = N
     if grid_image not in GRID_IMAGES:
         raise InputError(f"Unknown grid image {grid_image!r}.", f"Use one of {', '.join(GRID_IMAGES)}.")
     if grid_image == "auto":
-        ref_sar, tgt_sar = is_sar_image(reference_path, reference_model), is_sar_image(target_path, target_model)
         grid_image = "target" if ref_sar and not tgt_sar else "reference"
     if grid_image == "target":
         if window is not None and lonlat_box is not None:
@@ -433,6 +454,8 @@ def plan_sweep(reference_path: str, target_path: str, *, h_min: float | None = N
                           reference_model=target_model, target_model=reference_model)
         plan.notes.insert(0, f"matched on the pixels of {target_path} (the given target; the other image is "
                              "sampled along their curves)")
+        if auto_note:
+            plan.notes.insert(0, auto_note)
         return plan
     for model, role in ((ref, "reference"), (tgt, "target")):
         lo, hi = model.height_range

@@ -42,7 +42,8 @@ from ..qgis_compat import SOURCE_VECTOR_POINT, WKT_PREFERRED
 from .base import SarStereoAlgorithm
 from .params import advanced, enum_parameter, enum_value, optional_number
 
-COSTS = ["census", "mi", "weighted"]
+#: the matching costs ("auto": MI with a hierarchy for a pair with a SAR image, Census else; README)
+COSTS = ["census", "mi", "weighted", "auto"]
 PATHS = ["16", "8"]
 SUBPIXEL = ["parabola", "equiangular", "none"]
 DATUMS = ["auto", "ellipsoid", "egm96", "egm2008"]
@@ -188,6 +189,11 @@ class SgmPointCloudAlgorithm(SarStereoAlgorithm):
             "the LAS, under its temporary name (with .partial- in it) until the run ends, opens at any time as the "
             "cloud of the tiles done so far."
         ) + "\n\n" + self.tr(
+            "Cost auto (the default): for a pair with a SAR image mi with LEVELS 3, P1 30 and P2 192 (where those "
+            "are left empty), for other pairs census with LEVELS 1; the log says what it chose. On the sample scene "
+            "(the optical image's pixels) that gave a median height error of 0.97 m, 51 % of the points within 1 m "
+            "of the truth."
+        ) + "\n\n" + self.tr(
             "Matched grid (MATCH_GRID): whose pixels are matched: auto (default: the optical image of a SAR-optical "
             "pair, else the reference), reference or target (the roles swap; WINDOW and AOI still choose the "
             "ground, the height map and VALID_FRACTION follow the matched image). On the sample scene, with mutual "
@@ -216,14 +222,14 @@ class SgmPointCloudAlgorithm(SarStereoAlgorithm):
                               type=num.Double, defaultValue=0.0, minValue=0.0))
         self.addParameter(enum_parameter(self.MATCH_GRID, self.tr("Matched grid (whose pixels are matched)"),
                                          MATCH_GRIDS, "auto"))
-        self.addParameter(enum_parameter(self.COST, self.tr("Matching cost"), COSTS, "census"))
+        self.addParameter(enum_parameter(self.COST, self.tr("Matching cost"), COSTS, "auto"))
         self.addParameter(num(self.ALPHA, self.tr("Weight of MI in the weighted cost (0..1)"), type=num.Double,
                               defaultValue=0.5, minValue=0.0, maxValue=1.0))
         self.addParameter(num(self.CENSUS_WINDOW, self.tr("Census window (px: 3, 5 or 7)"), type=num.Integer,
                               defaultValue=7, minValue=3, maxValue=7))
         self.addParameter(enum_parameter(self.PATHS, self.tr("Aggregation paths"), PATHS, "16"))
-        self.addParameter(num(self.LEVELS, self.tr("Hierarchy levels (1 = none)"), type=num.Integer,
-                              defaultValue=1, minValue=1, maxValue=6))
+        self.addParameter(num(self.LEVELS, self.tr("Hierarchy levels (1 = none; empty = as COST=auto chooses, else 1)"),
+                              type=num.Integer, optional=True, minValue=1, maxValue=6))
         self.addParameter(advanced(num(self.P1, self.tr("Small penalty P1 (cost units 0..63; empty = default)"),
                                        type=num.Integer, optional=True, minValue=0, maxValue=192)))
         self.addParameter(advanced(num(self.P2, self.tr("Large penalty P2 (cost units 0..192; empty = default)"),
@@ -318,6 +324,7 @@ class SgmPointCloudAlgorithm(SarStereoAlgorithm):
         p1 = optional_number(self, parameters, self.P1, context)
         p2 = optional_number(self, parameters, self.P2, context)
         p2_gamma = optional_number(self, parameters, self.P2_GAMMA, context)
+        levels = optional_number(self, parameters, self.LEVELS, context)
         sub = enum_value(self, parameters, self.SUBPIXEL, context)
         return SweepParams(
             cost=enum_value(self, parameters, self.COST, context), census_window=(n, n),
@@ -328,7 +335,7 @@ class SgmPointCloudAlgorithm(SarStereoAlgorithm):
             lr_check=self.parameterAsBool(parameters, self.LR_CHECK, context),
             lr_threshold=self.parameterAsDouble(parameters, self.LR_THRESHOLD, context),
             subpixel={"parabola": True, "none": False}.get(sub, sub),
-            levels=self.parameterAsInt(parameters, self.LEVELS, context),
+            levels=None if levels is None else int(levels),
             min_region_size=self.parameterAsInt(parameters, self.MIN_REGION_SIZE, context))
 
     def _crs(self, parameters, context):
@@ -397,7 +404,7 @@ class SgmPointCloudAlgorithm(SarStereoAlgorithm):
         if params.lr_check:
             feedback.pushInfo(self.tr(
                 "Left-right check: LR_THRESHOLD {t:g} height step(s) = {m:.3f} m, the same everywhere in the "
-                "window.").format(t=params.lr_threshold, m=params.lr_threshold * plan.heights.step))
+                "window.").format(t=plan.params.lr_threshold, m=plan.params.lr_threshold * plan.heights.step))
         if params.cost == "census" and (is_sar_image(ref_path) or is_sar_image(tgt_path)):
             feedback.pushWarning(self.tr(
                 "The pair holds a SAR image. Census compares SAR speckle with optical texture "

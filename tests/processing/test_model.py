@@ -65,7 +65,7 @@ def test_the_model_is_shipped_loaded_and_valid(sarstereo_provider):
             "DEM_DATUM", "REFERENCE_CLOUD", "WINDOW", "COST", "LEVELS", "P1", "P2"} <= names
     assert set(OUTPUTS) <= names
     defaults = {p.name(): p.defaultValue() for p in alg.parameterDefinitions()}
-    assert (defaults["COST"], defaults["LEVELS"], defaults["P1"], defaults["P2"]) == ("mi", 3, 30, 192)
+    assert (defaults["COST"], defaults["LEVELS"], defaults["P1"], defaults["P2"]) == ("auto", 3, 30, 192)
 
 
 def test_the_dialog_shows_a_readable_name_the_images_first_and_the_heights_in_order(sarstereo_provider):

@@ -482,3 +482,15 @@ def test_match_grid_chooses_whose_pixels_are_matched(sarstereo_provider, small_s
     result, log = _logged_run({"REFERENCE_RASTER": opt, "TARGET_RASTER": sar, "MATCH_GRID": "auto",
                                "OUTPUT_HEIGHT": str(tmp_path / "h_opt.tif"), **common})
     assert not [line for line in log["info"] if "matched on the pixels of" in line]  # already the optical's
+
+
+def test_the_default_cost_is_auto(sarstereo_provider, small_scene_folder, tmp_path):
+    """Left out, COST is auto: MI on 3 levels with P1 30, P2 192 for a SAR-optical pair (the log says so), as the
+    shipped model runs it; no Census warning."""
+    folder = small_scene_folder
+    result, log = _logged_run({"REFERENCE_RASTER": str(folder / "sar_rpc.vrt"),
+                               "TARGET_RASTER": str(folder / "optical_true.vrt"), "HEIGHT_MIN": 545,
+                               "HEIGHT_MAX": 600, "OUTPUT_HEIGHT": str(tmp_path / "h.tif")})
+    chosen = [line for line in log["info"] if line.startswith("COST=auto")]
+    assert chosen == ["COST=auto, a pair with a SAR image: cost mi, levels 3, p1 30, p2 192"]
+    assert not [w for w in log["warning"] if "Census" in w] and result["N_POINTS"] > 0
