@@ -7,7 +7,6 @@ import json
 import os
 import subprocess
 import sys
-import tempfile
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
@@ -15,9 +14,10 @@ REPO = Path(__file__).resolve().parents[1]
 
 def link() -> str:
     """A temporary folder holding ``sar_optical_stereo`` -> this checkout (put it first on ``sys.path``)."""
-    root = Path(tempfile.mkdtemp(prefix="sarstereo-bench-"))
-    (root / "sar_optical_stereo").symlink_to(REPO, target_is_directory=True)
-    return str(root)
+    sys.path.insert(0, str(REPO / "tools"))
+    from plugin_link import plugin_link
+
+    return str(plugin_link("sarstereo-bench-"))
 
 
 def runner(script: str):

@@ -217,7 +217,6 @@ def build_model():
 
 def register_providers():
     """QGIS's native provider (native:condition) and ours (imported as the plugin, through a link)."""
-    import tempfile
 
     from qgis.core import QgsApplication
 
@@ -225,9 +224,10 @@ def register_providers():
     from processing.core.Processing import Processing
 
     Processing.initialize()
-    link_root = Path(tempfile.mkdtemp(prefix="sarstereo-model-"))
-    (link_root / "sar_optical_stereo").symlink_to(REPO, target_is_directory=True)
-    sys.path.insert(0, str(link_root))
+    sys.path.insert(0, str(REPO / "tools"))
+    from plugin_link import put_plugin_on_path
+
+    link_root = put_plugin_on_path("sarstereo-model-")
     from sar_optical_stereo.processing_provider.provider import SarStereoProvider
 
     registry = QgsApplication.processingRegistry()

@@ -13,9 +13,10 @@ import tempfile
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
-_link = Path(tempfile.mkdtemp(prefix="sarstereo-figure-"))
-(_link / "sar_optical_stereo").symlink_to(REPO, target_is_directory=True)
-sys.path.insert(0, str(_link))
+sys.path.insert(0, str(REPO / "tools"))
+from plugin_link import put_plugin_on_path  # noqa: E402
+
+put_plugin_on_path("sarstereo-figure-")
 
 
 def _run(ref, tgt, out: Path, **plan_args):
