@@ -433,25 +433,22 @@ def plan_sweep(reference_path: str, target_path: str, *, h_min: float | None = N
         raise InputError(f"Unknown grid image {grid_image!r}.", f"Use one of {', '.join(GRID_IMAGES)}.")
     if grid_image == "auto":
         grid_image = "target" if ref_sar and not tgt_sar else "reference"
+    if grid_image == "target" and window is not None and lonlat_box is not None:
+        raise InputError("Both a window and an area of interest were given.", "Give one of them.")
+    box = lonlat_box
+    if grid_image == "target" and box is None:  # the reference's window (or all of it) on the ground, mid-range
+        h_mid = 0.5 * (max(guess_lo, ref.height_range[0]) + min(guess_hi, ref.height_range[1]))
+        try:
+            box = lonlat_of_window(ref, _check_window(window, ref_size), h_mid)
+        except NoOverlapError:  # not on the ground: the reference's own checks below say why
+            grid_image = "reference"
     if grid_image == "target":
-        if window is not None and lonlat_box is not None:
-            raise InputError("Both a window and an area of interest were given.", "Give one of them.")
-        if lonlat_box is None:  # the reference's window (or all of it) on the ground, at the range's middle
-            h_mid = 0.5 * (max(guess_lo, ref.height_range[0]) + min(guess_hi, ref.height_range[1]))
-            try:
-                lonlat_box = lonlat_of_window(ref, _check_window(window, ref_size), h_mid)
-            except NoOverlapError:  # not on the ground: the reference's own checks say why
-                return plan_sweep(reference_path, target_path, h_min=h_min, h_max=h_max, dem=dem,
-                                  dem_margin=dem_margin, window=window, grid_step=grid_step, params=params,
-                                  memory_limit_mb=memory_limit_mb, tile_size=tile_size, overlap=overlap,
-                                  reference_band=reference_band, target_band=target_band,
-                                  hypothesis_px=hypothesis_px, grid_spacing_m=grid_spacing_m,
-                                  reference_model=reference_model, target_model=target_model)
+        # the roles swap, and with them the gradients given for (reference, target)
         plan = plan_sweep(target_path, reference_path, h_min=h_min, h_max=h_max, dem=dem, dem_margin=dem_margin,
-                          lonlat_box=lonlat_box, grid_step=grid_step, params=params, memory_limit_mb=memory_limit_mb,
-                          tile_size=tile_size, overlap=overlap, reference_band=target_band,
-                          target_band=reference_band, hypothesis_px=hypothesis_px, grid_spacing_m=grid_spacing_m,
-                          reference_model=target_model, target_model=reference_model)
+                          lonlat_box=box, grid_step=grid_step, params=replace(params, gradients=params.gradients[::-1]),
+                          memory_limit_mb=memory_limit_mb, tile_size=tile_size, overlap=overlap,
+                          reference_band=target_band, target_band=reference_band, hypothesis_px=hypothesis_px,
+                          grid_spacing_m=grid_spacing_m, reference_model=target_model, target_model=reference_model)
         plan.notes.insert(0, f"matched on the pixels of {target_path} (the given target; the other image is "
                              "sampled along their curves)")
         if auto_note:

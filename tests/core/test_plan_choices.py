@@ -34,6 +34,7 @@ def test_the_plan_matches_on_the_optical_grid_of_a_sar_optical_pair(small_scene_
         plan = plan_sweep(sar, opt, h_min=550.0, h_max=600.0, grid_image=how)
         assert plan.jobs[0].reference_path == opt and plan.jobs[0].target_path == sar
         assert "matched on the pixels of" in plan.notes[0]
+        assert plan.jobs[0].params.gradients == ("difference", "ratio")  # the optical image is the grid now
     # a SAR window: the optical grid covers its ground (its centre at mid-range inside the grid, its corners
     # within the window's relief displacement of the grid)
     window = (40, 60, 80, 90)
