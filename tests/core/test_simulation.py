@@ -469,4 +469,6 @@ def test_visibility_flags_say_what_each_cell_is(sim, folder):
         assert ((flags[open_ground] & both) == both).mean() > 0.99  # measured 1.0 (seeds 19, 42)
     doc = json.loads((folder / "truth.json").read_text())
     joint = inner & ((flags & 3) == 3) & ((flags & 4) == 0)
+    # both a count of cells over a count (exact integers below 2^53 in any summation order), through JSON's
+    # shortest round-trip repr: equal; 1e-12 allows only for a division done in another precision
     assert doc["geometry"]["joint_visibility_fraction"] == pytest.approx(joint[inner].mean(), abs=1e-12)

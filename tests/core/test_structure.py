@@ -26,7 +26,10 @@ def test_ratio_gradient_of_a_step_is_its_log_ratio():
     img = np.full((40, 60), 2.0)
     img[:, 30:] = 10.0  # a vertical edge between columns 29 and 30
     gx, gy = structure.ratio_gradient(img, alpha=2.0)
-    # column 29: everything after it is bright, everything before dark: log(10 / 2) (float64 round-off)
+    # error budget: each weighted mean is v times a sum of at most 17 normalised weights (1 +- 17 eps relative,
+    # whatever the order, exp's last bit or FMA), so a log ratio is off by at most ~4e-15; the bounds are 1e-12
+    # (measured 2.2e-16, 4.4e-16, 0 here, 4.0e-16 below)
+    # column 29: everything after it is bright, everything before dark: log(10 / 2)
     np.testing.assert_allclose(gx[:, 29], math.log(5.0), rtol=1e-12)
     assert np.abs(gy).max() < 1e-12  # no change along the rows
     assert np.abs(gx[:, :20]).max() < 1e-12  # constant beyond the weights' reach (4 alpha = 8 px)
@@ -142,6 +145,8 @@ def test_band_descriptor_costs_match_their_definition():
 
 
 def test_window_jacobian_of_an_affine_lattice():
+    # dyadic coefficients, node spacing 4: every difference and quotient is exact (the bound only guards the
+    # median's averaging of two equal values)
     geom = AffineGeometry((30, 40), 9, (6.5, 1.5, 0.25, 1.25), (3.75, 0.25, 1.0, 0.5))
     win = Window(np.zeros((10, 10)))
     np.testing.assert_allclose(window_jacobian(geom, win), [[1.5, 0.25], [0.25, 1.0]], atol=1e-12)

@@ -485,6 +485,7 @@ def test_outputs_streamed_tile_by_tile_equal_the_whole_cloud(draped, tmp_path, f
     got = ds.GetRasterBand(1).ReadAsArray()
     assert ds.GetGeoTransform() == pytest.approx(want.geotransform, abs=1e-9)
     np.testing.assert_array_equal(got, want.with_nodata())
+    # a count of cells over their number on both sides (exact integers, any order): 1e-12 guards one division
     assert run.summary["dsm_filled_fraction"] == pytest.approx(float(np.isfinite(want.array).mean()), abs=1e-12)
     # the height map: the mosaic, pixel for pixel
     hmap = gdal.Open(str(tmp_path / "height.tif")).ReadAsArray()
