@@ -2172,197 +2172,197 @@ Ausgaben: Punktwolke (OUTPUT_LAS, LAS 1.4 oder LAZ, wenn der Name auf .laz endet
 <context>
     <name>SimulateSceneAlgorithm</name>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="71"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="73"/>
         <source>Simulate SAR-optical scene</source>
         <translation>SAR-Optik-Szene simulieren</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="108"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="113"/>
         <source>Random seed</source>
         <translation>Startwert des Zufallsgenerators</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="112"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="117"/>
         <source>SAR orbit pass</source>
         <translation>SAR-Überflugrichtung</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="113"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="118"/>
         <source>SAR look side</source>
         <translation>SAR-Blickseite</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="114"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="119"/>
         <source>SAR incidence angle at the scene centre (degrees)</source>
         <translation>SAR-Einfallswinkel in der Szenenmitte (Grad)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="117"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="122"/>
         <source>SAR pixel spacing, slant range and azimuth (m)</source>
         <translation>SAR-Pixelabstand, Schrägentfernung und Azimut (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="120"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="125"/>
         <source>SAR equivalent number of looks (0: no speckle)</source>
         <translation>Äquivalente Anzahl der SAR-Looks (0: kein Speckle)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="123"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="130"/>
         <source>Despeckle the SAR image (non-local means)</source>
         <translation>SAR-Bild entspeckeln (Non-Local-Means)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="127"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="134"/>
         <source>Optical off-nadir angle (degrees)</source>
         <translation>Optischer Off-Nadir-Winkel (Grad)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="130"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="137"/>
         <source>Azimuth of the optical satellite seen from the scene (degrees from north)</source>
         <translation>Azimut des optischen Satelliten von der Szene aus (Grad ab Nord)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="134"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="141"/>
         <source>Optical ground sample distance (m)</source>
         <translation>Optische Bodenauflösung (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="137"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="144"/>
         <source>Bias injected into the optical RPC, columns (px)</source>
         <translation>Bias im optischen RPC, Spalten (px)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="140"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="147"/>
         <source>Bias injected into the optical RPC, rows (px)</source>
         <translation>Bias im optischen RPC, Zeilen (px)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="143"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="150"/>
         <source>Tie point noise, standard deviation (optical px)</source>
         <translation>Rauschen der Verknüpfungspunkte, Standardabweichung (optische px)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="146"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="153"/>
         <source>Tie point blunders</source>
         <translation>Grobe Fehler unter den Verknüpfungspunkten</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="149"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="156"/>
         <source>Output folder</source>
         <translation>Ausgabeordner</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="151"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="158"/>
         <source>SAR image (amplitude, slant range geometry)</source>
         <translation>SAR-Bild (Amplitude, Schrägentfernungsgeometrie)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="152"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="159"/>
         <source>SAR metadata (generic JSON)</source>
         <translation>SAR-Metadaten (generisches JSON)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="154"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="161"/>
         <source>Optical image with the delivered (biased) RPC</source>
         <translation>Optisches Bild mit dem gelieferten (verfälschten) RPC</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="155"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="162"/>
         <source>Optical image with the true RPC (VRT)</source>
         <translation>Optisches Bild mit dem wahren RPC (VRT)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="156"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="163"/>
         <source>Truth DSM</source>
         <translation>Wahres DOM</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="156"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="163"/>
         <source>SRTM-like DEM (EGM96 heights)</source>
         <translation>SRTM-ähnliches DGM (EGM96-Höhen)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="157"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="164"/>
         <source>LiDAR-like reference cloud (LAS)</source>
         <translation>LiDAR-ähnliche Referenzpunktwolke (LAS)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="158"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="165"/>
         <source>Tie points (CSV)</source>
         <translation>Verknüpfungspunkte (CSV)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="158"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="165"/>
         <source>Truth (JSON)</source>
         <translation>Wahrheit (JSON)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="159"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="166"/>
         <source>Geometry report (HTML)</source>
         <translation>Geometriebericht (HTML)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="167"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="174"/>
         <source>Intersection angle of the lines of sight (degrees)</source>
         <translation>Schnittwinkel der Sichtstrahlen (Grad)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="168"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="175"/>
         <source>SAR parallax (px per m of height)</source>
         <translation>SAR-Parallaxe (px je Höhenmeter)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="169"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="176"/>
         <source>Optical parallax (px per m of height)</source>
         <translation>Optische Parallaxe (px je Höhenmeter)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="170"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="177"/>
         <source>Optical px per m along a SAR pixel&apos;s epipolar curve</source>
         <translation>Optische px je Meter entlang der Epipolarkurve eines SAR-Pixels</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="171"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="178"/>
         <source>Height precision for 0.5 px matching error (m)</source>
         <translation>Höhengenauigkeit bei 0,5 px Zuordnungsfehler (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="172"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="179"/>
         <source>Fraction of the scene both sensors see</source>
         <translation>Anteil der Szene, den beide Sensoren sehen</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="173"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="180"/>
         <source>Number of tie points</source>
         <translation>Anzahl der Verknüpfungspunkte</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="201"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="209"/>
         <source>SAR {sw} x {sh} px, optical {ow} x {oh} px; intersection angle {ang:.1f} deg; parallax {sp:.3f} SAR px/m, {op:.3f} optical px/m; height precision {hp:.2f} m for 0.5 px; both sensors see {jv:.0f} % of the scene; {n} tie points; {t:.1f} s</source>
         <translation>SAR {sw} x {sh} px, optisch {ow} x {oh} px; Schnittwinkel {ang:.1f} Grad; Parallaxe {sp:.3f} SAR-px/m, {op:.3f} optische px/m; Höhengenauigkeit {hp:.2f} m bei 0,5 px; beide Sensoren sehen {jv:.0f} % der Szene; {n} Verknüpfungspunkte; {t:.1f} s</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="110"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="115"/>
         <source>Your own DSM instead (projected CRS, metres)</source>
         <translation>Stattdessen Ihr eigenes DOM (projiziertes KBS, Meter)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="153"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="160"/>
         <source>SAR image with its RPC (VRT)</source>
         <translation>SAR-Bild mit seinem RPC (VRT)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="105"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="110"/>
         <source>Scene size (default: 1000 m x 1500 m; small: 200 m x 200 m; large: 4 km x 4 km)</source>
         <translation>Szenengröße (default: 1000 m x 1500 m; small: 200 m x 200 m; large: 4 km x 4 km)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/simulate_scene.py" line="74"/>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="76"/>
         <source>Renders a SAR image and an optical image of one digital surface model through rigorous sensor models, with every truth known: a city DSM (terrain, streets, flat and gable-roofed buildings of 5-60 m, trees; deterministic for the Random seed, SEED) or Your own DSM (DSM: a projected raster in metres).
 
 Scene size (PRESET): default (1000 m x 1500 m: SAR about 820 x 1690 px, optical about 1370 x 1700 px, 40 tie points; about 40 s), small (200 m x 200 m: about 190 x 250 and 275 x 260 px, 16 tie points; a few seconds) or large (4 km x 4 km on a 1 m DSM: SAR about 2830 x 4750 px, optical about 4880 x 4800 px, 60 tie points; about 1.5 min and 14 GB of memory: the scale test bed of the matching).
 
-The SAR image is in slant-range geometry from a ~514 km sun-synchronous orbit: SAR orbit pass (SAR_PASS: descending or ascending), SAR look side (SAR_LOOK: right or left), incidence angle and pixel spacing as chosen; layover, foreshortening, shadow, double bounce, speckle with SAR equivalent number of looks (SAR_LOOKS); its metadata is written in the plugin's generic SAR JSON (sar.json), and sar_rpc.vrt is the SAR image with an RPC fitted to that model, as SAR RPC from product metadata (sarstereo:sarrpc) writes it. The optical pushbroom image (off-nadir angle, azimuth of the satellite seen from the scene, GSD as chosen; hidden surfaces removed, sun shading and cast shadows) has a vendor-like RPC fitted to the rigorous camera, into which the Bias injected into the optical RPC (BIAS_COL_PX, BIAS_ROW_PX, pixels) is added (optical_true.vrt carries the unbiased RPC).
+The SAR image is in slant-range geometry from a ~514 km sun-synchronous orbit: SAR orbit pass (SAR_PASS: descending or ascending), SAR look side (SAR_LOOK: right or left), incidence angle and pixel spacing as chosen; layover, foreshortening, shadow, double bounce, speckle with SAR equivalent number of looks (SAR_LOOKS). SAR radiometry (SAR_RADIOMETRY): basic (speckle on a mean backscatter per material) or vhr, closer to a VHR product (per-class texture, coherent point scatterers on roofs and facades, coherent double-bounce lines, a Hamming-weighted impulse response with correlated speckle; whole looks). Its metadata is written in the plugin's generic SAR JSON (sar.json), and sar_rpc.vrt is the SAR image with an RPC fitted to that model, as SAR RPC from product metadata (sarstereo:sarrpc) writes it. The optical pushbroom image (off-nadir angle, azimuth of the satellite seen from the scene, GSD as chosen; hidden surfaces removed, sun shading and cast shadows) has a vendor-like RPC fitted to the rigorous camera, into which the Bias injected into the optical RPC (BIAS_COL_PX, BIAS_ROW_PX, pixels) is added (optical_true.vrt carries the unbiased RPC).
 
 Truth outputs: the DSM, tie points on roof corners (Tie point noise, TIE_POINT_NOISE_PX, on the optical coordinates; Tie point blunders, N_BLUNDERS, gross errors flagged only in truth.json), a LiDAR-like LAS cloud (~6 points per m²), an SRTM-like 30 m DEM (EGM96 heights), and a geometry report: intersection angle, parallax per metre of height, expected height precision, fraction of the scene both sensors see. Planning a real acquisition? Set the angles of the offered images and read the report.
 
@@ -2371,11 +2371,16 @@ Run from its dialog, it adds sar_rpc.vrt, optical.tif and dem.tif to the project
 
 Szenengröße (PRESET): default (1000 m x 1500 m: SAR etwa 820 x 1690 px, optisch etwa 1370 x 1700 px, 40 Verknüpfungspunkte; etwa 40 s), small (200 m x 200 m: etwa 190 x 250 und 275 x 260 px, 16 Verknüpfungspunkte; wenige Sekunden) oder large (4 km x 4 km auf einem 1-m-DOM: SAR etwa 2830 x 4750 px, optisch etwa 4880 x 4800 px, 60 Verknüpfungspunkte; etwa 1,5 min und 14 GB Speicher: der Prüfstand der Zuordnung für große Szenen).
 
-Das SAR-Bild liegt in Schrägentfernungsgeometrie aus einer sonnensynchronen Bahn in ~514 km Höhe: SAR-Überflugrichtung (SAR_PASS: descending oder ascending), SAR-Blickseite (SAR_LOOK: right oder left), Einfallswinkel und Pixelabstand nach Wahl; Layover, Verkürzung, Schatten, Doppelreflexion, Speckle mit Äquivalenter Anzahl der SAR-Looks (SAR_LOOKS); seine Metadaten werden im generischen SAR-JSON des Plugins geschrieben (sar.json), und sar_rpc.vrt ist das SAR-Bild mit einem an dieses Modell angepassten RPC, so wie SAR-RPC aus Produktmetadaten (sarstereo:sarrpc) ihn schreibt. Das optische Zeilenscanner-Bild (Off-Nadir-Winkel, Azimut des Satelliten von der Szene aus, Bodenauflösung nach Wahl; verdeckte Flächen entfernt, Sonnenschattierung und Schlagschatten) hat einen herstellerähnlichen RPC, an die strenge Kamera angepasst, dem der Bias im optischen RPC (BIAS_COL_PX, BIAS_ROW_PX, Pixel) hinzugefügt wird (optical_true.vrt trägt den unverfälschten RPC).
+Das SAR-Bild liegt in Schrägentfernungsgeometrie aus einer sonnensynchronen Bahn in ~514 km Höhe: SAR-Überflugrichtung (SAR_PASS: descending oder ascending), SAR-Blickseite (SAR_LOOK: right oder left), Einfallswinkel und Pixelabstand nach Wahl; Layover, Verkürzung, Schatten, Doppelreflexion, Speckle mit Äquivalenter Anzahl der SAR-Looks (SAR_LOOKS). SAR-Radiometrie (SAR_RADIOMETRY): basic (Speckle auf einer mittleren Rückstreuung je Material) oder vhr, näher an einem VHR-Produkt (Textur je Klasse, kohärente Punktstreuer auf Dächern und Fassaden, kohärente Doppelreflexionslinien, eine Hamming-gewichtete Impulsantwort mit korreliertem Speckle; ganze Looks). Seine Metadaten werden im generischen SAR-JSON des Plugins geschrieben (sar.json), und sar_rpc.vrt ist das SAR-Bild mit einem an dieses Modell angepassten RPC, so wie SAR-RPC aus Produktmetadaten (sarstereo:sarrpc) ihn schreibt. Das optische Zeilenscanner-Bild (Off-Nadir-Winkel, Azimut des Satelliten von der Szene aus, Bodenauflösung nach Wahl; verdeckte Flächen entfernt, Sonnenschattierung und Schlagschatten) hat einen herstellerähnlichen RPC, an die strenge Kamera angepasst, dem der Bias im optischen RPC (BIAS_COL_PX, BIAS_ROW_PX, Pixel) hinzugefügt wird (optical_true.vrt trägt den unverfälschten RPC).
 
 Wahrheitsausgaben: das DOM, Verknüpfungspunkte an Dachecken (Rauschen der Verknüpfungspunkte, TIE_POINT_NOISE_PX, auf den optischen Koordinaten; Grobe Fehler unter den Verknüpfungspunkten, N_BLUNDERS, nur in truth.json markiert), eine LiDAR-ähnliche LAS-Punktwolke (~6 Punkte je m²), ein SRTM-ähnliches 30-m-DGM (EGM96-Höhen) und ein Geometriebericht: Schnittwinkel, Parallaxe je Höhenmeter, erwartete Höhengenauigkeit, Anteil der Szene, den beide Sensoren sehen. Sie planen eine echte Aufnahme? Stellen Sie die Winkel der angebotenen Bilder ein und lesen Sie den Bericht.
 
 Aus seinem Dialog gestartet, fügt der Algorithmus sar_rpc.vrt, optical.tif und dem.tif dem Projekt hinzu: Das Dock für Epipolarkurven und Verknüpfungspunkte übernimmt das Paar und das DGM sofort.</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/simulate_scene.py" line="128"/>
+        <source>SAR radiometry</source>
+        <translation>SAR-Radiometrie</translation>
     </message>
 </context>
 <context>

@@ -12,7 +12,16 @@ and splatted bilinearly:
   sample nearer the sensor lies above its line of sight); layover and
   foreshortening come from the projection itself; walls facing the sensor add a
   double-bounce return at their foot; multiplicative speckle (gamma, L looks)
-  and a noise floor.
+  and a noise floor.  That is the ``"basic"`` radiometry.  The ``"vhr"`` one (:class:`SarRadiometry`) is
+  closer to a VHR product (TerraSAR-X spotlight, Umbra, Capella): per-class texture (the backscatter of each
+  sample is scaled by a unit-mean gamma variate of the class's order, so that distributed clutter is
+  K-distributed, Oliver & Quegan 2004, ch. 11), coherent point scatterers on roofs (furniture: chimneys, vents,
+  air conditioners) and on the facades facing the sensor (window corners, balconies), double-bounce lines at
+  the wall-ground corners as coherent returns (Franceschetti et al. 2002; Auer et al. 2010), and a complex image
+  formation: each look is circular Gaussian speckle plus the coherent scatterers, band-limited by a Hamming
+  weighted spectrum (an oversampled impulse response with sidelobes, so that speckle is correlated between
+  neighbouring pixels as in a real product), the looks' intensities averaged.  Layover brightening comes from
+  the projection in both.
 * Optical: z-buffer (the nearest surface wins), Lambertian shading from the sun
   with cast shadows (a z-buffer seen from the sun), a non-linear mapping of the
   shared albedo, sensor noise; 11-bit counts.
@@ -24,12 +33,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..errors import InputError
 from ..progress import Progress, check_cancelled, ensure_progress
 from . import _kernels
 from .localpoly import LocalPolynomial
 from .scene import MATERIALS, Scene
 
-__all__ = ["Samples", "render_optical", "render_sar", "surface_samples"]
+__all__ = ["RADIOMETRIES", "SarRadiometry", "Samples", "impulse_response", "render_optical", "render_sar",
+           "surface_samples"]
 
 
 @dataclass
@@ -165,6 +176,8 @@ class SarRender:
     col: np.ndarray
     row: np.ndarray
     model_error_px: float
+    radiometry: str = "basic"
+    point_scatterers: np.ndarray | None = None  # (k, 4): easting, northing, height, RCS of the coherent points
 
 
 def _sar_backscatter(samples: Samples, look: np.ndarray) -> np.ndarray:
@@ -185,16 +198,148 @@ def _sar_backscatter(samples: Samples, look: np.ndarray) -> np.ndarray:
     return sigma
 
 
+@dataclass(frozen=True)
+class SarRadiometry:
+    """How the SAR image's grey values are made (see the module's docstring); ``basic()`` and ``vhr()``.
+
+    Texture orders are the shape of a unit-mean gamma variate per sample (``inf``: no texture); point scatterers
+    have a log-normal radar cross section (median ``*_rcs_m2``, log-sigma ``rcs_log_sigma``) and a uniform phase.
+    """
+
+    name: str = "basic"
+    texture_order: tuple = ()  # ((material name, order), ...); walls under "wall"
+    furniture_per_m2: float = 0.0  # roof point scatterers per m^2 of visible roof
+    furniture_rcs_m2: float = 0.0
+    furniture_height_m: tuple = (0.3, 1.5)  # above the roof, uniform
+    facade_scatterers_per_m2: float = 0.0  # per m^2 of facade facing the sensor
+    facade_rcs_m2: float = 0.0
+    rcs_log_sigma: float = 0.7
+    coherent_double_bounce: bool = False
+    oversampling: float = 1.0  # pixel spacing / resolution: the spectrum fills 1 / oversampling of the band
+    hamming: float = 1.0  # generalised Hamming weighting of the spectrum a + (1 - a) cos: 0.54 Hamming; 1: none
+
+    @classmethod
+    def basic(cls) -> SarRadiometry:
+        return cls()
+
+    @classmethod
+    def vhr(cls) -> SarRadiometry:
+        return cls(name="vhr", texture_order=(("ground", 8.0), ("road", 30.0), ("roof", 2.5), ("gable", 3.0),
+                                              ("tree", 1.2), ("wall", 1.5)),
+                   furniture_per_m2=0.05, furniture_rcs_m2=3.0, facade_scatterers_per_m2=0.04, facade_rcs_m2=2.0,
+                   coherent_double_bounce=True, oversampling=1.2, hamming=0.54)
+
+    @property
+    def complex_formation(self) -> bool:
+        return self.oversampling > 1.0 or self.hamming < 1.0 or self.coherent_double_bounce
+
+
+#: the radiometries of ``sarstereo:simulatescene`` (SAR_RADIOMETRY)
+RADIOMETRIES = {"basic": SarRadiometry.basic, "vhr": SarRadiometry.vhr}
+
+
+def impulse_response(shape: tuple[int, int], oversampling: float, hamming: float) -> np.ndarray:
+    """The spectral weighting (complex128 FFT layout) of a SAR image of ``shape``: unit energy.
+
+    Separable: each axis keeps the frequencies below ``0.5 / oversampling`` cycles per pixel, weighted by
+    ``hamming + (1 - hamming) * cos(2 pi f / B)`` with ``B = 1 / oversampling`` (0.54: Hamming's window, 1: no
+    weighting); scaled so that the
+    mean of ``|W|^2`` over all frequencies is 1 (the impulse response has unit energy: a distributed
+    scene's mean intensity is kept).
+    """
+    axes = []
+    for n in shape:
+        f = np.fft.fftfreq(n)
+        band = 1.0 / oversampling
+        w = np.where(np.abs(f) <= band / 2, hamming + (1.0 - hamming) * np.cos(2 * np.pi * f / band), 0.0)
+        w /= np.sqrt(np.mean(w * w))
+        axes.append(w)
+    return np.outer(axes[0], axes[1]).astype(np.complex128)
+
+
+def _texture(samples: Samples, radiometry: SarRadiometry, rng) -> np.ndarray:
+    orders = dict(radiometry.texture_order)
+    tex = np.ones(samples.size)
+    for name, order in orders.items():
+        if not np.isfinite(order):
+            continue
+        mask = samples.wall if name == "wall" else (samples.material == MATERIALS[name]) & ~samples.wall
+        k = int(mask.sum())
+        if k:
+            tex[mask] = rng.gamma(shape=order, scale=1.0 / order, size=k)
+    return tex
+
+
+def _point_scatterers(samples: Samples, visible, look, radiometry: SarRadiometry, rng):
+    """(e, n, h, rcs) of the roof and facade point scatterers (drawn per sample by its area)."""
+    out = []
+    roof = ((samples.material == MATERIALS["roof"]) | (samples.material == MATERIALS["gable"])) & ~samples.wall
+    facing = samples.wall & (look @ samples.normal > 0)
+    for mask, density, rcs, lift in ((roof & visible, radiometry.furniture_per_m2, radiometry.furniture_rcs_m2,
+                                      radiometry.furniture_height_m),
+                                     (facing & visible, radiometry.facade_scatterers_per_m2, radiometry.facade_rcs_m2,
+                                      (0.0, 0.0))):
+        if density <= 0 or not mask.any():
+            continue
+        idx = np.nonzero(mask)[0]
+        keep = idx[rng.random(idx.size) < density * samples.area[idx]]
+        h = samples.h[keep] + rng.uniform(lift[0], lift[1], keep.size)
+        sigma = rcs * np.exp(radiometry.rcs_log_sigma * rng.standard_normal(keep.size))
+        out.append((samples.e[keep], samples.n[keep], h, sigma))
+    if not out:
+        return (np.empty(0),) * 4
+    return tuple(np.concatenate(a) for a in zip(*out))
+
+
+def _complex_image(intensity, coherent, looks, radiometry: SarRadiometry, rng):
+    """Mean intensity and the looks' averaged intensity of distributed ``intensity`` plus ``coherent`` amplitude.
+
+    Each look: ``sqrt(intensity) g + coherent`` with ``g`` unit circular Gaussian (1 when ``looks`` <= 0),
+    filtered by :func:`impulse_response` on an image padded by 16 pixels (no wrap-around).
+    """
+    pad = 16
+    shape = (intensity.shape[0] + 2 * pad, intensity.shape[1] + 2 * pad)
+    core = (slice(pad, pad + intensity.shape[0]), slice(pad, pad + intensity.shape[1]))
+    w = impulse_response(shape, radiometry.oversampling, radiometry.hamming)
+    big_i = np.zeros(shape)
+    big_i[core] = intensity
+    big_c = np.zeros(shape, np.complex128)
+    big_c[core] = coherent
+    h = np.fft.ifft2(w)
+    kernel = np.fft.fft2(np.abs(h) ** 2)  # expected intensity of filtered speckle: |h|^2 convolved with intensity
+    coherent_f = np.fft.ifft2(np.fft.fft2(big_c) * w)
+    mean = np.real(np.fft.ifft2(np.fft.fft2(big_i) * kernel)) + np.abs(coherent_f) ** 2
+    n_looks = max(int(round(looks)), 1) if looks and looks > 0 else 0
+    if n_looks == 0:
+        field = np.fft.ifft2(np.fft.fft2(np.sqrt(big_i) + big_c) * w)
+        observed = np.abs(field) ** 2
+    else:
+        observed = np.zeros(shape)
+        amp = np.sqrt(big_i / 2.0)
+        for _ in range(n_looks):
+            g = rng.standard_normal(shape) + 1j * rng.standard_normal(shape)
+            observed += np.abs(np.fft.ifft2(np.fft.fft2(amp * g + big_c) * w)) ** 2
+        observed /= n_looks
+    return np.maximum(mean[core], 0.0), observed[core]
+
+
 def render_sar(scene: Scene, samples: Samples, geometry, to_lonlat, looks: float = 1.0, seed: int = 0,
                double_bounce: float = 6.0, layover_m: float = 3.0, noise_floor: float = 0.004,
-               progress: Progress | None = None) -> SarRender:
+               radiometry: SarRadiometry | str = "basic", progress: Progress | None = None) -> SarRender:
     """Render the SAR image of ``scene`` in ``geometry`` (a SarGeometry).
 
     Args:
         to_lonlat: callable (easting, northing) -> (lon, lat) for the scene's CRS.
         looks: equivalent number of looks of the speckle (<= 0: no speckle).
         double_bounce: strength of the wall-ground double bounce relative to a wall's own return.
+        radiometry: a :class:`SarRadiometry` or the name of one (``RADIOMETRIES``); ``"basic"`` renders as
+            the simulator always has (the same images for the same seed); ``"vhr"`` rounds ``looks`` to whole
+            looks (>= 1).
     """
+    if isinstance(radiometry, str):
+        if radiometry not in RADIOMETRIES:
+            raise InputError(f"Unknown SAR radiometry {radiometry!r}.", f"Use one of {', '.join(RADIOMETRIES)}.")
+        radiometry = RADIOMETRIES[radiometry]()
     progress = ensure_progress(progress)
     n_cols, n_rows = geometry.image_size
     rows, cols = scene.shape
@@ -244,15 +389,34 @@ def render_sar(scene: Scene, samples: Samples, geometry, to_lonlat, looks: float
     progress(0.6)
     check_cancelled(progress)
     sigma = _sar_backscatter(samples, look) * samples.area * visible
+    vhr_rng = np.random.default_rng([seed, 0x5A4])  # its own stream: the basic images stay as they were
+    if radiometry.texture_order:
+        sigma = sigma * _texture(samples, radiometry, vhr_rng)
     intensity = np.zeros((n_rows, n_cols))
     _kernels.splat_bilinear(col, row, sigma, intensity)
+    coherent_re = np.zeros((n_rows, n_cols))
+    coherent_im = np.zeros((n_rows, n_cols))
+
+    def add_coherent(c, r, rcs):
+        phase = vhr_rng.uniform(0.0, 2 * np.pi, rcs.size)
+        amp = np.sqrt(rcs)
+        _kernels.splat_bilinear(c, r, amp * np.cos(phase), coherent_re)
+        _kernels.splat_bilinear(c, r, amp * np.sin(phase), coherent_im)
+
     # double bounce: walls facing the sensor return at the range of their foot
     facing = samples.wall & visible & (look @ samples.normal > 0)
     if facing.any():
         fe, fn, fh = samples.e[facing], samples.n[facing], samples.foot_h[facing]
         fc, fr = poly(fe, fn, fh)
         strength = double_bounce * 0.35 * (look @ samples.normal[:, facing]) * samples.area[facing]
-        _kernels.splat_bilinear(fc, fr, strength, intensity)
+        if radiometry.coherent_double_bounce:
+            add_coherent(fc, fr, strength)
+        else:
+            _kernels.splat_bilinear(fc, fr, strength, intensity)
+    pe, pn, ph, prcs = _point_scatterers(samples, visible, look, radiometry, vhr_rng)
+    if prcs.size:
+        pc, pr = poly(pe, pn, ph)
+        add_coherent(pc, pr, prcs)
     progress(0.75)
     hmin = np.full((n_rows, n_cols), np.inf)
     hmax = np.full((n_rows, n_cols), -np.inf)
@@ -262,14 +426,20 @@ def render_sar(scene: Scene, samples: Samples, geometry, to_lonlat, looks: float
     mean = float(np.mean(intensity[intensity > 0])) if np.any(intensity > 0) else 1.0
     intensity = intensity + noise_floor * mean
     rng = np.random.default_rng(seed)
-    if looks and looks > 0:
-        speckle = rng.gamma(shape=looks, scale=1.0 / looks, size=intensity.shape)
+    if radiometry.complex_formation:
+        intensity, observed = _complex_image(intensity, coherent_re + 1j * coherent_im, looks, radiometry, rng)
+        amplitude = np.sqrt(observed).astype(np.float32)
     else:
-        speckle = 1.0
-    amplitude = np.sqrt(intensity * speckle).astype(np.float32)
+        intensity = intensity + coherent_re ** 2 + coherent_im ** 2
+        if looks and looks > 0:
+            speckle = rng.gamma(shape=looks, scale=1.0 / looks, size=intensity.shape)
+        else:
+            speckle = 1.0
+        amplitude = np.sqrt(intensity * speckle).astype(np.float32)
     progress(1.0)
     return SarRender(intensity=intensity, amplitude=amplitude, visible=visible, layover=layover, col=col, row=row,
-                     model_error_px=float(np.max(poly.max_error[:2])))
+                     model_error_px=float(np.max(poly.max_error[:2])), radiometry=radiometry.name,
+                     point_scatterers=np.column_stack([pe, pn, ph, prcs]))
 
 
 @dataclass

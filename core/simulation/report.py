@@ -123,7 +123,7 @@ def geometry_report(sim) -> Report:
         ["azimuth of the sensor seen from the scene (deg)", f["sar_look_azimuth_deg"], f["optical_look_azimuth_deg"]],
         ["pass / look", f"{p.sar_pass}, {p.sar_look}-looking, heading {f['sar_heading_deg']:.1f} deg",
          f"off-nadir {p.optical_off_nadir_deg:g} deg"],
-        ["radiometry", f"{p.sar_looks:g} look(s){', despeckled' if p.sar_despeckle else ''}",
+        ["radiometry", f"{p.sar_radiometry}, {p.sar_looks:g} look(s){', despeckled' if p.sar_despeckle else ''}",
          f"sun azimuth {p.sun_azimuth_deg:g}, elevation {p.sun_elevation_deg:g} deg"],
     ], caption="Sensor geometry (rigorous models: range-Doppler; pushbroom collinearity)")
     fit = sim.optical_fit.check.stats()

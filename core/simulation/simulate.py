@@ -26,7 +26,7 @@ from ..progress import Progress, SubProgress, check_cancelled, ensure_progress
 from ..rpc.fit import FitReport, fit_rpc_to_model
 from ..rpc.model import Rpc
 from ..transform import transform_arrays
-from .render import OpticalRender, SarRender, render_optical, render_sar, surface_samples
+from .render import RADIOMETRIES, OpticalRender, SarRender, render_optical, render_sar, surface_samples
 from .scene import MATERIALS, Scene, generate_scene, scene_from_dsm
 from .sensors import build_pushbroom, build_sar_geometry
 
@@ -62,6 +62,7 @@ class SimulationParameters:
     sar_pixel_m: float = 1.0
     sar_looks: float = 1.0
     sar_despeckle: bool = False
+    sar_radiometry: str = "basic"  # RADIOMETRIES: "basic" (as always) or "vhr" (texture, point scatterers, PSF)
     optical_off_nadir_deg: float = 20.0
     optical_azimuth_deg: float = 100.0
     optical_gsd_m: float = 1.0
@@ -81,6 +82,9 @@ class SimulationParameters:
             raise InputError("Pixel spacings must be larger than 0.05 m.")
         if self.sar_looks < 0:
             raise InputError("The number of looks must be positive (0: no speckle).")
+        if self.sar_radiometry not in RADIOMETRIES:
+            raise InputError(f"Unknown SAR radiometry {self.sar_radiometry!r}.",
+                             f"Use one of {', '.join(RADIOMETRIES)}.")
         if self.n_blunders < 0 or self.tie_point_noise_px < 0:
             raise InputError("Tie point noise and the number of blunders cannot be negative.")
 
@@ -199,6 +203,7 @@ def simulate(params: SimulationParameters, progress: Progress | None = None) -> 
     timings["samples"] = time.perf_counter() - t
     t = time.perf_counter()
     sar_render = render_sar(scene, samples, sar, to_lonlat, looks=params.sar_looks, seed=params.seed,
+                            radiometry=params.sar_radiometry,
                             progress=SubProgress(progress, 0.1, 0.4))
     timings["sar rendering"] = time.perf_counter() - t
     amplitude = sar_render.amplitude
@@ -601,7 +606,8 @@ def truth_document(sim: Simulation) -> dict:
                  "meaning": "delivered optical RPC projection minus true projection, pixels"},
         "sar": {"metadata": "sar.json", "image_size": list(sim.sar.image_size), "look_side": sim.sar.look_side,
                 "pass": sim.params.sar_pass, "pixel_m": sim.params.sar_pixel_m, "looks": sim.params.sar_looks,
-                "despeckled": sim.params.sar_despeckle},
+                "despeckled": sim.params.sar_despeckle, "radiometry": sim.params.sar_radiometry,
+                "point_scatterers": int(sim.sar_render.point_scatterers.shape[0])},
         "optical": {
             "image_size": list(cam.image_size), "gsd_m": sim.params.optical_gsd_m,
             "off_nadir_deg": sim.params.optical_off_nadir_deg, "azimuth_deg": sim.params.optical_azimuth_deg,

@@ -15,6 +15,7 @@ from qgis.core import (
 )
 
 from ...core.progress import SubProgress
+from ...core.simulation.render import RADIOMETRIES
 from ...core.simulation.simulate import PRESETS, SimulationParameters, simulate, write_simulation
 from ..layers import raster_parameter_source
 from ..qgis_compat import FLAG_ADVANCED, NUMBER_DOUBLE, NUMBER_INTEGER
@@ -39,6 +40,7 @@ class SimulateSceneAlgorithm(SarStereoAlgorithm):
     SAR_PIXEL_M = "SAR_PIXEL_M"
     SAR_LOOKS = "SAR_LOOKS"
     SAR_DESPECKLE = "SAR_DESPECKLE"
+    SAR_RADIOMETRY = "SAR_RADIOMETRY"
     OPTICAL_OFF_NADIR_DEG = "OPTICAL_OFF_NADIR_DEG"
     OPTICAL_AZIMUTH_DEG = "OPTICAL_AZIMUTH_DEG"
     OPTICAL_GSD_M = "OPTICAL_GSD_M"
@@ -84,7 +86,10 @@ class SimulateSceneAlgorithm(SarStereoAlgorithm):
             "The SAR image is in slant-range geometry from a ~514 km sun-synchronous orbit: SAR orbit pass "
             "(SAR_PASS: descending or ascending), SAR look side (SAR_LOOK: right or left), incidence angle and "
             "pixel spacing as chosen; layover, foreshortening, shadow, double bounce, speckle with SAR "
-            "equivalent number of looks (SAR_LOOKS); its metadata is written in the plugin's generic SAR "
+            "equivalent number of looks (SAR_LOOKS). SAR radiometry (SAR_RADIOMETRY): basic (speckle on a "
+            "mean backscatter per material) or vhr, closer to a VHR product (per-class texture, coherent point "
+            "scatterers on roofs and facades, coherent double-bounce lines, a Hamming-weighted impulse response "
+            "with correlated speckle; whole looks). Its metadata is written in the plugin's generic SAR "
             "JSON (sar.json), and sar_rpc.vrt is the SAR image with an RPC fitted to that model, as SAR RPC from "
             "product metadata (sarstereo:sarrpc) writes it. The optical pushbroom image (off-nadir angle, "
             "azimuth of the satellite seen from the scene, "
@@ -120,6 +125,8 @@ class SimulateSceneAlgorithm(SarStereoAlgorithm):
         self.addParameter(QgsProcessingParameterNumber(
             self.SAR_LOOKS, self.tr("SAR equivalent number of looks (0: no speckle)"),
             type=NUMBER_DOUBLE, defaultValue=1.0, minValue=0.0, maxValue=100.0))
+        self.addParameter(enum_parameter(self.SAR_RADIOMETRY, self.tr("SAR radiometry"), list(RADIOMETRIES),
+                                         "basic"))
         param = QgsProcessingParameterBoolean(self.SAR_DESPECKLE, self.tr("Despeckle the SAR image (non-local means)"),
                                               defaultValue=False)
         param.setFlags(param.flags() | FLAG_ADVANCED)
@@ -186,6 +193,7 @@ class SimulateSceneAlgorithm(SarStereoAlgorithm):
             sar_pixel_m=self.parameterAsDouble(parameters, self.SAR_PIXEL_M, context),
             sar_looks=self.parameterAsDouble(parameters, self.SAR_LOOKS, context),
             sar_despeckle=self.parameterAsBool(parameters, self.SAR_DESPECKLE, context),
+            sar_radiometry=enum_value(self, parameters, self.SAR_RADIOMETRY, context),
             optical_off_nadir_deg=self.parameterAsDouble(parameters, self.OPTICAL_OFF_NADIR_DEG, context),
             optical_azimuth_deg=self.parameterAsDouble(parameters, self.OPTICAL_AZIMUTH_DEG, context),
             optical_gsd_m=self.parameterAsDouble(parameters, self.OPTICAL_GSD_M, context),

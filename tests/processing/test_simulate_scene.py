@@ -74,10 +74,12 @@ def test_needs_laspy_numba_opencv(sarstereo_provider, monkeypatch):
 
 @pytest.mark.slow
 def test_simulatescene_from_qgis_process(qgis_profile, tmp_path):
-    result = qgis_env.run_algorithm("sarstereo:simulatescene", {"PRESET": "small", "OUTPUT_FOLDER": tmp_path / "s"},
-                                    qgis_profile)
+    result = qgis_env.run_algorithm("sarstereo:simulatescene", {"PRESET": "small", "SAR_RADIOMETRY": "vhr",
+                                                                 "OUTPUT_FOLDER": tmp_path / "s"}, qgis_profile)
     assert result["results"]["N_TIE_POINTS"] >= 8
     assert (tmp_path / "s" / "optical.tif").is_file()
+    truth = json.loads((tmp_path / "s" / "truth.json").read_text())
+    assert truth["sar"]["radiometry"] == "vhr" and truth["sar"]["point_scatterers"] > 50
 
 
 def test_temporary_output_folder(sarstereo_provider, tmp_path, monkeypatch):
