@@ -25,7 +25,8 @@ def height_errors(las_path: Path | str, truth_path: Path | str):
     return dz, (float(ok.mean()) if ok.size else 0.0)
 
 
-def coverage(las_path: Path | str, scene_folder: Path | str, cell_m: float = 1.0, tolerance_m: float = 1.0) -> dict:
+def coverage(las_path: Path | str, scene_folder: Path | str, cell_m: float = 1.0, tolerance_m: float = 1.0,
+             px_per_m: float | None = None, outlier_m: float = 5.0) -> dict:
     """How much of the imaged area a point cloud reconstructs, from the scene's ``truth_dsm.tif`` and
     ``visibility.tif`` (the simulator's flags: 1 seen by the SAR, 2 by the optical camera, 4 SAR layover, 8 roof,
     16 imaged area).
@@ -33,7 +34,10 @@ def coverage(las_path: Path | str, scene_folder: Path | str, cell_m: float = 1.0
     On cells of ``cell_m`` (blocks of the truth grid; a block takes a flag that most of its truth cells have): the
     share of the imaged area's cells with a point within ``tolerance_m`` of the truth (the truth cell under the
     point), of all of them (``area``), of those both sensors see (seen by both, not in layover: ``joint``) and of
-    the roof cells (``roof``), and the median abs(dz) of the points inside the imaged area."""
+    the roof cells (``roof``), and the median abs(dz) of the points inside the imaged area.  Of those points:
+    the share more than ``outlier_m`` off the truth (``outliers``), the RMS of dz over the others
+    (``rmse_inliers_m``), and with ``px_per_m`` (the disparity per metre of height along the matched curves) the
+    shares within 1 and 2 disparity pixels (``within_1px``, ``within_2px``)."""
     import laspy
     import numpy as np
     from osgeo import gdal
@@ -68,7 +72,16 @@ def coverage(las_path: Path | str, scene_folder: Path | str, cell_m: float = 1.0
     def share(mask):
         return float(good[mask].sum() / max(int(mask.sum()), 1))
 
+    dz_in = dz[in_area]
+    n_in = max(dz_in.size, 1)
+    inliers = dz_in[dz_in <= outlier_m]
+    extra = {"outliers": float((dz_in > outlier_m).sum() / n_in),
+             "rmse_inliers_m": float(np.sqrt(np.mean(inliers ** 2))) if inliers.size else float("nan")}
+    if px_per_m:
+        extra["within_1px"] = float((dz_in * px_per_m <= 1.0).sum() / n_in)
+        extra["within_2px"] = float((dz_in * px_per_m <= 2.0).sum() / n_in)
+
     return {"points": int(in_area.sum()), "median_abs_dz_m": float(np.median(dz[in_area])) if in_area.any() else
             float("nan"), "area": share(inner), "joint": share(joint), "roof": share(roof),
             "joint_of_area": float(joint.sum() / max(int(inner.sum()), 1)),
-            "roof_of_area": float(roof.sum() / max(int(inner.sum()), 1)), "cell_m": f * gt[1]}
+            "roof_of_area": float(roof.sum() / max(int(inner.sum()), 1)), "cell_m": f * gt[1], **extra}
