@@ -1,0 +1,296 @@
+"""Automatic tie points between two images with sensor models: optical-optical by SIFT features.
+
+What :func:`feature_tie_points` does:
+
+1. **Features**: SIFT keypoints and descriptors (Lowe 2004, OpenCV's implementation) in both images, on 8-bit
+   copies stretched between the 0.5 and 99.5 % quantiles of their valid pixels (no-data masked).
+2. **Matches**: each reference descriptor's two nearest target descriptors (L2); a match is kept when the
+   nearest is clearly nearer than the second (Lowe's ratio test, ``ratio``) and when the target descriptor's own
+   nearest reference descriptor is the same one (mutual).  ``distinctness = 1 - d1 / d2``; ``score`` is the
+   cosine similarity of the two descriptors.
+3. **The RPC chain**: every reference pixel has its epipolar curve in the target (localise at a height,
+   project into the target).  The height where the curve passes nearest the matched target pixel is the
+   point's height (:func:`intersect_on_curves`, the intersection of the two lines of sight in image space), and
+   the signed distance there is its **across-curve offset**.  A target model with a bias shifts every match
+   across the curves by about the same amount (the along-curve part of the bias goes into the height), so the
+   offsets are modelled as an affine function of the reference position, fitted by least squares with the
+   matches more than ``sigmas`` robust sigmas (1.4826 x MAD, at least ``floor_px``) off rejected, until the set
+   is stable; matches whose height falls outside the search range are rejected too.
+4. **Spread**: the reference window is cut into ``grid`` x ``grid`` cells and the points taken round-robin, the
+   most distinct of each cell first, up to ``max_points``.
+
+Pixel coordinates in and out are GDAL's of the whole images (an OpenCV keypoint at ``(x, y)`` is the pixel
+``(x + 0.5, y + 0.5)``); heights are ellipsoidal metres.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..errors import InputError, InsufficientDataError
+from ..progress import Progress, check_cancelled, ensure_progress
+
+__all__ = ["AutoTiePoints", "across_model", "feature_tie_points", "intersect_on_curves", "stretch_to_uint8"]
+
+#: quantiles of the valid pixels the 8-bit copies for SIFT are stretched between
+STRETCH_QUANTILES = (0.5, 99.5)
+
+
+@dataclass
+class AutoTiePoints:
+    """Tie points found automatically: the table ``blockadjustment`` reads, and how they were found.
+
+    ``across_px`` is each point's signed offset from its reference pixel's epipolar curve in the target
+    (positive to the right of the curve's direction of rising height, columns right and rows down);
+    ``summary`` has the counts of each step and the across-curve model.
+    """
+
+    ids: np.ndarray
+    ref_col: np.ndarray
+    ref_row: np.ndarray
+    tgt_col: np.ndarray
+    tgt_row: np.ndarray
+    h: np.ndarray
+    score: np.ndarray
+    distinctness: np.ndarray
+    across_px: np.ndarray
+    method: str = "features"
+    summary: dict = field(default_factory=dict)
+
+    def __len__(self) -> int:
+        return int(self.ref_col.size)
+
+    def to_tie_points(self):
+        """The points as :class:`core.adjustment.block.TiePoints` (their heights included)."""
+        from ..adjustment.block import TiePoints
+
+        return TiePoints(self.ids, self.ref_col, self.ref_row, self.tgt_col, self.tgt_row, h=self.h)
+
+    def rows(self) -> list[dict]:
+        """One dict per point: ``id, ref_col, ref_row, tgt_col, tgt_row, h, score, distinctness, method``."""
+        return [{"id": str(self.ids[k]), "ref_col": float(self.ref_col[k]), "ref_row": float(self.ref_row[k]),
+                 "tgt_col": float(self.tgt_col[k]), "tgt_row": float(self.tgt_row[k]), "h": float(self.h[k]),
+                 "score": float(self.score[k]), "distinctness": float(self.distinctness[k]), "method": self.method}
+                for k in range(len(self))]
+
+
+def stretch_to_uint8(image: np.ndarray, quantiles=STRETCH_QUANTILES) -> tuple[np.ndarray, np.ndarray]:
+    """(8-bit copy, mask of valid pixels as 0/255): linear between the quantiles of the finite pixels."""
+    img = np.asarray(image, np.float64)
+    valid = np.isfinite(img)
+    if valid.sum() < 16:
+        raise InsufficientDataError("An image has (almost) no valid pixel to find features in.")
+    lo, hi = np.percentile(img[valid], quantiles)
+    if not hi > lo:
+        raise InsufficientDataError("An image is constant: it has no features to match.",
+                                    "Check its no-data value and that the window shows the scene.")
+    out = np.zeros(img.shape, np.uint8)
+    out[valid] = np.round(255.0 * np.clip((img[valid] - lo) / (hi - lo), 0.0, 1.0)).astype(np.uint8)
+    return out, (valid * 255).astype(np.uint8)
+
+
+def _curve_point(ref_model, tgt_model, col, row, h):
+    lon, lat = ref_model.localise(col, row, h, on_failure="nan")
+    lon, lat = np.asarray(lon, np.float64), np.asarray(lat, np.float64)
+    ok = np.isfinite(lon) & np.isfinite(lat)
+    tc = np.full(np.shape(lon), np.nan)
+    tr = np.full(np.shape(lon), np.nan)
+    if ok.any():
+        tc[ok], tr[ok] = tgt_model.project(lon[ok], lat[ok], np.broadcast_to(h, lon.shape)[ok])
+    return tc, tr
+
+
+def intersect_on_curves(ref_model, tgt_model, ref_col, ref_row, tgt_col, tgt_row, h_min: float, h_max: float,
+                        iterations: int = 4):
+    """``(h, across_px, along_px)`` of each pair: the height where the reference pixel's epipolar curve passes
+    nearest the target pixel, the signed across-curve distance there (positive to the right of the direction
+    of rising height) and the remaining along-curve distance (0 where the height is inside the range; else the
+    distance past the range's end, the height clipped to it).
+
+    Newton steps on the curve's tangent (central differences of 1 m), from the middle of the range; RPC curves
+    bend by under a pixel over a scene's heights, so 4 steps reach round-off.  NaN where a model cannot answer.
+    """
+    rc, rr, tc, tr = (np.asarray(v, np.float64).ravel() for v in (ref_col, ref_row, tgt_col, tgt_row))
+    h = np.full(rc.shape, 0.5 * (h_min + h_max))
+    dh = 1.0
+    for _ in range(iterations):
+        c0, r0 = _curve_point(ref_model, tgt_model, rc, rr, h)
+        cp, rp = _curve_point(ref_model, tgt_model, rc, rr, h + dh)
+        cm, rm = _curve_point(ref_model, tgt_model, rc, rr, h - dh)
+        uc, ur = (cp - cm) / (2 * dh), (rp - rm) / (2 * dh)
+        norm2 = uc * uc + ur * ur
+        step = ((tc - c0) * uc + (tr - r0) * ur) / np.where(norm2 > 0, norm2, np.nan)
+        h = np.clip(h + step, h_min, h_max)
+    c0, r0 = _curve_point(ref_model, tgt_model, rc, rr, h)
+    cp, rp = _curve_point(ref_model, tgt_model, rc, rr, h + dh)
+    cm, rm = _curve_point(ref_model, tgt_model, rc, rr, h - dh)
+    uc, ur = cp - cm, rp - rm
+    norm = np.hypot(uc, ur)
+    uc, ur = uc / norm, ur / norm
+    dc, dr = tc - c0, tr - r0
+    across = dc * (-ur) + dr * uc  # the right-hand normal of (uc, ur) with rows pointing down
+    along = dc * uc + dr * ur
+    return h, across, along
+
+
+def across_model(ref_col, ref_row, across, sigmas: float = 3.0, floor_px: float = 0.5, max_rounds: int = 20):
+    """Robust affine model of the across-curve offsets over the reference image: ``(coefficients, kept,
+    sigma_px)``, ``offset = c0 + c1 (col - col_mean) / scale + c2 (row - row_mean) / scale``.
+
+    Least squares on the kept points; a point is kept when its residual is within ``sigmas`` x
+    max(1.4826 x MAD of the residuals, ``floor_px`` / ``sigmas``); repeated until the kept set is stable.
+    Fewer than 6 points: a constant offset (the median) instead of the affine.
+    """
+    x = np.asarray(ref_col, np.float64)
+    y = np.asarray(ref_row, np.float64)
+    a = np.asarray(across, np.float64)
+    n = a.size
+    xm, ym = float(np.mean(x)), float(np.mean(y))
+    scale = max(float(np.ptp(x)), float(np.ptp(y)), 1.0)
+    design = np.column_stack([np.ones(n), (x - xm) / scale, (y - ym) / scale])
+    if n < 6:
+        design = design[:, :1]
+    kept = np.ones(n, bool)
+    coef = np.zeros(design.shape[1])
+    sigma = float("nan")
+    for _ in range(max_rounds):
+        if kept.sum() < design.shape[1]:
+            break
+        if design.shape[1] == 1:
+            coef = np.array([np.median(a[kept])])
+        else:
+            coef, *_ = np.linalg.lstsq(design[kept], a[kept], rcond=None)
+        res = a - design @ coef
+        sigma = 1.4826 * float(np.median(np.abs(res[kept] - np.median(res[kept]))))
+        limit = sigmas * max(sigma, floor_px / sigmas)
+        new = np.abs(res) <= limit
+        if np.array_equal(new, kept):
+            break
+        kept = new
+    full = np.zeros(3)
+    full[:coef.size] = coef
+    return {"c0": full[0], "c_col": full[1], "c_row": full[2], "col_mean": xm, "row_mean": ym, "scale": scale}, \
+        kept, sigma
+
+
+def _sift(image, mask, max_features):
+    import cv2
+
+    sift = cv2.SIFT_create(nfeatures=int(max_features))
+    kp, desc = sift.detectAndCompute(image, mask)
+    if desc is None or len(kp) == 0:
+        return np.empty((0, 2)), np.empty((0, 128), np.float32)
+    return np.array([k.pt for k in kp], np.float64), desc.astype(np.float32)
+
+
+def _mutual_ratio_matches(d_ref, d_tgt, ratio):
+    import cv2
+
+    matcher = cv2.BFMatcher(cv2.NORM_L2)
+    fwd = matcher.knnMatch(d_ref, d_tgt, k=2)
+    back = matcher.match(d_tgt, d_ref)
+    back_best = np.full(len(d_tgt), -1, np.int64)
+    for m in back:
+        back_best[m.queryIdx] = m.trainIdx
+    out = []
+    for pair in fwd:
+        if len(pair) < 2:
+            continue
+        m1, m2 = pair
+        if m2.distance <= 0 or m1.distance >= ratio * m2.distance:
+            continue
+        if back_best[m1.trainIdx] != m1.queryIdx:
+            continue
+        out.append((m1.queryIdx, m1.trainIdx, m1.distance, m2.distance))
+    return np.array(out, np.float64).reshape(-1, 4)
+
+
+def _spread(ref_col, ref_row, distinctness, bounds, grid, max_points):
+    """Indices of at most ``max_points`` points, round-robin over ``grid`` x ``grid`` cells, most distinct first."""
+    c0, r0, c1, r1 = bounds
+    gi = np.clip(((ref_row - r0) / max(r1 - r0, 1e-9) * grid).astype(np.int64), 0, grid - 1)
+    gj = np.clip(((ref_col - c0) / max(c1 - c0, 1e-9) * grid).astype(np.int64), 0, grid - 1)
+    cell = gi * grid + gj
+    order = np.lexsort((-distinctness, cell))
+    cells_sorted = cell[order]
+    starts = np.searchsorted(cells_sorted, np.arange(grid * grid))
+    rank = np.arange(order.size) - starts[cells_sorted]
+    by_round = order[np.lexsort((-distinctness[order], rank))]
+    return np.sort(by_round[:max_points])
+
+
+def feature_tie_points(ref_image, tgt_image, ref_model, tgt_model, h_min: float, h_max: float, *,
+                       ref_offset=(0, 0), tgt_offset=(0, 0), max_points: int = 200, grid: int = 10,
+                       ratio: float = 0.8, sigmas: float = 3.0, floor_px: float = 0.5, max_features: int = 20000,
+                       progress: Progress | None = None) -> AutoTiePoints:
+    """Tie points of two optical images by SIFT features filtered through the RPC chain (module docstring).
+
+    Args:
+        ref_image, tgt_image: 2-D arrays (NaN: no data), windows of the images whose element (0, 0) is the
+            whole image's pixel ``ref_offset`` / ``tgt_offset`` (col, row).
+        ref_model, tgt_model: sensor models of the whole images (RPCs).
+        h_min, h_max: the heights the points may have (m, ellipsoidal).
+    Raises:
+        InputError: bad arguments.  InsufficientDataError: too few features or matches (says which step).
+    """
+    progress = ensure_progress(progress)
+    if not (math.isfinite(h_min) and math.isfinite(h_max) and h_max > h_min):
+        raise InputError(f"The height range {h_min}..{h_max} m is empty.", "Give HEIGHT_MIN < HEIGHT_MAX.")
+    if max_points < 1 or grid < 1 or not 0 < ratio < 1:
+        raise InputError("MAX_POINTS and the grid must be positive and the ratio between 0 and 1.")
+    ref8, ref_mask = stretch_to_uint8(ref_image)
+    tgt8, tgt_mask = stretch_to_uint8(tgt_image)
+    check_cancelled(progress)
+    p_ref, d_ref = _sift(ref8, ref_mask, max_features)
+    progress(0.3)
+    check_cancelled(progress)
+    p_tgt, d_tgt = _sift(tgt8, tgt_mask, max_features)
+    progress(0.6)
+    summary = {"features_reference": int(len(p_ref)), "features_target": int(len(p_tgt))}
+    if len(p_ref) < 3 or len(p_tgt) < 3:
+        raise InsufficientDataError(f"Too few features: {len(p_ref)} in the reference, {len(p_tgt)} in the target.",
+                                    "Give windows that show the same textured scene (at least a few hundred "
+                                    "pixels across).")
+    m = _mutual_ratio_matches(d_ref, d_tgt, ratio)
+    summary["matches"] = int(len(m))
+    check_cancelled(progress)
+    if len(m) < 3:
+        raise InsufficientDataError(f"Only {len(m)} features match between the images (ratio test {ratio}, mutual).",
+                                    "Check that the images overlap and show the same scene; raise the ratio.")
+    qi, ti = m[:, 0].astype(np.int64), m[:, 1].astype(np.int64)
+    ref_col = p_ref[qi, 0] + 0.5 + ref_offset[0]
+    ref_row = p_ref[qi, 1] + 0.5 + ref_offset[1]
+    tgt_col = p_tgt[ti, 0] + 0.5 + tgt_offset[0]
+    tgt_row = p_tgt[ti, 1] + 0.5 + tgt_offset[1]
+    distinct = 1.0 - m[:, 2] / m[:, 3]
+    dq, dt = d_ref[qi].astype(np.float64), d_tgt[ti].astype(np.float64)
+    score = np.sum(dq * dt, axis=1) / np.maximum(np.linalg.norm(dq, axis=1) * np.linalg.norm(dt, axis=1), 1e-12)
+    h, across, along = intersect_on_curves(ref_model, tgt_model, ref_col, ref_row, tgt_col, tgt_row, h_min, h_max)
+    progress(0.8)
+    ok = np.isfinite(h) & np.isfinite(across) & (np.abs(along) <= max(floor_px, 1.0))
+    summary["inside_height_range"] = int(ok.sum())
+    if ok.sum() < 3:
+        raise InsufficientDataError(f"Of {len(m)} matches only {int(ok.sum())} lie on the epipolar curves within the "
+                                    f"height range {h_min:g}..{h_max:g} m.",
+                                    "Widen the height range, or check that the images carry their own RPCs.")
+    idx = np.nonzero(ok)[0]
+    model, kept, sigma = across_model(ref_col[idx], ref_row[idx], across[idx], sigmas=sigmas, floor_px=floor_px)
+    idx = idx[kept]
+    summary.update({"consistent": int(idx.size), "across_model": model, "across_sigma_px": sigma,
+                    "across_median_px": float(np.median(across[idx])) if idx.size else float("nan")})
+    if idx.size < 3:
+        raise InsufficientDataError(f"Only {idx.size} matches agree on one across-curve offset.",
+                                    "The images may not overlap, or the RPCs are off by more than the matches "
+                                    "can tell.")
+    bounds = (float(ref_col[idx].min()), float(ref_row[idx].min()), float(ref_col[idx].max()),
+              float(ref_row[idx].max()))
+    pick = idx[_spread(ref_col[idx], ref_row[idx], distinct[idx], bounds, grid, max_points)]
+    summary["points"] = int(pick.size)
+    progress(1.0)
+    return AutoTiePoints(ids=np.array([f"A{k + 1}" for k in range(pick.size)], dtype=object),
+                         ref_col=ref_col[pick], ref_row=ref_row[pick], tgt_col=tgt_col[pick], tgt_row=tgt_row[pick],
+                         h=h[pick], score=score[pick], distinctness=distinct[pick], across_px=across[pick],
+                         summary=summary)

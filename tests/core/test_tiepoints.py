@@ -1,0 +1,139 @@
+"""Automatic tie points (core/matching/tiepoints.py): the curve intersection against GDAL's RPC transformer, the
+robust across-curve model on constructed offsets, the spread, and SIFT tie points on the real Pleiades pair."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from osgeo import gdal
+
+from sar_optical_stereo.core.adjustment.block import TiePoints, adjust
+from sar_optical_stereo.core.errors import InputError, InsufficientDataError
+from sar_optical_stereo.core.matching.tiepoints import (
+    _spread,
+    across_model,
+    feature_tie_points,
+    intersect_on_curves,
+    stretch_to_uint8,
+)
+from sar_optical_stereo.core.rpc.readers import read_raster_rpc
+
+EXACT = ["METHOD=RPC", "RPC_PIXEL_ERROR_THRESHOLD=1e-9", "RPC_MAX_ITERATIONS=100"]
+H_RANGE = (2200.0, 2450.0)  # the Pleiades scene's heights are 2270-2380 m (MANIFEST)
+
+
+@pytest.fixture(scope="module")
+def pair(shared_data):
+    folder = shared_data / "s2p_pleiades_pair"
+    paths = folder / "img_01.tif", folder / "img_02.tif"
+    return paths, read_raster_rpc(paths[0]), read_raster_rpc(paths[1])
+
+
+def _gdal_pixels(paths, col, row, h):
+    """img_01 pixels at heights h -> img_02 pixels, by GDAL's RPC transformer (the independent chain)."""
+    t_src = gdal.Transformer(gdal.Open(str(paths[0])), None, EXACT)
+    t_tgt = gdal.Transformer(gdal.Open(str(paths[1])), None, EXACT)
+    ground, ok1 = t_src.TransformPoints(0, np.column_stack([col, row, h]).tolist())
+    pix, ok2 = t_tgt.TransformPoints(1, [[g[0], g[1], z] for g, z in zip(ground, h)])
+    assert all(ok1) and all(ok2)
+    return np.asarray(pix)[:, 0], np.asarray(pix)[:, 1]
+
+
+def test_intersection_finds_height_and_offset_of_gdal_made_pairs(pair):
+    paths, ra, rb = pair
+    rng = np.random.default_rng(3)
+    n = 40
+    col, row, h = rng.uniform(50, 974, n), rng.uniform(50, 974, n), rng.uniform(2270, 2380, n)
+    tc, tr = _gdal_pixels(paths, col, row, h)
+    # the direction of the curve at each point, from GDAL too, and a known offset across it
+    tc1, tr1 = _gdal_pixels(paths, col, row, h + 1.0)
+    u = np.column_stack([tc1 - tc, tr1 - tr])
+    u /= np.linalg.norm(u, axis=1)[:, None]
+    normal = np.column_stack([-u[:, 1], u[:, 0]])  # right of the direction of rising height, rows down
+    offset = rng.uniform(-3.0, 3.0, n)
+    hh, across, along = intersect_on_curves(ra, rb, col, row, tc + offset * normal[:, 0], tr + offset * normal[:, 1],
+                                            *H_RANGE)
+    # GDAL's transformer and ours agree to its 1e-9 px threshold; the curve bends by ~1e-4 px per metre, so the
+    # tangent's error over a 3 px offset moves the foot by < 1e-3 px: 2e-3 m at 0.6 px/m, < 1e-3 px across
+    np.testing.assert_allclose(hh, h, atol=5e-3)
+    np.testing.assert_allclose(across, offset, atol=1e-3)
+    np.testing.assert_allclose(along, 0.0, atol=1e-3)
+    # outside the range: the height is clipped and the distance past its end is reported along the curve
+    hh, _, along = intersect_on_curves(ra, rb, col[:3], row[:3], tc[:3], tr[:3], 2390.0, 2450.0)
+    assert np.all(hh == 2390.0) and np.all(np.abs(along) > 1.0)
+
+
+def test_across_model_recovers_an_affine_offset_and_rejects_blunders():
+    rng = np.random.default_rng(5)
+    n = 300
+    col, row = rng.uniform(0, 2000, n), rng.uniform(0, 3000, n)
+    truth = -0.7 + 0.2 * (col - col.mean()) / 3000 - 0.1 * (row - row.mean()) / 3000
+    noise = rng.normal(0, 0.15, n)
+    across = truth + noise
+    bad = rng.choice(n, 30, replace=False)
+    across[bad] += rng.choice([-1, 1], 30) * rng.uniform(2, 20, 30)
+    model, kept, sigma = across_model(col, row, across)
+    assert not kept[bad].any()
+    assert kept.sum() >= 0.97 * (n - 30)  # a 3-sigma cut keeps 99.7 % of Gaussian noise; measured 270 of 270
+    # least squares on 270 points with sigma 0.15 px: the constant's sigma 0.009 px (measured error 0.008), the
+    # column slope's 0.05 (measured 0.136 for 0.2); about 3 sigma
+    assert model["c0"] == pytest.approx(-0.7, abs=0.04)
+    assert model["c_col"] * 3000 / model["scale"] == pytest.approx(0.2, abs=0.15)
+    assert sigma == pytest.approx(0.15, rel=0.2)  # the MAD estimate of 270 values: relative sigma ~6 %; measured 0.143
+    # few points: a constant, the median
+    model, kept, _ = across_model(col[:5], row[:5], np.array([1.0, 1.1, 0.9, 1.05, 7.0]))
+    assert model["c0"] == pytest.approx(1.025) and kept.tolist() == [True, True, True, True, False]
+
+
+def test_spread_takes_cells_in_turn():
+    rng = np.random.default_rng(2)
+    col = np.concatenate([rng.uniform(0, 10, 500), rng.uniform(90, 100, 5)])  # a crowded cell and a sparse one
+    row = rng.uniform(0, 10, col.size)
+    distinct = rng.uniform(0, 1, col.size)
+    pick = _spread(col, row, distinct, (0.0, 0.0, 100.0, 100.0), 10, 10)
+    assert pick.size == 10
+    assert np.sum(col[pick] > 50) == 5  # the sparse cell gives all its points before the crowded one its 6th
+    crowded = pick[col[pick] < 50]
+    best = np.argsort(-distinct[:500])[:5]
+    assert set(crowded.tolist()) == set(best.tolist())  # the most distinct of the crowded cell
+
+
+def test_stretch_and_bad_inputs():
+    img = np.arange(100.0).reshape(10, 10)
+    img[0, 0] = np.nan
+    u8, mask = stretch_to_uint8(img)
+    assert u8.dtype == np.uint8 and mask[0, 0] == 0 and mask[5, 5] == 255 and u8.max() == 255
+    with pytest.raises(InsufficientDataError, match="constant"):
+        stretch_to_uint8(np.ones((20, 20)))
+    with pytest.raises(InputError, match="height range"):
+        feature_tie_points(img, img, None, None, 10.0, 5.0)
+
+
+def test_pleiades_pair_offset_found_and_removed_by_a_shift(pair):
+    """The real pair's target sits about -0.72 px across the curves (the issue's measurement: SIFT matches through
+    GDAL's RPC transformer); automatic tie points find it, and a shift fitted to half of them leaves the other
+    half within 0.1 px (the issue's goal)."""
+    paths, ra, rb = pair
+    a = gdal.Open(str(paths[0])).ReadAsArray().astype(np.float32)
+    b = gdal.Open(str(paths[1])).ReadAsArray().astype(np.float32)
+    tp = feature_tie_points(a, b, ra, rb, *H_RANGE, max_points=400)
+    s = tp.summary
+    assert len(tp) == 400 and s["consistent"] > 2000  # measured 4453 of 4684 mutual matches
+    assert s["across_median_px"] == pytest.approx(-0.72, abs=0.1)  # measured -0.714
+    assert np.all((tp.h > 2250) & (tp.h < 2400))  # the scene's heights, 2270-2380 m
+    assert s["across_sigma_px"] < 0.6  # measured 0.32 px
+    # the across offsets agree with GDAL's chain at the points' own heights
+    gc, gr = _gdal_pixels(paths, tp.ref_col[:20], tp.ref_row[:20], tp.h[:20])
+    np.testing.assert_allclose(np.hypot(tp.tgt_col[:20] - gc, tp.tgt_row[:20] - gr), np.abs(tp.across_px[:20]),
+                               atol=2e-3)
+    fit = np.arange(len(tp)) % 2 == 0
+    tps = tp.to_tie_points()
+    half = TiePoints(tps.ids[fit], tps.ref_col[fit], tps.ref_row[fit], tps.tgt_col[fit], tps.tgt_row[fit],
+                     h=tps.h[fit])
+    corrected = adjust(ra, rb, half, model="shift").corrected_model
+    _, across, _ = intersect_on_curves(ra, corrected, tp.ref_col[~fit], tp.ref_row[~fit], tp.tgt_col[~fit],
+                                       tp.tgt_row[~fit], *H_RANGE)
+    assert abs(np.median(across)) <= 0.1  # measured 0.040 px
+    assert set(tp.rows()[0]) == {"id", "ref_col", "ref_row", "tgt_col", "tgt_row", "h", "score", "distinctness",
+                                 "method"}
+    assert np.all((tp.score > 0.5) & (tp.score <= 1.0 + 1e-12)) and np.all(tp.distinctness > 0.2 - 1e-12)
