@@ -60,6 +60,7 @@ __all__ = [
     "require_overlap",
     "screen_pixels",
     "settle_failures",
+    "transfer",
 ]
 
 #: what ``localise(..., on_failure=...)`` accepts
@@ -287,6 +288,23 @@ def require_overlap(source, target, h_min: float, h_max: float, names: tuple[str
             f"pixel of the {names[0]} image, localised at those heights, projects into the {names[1]} image."
             + notes, "Check that the two images (and their RPCs) show the same area.")
     return fraction
+
+
+def transfer(source, target, col, row, h):
+    """Source pixels at heights h -> target pixels (the epipolar chain: localise, then project), arrays
+    broadcast against each other; NaN where the source cannot localise or the ground point lies outside the
+    target model's validity."""
+    col, row, h = (np.asarray(v, np.float64) for v in np.broadcast_arrays(col, row, h))
+    lon, lat = source.localise(col, row, h, on_failure="nan")
+    lon, lat = np.asarray(lon, np.float64), np.asarray(lat, np.float64)
+    ok = np.isfinite(lon) & np.isfinite(lat)
+    if ok.any():
+        ok[ok] = np.asarray(target.ground_valid(lon[ok], lat[ok], h[ok]), bool)
+    tc = np.full(h.shape, np.nan)
+    tr = np.full(h.shape, np.nan)
+    if ok.any():
+        tc[ok], tr[ok] = target.project(lon[ok], lat[ok], h[ok])
+    return tc, tr
 
 
 def localise_on_dem(model, col, row, dem, tol_m: float = 1e-3, max_iter: int = 60, on_failure: str = "raise"):

@@ -69,7 +69,7 @@ from scipy import ndimage
 from .._jit import PARALLEL_LOCK
 from ..errors import InputError, InsufficientDataError, NoOverlapError, ValidityError
 from ..progress import check_cancelled, ensure_progress
-from ..sensor import check_height_range, model_name
+from ..sensor import check_height_range, model_name, transfer
 from . import _kernels
 
 __all__ = ["METHODS", "Peak", "ScoreSurface", "Suggestion", "cfog_descriptor", "suggest_conjugate"]
@@ -371,17 +371,7 @@ def _robust_stats(s: np.ndarray) -> tuple[float, float]:
 # -- geometry --------------------------------------------------------------------------------------
 def _curve(ref_model, tgt_model, col, row, heights):
     """Target pixels of the reference pixel (col, row) at the heights; NaN where a model cannot answer."""
-    hh = np.asarray(heights, np.float64)
-    lon, lat = ref_model.localise(np.full(hh.shape, col), np.full(hh.shape, row), hh, on_failure="nan")
-    lon, lat = np.asarray(lon, np.float64), np.asarray(lat, np.float64)
-    ok = np.isfinite(lon) & np.isfinite(lat)
-    if ok.any():
-        ok[ok] = np.asarray(tgt_model.ground_valid(lon[ok], lat[ok], hh[ok]), bool)
-    tc = np.full(hh.shape, np.nan)
-    tr = np.full(hh.shape, np.nan)
-    if ok.any():
-        tc[ok], tr[ok] = tgt_model.project(lon[ok], lat[ok], hh[ok])
-    return tc, tr
+    return transfer(ref_model, tgt_model, col, row, np.asarray(heights, np.float64))
 
 
 def _local_affine(ref_model, tgt_model, col, row, h, half):

@@ -32,6 +32,7 @@ import numpy as np
 
 from ..errors import InputError, InsufficientDataError
 from ..progress import Progress, check_cancelled, ensure_progress
+from ..sensor import transfer
 
 __all__ = ["AutoTiePoints", "across_model", "feature_tie_points", "intersect_on_curves", "stretch_to_uint8"]
 
@@ -92,17 +93,6 @@ def stretch_to_uint8(image: np.ndarray, quantiles=STRETCH_QUANTILES) -> tuple[np
     return out, (valid * 255).astype(np.uint8)
 
 
-def _curve_point(ref_model, tgt_model, col, row, h):
-    lon, lat = ref_model.localise(col, row, h, on_failure="nan")
-    lon, lat = np.asarray(lon, np.float64), np.asarray(lat, np.float64)
-    ok = np.isfinite(lon) & np.isfinite(lat)
-    tc = np.full(np.shape(lon), np.nan)
-    tr = np.full(np.shape(lon), np.nan)
-    if ok.any():
-        tc[ok], tr[ok] = tgt_model.project(lon[ok], lat[ok], np.broadcast_to(h, lon.shape)[ok])
-    return tc, tr
-
-
 def intersect_on_curves(ref_model, tgt_model, ref_col, ref_row, tgt_col, tgt_row, h_min: float, h_max: float,
                         iterations: int = 4):
     """``(h, across_px, along_px)`` of each pair: the height where the reference pixel's epipolar curve passes
@@ -117,16 +107,16 @@ def intersect_on_curves(ref_model, tgt_model, ref_col, ref_row, tgt_col, tgt_row
     h = np.full(rc.shape, 0.5 * (h_min + h_max))
     dh = 1.0
     for _ in range(iterations):
-        c0, r0 = _curve_point(ref_model, tgt_model, rc, rr, h)
-        cp, rp = _curve_point(ref_model, tgt_model, rc, rr, h + dh)
-        cm, rm = _curve_point(ref_model, tgt_model, rc, rr, h - dh)
+        c0, r0 = transfer(ref_model, tgt_model, rc, rr, h)
+        cp, rp = transfer(ref_model, tgt_model, rc, rr, h + dh)
+        cm, rm = transfer(ref_model, tgt_model, rc, rr, h - dh)
         uc, ur = (cp - cm) / (2 * dh), (rp - rm) / (2 * dh)
         norm2 = uc * uc + ur * ur
         step = ((tc - c0) * uc + (tr - r0) * ur) / np.where(norm2 > 0, norm2, np.nan)
         h = np.clip(h + step, h_min, h_max)
-    c0, r0 = _curve_point(ref_model, tgt_model, rc, rr, h)
-    cp, rp = _curve_point(ref_model, tgt_model, rc, rr, h + dh)
-    cm, rm = _curve_point(ref_model, tgt_model, rc, rr, h - dh)
+    c0, r0 = transfer(ref_model, tgt_model, rc, rr, h)
+    cp, rp = transfer(ref_model, tgt_model, rc, rr, h + dh)
+    cm, rm = transfer(ref_model, tgt_model, rc, rr, h - dh)
     uc, ur = cp - cm, rp - rm
     norm = np.hypot(uc, ur)
     uc, ur = uc / norm, ur / norm
