@@ -32,14 +32,19 @@ def small():
 
 def test_impulse_response_unit_energy_band_limited():
     w = impulse_response((96, 130), oversampling=1.2, hamming=0.54)
-    # round-off: a mean of 12480 squares of values ~1 (relative 1e-16 each)
+    # round-off: the weights are scaled by 1 / sqrt(mean(w^2)) of each axis (a few ulps each) and the mean of
+    # 12480 products of values ~1 is summed pairwise (error <= log2(n) eps ~ 2e-15, any order or FMA): 1e-12
     assert np.mean(np.abs(w) ** 2) == pytest.approx(1.0, abs=1e-12)
     f_rows, f_cols = np.meshgrid(np.fft.fftfreq(96), np.fft.fftfreq(130), indexing="ij")
     outside = (np.abs(f_rows) > 0.5 / 1.2) | (np.abs(f_cols) > 0.5 / 1.2)
     assert outside.any() and np.all(w[outside] == 0)
     h = np.fft.ifft2(w)
-    assert np.sum(np.abs(h) ** 2) == pytest.approx(1.0, abs=1e-12)  # Parseval
-    assert np.max(np.abs(h.imag)) < 1e-12  # an even, real spectrum: a real impulse response
+    # Parseval through an FFT: its round-off is ~ eps log2(n) relative to the norm (Higham 2002, ch. 24), about
+    # 2e-15 here for any radix order or SIMD width; 1e-12 leaves a factor 500
+    assert np.sum(np.abs(h) ** 2) == pytest.approx(1.0, abs=1e-12)
+    # an even, real spectrum gives a real impulse response; the imaginary parts are that same round-off
+    # (~ eps log2(n) max|W| / sqrt(n) ~ 1e-17 per element, measured 0): 1e-12
+    assert np.max(np.abs(h.imag)) < 1e-12
     # the response between the pixels (the spectrum zero-padded 16 times): the textbook figures of a band of
     # width B = 1 / oversampling cycles per pixel (Harris 1978; Cumming & Wong 2005, ch. 2): 3 dB width
     # 0.886 / B, peak sidelobe -13.26 dB unweighted; 1.30 / B and -42.7 dB with Hamming 0.54.  Tolerances: the
@@ -72,6 +77,9 @@ def test_point_scatterer_energy_and_peak():
     # a point scatterer does not speckle: its image is |h|^2 times its RCS, energy 7 (Parseval) less the
     # sidelobes' energy beyond the image (the point is 22-38 px from its edges: measured 7.1e-5 of it)
     assert observed.sum() == pytest.approx(7.0, rel=3e-4)
+    # no speckle and no distributed part: both are |ifft(fft(c) W)|^2 of the same arrays (the distributed term of
+    # the mean is the FFT of zeros, exactly 0), equal up to the order of one addition of 0; rtol 1e-9 and atol
+    # 1e-15 (the far sidelobes are ~1e-6 of the peak's 7, so atol only matters for exact zeros)
     np.testing.assert_allclose(observed, mean, rtol=1e-9, atol=1e-15)
     w = impulse_response((96, 112), radiometry.oversampling, radiometry.hamming)  # the padded shape
     assert observed[30, 41] == pytest.approx(7.0 * np.mean(w).real ** 2, rel=1e-9)  # h[0] = mean of W

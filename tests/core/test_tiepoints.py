@@ -136,4 +136,6 @@ def test_pleiades_pair_offset_found_and_removed_by_a_shift(pair):
     assert abs(np.median(across)) <= 0.1  # measured 0.040 px
     assert set(tp.rows()[0]) == {"id", "ref_col", "ref_row", "tgt_col", "tgt_row", "h", "score", "distinctness",
                                  "method"}
+    # cosine similarities of 128-element float32 descriptors computed in float64: <= 1 up to ~128 eps (3e-14)
+    # in any summation order; distinctness > 1 - ratio (0.8) up to one division's round-off: bounds 1e-12
     assert np.all((tp.score > 0.5) & (tp.score <= 1.0 + 1e-12)) and np.all(tp.distinctness > 0.2 - 1e-12)
