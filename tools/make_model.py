@@ -4,13 +4,18 @@ The model is built here in Python (so that it is reproducible and reviewable) an
 ``QgsProcessingModelAlgorithm.toFile``; run ``python tools/make_model.py`` after changing it and commit both
 files.  The chain:
 
-    sarstereo:sarrpc -> sarstereo:blockadjustment -> sarstereo:sgmpointcloud
+    sarstereo:sarrpc -> sarstereo:tiepoints -> sarstereo:blockadjustment -> sarstereo:sgmpointcloud
         -> sarstereo:pointcloudaccuracy   (only when a reference cloud is given)
         -> sarstereo:demoutlierfilter     (only when a DEM is given)
 
 The two optional steps hang off ``native:condition`` ("Conditional branch") children: QGIS skips a child whose
 branch condition is false, so leaving the reference cloud or the DEM empty leaves those steps out instead of
 failing the model.
+
+Tie points: ``sarstereo:tiepoints`` always runs.  With the model's TIE_POINTS it checks them and passes them on
+unchanged (its own TIE_POINTS input); without, it finds them (structure method on the SAR-optical pair, heights
+from the DEM where one is given).  A QGIS model cannot join two branches (a child that depends on a skipped
+child is skipped too), so the choice is made inside the algorithm, not by a conditional branch.
 """
 
 from __future__ import annotations
@@ -66,15 +71,19 @@ def build_model():
     model = QgsProcessingModelAlgorithm(MODEL_NAME, MODEL_GROUP, "sarstereo")
     model.setHelpContent({
         "ALG_DESC": "SAR-optical stereo from the files a user has: the SAR RPC is fitted to the rigorous SAR "
-                    "model, the optical RPC is corrected with the tie points (block adjustment), SGM matches "
+                    "model, tie points are found (or the given ones checked), the optical RPC is corrected with "
+                    "them (block adjustment), SGM matches "
                     "the pair (on the optical image's pixels) into a point cloud, DSM and height map; with a "
                     "reference cloud (LiDAR) the cloud's accuracy is measured, with a DEM its outliers are removed.",
         "ALG_CREATOR": "SAR-Optical Stereo plugin (tools/make_model.py)",
         "HEIGHT_MIN": "Lowest height of the scene (m, ellipsoidal); with HEIGHT_MAX it sets the RPC fit range "
                       "and the matching range.  Leave both empty to take the range from the DEM.",
         "HEIGHT_MAX": "Highest height of the scene (m, ellipsoidal).",
-        "DEM": "Optional DEM (e.g. SRTM): the height range when HEIGHT_MIN/HEIGHT_MAX are empty, and the "
-               "reference of the DEM outlier filter (the filter step runs only with a DEM).",
+        "DEM": "Optional DEM (e.g. SRTM): the height range when HEIGHT_MIN/HEIGHT_MAX are empty, the heights of "
+               "the automatic tie points (and of given ones without h), and the reference of the DEM outlier "
+               "filter (the filter step runs only with a DEM).",
+        "TIE_POINTS": "Optional tie point table (sarstereo:tiepoints or the tie-point dock writes one; the "
+                      "simulator's tiepoints.csv loads as it is).  Empty: sarstereo:tiepoints finds them.",
         "REFERENCE_CLOUD": "Optional reference point cloud (LiDAR; LAS, LAZ, PLY, CSV, XYZ, GeoPackage): the "
                            "accuracy step runs only with one.",
         "WINDOW": "Optional window of the SAR image whose ground is matched (col_off,row_off,width,height in SAR "
@@ -103,8 +112,8 @@ def build_model():
     add_param(QgsProcessingParameterRasterLayer("SAR_RASTER", "SAR image"), 120, 120)
     add_param(QgsProcessingParameterRasterLayer("OPTICAL_RASTER", "Optical image (with RPC)"), 120, 180)
     add_param(QgsProcessingParameterFeatureSource(
-        "TIE_POINTS", "Tie points (ref_col, ref_row = SAR; tgt_col, tgt_row = optical; id, enabled, h)",
-        [SOURCE_VECTOR]), 120, 240)
+        "TIE_POINTS", "Tie points (optional; ref_col, ref_row = SAR; tgt_col, tgt_row = optical; id, enabled, h; "
+        "empty: found automatically)", [SOURCE_VECTOR], optional=True), 120, 240)
     add_param(num("HEIGHT_MIN", "Lowest height (m, ellipsoidal)", type=num.Double, optional=True), 120, 300)
     add_param(num("HEIGHT_MAX", "Highest height (m, ellipsoidal)", type=num.Double, optional=True), 120, 360)
     add_param(QgsProcessingParameterRasterLayer("DEM", "DEM (height range, outlier filter)", optional=True),
@@ -176,9 +185,16 @@ def build_model():
     }, {"sar_rpc": ("OUTPUT_RPC", "SAR RPC (_RPC.TXT)"),
         "sar_with_rpc": ("OUTPUT_RASTER", "SAR image with the RPC (VRT)"),
         "rpc_report": ("OUTPUT_REPORT", "SAR RPC fit report")})
-    child("blockadjustment", "sarstereo:blockadjustment", "Block adjustment", 480, 300, {
+    child("tiepoints", "sarstereo:tiepoints", "Tie points (given or automatic)", 480, 210, {
         "REFERENCE_RASTER": Src.fromChildOutput("sarrpc", "OUTPUT_RASTER"),
         "TARGET_RASTER": p("OPTICAL_RASTER"), "TIE_POINTS": p("TIE_POINTS"),
+        "HEIGHT_MIN": p("HEIGHT_MIN"), "HEIGHT_MAX": p("HEIGHT_MAX"), "DEM": p("DEM"), "DEM_DATUM": p("DEM_DATUM"),
+    }, {"tie_points": ("OUTPUT", "Tie points (table)"),
+        "tie_point_report": ("OUTPUT_REPORT", "Tie point report")})
+    child("blockadjustment", "sarstereo:blockadjustment", "Block adjustment", 480, 300, {
+        "REFERENCE_RASTER": Src.fromChildOutput("sarrpc", "OUTPUT_RASTER"),
+        "TARGET_RASTER": p("OPTICAL_RASTER"), "TIE_POINTS": Src.fromChildOutput("tiepoints", "OUTPUT"),
+        "DEM": p("DEM"), "DEM_DATUM": p("DEM_DATUM"),
         "MODEL": Src.fromStaticValue("shift"),
     }, {"corrected_optical": ("OUTPUT_RASTER", "Optical image with the corrected RPC (VRT)"),
         "corrected_rpc": ("OUTPUT_RPC", "Corrected optical RPC (_RPC.TXT)"),

@@ -40,7 +40,8 @@ from ..progress import Progress, check_cancelled, ensure_progress
 from ..sensor import in_image, localise_on_dem, model_name, require_overlap
 from .bias import MODELS, BiasCorrection, CorrectedModel, parameter_names
 
-__all__ = ["AdjustmentResult", "CheckResult", "TiePoints", "adjust", "check_points_residuals", "residual_stats"]
+__all__ = ["AdjustmentResult", "CheckResult", "TiePoints", "adjust", "check_points_residuals", "curve_split",
+           "residual_stats"]
 
 #: the fewest tie points each model needs (equations = 2 per point >= unknowns)
 MIN_POINTS = {"shift": 1, "shift_drift": 2, "affine": 3}
@@ -149,6 +150,8 @@ class AdjustmentResult:
     ref_image_size: tuple[int, int] | None = None
     check: CheckResult | None = None
     notes: list[str] = field(default_factory=list)
+    #: the bias at the used points' centre split along and across the epipolar curve there (:func:`curve_split`)
+    split: dict | None = None
 
     @property
     def norm(self) -> np.ndarray:
@@ -276,6 +279,39 @@ def _require_geometry(model: str, tp_x: np.ndarray, tp_y: np.ndarray, ids) -> No
                                     "determined by them.", "Add tie points on other rows, or choose shift.")
 
 
+def curve_split(ref_model, tgt_model, correction: BiasCorrection, cov: np.ndarray | None, model: str,
+                ref_col: float, ref_row: float, tgt_col: float, tgt_row: float, h: float) -> dict | None:
+    """The correction's bias at a target position split along the reference pixel's epipolar curve there (the
+    direction of rising height) and across it.
+
+    Tie points alone determine the across part: an error of their heights moves a point along its curve only.
+    The along part rests on the heights: ``px_per_m`` target pixels per metre of height error (the curve's
+    slope); ``along_m`` is the along part in metres of height.  ``cov``: the (u, u) covariance of the
+    correction's parameters (px^2), propagated to the two parts' standard deviations.  None where the curve has
+    no direction (the models cannot carry the pixel).
+    """
+    from ..sensor import transfer
+
+    c, r = np.array([ref_col, ref_col], float), np.array([ref_row, ref_row], float)
+    tc, tr = transfer(ref_model, tgt_model, c, r, np.array([h + 1.0, h - 1.0]))
+    d = np.array([tc[0] - tc[1], tr[0] - tr[1]]) / 2.0
+    rate = float(np.hypot(*d))
+    if not (math.isfinite(rate) and rate > 0):
+        return None
+    t = d / rate
+    normal = np.array([-t[1], t[0]])  # the convention of core.matching.tiepoints: right of rising height
+    b = np.array(correction.bias_at(tgt_col, tgt_row))
+    out = {"direction": (float(t[0]), float(t[1])), "px_per_m": rate, "across_px": float(b @ normal),
+           "along_px": float(b @ t), "along_m": float(b @ t) / rate, "across_std_px": math.nan,
+           "along_std_px": math.nan}
+    if cov is not None and np.all(np.isfinite(cov)):
+        rows = _design(model, np.array([tgt_col]), np.array([tgt_row]))  # (2, u): dx and dy at the point
+        cb = rows @ cov @ rows.T
+        out["across_std_px"] = float(math.sqrt(max(normal @ cb @ normal, 0.0)))
+        out["along_std_px"] = float(math.sqrt(max(t @ cb @ t, 0.0)))
+    return out
+
+
 def adjust(ref_model, tgt_model, tie_points: TiePoints, model: str = "shift", dem=None, height: float | None = None,
            sigmas: float = 3.0, floor_px: float = 1.0, check: TiePoints | None = None, max_iterations: int = 100,
            progress: Progress | None = None) -> AdjustmentResult:
@@ -390,6 +426,17 @@ def adjust(ref_model, tgt_model, tie_points: TiePoints, model: str = "shift", de
         iterations=iterations, tgt_m_per_px=tgt_mpp, ref_dcol=rc - tp.ref_col, ref_drow=rr - tp.ref_row,
         ref_m_per_px=ref_mpp, before_dcol=l_all[:n], before_drow=l_all[n:], corrected_model=corrected,
         ref_image_size=ref_model.image_size, notes=notes)
+    centre = used if used.any() else tp.enabled
+    cov = q * sigma0 ** 2 if redundancy > 0 else None
+    result.split = curve_split(ref_model, tgt_model, correction, cov, model, float(np.mean(tp.ref_col[centre])),
+                               float(np.mean(tp.ref_row[centre])), float(np.mean(x[centre])),
+                               float(np.mean(y[centre])), float(np.mean(h[centre])))
+    if result.split is not None and np.any(h_source[used] != "tie point"):
+        sp = result.split
+        notes.append(f"The bias across the epipolar curves ({sp['across_px']:+.3f} px) is what the tie points "
+                     f"alone determine; the part along them ({sp['along_px']:+.3f} px, {sp['along_m']:+.2f} m of "
+                     f"height) rests on the points' heights (DEM or constant): each metre they are off moves it by "
+                     f"{sp['px_per_m']:.2f} px and the point cloud by that metre.")
     if check is not None:
         result.check = check_points_residuals(ref_model, tgt_model, corrected, check)
     progress(1.0)

@@ -34,6 +34,13 @@ def adjustment_report(result: AdjustmentResult, title: str, subtitle: str = "", 
         "Iterations": result.iterations,
         "Heights": ", ".join(f"{n} from {s}" for s, n in zip(*np.unique(result.height_sources, return_counts=True))),
     })
+    if result.split is not None:
+        sp = result.split
+        summary["Bias across the epipolar curves (px; what the tie points alone determine)"] = \
+            f"{sp['across_px']:+.3f} ± {sp['across_std_px']:.3f}"
+        summary["Bias along the epipolar curves (px; rests on the points' heights)"] = \
+            f"{sp['along_px']:+.3f} ± {sp['along_std_px']:.3f} ({sp['along_m']:+.2f} m of height; " \
+            f"{sp['px_per_m']:.2f} px per metre of height error)"
     if refit is not None:
         summary["Refitted RPC: check grid max (px)"] = refit["max_px"]
     rep.add_key_values(summary, caption="Block adjustment")

@@ -34,7 +34,8 @@ from ..errors import InputError, InsufficientDataError
 from ..progress import Progress, check_cancelled, ensure_progress
 from ..sensor import transfer
 
-__all__ = ["AutoTiePoints", "across_model", "feature_tie_points", "intersect_on_curves", "stretch_to_uint8"]
+__all__ = ["AutoTiePoints", "across_model", "feature_tie_points", "given_tie_points", "intersect_on_curves", "structure_candidates",
+           "structure_tie_points", "stretch_to_uint8"]
 
 #: quantiles of the valid pixels the 8-bit copies for SIFT are stretched between
 STRETCH_QUANTILES = (0.5, 99.5)
@@ -60,6 +61,11 @@ class AutoTiePoints:
     across_px: np.ndarray
     method: str = "features"
     summary: dict = field(default_factory=dict)
+    enabled: np.ndarray | None = None
+
+    def __post_init__(self):
+        if self.enabled is None:
+            self.enabled = np.ones(self.ref_col.size, bool)
 
     def __len__(self) -> int:
         return int(self.ref_col.size)
@@ -68,11 +74,12 @@ class AutoTiePoints:
         """The points as :class:`core.adjustment.block.TiePoints` (their heights included)."""
         from ..adjustment.block import TiePoints
 
-        return TiePoints(self.ids, self.ref_col, self.ref_row, self.tgt_col, self.tgt_row, h=self.h)
+        return TiePoints(self.ids, self.ref_col, self.ref_row, self.tgt_col, self.tgt_row, h=self.h,
+                         enabled=self.enabled)
 
     def rows(self) -> list[dict]:
-        """One dict per point: ``id, ref_col, ref_row, tgt_col, tgt_row, h, score, distinctness, method``."""
-        return [{"id": str(self.ids[k]), "ref_col": float(self.ref_col[k]), "ref_row": float(self.ref_row[k]),
+        """One dict per point: ``id, ref_col, ref_row, tgt_col, tgt_row, h, score, distinctness, method, enabled``."""
+        return [{"id": str(self.ids[k]), "enabled": bool(self.enabled[k]), "ref_col": float(self.ref_col[k]), "ref_row": float(self.ref_row[k]),
                  "tgt_col": float(self.tgt_col[k]), "tgt_row": float(self.tgt_row[k]), "h": float(self.h[k]),
                  "score": float(self.score[k]), "distinctness": float(self.distinctness[k]), "method": self.method}
                 for k in range(len(self))]
@@ -284,3 +291,189 @@ def feature_tie_points(ref_image, tgt_image, ref_model, tgt_model, h_min: float,
                          ref_col=ref_col[pick], ref_row=ref_row[pick], tgt_col=tgt_col[pick], tgt_row=tgt_row[pick],
                          h=h[pick], score=score[pick], distinctness=distinct[pick], across_px=across[pick],
                          summary=summary)
+
+
+# -- SAR-optical: windows matched with the oriented-gradient structure cost ---------------------------------------
+
+#: the longest side of the copy of the reference the candidates are chosen on (bigger images are block-averaged)
+CANDIDATE_MAX_SIDE = 2048
+
+
+def structure_candidates(image, grid: int, border: int, offset=(0, 0), smooth_px: float = 1.5,
+                         integrate_px: float = 8.0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Reference pixels ``(col, row, strength)`` where the image shows strong two-dimensional structure: in each
+    of ``grid`` x ``grid`` cells of the image (less ``border`` px on each side) the maximum of the smaller
+    eigenvalue of the structure tensor (Shi & Tomasi) of the log image (smoothed by ``smooth_px``, the tensor
+    integrated over ``integrate_px``), a corner or line crossing rather than an edge or speckle.
+
+    Images with a side over :data:`CANDIDATE_MAX_SIDE` are block-averaged first (the candidates then fall on
+    the centres of the blocks).  Cells without a valid pixel give no candidate.
+    """
+    from scipy import ndimage
+
+    img = np.asarray(image, np.float64)
+    f = max(1, int(math.ceil(max(img.shape) / CANDIDATE_MAX_SIDE)))
+    if f > 1:
+        rows, cols = img.shape[0] // f * f, img.shape[1] // f * f
+        img = img[:rows, :cols].reshape(rows // f, f, cols // f, f).mean(axis=(1, 3))
+    valid = np.isfinite(img) & (img > 0)
+    if valid.sum() < 16:
+        raise InsufficientDataError("The reference window has (almost) no valid pixel to choose tie points in.")
+    log = np.where(valid, np.log(np.where(valid, img, 1.0)), np.median(np.log(img[valid])))
+    log = ndimage.gaussian_filter(log, smooth_px / f)
+    gx, gy = ndimage.sobel(log, 1), ndimage.sobel(log, 0)
+    s = max(integrate_px / f, 1.0)
+    jxx, jyy, jxy = (ndimage.gaussian_filter(v, s) for v in (gx * gx, gy * gy, gx * gy))
+    lam = 0.5 * (jxx + jyy) - np.sqrt(0.25 * (jxx - jyy) ** 2 + jxy ** 2)
+    lam[~(ndimage.minimum_filter(valid.astype(np.uint8), size=3) > 0)] = -np.inf
+    b = int(math.ceil(border / f))
+    h, w = lam.shape
+    if h - 2 * b < grid or w - 2 * b < grid:
+        raise InsufficientDataError(f"The reference window ({w * f} x {h * f} px) is too small for {grid} x {grid} "
+                                    f"cells of tie points with a border of {border} px.",
+                                    "Give a larger window, or a smaller matching window or grid.")
+    out = []
+    r_edges = np.linspace(b, h - b, grid + 1).astype(int)
+    c_edges = np.linspace(b, w - b, grid + 1).astype(int)
+    for i in range(grid):
+        for j in range(grid):
+            sub = lam[r_edges[i]:r_edges[i + 1], c_edges[j]:c_edges[j + 1]]
+            if sub.size == 0 or not np.isfinite(sub).any():
+                continue
+            k = int(np.argmax(sub))
+            ii, jj = divmod(k, sub.shape[1])
+            out.append(((c_edges[j] + jj + 0.5) * f + offset[0], (r_edges[i] + ii + 0.5) * f + offset[1], sub[ii, jj]))
+    arr = np.array(out, np.float64).reshape(-1, 3)
+    return arr[:, 0], arr[:, 1], arr[:, 2]
+
+
+def structure_tie_points(ref_image, tgt_image, ref_model, tgt_model, *, h_min: float, h_max: float, dem=None,
+                         dem_margin: float = 10.0, points=None, ids=None, ref_offset=(0, 0), tgt_offset=(0, 0),
+                         ref_size=None, tgt_size=None, max_points: int = 200, grid: int = 12, window: int = 121,
+                         margin_px: float = 8.0, method: str = "cfog", min_distinctness: float = 0.2,
+                         sigmas: float = 3.0, floor_px: float = 0.5,
+                         progress: Progress | None = None) -> AutoTiePoints:
+    """Tie points of a SAR (reference) and an optical (target) image: windows matched over a height sweep.
+
+    Each reference point (``points``, an (n, 2) array of reference pixels, or chosen by
+    :func:`structure_candidates` on a ``grid`` x ``grid`` grid) is matched by
+    :func:`core.adjustment.conjugate.suggest_conjugate`: a ``window`` x ``window`` reference window mapped into
+    the target at one height and shifted over its epipolar curve and ``margin_px`` across it, scored by the
+    oriented-gradient structure cost (``method="cfog"``; ``"mi"`` and ``"mi+cfog"`` too).  Shifts along the curve
+    are the height sweep: the heights searched are the DEM's under the reference line of sight
+    +- ``dem_margin`` (inside ``h_min``..``h_max``), or ``h_min``..``h_max`` without a DEM.  A large window
+    mapped at one height matches the ground (buildings' layover, shadows and parallax differ between the
+    sensors and average out): the conjugate is the ground's, so the DEM height (where given) is the point's
+    height ``h`` and its height on the curves goes to ``summary["h_matched"]``.
+
+    Kept: matches whose peak is distinct (``distinctness >= min_distinctness``) and whose across-curve offsets
+    agree (:func:`across_model`, as for :func:`feature_tie_points`).
+    """
+    from ..adjustment.conjugate import suggest_conjugate
+    from ..errors import SarStereoError
+    from ..sensor import localise_on_dem
+
+    progress = ensure_progress(progress)
+    if not (math.isfinite(h_min) and math.isfinite(h_max) and h_max > h_min):
+        raise InputError(f"The height range {h_min}..{h_max} m is empty.", "Give HEIGHT_MIN < HEIGHT_MAX or a DEM.")
+    if max_points < 1 or grid < 1 or window < 9 or margin_px < 0:
+        raise InputError("MAX_POINTS, the grid and the margin must be positive and the window at least 9 px.")
+    window = int(window) | 1
+    summary: dict = {"method": method, "window_px": window, "margin_px": float(margin_px)}
+    if points is None:
+        arr = ref_image if not callable(ref_image) else None
+        if arr is None:
+            raise InputError("Without POINTS the reference image must be given as an array.")
+        col, row, _ = structure_candidates(arr, grid, window // 2 + 2, offset=ref_offset)
+        pid = np.array([f"S{k + 1}" for k in range(col.size)], dtype=object)
+    else:
+        pts = np.asarray(points, np.float64).reshape(-1, 2)
+        col, row = pts[:, 0].copy(), pts[:, 1].copy()
+        pid = np.asarray(ids, dtype=object) if ids is not None else \
+            np.array([str(k + 1) for k in range(col.size)], dtype=object)
+    summary["candidates"] = int(col.size)
+    if col.size == 0:
+        raise InsufficientDataError("No reference point to match.")
+    lo_r, hi_r = ref_model.height_range
+    lo_t, hi_t = tgt_model.height_range
+    lo_all, hi_all = max(h_min, lo_r, lo_t), min(h_max, hi_r, hi_t)
+    if dem is not None:
+        _, _, h_dem = localise_on_dem(ref_model, col, row, dem, on_failure="nan")
+    else:
+        h_dem = np.full(col.size, np.nan)
+    found = np.full((col.size, 5), np.nan)  # col, row, h on the curve, score, distinctness
+    failures: dict[str, int] = {}
+    for k in range(col.size):
+        check_cancelled(progress)
+        if math.isfinite(h_dem[k]):
+            lo, hi = max(lo_all, h_dem[k] - dem_margin), min(hi_all, h_dem[k] + dem_margin)
+        else:
+            lo, hi = lo_all, hi_all
+        if not hi > lo:
+            failures["height outside the models' range"] = failures.get("height outside the models' range", 0) + 1
+            continue
+        try:
+            s = suggest_conjugate(ref_image, tgt_image, ref_model, tgt_model, col[k], row[k], lo, hi, window=window,
+                                  margin_px=margin_px, method=method, ref_offset=ref_offset, tgt_offset=tgt_offset,
+                                  ref_size=ref_size, tgt_size=tgt_size, keep_surface=False, check_heights=False)
+        except SarStereoError as exc:
+            failures[type(exc).__name__] = failures.get(type(exc).__name__, 0) + 1
+            continue
+        found[k] = (s.col, s.row, s.h, s.score, s.distinctness)
+        progress(0.9 * (k + 1) / col.size)
+    summary["matched"] = int(np.isfinite(found[:, 0]).sum())
+    summary["failures"] = failures
+    ok = np.isfinite(found[:, 0]) & (found[:, 4] >= min_distinctness)
+    summary["distinct"] = int(ok.sum())
+    if ok.sum() < 3:
+        raise InsufficientDataError(
+            f"Of {col.size} reference points only {int(ok.sum())} found a distinct match in the target.",
+            "Check that the images overlap over the heights given (or the DEM), widen MARGIN, or give a larger "
+            "window.")
+    idx = np.nonzero(ok)[0]
+    h_m, across, _ = intersect_on_curves(ref_model, tgt_model, col[idx], row[idx], found[idx, 0], found[idx, 1],
+                                         lo_all, hi_all)
+    fin = np.isfinite(across)
+    idx, h_m, across = idx[fin], h_m[fin], across[fin]
+    model, kept, sigma = across_model(col[idx], row[idx], across, sigmas=sigmas, floor_px=floor_px)
+    idx, h_m, across = idx[kept], h_m[kept], across[kept]
+    summary.update({"consistent": int(idx.size), "across_model": model, "across_sigma_px": sigma,
+                    "across_median_px": float(np.median(across)) if idx.size else float("nan")})
+    if idx.size < 3:
+        raise InsufficientDataError(f"Only {idx.size} matches agree on one across-curve offset.",
+                                    "The images may not overlap, or the target's RPC is off by more than MARGIN.")
+    if idx.size > max_points:
+        bounds = (float(col[idx].min()), float(row[idx].min()), float(col[idx].max()), float(row[idx].max()))
+        sel = _spread(col[idx], row[idx], found[idx, 4], bounds, grid, max_points)
+        idx, h_m, across = idx[sel], h_m[sel], across[sel]
+    h = np.where(np.isfinite(h_dem[idx]), h_dem[idx], h_m)
+    summary["points"] = int(idx.size)
+    summary["h_matched"] = h_m
+    summary["heights_from"] = "DEM" if dem is not None else "matching"
+    progress(1.0)
+    return AutoTiePoints(ids=pid[idx], ref_col=col[idx], ref_row=row[idx], tgt_col=found[idx, 0],
+                         tgt_row=found[idx, 1], h=h, score=found[idx, 3], distinctness=found[idx, 4],
+                         across_px=across, method="structure", summary=summary)
+
+
+def given_tie_points(tie_points, ref_model, tgt_model, h_min: float, h_max: float) -> AutoTiePoints:
+    """Tie points measured elsewhere (a :class:`core.adjustment.block.TiePoints`), checked against the RPC chain:
+    each point's height on the curves and across-curve offset (``summary["h_matched"]``, ``across_px``) and the
+    robust across model, as for the automatic points; the points themselves (ids, pixels, heights -- NaN stays
+    NaN --, enabled flags) are passed on unchanged, ``score`` and ``distinctness`` NaN, method ``given``."""
+    tp = tie_points
+    if len(tp) == 0:
+        raise InsufficientDataError("The given tie point table is empty.")
+    h_m, across, _ = intersect_on_curves(ref_model, tgt_model, tp.ref_col, tp.ref_row, tp.tgt_col, tp.tgt_row,
+                                         h_min, h_max)
+    summary = {"given": len(tp), "h_matched": h_m}
+    ok = np.isfinite(across) & tp.enabled
+    if ok.sum() >= 1:
+        model, kept, sigma = across_model(tp.ref_col[ok], tp.ref_row[ok], across[ok])
+        summary.update({"consistent": int(kept.sum()), "across_model": model, "across_sigma_px": sigma,
+                        "across_median_px": float(np.median(across[ok]))})
+    nan = np.full(len(tp), np.nan)
+    return AutoTiePoints(ids=tp.ids.copy(), ref_col=tp.ref_col.copy(), ref_row=tp.ref_row.copy(),
+                         tgt_col=tp.tgt_col.copy(), tgt_row=tp.tgt_row.copy(), h=tp.h.copy(), score=nan,
+                         distinctness=nan.copy(), across_px=across, method="given", summary=summary,
+                         enabled=tp.enabled.copy())

@@ -11,10 +11,12 @@ from .point_cloud_accuracy import PointCloudAccuracyAlgorithm
 from .sar_rpc import SarRpcAlgorithm
 from .sgm_point_cloud import SgmPointCloudAlgorithm
 from .simulate_scene import SimulateSceneAlgorithm
+from .tie_points import TiePointsAlgorithm
 
 
 def algorithm_classes():
     """Every algorithm class the provider offers, in toolbox order."""
-    return [SarRpcAlgorithm, FitRpcGcpAlgorithm, AttachRpcAlgorithm, BlockAdjustmentAlgorithm, SimulateSceneAlgorithm,
+    return [SarRpcAlgorithm, FitRpcGcpAlgorithm, AttachRpcAlgorithm, TiePointsAlgorithm,
+            BlockAdjustmentAlgorithm, SimulateSceneAlgorithm,
             EpipolarCurvesAlgorithm, DespeckleAlgorithm, SgmPointCloudAlgorithm, PointCloudAccuracyAlgorithm,
             DemOutlierFilterAlgorithm, CheckInstallationAlgorithm]

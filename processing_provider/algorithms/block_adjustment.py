@@ -60,7 +60,7 @@ class BlockAdjustmentAlgorithm(SarStereoAlgorithm):
     OUTPUT_RPC = "OUTPUT_RPC"
     OUTPUT_RESIDUALS = "OUTPUT_RESIDUALS"
     OUTPUT_REPORT = "OUTPUT_REPORT"
-    RESULTS = ("BIAS_COL_PX", "BIAS_ROW_PX", "RMS_PX", "SIGMA0_PX", "N_USED", "N_REJECTED", "CHECK_RMSE_BEFORE_PX",
+    RESULTS = ("BIAS_COL_PX", "BIAS_ROW_PX", "BIAS_ACROSS_PX", "BIAS_ALONG_PX", "RMS_PX", "SIGMA0_PX", "N_USED", "N_REJECTED", "CHECK_RMSE_BEFORE_PX",
                "CHECK_RMSE_AFTER_PX", "REFIT_MAX_PX")
 
     def displayName(self):  # noqa: N802
@@ -91,7 +91,9 @@ class BlockAdjustmentAlgorithm(SarStereoAlgorithm):
             "independent points in the reference image are reported before and after (the paper's "
             "verification with LiDAR heights). Results: the target RPC's bias at the image centre (BIAS_COL_PX, "
             "BIAS_ROW_PX: its projection minus the true position, px), the RMS of the residuals (RMS_PX), the "
-            "a-posteriori sigma, the points used and rejected."
+            "a-posteriori sigma, the points used and rejected; the bias at the points' centre split across the "
+            "epipolar curves (BIAS_ACROSS_PX: what tie points alone determine) and along them (BIAS_ALONG_PX: "
+            "it rests on the heights; the report gives it in metres of height)."
         )
 
     def initAlgorithm(self, config=None):  # noqa: N802
@@ -132,6 +134,10 @@ class BlockAdjustmentAlgorithm(SarStereoAlgorithm):
         descriptions = {
             "BIAS_COL_PX": self.tr("Bias of the target RPC at the image centre, columns (px)"),
             "BIAS_ROW_PX": self.tr("Bias of the target RPC at the image centre, rows (px)"),
+            "BIAS_ACROSS_PX": self.tr("Bias across the epipolar curves at the points' centre (px; from the tie "
+                                      "points alone)"),
+            "BIAS_ALONG_PX": self.tr("Bias along the epipolar curves at the points' centre (px; rests on the "
+                                     "heights)"),
             "RMS_PX": self.tr("RMS of the residuals of the used tie points (px)"),
             "SIGMA0_PX": self.tr("A-posteriori sigma (px)"),
             "N_USED": self.tr("Tie points used"),
@@ -203,7 +209,9 @@ class BlockAdjustmentAlgorithm(SarStereoAlgorithm):
         bias_c, bias_r = result.bias_at_centre()
         stats = result.stats()
         outputs.update({
-            "BIAS_COL_PX": bias_c, "BIAS_ROW_PX": bias_r, "RMS_PX": stats["rms"], "SIGMA0_PX": result.sigma0_px,
+            "BIAS_COL_PX": bias_c, "BIAS_ROW_PX": bias_r,
+            "BIAS_ACROSS_PX": result.split["across_px"] if result.split else float("nan"),
+            "BIAS_ALONG_PX": result.split["along_px"] if result.split else float("nan"), "RMS_PX": stats["rms"], "SIGMA0_PX": result.sigma0_px,
             "N_USED": result.n_used, "N_REJECTED": result.n_rejected,
             "CHECK_RMSE_BEFORE_PX": result.check.stats("before")["rms"] if result.check else float("nan"),
             "CHECK_RMSE_AFTER_PX": result.check.stats("after")["rms"] if result.check else float("nan"),
@@ -215,6 +223,12 @@ class BlockAdjustmentAlgorithm(SarStereoAlgorithm):
             model=result.correction.describe(), c=bias_c, r=bias_r, used=result.n_used, rej=result.n_rejected,
             ids=", ".join(result.tie_points.ids[result.rejected]) or self.tr("none"), rms=stats["rms"],
             s0=result.sigma0_px))
+        if result.split is not None:
+            feedback.pushInfo(self.tr(
+                "At the points' centre: {a:+.3f} px across the epipolar curves (what the tie points alone "
+                "determine), {b:+.3f} px along them ({m:+.2f} m of height: this part rests on the points' heights, "
+                "{r:.2f} px per metre).").format(a=result.split["across_px"], b=result.split["along_px"],
+                                                 m=result.split["along_m"], r=result.split["px_per_m"]))
         if result.check is not None:
             feedback.pushInfo(self.tr("Check points in the reference image: RMSE {b:.3f} px before, {a:.3f} px "
                                       "after.").format(b=outputs["CHECK_RMSE_BEFORE_PX"],

@@ -13,8 +13,10 @@ from sar_optical_stereo.core.matching.tiepoints import (
     _spread,
     across_model,
     feature_tie_points,
+    given_tie_points,
     intersect_on_curves,
     stretch_to_uint8,
+    structure_candidates,
 )
 from sar_optical_stereo.core.rpc.readers import read_raster_rpc
 
@@ -135,7 +137,137 @@ def test_pleiades_pair_offset_found_and_removed_by_a_shift(pair):
                                        tp.tgt_row[~fit], *H_RANGE)
     assert abs(np.median(across)) <= 0.1  # measured 0.040 px
     assert set(tp.rows()[0]) == {"id", "ref_col", "ref_row", "tgt_col", "tgt_row", "h", "score", "distinctness",
-                                 "method"}
+                                 "method", "enabled"}
     # cosine similarities of 128-element float32 descriptors computed in float64: <= 1 up to ~128 eps (3e-14)
     # in any summation order; distinctness > 1 - ratio (0.8) up to one division's round-off: bounds 1e-12
     assert np.all((tp.score > 0.5) & (tp.score <= 1.0 + 1e-12)) and np.all(tp.distinctness > 0.2 - 1e-12)
+
+
+def test_structure_candidates_fall_on_corners_not_on_edges_or_flat_ground():
+    """A bright rectangle on a uniform background: in the cells that hold one of its corners the candidate lies
+    on that corner (the structure tensor's smaller eigenvalue peaks there; on an edge it is ~0)."""
+    img = np.full((200, 200), 10.0)
+    img[50:150, 50:150] = 100.0  # corners at (50, 50), (150, 50), (50, 150), (150, 150) (col, row)
+    col, row, strength = structure_candidates(img, grid=2, border=10)
+    assert col.size == 4
+    corners = np.array([[50, 50], [150, 50], [50, 150], [150, 150]], float)
+    d = np.hypot(col[:, None] - corners[None, :, 0], row[:, None] - corners[None, :, 1]).min(axis=1)
+    # px: the tensor integrated over an 8 px Gaussian peaks inside the corner, on its diagonal, at a fraction of
+    # that scale (measured 4.5 px along each axis, 6.4 px away); the bound is the integration scale itself
+    assert np.all(d <= 8.0)
+    inside = (col > 50) & (col < 150) & (row > 50) & (row < 150)
+    assert inside.all()  # on the bright side of each corner, on its diagonal
+    np.testing.assert_allclose(np.abs(col - 100.0), np.abs(row - 100.0), atol=1.0)
+    with pytest.raises(InsufficientDataError, match="too small"):
+        structure_candidates(img, grid=20, border=95)
+
+
+@pytest.fixture(scope="module")
+def scene(default_scene_folder):
+    import json
+
+    from sar_optical_stereo.core.io.dem import Dem
+    from sar_optical_stereo.core.rpc.model import Rpc
+
+    folder = default_scene_folder
+    truth = json.loads((folder / "truth.json").read_text())
+    return {"folder": folder, "truth": truth, "sar": read_raster_rpc(folder / "sar_rpc.vrt"),
+            "optical": read_raster_rpc(folder / "optical.tif"),
+            "true": Rpc.from_gdal_metadata(truth["optical"]["true_rpc"]), "dem": Dem.open(folder / "dem.tif")}
+
+
+def _across_of_bias(scene, col, row, h):
+    """The across-curve part of the injected bias at reference pixels: the delivered RPC's curve minus the true
+    one, across the curve (the bias the tie points alone can tell)."""
+    tc, tr = (np.asarray(v) for v in _transfer(scene["sar"], scene["true"], col, row, h))
+    _, across, _ = intersect_on_curves(scene["sar"], scene["optical"], col, row, tc, tr, *scene["sar"].height_range)
+    return across
+
+
+def _transfer(a, b, col, row, h):
+    from sar_optical_stereo.core.sensor import transfer
+
+    return transfer(a, b, col, row, h)
+
+
+def test_given_tie_points_are_passed_on_unchanged_with_their_across_offsets(scene):
+    """The simulator's tie points (roof corners, 0.3 px noise, 2 blunders) checked against the delivered RPC:
+    nothing changes, and their across-curve offsets are the injected bias's across part."""
+    import csv
+
+    tps = scene["truth"]["tie_points"]
+    with open(scene["folder"] / "tiepoints.csv", newline="") as fh:
+        rows = list(csv.DictReader(fh))  # the measured target pixels (noise and blunders), as a user has them
+    assert [r["id"] for r in rows] == [str(p["id"]) for p in tps]
+    tp = TiePoints(np.array([r["id"] for r in rows], object), *(np.array([float(r[k]) for r in rows])
+                                                                 for k in ("ref_col", "ref_row", "tgt_col", "tgt_row")),
+                   h=[p["h"] for p in tps])
+    tp.h[:3] = np.nan  # an unknown height stays unknown
+    out = given_tie_points(tp, scene["sar"], scene["optical"], *scene["sar"].height_range)
+    assert out.method == "given" and len(out) == len(tps)
+    np.testing.assert_array_equal(out.tgt_col, tp.tgt_col)
+    assert np.isnan(out.h[:3]).all() and np.array_equal(out.h[3:], tp.h[3:])
+    expected = _across_of_bias(scene, tp.ref_col, tp.ref_row, np.array([p["h"] for p in tps]))
+    good = ~np.array([p["blunder"] for p in tps])
+    # px: the measured pixels' noise (0.3 px per component) over 38 points; the median within 0.15 px
+    assert abs(np.median(out.across_px[good] - expected[good])) <= 0.15
+
+
+@pytest.mark.slow
+def test_structure_tie_points_find_the_bias_across_the_curves_on_the_sample_scene(scene):
+    """SAR-optical tie points without a tie-point file (the default scene, DEM heights): >= 20 points whose
+    across-curve offsets give the injected bias's across part within 0.3 px (the issue's goal for that part;
+    the along part needs heights, see the README)."""
+    from sar_optical_stereo.core.matching.tiepoint_job import find_tie_points
+
+    folder = scene["folder"]
+    job = find_tie_points(str(folder / "sar_rpc.vrt"), str(folder / "optical.tif"), dem=scene["dem"])
+    pts = job.points
+    assert job.method == "structure" and len(pts) >= 20  # measured 127 of 144 candidates
+    expected = _across_of_bias(scene, pts.ref_col, pts.ref_row, pts.h)
+    # px: the matching's systematic across error on this scene (buildings' layover and shadows) measured 0.17 px
+    assert abs(np.median(pts.across_px - expected)) <= 0.3
+    # each point against the true RPC: the match lies on its true curve to within the matching noise (measured
+    # robust sigma 0.63 px)
+    _, across_true, _ = intersect_on_curves(scene["sar"], scene["true"], pts.ref_col, pts.ref_row, pts.tgt_col,
+                                            pts.tgt_row, *scene["sar"].height_range)
+    assert np.mean(np.abs(across_true) <= 1.5) >= 0.8
+    assert np.all(np.isfinite(pts.h)) and pts.summary["heights_from"] == "DEM"
+
+
+def test_find_tie_points_refuses_bad_requests(scene, shared_data):
+    from sar_optical_stereo.core.matching.tiepoint_job import find_tie_points
+
+    folder = scene["folder"]
+    with pytest.raises(InputError, match="Unknown tie point method"):
+        find_tie_points(str(folder / "sar_rpc.vrt"), str(folder / "optical.tif"), method="sift")
+    with pytest.raises(InputError, match="chooses its own points"):
+        find_tie_points(str(folder / "sar_rpc.vrt"), str(folder / "optical.tif"), method="features",
+                        points=np.array([[100.0, 100.0]]))
+    with pytest.raises(InputError, match="no RPC"):
+        find_tie_points(str(folder / "sar.tif"), str(folder / "optical.tif"))
+
+
+def test_block_adjustment_splits_the_bias_along_and_across_the_curves(scene):
+    """The simulator's tie points with their true heights: the bias the adjustment finds, split at the points'
+    centre, against the injected bias split by the curve's direction there (the simulator's parallax rate gives
+    the px per metre)."""
+    import csv
+
+    with open(scene["folder"] / "tiepoints.csv", newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    tp = TiePoints(np.array([r["id"] for r in rows], object),
+                   *(np.array([float(r[k]) for r in rows]) for k in ("ref_col", "ref_row", "tgt_col", "tgt_row", "h")))
+    res = adjust(scene["sar"], scene["optical"], tp, model="shift")
+    sp = res.split
+    geometry = scene["truth"]["geometry"]
+    # px per m: the simulator's epipolar parallax at the scene centre; the points' centre lies elsewhere (2 %)
+    assert sp["px_per_m"] == pytest.approx(geometry["epipolar_parallax_optical_px_per_m"], rel=0.02)
+    t = np.array(sp["direction"])
+    b = np.array([scene["truth"]["bias"]["col_px"], scene["truth"]["bias"]["row_px"]])
+    # px: the shift from 38 points with 0.3 px noise is within 0.1 px of the injected one (test_block_adjustment)
+    assert sp["along_px"] == pytest.approx(b @ t, abs=0.1)
+    assert sp["across_px"] == pytest.approx(b @ np.array([-t[1], t[0]]), abs=0.1)
+    assert sp["along_m"] == pytest.approx(sp["along_px"] / sp["px_per_m"], rel=1e-12)
+    # the standard deviations: sigma0 (~0.3 px) over sqrt(38 points)
+    assert 0.02 < sp["across_std_px"] < 0.1 and 0.02 < sp["along_std_px"] < 0.1
