@@ -13,6 +13,7 @@ from qgis.core import QgsApplication, QgsProcessingModelAlgorithm
 
 MODEL_ID = "sarstereo:sar_optical_stereo"
 OUTPUTS = {"sarrpc:sar_rpc": "sar_RPC.TXT", "sarrpc:sar_with_rpc": "sar_rpc.vrt", "sarrpc:rpc_report": "sar_rpc.html",
+           "tiepoints:tie_points": "tie_points.csv", "tiepoints:tie_point_report": "tie_points.html",
            "blockadjustment:corrected_optical": "optical_adjusted.vrt",
            "blockadjustment:corrected_rpc": "optical_adjusted_RPC.TXT",
            "blockadjustment:adjustment_report": "block_adjustment.html",
@@ -198,3 +199,30 @@ def test_the_model_over_two_scenes(sarstereo_provider, small_scene_folder, tmp_p
         assert ba["BIAS_ROW_PX"] == pytest.approx(truth["row_px"], abs=0.2)
         found.append((n_points, truth["col_px"]))
     assert found[0] != found[1]  # two different scenes, not one twice
+
+
+@pytest.mark.slow
+def test_the_model_without_tie_points_finds_them(sarstereo_provider, default_scene_folder, tmp_path):
+    """No TIE_POINTS: sarstereo:tiepoints finds them (structure method, DEM heights) and the chain completes.  The
+    bias across the epipolar curves comes out as with the scene's measured tie points; the part along them rests
+    on the DEM's heights (README: this SRTM-like DEM sits above the ground the windows match)."""
+    scene = default_scene_folder
+    lo, hi = _height_range(scene)
+    params = _inputs(scene, HEIGHT_MIN=lo, HEIGHT_MAX=hi, DEM=str(scene / "dem.tif"), WINDOW="330,700,200,200",
+                     REFERENCE_CLOUD=str(scene / "reference.las"))
+    params.pop("TIE_POINTS")
+    params.update({key: str(tmp_path / name) for key, name in OUTPUTS.items()})
+    results = processing.run(MODEL_ID, params)
+    _check_outputs(tmp_path, results)
+    with open(tmp_path / "tie_points.csv", newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    assert len(rows) >= 20 and {r["method"] for r in rows} == {"structure"}
+    children = results["CHILD_RESULTS"]
+    assert children["tiepoints"]["N_POINTS"] == len(rows)
+    # the truth's across part, from the scene's own measured tie points (0.3 px noise; the adjustment with them is
+    # within 0.1 px of the injected bias, test_block_adjustment.py)
+    given = processing.run("sarstereo:blockadjustment", {
+        "REFERENCE_RASTER": str(tmp_path / "sar_rpc.vrt"), "TARGET_RASTER": str(scene / "optical.tif"),
+        "TIE_POINTS": str(scene / "tiepoints.csv"), "MODEL": "shift"})
+    # px: measured +2.135 automatic (129 points) against +2.056 given; the issue's goal 0.3 px
+    assert children["blockadjustment"]["BIAS_ACROSS_PX"] == pytest.approx(given["BIAS_ACROSS_PX"], abs=0.3)
