@@ -43,6 +43,8 @@ class TiePointJob:
     ref_quicklook: np.ndarray | None = None
     tgt_quicklook: np.ndarray | None = None
     notes: list = field(default_factory=list)
+    #: whether each image is SAR (shown in dB in the report's picture)
+    sar: tuple[bool, bool] = (False, False)
 
 
 def _read(path: str, window, role: str) -> np.ndarray:
@@ -155,6 +157,7 @@ def find_tie_points(reference_path: str, target_path: str, *, h_min: float | Non
     check_height_range(ref_model, h_min, h_max, "reference")
     check_height_range(tgt_model, h_min, h_max, "target")
     require_overlap(ref_model, tgt_model, h_min, h_max, names=("reference", "target"))
+    sar = is_sar_image(reference_path), is_sar_image(target_path)
     if given is not None:
         found = given_tie_points(given, ref_model, tgt_model, h_min, h_max)
         win = _clip_window(found.ref_col.min() - 32, found.ref_row.min() - 32, found.ref_col.max() + 32,
@@ -163,13 +166,12 @@ def find_tie_points(reference_path: str, target_path: str, *, h_min: float | Non
                             found.tgt_row.max() + 32, tgt_size)
         job = TiePointJob(points=found, method="given", method_note="tie points given: checked, not matched",
                           ref_window=win, tgt_window=twin, h_min=h_min, h_max=h_max, ref_size=tuple(ref_size),
-                          tgt_size=tuple(tgt_size))
+                          tgt_size=tuple(tgt_size), sar=tuple(bool(v) for v in sar))
         if keep_quicklooks:
             job.ref_quicklook = _quicklook(_read(reference_path, win, "reference"))
             job.tgt_quicklook = _quicklook(_read(target_path, twin, "target"))
         progress(1.0)
         return job
-    sar = is_sar_image(reference_path), is_sar_image(target_path)
     if method == "auto":
         method = "structure" if any(sar) else "features"
         note = (f"METHOD auto: {method} ("
@@ -207,7 +209,7 @@ def find_tie_points(reference_path: str, target_path: str, *, h_min: float | Non
                                      max_points=max_points, window=window_px, margin_px=margin_px, progress=sub)
     job = TiePointJob(points=found, method=method, method_note=note, ref_window=tuple(window),
                       tgt_window=tuple(tgt_win), h_min=h_min, h_max=h_max, ref_size=tuple(ref_size),
-                      tgt_size=tuple(tgt_size))
+                      tgt_size=tuple(tgt_size), sar=tuple(bool(v) for v in sar))
     if keep_quicklooks:
         job.ref_quicklook, job.tgt_quicklook = _quicklook(ref_img), _quicklook(tgt_img)
     progress(1.0)
@@ -226,12 +228,12 @@ def tie_point_figure(job: TiePointJob, ref_name: str = "reference", tgt_name: st
     sigma = pts.summary.get("across_sigma_px", float("nan"))
     lim = abs(float(np.median(fin))) + 3.0 * (sigma if np.isfinite(sigma) else 0.0) if fin.size else 1.0
     lim = max(lim, 0.1)
-    for ax, img, win, cols, rows, name in (
-            (axes[0], job.ref_quicklook, job.ref_window, pts.ref_col, pts.ref_row, ref_name),
-            (axes[1], job.tgt_quicklook, job.tgt_window, pts.tgt_col, pts.tgt_row, tgt_name)):
+    for ax, img, win, cols, rows, name, is_sar in (
+            (axes[0], job.ref_quicklook, job.ref_window, pts.ref_col, pts.ref_row, ref_name, job.sar[0]),
+            (axes[1], job.tgt_quicklook, job.tgt_window, pts.tgt_col, pts.tgt_row, tgt_name, job.sar[1])):
         c0, r0, w, h = win
         if img is not None:
-            sar_like = np.nanmin(img) >= 0 and "SAR" in name
+            sar_like = is_sar and np.nanmin(img) >= 0
             shown = np.log10(np.maximum(img, 1e-6)) if sar_like else img
             lo, hi = np.nanpercentile(shown, (1, 99)) if np.isfinite(shown).any() else (0, 1)
             ax.imshow(shown, cmap="gray", vmin=lo, vmax=hi, extent=(c0, c0 + w, r0 + h, r0), interpolation="nearest")

@@ -34,7 +34,8 @@ from ..errors import InputError, InsufficientDataError
 from ..progress import Progress, check_cancelled, ensure_progress
 from ..sensor import transfer
 
-__all__ = ["AutoTiePoints", "across_model", "feature_tie_points", "given_tie_points", "intersect_on_curves", "structure_candidates",
+__all__ = ["AutoTiePoints", "across_model", "feature_tie_points", "given_tie_points", "intersect_on_curves",
+           "structure_candidates",
            "structure_tie_points", "stretch_to_uint8"]
 
 #: quantiles of the valid pixels the 8-bit copies for SIFT are stretched between
@@ -79,7 +80,8 @@ class AutoTiePoints:
 
     def rows(self) -> list[dict]:
         """One dict per point: ``id, ref_col, ref_row, tgt_col, tgt_row, h, score, distinctness, method, enabled``."""
-        return [{"id": str(self.ids[k]), "enabled": bool(self.enabled[k]), "ref_col": float(self.ref_col[k]), "ref_row": float(self.ref_row[k]),
+        return [{"id": str(self.ids[k]), "enabled": bool(self.enabled[k]), "ref_col": float(self.ref_col[k]),
+                 "ref_row": float(self.ref_row[k]),
                  "tgt_col": float(self.tgt_col[k]), "tgt_row": float(self.tgt_row[k]), "h": float(self.h[k]),
                  "score": float(self.score[k]), "distinctness": float(self.distinctness[k]), "method": self.method}
                 for k in range(len(self))]

@@ -60,7 +60,8 @@ class BlockAdjustmentAlgorithm(SarStereoAlgorithm):
     OUTPUT_RPC = "OUTPUT_RPC"
     OUTPUT_RESIDUALS = "OUTPUT_RESIDUALS"
     OUTPUT_REPORT = "OUTPUT_REPORT"
-    RESULTS = ("BIAS_COL_PX", "BIAS_ROW_PX", "BIAS_ACROSS_PX", "BIAS_ALONG_PX", "RMS_PX", "SIGMA0_PX", "N_USED", "N_REJECTED", "CHECK_RMSE_BEFORE_PX",
+    RESULTS = ("BIAS_COL_PX", "BIAS_ROW_PX", "BIAS_ACROSS_PX", "BIAS_ALONG_PX", "RMS_PX", "SIGMA0_PX", "N_USED",
+               "N_REJECTED", "CHECK_RMSE_BEFORE_PX",
                "CHECK_RMSE_AFTER_PX", "REFIT_MAX_PX")
 
     def displayName(self):  # noqa: N802
@@ -211,7 +212,8 @@ class BlockAdjustmentAlgorithm(SarStereoAlgorithm):
         outputs.update({
             "BIAS_COL_PX": bias_c, "BIAS_ROW_PX": bias_r,
             "BIAS_ACROSS_PX": result.split["across_px"] if result.split else float("nan"),
-            "BIAS_ALONG_PX": result.split["along_px"] if result.split else float("nan"), "RMS_PX": stats["rms"], "SIGMA0_PX": result.sigma0_px,
+            "BIAS_ALONG_PX": result.split["along_px"] if result.split else float("nan"), "RMS_PX": stats["rms"],
+            "SIGMA0_PX": result.sigma0_px,
             "N_USED": result.n_used, "N_REJECTED": result.n_rejected,
             "CHECK_RMSE_BEFORE_PX": result.check.stats("before")["rms"] if result.check else float("nan"),
             "CHECK_RMSE_AFTER_PX": result.check.stats("after")["rms"] if result.check else float("nan"),
