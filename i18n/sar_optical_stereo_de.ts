@@ -42,203 +42,227 @@
 <context>
     <name>BlockAdjustmentAlgorithm</name>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="68"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="72"/>
         <source>Block adjustment (RPC bias correction)</source>
         <translation>Blockausgleichung (RPC-Bias-Korrektur)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="101"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="112"/>
         <source>Reference image (with RPC; stays fixed)</source>
         <translation>Referenzbild (mit RPC; bleibt unverändert)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="103"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="114"/>
         <source>Target image (with the RPC to correct)</source>
         <translation>Zielbild (mit dem zu korrigierenden RPC)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="105"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="116"/>
         <source>Tie points (fields ref_col, ref_row, tgt_col, tgt_row; id, enabled, h)</source>
         <translation>Verknüpfungspunkte (Felder ref_col, ref_row, tgt_col, tgt_row; id, enabled, h)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="108"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="119"/>
         <source>Height of points without h or DEM (m, ellipsoidal)</source>
         <translation>Höhe der Punkte ohne h oder DGM (m, ellipsoidisch)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="111"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="122"/>
         <source>DEM for points without h</source>
         <translation>DGM für Punkte ohne h</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="113"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="124"/>
         <source>Vertical datum of the DEM</source>
         <translation>Höhenbezug des DGM</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="114"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="125"/>
         <source>Correction model</source>
         <translation>Korrekturmodell</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="115"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="126"/>
         <source>Outlier threshold, at least (px)</source>
         <translation>Ausreißerschwelle, mindestens (px)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="118"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="129"/>
         <source>Outlier sigmas (threshold = this x a robust sigma)</source>
         <translation>Ausreißer-Sigmas (Schwelle = dieser Wert x ein robustes Sigma)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="121"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="137"/>
         <source>Check points (same fields, h required)</source>
         <translation>Kontrollpunkte (dieselben Felder, h erforderlich)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="124"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="140"/>
         <source>Target image with the corrected RPC (VRT)</source>
         <translation>Zielbild mit korrigiertem RPC (VRT)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="126"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="142"/>
         <source>Corrected RPC (GDAL _RPC.TXT)</source>
         <translation>Korrigierter RPC (GDAL _RPC.TXT)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="126"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="142"/>
         <source>RPC text (*.txt *.TXT)</source>
         <translation>RPC-Text (*.txt *.TXT)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="129"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="145"/>
         <source>Tie point residuals</source>
         <translation>Residuen der Verknüpfungspunkte</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="132"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="148"/>
         <source>Block adjustment report</source>
         <translation>Bericht der Blockausgleichung</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="132"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="148"/>
         <source>HTML files (*.html)</source>
         <translation>HTML-Dateien (*.html)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="136"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="152"/>
         <source>Bias of the target RPC at the image centre, columns (px)</source>
         <translation>Bias des Ziel-RPC in der Bildmitte, Spalten (px)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="137"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="153"/>
         <source>Bias of the target RPC at the image centre, rows (px)</source>
         <translation>Bias des Ziel-RPC in der Bildmitte, Zeilen (px)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="142"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="158"/>
         <source>RMS of the residuals of the used tie points (px)</source>
         <translation>RMS der Residuen der verwendeten Verknüpfungspunkte (px)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="143"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="159"/>
         <source>A-posteriori sigma (px)</source>
         <translation>A-posteriori-Sigma (px)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="144"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="160"/>
         <source>Tie points used</source>
         <translation>Verwendete Verknüpfungspunkte</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="145"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="161"/>
         <source>Tie points rejected</source>
         <translation>Verworfene Verknüpfungspunkte</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="146"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="162"/>
         <source>Check points: RMSE in the reference before (px)</source>
         <translation>Kontrollpunkte: RMSE im Referenzbild vorher (px)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="147"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="163"/>
         <source>Check points: RMSE in the reference after (px)</source>
         <translation>Kontrollpunkte: RMSE im Referenzbild nachher (px)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="148"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="164"/>
         <source>Refitted RPC: largest check-grid residual (px; 0 for a shift)</source>
         <translation>Neu angepasster RPC: größtes Residuum des Kontrollgitters (px; 0 beim Modell shift)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="157"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="173"/>
         <source>Give both the reference and the target image.</source>
         <translation>Geben Sie das Referenz- und das Zielbild an.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="160"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="176"/>
         <source>tie point table</source>
         <translation>Verknüpfungspunkttabelle</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="163"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="179"/>
         <source>check point table</source>
         <translation>Kontrollpunkttabelle</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="201"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="218"/>
         <source>Block adjustment</source>
         <translation>Blockausgleichung</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="201"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="218"/>
         <source>reference ({})</source>
         <translation>Referenz ({})</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="201"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="218"/>
         <source>target ({})</source>
         <translation>Ziel ({})</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="222"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="239"/>
         <source>{model}: bias of the target RPC {c:+.3f}, {r:+.3f} px (columns, rows) at the image centre; {used} tie points used, {rej} rejected ({ids}); RMS {rms:.3f} px, sigma0 {s0:.3f} px.</source>
         <translation>{model}: Bias des Ziel-RPC {c:+.3f}, {r:+.3f} px (Spalten, Zeilen) in der Bildmitte; {used} Verknüpfungspunkte verwendet, {rej} verworfen ({ids}); RMS {rms:.3f} px, Sigma0 {s0:.3f} px.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="222"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="239"/>
         <source>none</source>
         <translation>keine</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="235"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="252"/>
         <source>Check points in the reference image: RMSE {b:.3f} px before, {a:.3f} px after.</source>
         <translation>Kontrollpunkte im Referenzbild: RMSE {b:.3f} px vorher, {a:.3f} px nachher.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="71"/>
-        <source>Corrects the RPC of a Target image (TARGET_RASTER, usually the optical image) to a Reference image (REFERENCE_RASTER, usually the SAR image with the RPC of sarstereo:sarrpc, whose geolocation is the accurate one and stays fixed) with Tie points (TIE_POINTS): a table or layer with the fields ref_col, ref_row, tgt_col, tgt_row (pixels, GDAL convention: 0,0 is the top-left corner) and optionally id, enabled (yes/no) and h (m, ellipsoidal); the simulator&apos;s tiepoints.csv loads as it is. Each tie point is localised in the reference at its height (its own h, else the DEM under it, else the constant Height, HEIGHT; Vertical datum of the DEM, DEM_DATUM: auto, ellipsoid, egm96 or egm2008) and projected with the target RPC; the difference to the target pixel is modelled by the Correction model (MODEL): shift (2 coefficients), shift_drift (a shift and a drift with the image row, 4) or affine (6) (Grodecki &amp; Dial; the paper&apos;s equation BA), estimated by iterative least squares. Tie points whose residual exceeds Outlier sigmas (OUTLIER_SIGMAS, default 3) times a robust sigma, but at least the Outlier threshold (OUTLIER_THRESHOLD_PX, px), are rejected one at a time and the adjustment repeated until the set is stable. Heights matter: along the epipolar curve a bias and a height error look alike (on the sample scene 1 m of height is 1.84 optical px), so give each point its height (e.g. from LiDAR), or use ground-level points with a DEM.
-
-Outputs: Target image with the corrected RPC (OUTPUT_RASTER, a VRT), the corrected RPC (OUTPUT_RPC, GDAL _RPC.TXT; a shift is folded exactly into the offsets, a drift or affine correction refitted to &lt;= 0.001 px), Tie point residuals (OUTPUT_RESIDUALS, a table with each point&apos;s residuals and a rejected flag) and an HTML report with the paper&apos;s two tables and a residual picture. With Check points (CHECK_POINTS, same fields, h required) the residuals of those independent points in the reference image are reported before and after (the paper&apos;s verification with LiDAR heights). Results: the target RPC&apos;s bias at the image centre (BIAS_COL_PX, BIAS_ROW_PX: its projection minus the true position, px), the RMS of the residuals (RMS_PX), the a-posteriori sigma, the points used and rejected; the bias at the points&apos; centre split across the epipolar curves (BIAS_ACROSS_PX: what tie points alone determine) and along them (BIAS_ALONG_PX: it rests on the heights; the report gives it in metres of height).</source>
-        <translation>Korrigiert den RPC eines Zielbildes (TARGET_RASTER, meist das optische Bild) auf ein Referenzbild (REFERENCE_RASTER, meist das SAR-Bild mit dem RPC aus sarstereo:sarrpc, dessen Geolokalisierung die genaue ist und unverändert bleibt) mithilfe von Verknüpfungspunkten (TIE_POINTS): eine Tabelle oder ein Layer mit den Feldern ref_col, ref_row, tgt_col, tgt_row (Pixel, GDAL-Konvention: 0,0 ist die linke obere Ecke) und optional id, enabled (yes/no) und h (m, ellipsoidisch); die tiepoints.csv des Simulators lässt sich unverändert laden. Jeder Verknüpfungspunkt wird im Referenzbild in seiner Höhe lokalisiert (sein eigenes h, sonst das DGM unter ihm, sonst die konstante Höhe, HEIGHT; Höhenbezug des DGM, DEM_DATUM: auto, ellipsoid, egm96 oder egm2008) und mit dem Ziel-RPC projiziert; die Abweichung zum Zielpixel beschreibt das Korrekturmodell (MODEL): shift (2 Koeffizienten), shift_drift (eine Verschiebung und eine Drift mit der Bildzeile, 4) oder affine (6) (Grodecki &amp; Dial; Gleichung BA des Artikels), iterativ nach kleinsten Quadraten geschätzt. Verknüpfungspunkte, deren Residuum größer ist als Ausreißer-Sigmas (OUTLIER_SIGMAS, Vorgabe 3) mal ein robustes Sigma, mindestens aber als die Ausreißerschwelle (OUTLIER_THRESHOLD_PX, px), werden einer nach dem anderen verworfen, und die Ausgleichung wird wiederholt, bis die Punktmenge stabil ist. Die Höhen sind wichtig: Entlang der Epipolarkurve sind ein Bias und ein Höhenfehler nicht zu unterscheiden (in der Beispielszene entspricht 1 m Höhe 1,84 optischen px); geben Sie daher jedem Punkt seine Höhe (etwa aus LiDAR) oder verwenden Sie Punkte am Boden mit einem DGM.
-
-Ausgaben: Zielbild mit korrigiertem RPC (OUTPUT_RASTER, ein VRT), der korrigierte RPC (OUTPUT_RPC, GDAL _RPC.TXT; eine Verschiebung wird exakt in die Offsets eingerechnet, eine Drift- oder affine Korrektur auf &lt;= 0,001 px neu angepasst), Residuen der Verknüpfungspunkte (OUTPUT_RESIDUALS, eine Tabelle mit den Residuen jedes Punktes und einem Feld rejected, das verworfene Punkte kennzeichnet) und ein HTML-Bericht mit den beiden Tabellen des Artikels und einer Residuendarstellung. Mit Kontrollpunkten (CHECK_POINTS, dieselben Felder, h erforderlich) werden die Residuen dieser unabhängigen Punkte im Referenzbild vor und nach der Ausgleichung angegeben (die Überprüfung des Artikels mit LiDAR-Höhen). Ergebnisse: der Bias des Ziel-RPC in der Bildmitte (BIAS_COL_PX, BIAS_ROW_PX: seine Projektion minus die wahre Position, px), der RMS der Residuen (RMS_PX), das A-posteriori-Sigma, die verwendeten und die verworfenen Punkte; der Versatz im Schwerpunkt der Punkte, zerlegt quer zu den Epipolarkurven (BIAS_ACROSS_PX: was Verknüpfungspunkte allein bestimmen) und entlang (BIAS_ALONG_PX: beruht auf den Höhen; der Bericht gibt ihn in Metern Höhe an).</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="138"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="154"/>
         <source>Bias across the epipolar curves at the points&apos; centre (px; from the tie points alone)</source>
         <translation>Versatz quer zu den Epipolarkurven im Schwerpunkt der Punkte (px; allein aus den Verknüpfungspunkten)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="140"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="156"/>
         <source>Bias along the epipolar curves at the points&apos; centre (px; rests on the heights)</source>
         <translation>Versatz entlang der Epipolarkurven im Schwerpunkt der Punkte (px; beruht auf den Höhen)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="229"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="246"/>
         <source>At the points&apos; centre: {a:+.3f} px across the epipolar curves (what the tie points alone determine), {b:+.3f} px along them ({m:+.2f} m of height: this part rests on the points&apos; heights, {r:.2f} px per metre).</source>
         <translation>Im Schwerpunkt der Punkte: {a:+.3f} px quer zu den Epipolarkurven (was die Verknüpfungspunkte allein bestimmen), {b:+.3f} px entlang ({m:+.2f} m Höhe: dieser Anteil beruht auf den Höhen der Punkte, {r:.2f} px je Meter).</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="75"/>
+        <source>Corrects the RPC of a Target image (TARGET_RASTER, usually the optical image) to a Reference image (REFERENCE_RASTER, usually the SAR image with the RPC of sarstereo:sarrpc, whose geolocation is the accurate one and stays fixed) with Tie points (TIE_POINTS): a table or layer with the fields ref_col, ref_row, tgt_col, tgt_row (pixels, GDAL convention: 0,0 is the top-left corner) and optionally id, enabled (yes/no) and h (m, ellipsoidal); the simulator&apos;s tiepoints.csv loads as it is. Each tie point is localised in the reference at its height (its own h, else the DEM under it, else the constant Height, HEIGHT; Vertical datum of the DEM, DEM_DATUM: auto, ellipsoid, egm96 or egm2008) and projected with the target RPC; the difference to the target pixel is modelled by the Correction model (MODEL): shift (2 coefficients), shift_drift (a shift and a drift with the image row, 4) or affine (6) (Grodecki &amp; Dial; the paper&apos;s equation BA), estimated by iterative least squares. Tie points whose residual exceeds Outlier sigmas (OUTLIER_SIGMAS, default 3) times a robust sigma, but at least the Outlier threshold (OUTLIER_THRESHOLD_PX, px), are rejected one at a time and the adjustment repeated until the set is stable. Heights matter: along the epipolar curve a bias and a height error look alike (on the sample scene 1 m of height is 1.84 optical px), so give each point its height (e.g. from LiDAR), or use ground-level points with a DEM.
+
+Outputs: Target image with the corrected RPC (OUTPUT_RASTER, a VRT), the corrected RPC (OUTPUT_RPC, GDAL _RPC.TXT; a shift is folded exactly into the offsets, a drift or affine correction refitted to &lt;= 0.001 px), Tie point residuals (OUTPUT_RESIDUALS, a table with each point&apos;s residuals and a rejected flag) and an HTML report with the paper&apos;s two tables and a residual picture. With Check points (CHECK_POINTS, same fields, h required) the residuals of those independent points in the reference image are reported before and after (the paper&apos;s verification with LiDAR heights). Results: the target RPC&apos;s bias at the image centre (BIAS_COL_PX, BIAS_ROW_PX: its projection minus the true position, px), the RMS of the residuals (RMS_PX), the a-posteriori sigma, the points used and rejected; the bias at the points&apos; centre split across the epipolar curves (BIAS_ACROSS_PX: what tie points alone determine) and along them (BIAS_ALONG_PX: it rests on the heights; the report gives it in metres of height).
+
+Heights as unknowns (advanced): give the accuracy of the tie points&apos; own h (TIE_POINT_H_SIGMA), of the DEM (DEM_SIGMA) and of the constant height (HEIGHT_SIGMA), in m, and each point&apos;s height is estimated with the bias, tied to its starting height with that accuracy against 1 px in the images (Grodecki &amp; Dial with ground points); a source left empty stays fixed. The bias along the curves then follows the accurate heights: on the sample scene 5 points with LiDAR heights (0.3 m) and 35 with DEM heights (20 m) give the injected bias to 0.02 px, where holding the DEM heights fixed is 22 px off. Rejection uses standardised residuals (the leverage of each point taken out).</source>
+        <translation>Korrigiert den RPC eines Zielbildes (TARGET_RASTER, meist das optische Bild) auf ein Referenzbild (REFERENCE_RASTER, meist das SAR-Bild mit dem RPC aus sarstereo:sarrpc, dessen Geolokalisierung die genaue ist und unverändert bleibt) mithilfe von Verknüpfungspunkten (TIE_POINTS): eine Tabelle oder ein Layer mit den Feldern ref_col, ref_row, tgt_col, tgt_row (Pixel, GDAL-Konvention: 0,0 ist die linke obere Ecke) und optional id, enabled (yes/no) und h (m, ellipsoidisch); die tiepoints.csv des Simulators lässt sich unverändert laden. Jeder Verknüpfungspunkt wird im Referenzbild in seiner Höhe lokalisiert (sein eigenes h, sonst das DGM unter ihm, sonst die konstante Höhe, HEIGHT; Höhenbezug des DGM, DEM_DATUM: auto, ellipsoid, egm96 oder egm2008) und mit dem Ziel-RPC projiziert; die Abweichung zum Zielpixel beschreibt das Korrekturmodell (MODEL): shift (2 Koeffizienten), shift_drift (eine Verschiebung und eine Drift mit der Bildzeile, 4) oder affine (6) (Grodecki &amp; Dial; Gleichung BA des Artikels), iterativ nach kleinsten Quadraten geschätzt. Verknüpfungspunkte, deren Residuum größer ist als Ausreißer-Sigmas (OUTLIER_SIGMAS, Vorgabe 3) mal ein robustes Sigma, mindestens aber als die Ausreißerschwelle (OUTLIER_THRESHOLD_PX, px), werden einer nach dem anderen verworfen, und die Ausgleichung wird wiederholt, bis die Punktmenge stabil ist. Die Höhen sind wichtig: Entlang der Epipolarkurve sind ein Bias und ein Höhenfehler nicht zu unterscheiden (in der Beispielszene entspricht 1 m Höhe 1,84 optischen px); geben Sie daher jedem Punkt seine Höhe (etwa aus LiDAR) oder verwenden Sie Punkte am Boden mit einem DGM.
+
+Ausgaben: Zielbild mit korrigiertem RPC (OUTPUT_RASTER, ein VRT), der korrigierte RPC (OUTPUT_RPC, GDAL _RPC.TXT; eine Verschiebung wird exakt in die Offsets eingerechnet, eine Drift- oder affine Korrektur auf &lt;= 0,001 px neu angepasst), Residuen der Verknüpfungspunkte (OUTPUT_RESIDUALS, eine Tabelle mit den Residuen jedes Punktes und einem Feld rejected, das verworfene Punkte kennzeichnet) und ein HTML-Bericht mit den beiden Tabellen des Artikels und einer Residuendarstellung. Mit Kontrollpunkten (CHECK_POINTS, dieselben Felder, h erforderlich) werden die Residuen dieser unabhängigen Punkte im Referenzbild vor und nach der Ausgleichung angegeben (die Überprüfung des Artikels mit LiDAR-Höhen). Ergebnisse: der Bias des Ziel-RPC in der Bildmitte (BIAS_COL_PX, BIAS_ROW_PX: seine Projektion minus die wahre Position, px), der RMS der Residuen (RMS_PX), das A-posteriori-Sigma, die verwendeten und die verworfenen Punkte; der Versatz im Schwerpunkt der Punkte, zerlegt quer zu den Epipolarkurven (BIAS_ACROSS_PX: was Verknüpfungspunkte allein bestimmen) und entlang (BIAS_ALONG_PX: beruht auf den Höhen; der Bericht gibt ihn in Metern Höhe an).
+
+Höhen als Unbekannte (erweitert): geben Sie die Genauigkeit der eigenen h der Verknüpfungspunkte (TIE_POINT_H_SIGMA), des DGM (DEM_SIGMA) und der konstanten Höhe (HEIGHT_SIGMA) in m an, und die Höhe jedes Punkts wird mit dem Versatz geschätzt, an ihre Ausgangshöhe gebunden mit dieser Genauigkeit gegenüber 1 px in den Bildern (Grodecki &amp; Dial mit Bodenpunkten); eine leer gelassene Quelle bleibt fest. Der Versatz entlang der Kurven folgt dann den genauen Höhen: in der Beispielszene geben 5 Punkte mit LiDAR-Höhen (0,3 m) und 35 mit DGM-Höhen (20 m) den eingebrachten Versatz auf 0,02 px genau, wo feste DGM-Höhen 22 px daneben liegen. Verworfen wird nach standardisierten Residuen (die Hebelwirkung jedes Punkts herausgerechnet).</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="132"/>
+        <source>Accuracy of the tie points&apos; own h (m; empty: fixed)</source>
+        <translation>Genauigkeit der eigenen h der Verknüpfungspunkte (m; leer: fest)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="132"/>
+        <source>Accuracy of the DEM heights (m; empty: fixed)</source>
+        <translation>Genauigkeit der DGM-Höhen (m; leer: fest)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="132"/>
+        <source>Accuracy of the constant height (m; empty: fixed)</source>
+        <translation>Genauigkeit der konstanten Höhe (m; leer: fest)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="264"/>
+        <source>A height accuracy of {v} m: give a positive number of metres, or leave it empty to hold those heights fixed.</source>
+        <translation>Eine Höhengenauigkeit von {v} m: geben Sie eine positive Zahl von Metern an, oder lassen Sie das Feld leer, um diese Höhen festzuhalten.</translation>
     </message>
 </context>
 <context>
@@ -3090,9 +3114,169 @@ Aus seinem Dialog gestartet, fügt der Algorithmus sar_rpc.vrt, optical.tif und 
 <context>
     <name>TiePointsAlgorithm</name>
     <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="261"/>
+        <location filename="../processing_provider/algorithms/tie_points.py" line="264"/>
         <source>Automatic tie points</source>
         <translation>Automatische Verknüpfungspunkte</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/tie_points.py" line="116"/>
+        <source>Reference image (with RPC; usually the SAR image)</source>
+        <translation>Referenzbild (mit RPC; meist das SAR-Bild)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/tie_points.py" line="118"/>
+        <source>Target image (with RPC; the one to be corrected)</source>
+        <translation>Zielbild (mit RPC; das zu korrigierende)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/tie_points.py" line="120"/>
+        <source>Lowest height (m, ellipsoidal; or a DEM)</source>
+        <translation>Niedrigste Höhe (m, ellipsoidisch; oder ein DGM)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/tie_points.py" line="122"/>
+        <source>Highest height (m, ellipsoidal; or a DEM)</source>
+        <translation>Höchste Höhe (m, ellipsoidisch; oder ein DGM)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/tie_points.py" line="124"/>
+        <source>DEM</source>
+        <translation>DGM</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/tie_points.py" line="125"/>
+        <source>Vertical datum of the DEM</source>
+        <translation>Höhenbezug des DGM</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/tie_points.py" line="126"/>
+        <source>DEM margin (m, searched on either side of the DEM)</source>
+        <translation>DGM-Spielraum (m, beiderseits des DGM durchsucht)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/tie_points.py" line="135"/>
+        <source>Method</source>
+        <translation>Verfahren</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/tie_points.py" line="136"/>
+        <source>Maximum points</source>
+        <translation>Höchstzahl der Punkte</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/tie_points.py" line="138"/>
+        <source>Window (col_off,row_off,width,height in reference pixels)</source>
+        <translation>Fenster (col_off,row_off,Breite,Höhe in Referenzpixeln)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/tie_points.py" line="140"/>
+        <source>Area of interest</source>
+        <translation>Interessengebiet</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/tie_points.py" line="141"/>
+        <source>Matching window (px, structure method)</source>
+        <translation>Zuordnungsfenster (px, Strukturverfahren)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/tie_points.py" line="143"/>
+        <source>Margin across the curves (target px, structure method)</source>
+        <translation>Suchbreite quer zu den Kurven (Zielpixel, Strukturverfahren)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/tie_points.py" line="146"/>
+        <source>Tie points</source>
+        <translation>Verknüpfungspunkte</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/tie_points.py" line="148"/>
+        <source>Tie point report</source>
+        <translation>Bericht der Verknüpfungspunkte</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/tie_points.py" line="148"/>
+        <source>HTML files (*.html)</source>
+        <translation>HTML-Dateien (*.html)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/tie_points.py" line="151"/>
+        <source>Number of tie points</source>
+        <translation>Anzahl der Verknüpfungspunkte</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/tie_points.py" line="152"/>
+        <source>Median across-curve offset in the target (px)</source>
+        <translation>Median des Querversatzes zu den Kurven im Zielbild (px)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/tie_points.py" line="154"/>
+        <source>Robust sigma of the across-curve offsets (px)</source>
+        <translation>Robustes Sigma der Querversätze (px)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/tie_points.py" line="168"/>
+        <source>Give both HEIGHT_MIN and HEIGHT_MAX (m, ellipsoidal), or a DEM.</source>
+        <translation>Geben Sie HEIGHT_MIN und HEIGHT_MAX (m, ellipsoidisch) an, oder ein DGM.</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/tie_points.py" line="177"/>
+        <source>The area of interest (AOI) is empty.</source>
+        <translation>Das Interessengebiet (AOI) ist leer.</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/tie_points.py" line="187"/>
+        <source>WINDOW = {w!r} is not col_off,row_off,width,height (four numbers in reference pixels).</source>
+        <translation>WINDOW = {w!r} ist nicht col_off,row_off,Breite,Höhe (vier Zahlen in Referenzpixeln).</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/tie_points.py" line="212"/>
+        <source>Row {n} of the points: {c}/{r} are not numbers.</source>
+        <translation>Zeile {n} der Punkte: {c}/{r} sind keine Zahlen.</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/tie_points.py" line="217"/>
+        <source>Point {id} has no point geometry, and the points have no pixel fields (ref_col/ref_row or col/row; they have {have}).</source>
+        <translation>Punkt {id} hat keine Punktgeometrie, und die Punkte haben keine Pixelfelder (ref_col/ref_row oder col/row; vorhanden: {have}).</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/tie_points.py" line="226"/>
+        <source>The reference points table (POINTS) is empty.</source>
+        <translation>Die Tabelle der Referenzpunkte (POINTS) ist leer.</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/tie_points.py" line="227"/>
+        <source>{n} reference point(s) read.</source>
+        <translation>{n} Referenzpunkt(e) gelesen.</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/tie_points.py" line="234"/>
+        <source>Give both the reference and the target image.</source>
+        <translation>Geben Sie Referenz- und Zielbild an.</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/tie_points.py" line="244"/>
+        <source>tie point table</source>
+        <translation>Tabelle der Verknüpfungspunkte</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/tie_points.py" line="246"/>
+        <source>Give either reference points to match (POINTS) or tie points already measured (TIE_POINTS), not both.</source>
+        <translation>Geben Sie entweder zuzuordnende Referenzpunkte (POINTS) oder bereits gemessene Verknüpfungspunkte (TIE_POINTS) an, nicht beides.</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/tie_points.py" line="264"/>
+        <source>reference ({})</source>
+        <translation>Referenz ({})</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/tie_points.py" line="264"/>
+        <source>target ({})</source>
+        <translation>Ziel ({})</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/tie_points.py" line="288"/>
+        <source>{n} tie points ({method}); across-curve offset in the target: median {m:+.3f} px, robust sigma {sg:.3f} px.</source>
+        <translation>{n} Verknüpfungspunkte ({method}); Querversatz zu den Kurven im Zielbild: Median {m:+.3f} px, robustes Sigma {sg:.3f} px.</translation>
     </message>
     <message>
         <location filename="../processing_provider/algorithms/tie_points.py" line="79"/>
@@ -3100,7 +3284,7 @@ Aus seinem Dialog gestartet, fügt der Algorithmus sar_rpc.vrt, optical.tif und 
 
 Method (METHOD): features (SIFT features of both images, Lowe&apos;s ratio test and mutual matches, for two optical images), structure (for a SAR image: a window of Matching window px, MATCH_WINDOW, around each reference point mapped into the target at one height and searched along its epipolar curve, the height sweep, and Margin px, MARGIN_PX, across it, scored by oriented gradients), or auto (structure when either image is SAR, else features). Every match is then checked against the RPCs: its height is where it meets the reference pixel&apos;s epipolar curve, its across-curve offset must agree with a robust affine model of all the offsets (a target RPC bias moves every match across the curves by about the same amount).
 
-Heights searched: Lowest and Highest height (HEIGHT_MIN, HEIGHT_MAX; m, ellipsoidal), or a DEM (DEM, DEM_DATUM) whose heights +- DEM margin (DEM_MARGIN, m) are searched; with a DEM the structure method gives each point the DEM height under it (its windows match the ground), else the height where it meets the curve. Reference points (POINTS, optional: a table with ref_col, ref_row or col, row, and id, or a point layer in the reference&apos;s display coordinates): the conjugates of these pixels are wanted (structure method); without it the algorithm chooses up to Maximum points (MAX_POINTS) itself, spread over a grid, where the reference shows strong two-dimensional structure (corners, line crossings). Window (WINDOW: col_off,row_off,width,height in reference pixels) or Area of interest (AOI) limit the search; the target window the RPCs predict is read.
+Heights searched: Lowest and Highest height (HEIGHT_MIN, HEIGHT_MAX; m, ellipsoidal), or a DEM (DEM; its Vertical datum, DEM_DATUM: auto, ellipsoid, egm96 or egm2008) whose heights +- DEM margin (DEM_MARGIN, m) are searched; with a DEM the structure method leaves h empty (its windows match the ground at the DEM&apos;s height: give blockadjustment the same DEM), else h is the height where the point meets the curve. Reference points (POINTS, optional: a table with ref_col, ref_row or col, row, and id, or a point layer in the reference&apos;s display coordinates): the conjugates of these pixels are wanted (structure method); without it the algorithm chooses up to Maximum points (MAX_POINTS) itself, spread over a grid, where the reference shows strong two-dimensional structure (corners, line crossings). Window (WINDOW: col_off,row_off,width,height in reference pixels) or Area of interest (AOI) limit the search; the target window the RPCs predict is read.
 
 The report (OUTPUT_REPORT) counts each step, gives the across-curve offset (median and robust sigma: the part of a bias the points alone determine) and draws the points on both images. Results: N_POINTS, ACROSS_MEDIAN_PX, ACROSS_SIGMA_PX.
 
@@ -3109,181 +3293,21 @@ Tie points already measured (TIE_POINTS, the blockadjustment table): nothing is 
 
 Verfahren (METHOD): features (SIFT-Merkmale beider Bilder, Lowes Quotiententest und gegenseitige Zuordnungen, für zwei optische Bilder), structure (für ein SAR-Bild: ein Fenster von Zuordnungsfenster px, MATCH_WINDOW, um jeden Referenzpunkt wird in einer Höhe ins Zielbild abgebildet und entlang seiner Epipolarkurve, der Höhendurchlauf, und Suchbreite px, MARGIN_PX, quer dazu verschoben, bewertet mit orientierten Gradienten) oder auto (structure, wenn eines der Bilder SAR ist, sonst features). Jede Zuordnung wird dann mit den RPCs geprüft: ihre Höhe ist dort, wo sie die Epipolarkurve des Referenzpixels trifft, ihr Querversatz zur Kurve muss zu einem robusten affinen Modell aller Querversätze passen (ein Versatz des Ziel-RPC verschiebt jede Zuordnung etwa gleich weit quer zu den Kurven).
 
-Durchsuchte Höhen: Niedrigste und Höchste Höhe (HEIGHT_MIN, HEIGHT_MAX; m, ellipsoidisch) oder ein DGM (DEM, DEM_DATUM), dessen Höhen ± DGM-Spielraum (DEM_MARGIN, m) durchsucht werden; mit DGM gibt das Strukturverfahren jedem Punkt die DGM-Höhe darunter (seine Fenster ordnen den Boden zu), sonst die Höhe, in der er die Kurve trifft. Referenzpunkte (POINTS, optional: eine Tabelle mit ref_col, ref_row oder col, row und id, oder eine Punktebene in den Anzeigekoordinaten der Referenz): die homologen Punkte dieser Pixel werden gesucht (Strukturverfahren); ohne sie wählt der Algorithmus bis zu Höchstzahl der Punkte (MAX_POINTS) selbst, über ein Raster verteilt, wo die Referenz starke zweidimensionale Struktur zeigt (Ecken, Linienkreuzungen). Fenster (WINDOW: col_off,row_off,Breite,Höhe in Referenzpixeln) oder Interessengebiet (AOI) begrenzen die Suche; gelesen wird das Zielfenster, das die RPCs vorhersagen.
+Durchsuchte Höhen: Niedrigste und Höchste Höhe (HEIGHT_MIN, HEIGHT_MAX; m, ellipsoidisch) oder ein DGM (DEM, DEM_DATUM), dessen Höhen ± DGM-Spielraum (DEM_MARGIN, m) durchsucht werden (Höhenbezug des DGM, DEM_DATUM: auto, ellipsoid, egm96 oder egm2008); mit DGM lässt das Strukturverfahren h leer (seine Fenster ordnen den Boden in der Höhe des DGM zu: geben Sie blockadjustment dasselbe DGM), sonst ist h die Höhe, in der der Punkt die Kurve trifft. Referenzpunkte (POINTS, optional: eine Tabelle mit ref_col, ref_row oder col, row und id, oder eine Punktebene in den Anzeigekoordinaten der Referenz): die homologen Punkte dieser Pixel werden gesucht (Strukturverfahren); ohne sie wählt der Algorithmus bis zu Höchstzahl der Punkte (MAX_POINTS) selbst, über ein Raster verteilt, wo die Referenz starke zweidimensionale Struktur zeigt (Ecken, Linienkreuzungen). Fenster (WINDOW: col_off,row_off,Breite,Höhe in Referenzpixeln) oder Interessengebiet (AOI) begrenzen die Suche; gelesen wird das Zielfenster, das die RPCs vorhersagen.
 
 Der Bericht (OUTPUT_REPORT) zählt jeden Schritt, gibt den Querversatz zu den Kurven an (Median und robustes Sigma: der Teil eines Versatzes, den die Punkte allein bestimmen) und zeichnet die Punkte auf beide Bilder. Ergebnisse: N_POINTS, ACROSS_MEDIAN_PX, ACROSS_SIGMA_PX.
 
 Bereits gemessene Verknüpfungspunkte (TIE_POINTS, die Tabelle von blockadjustment): nichts wird zugeordnet; die Punkte werden mit den RPCs geprüft (across_px, h_matched, der Bericht) und unverändert ausgegeben (ihre h und enabled wie angegeben), so dass ein Modell die Tabelle eines Nutzers nehmen kann, wo es eine gibt, und die Punkte sucht, wo keine ist.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="114"/>
-        <source>Reference image (with RPC; usually the SAR image)</source>
-        <translation>Referenzbild (mit RPC; meist das SAR-Bild)</translation>
+        <location filename="../processing_provider/algorithms/tie_points.py" line="128"/>
+        <source>Reference points whose conjugates are wanted</source>
+        <translation>Referenzpunkte, deren homologe Punkte gesucht sind</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="116"/>
-        <source>Target image (with RPC; the one to be corrected)</source>
-        <translation>Zielbild (mit RPC; das zu korrigierende)</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="118"/>
-        <source>Lowest height (m, ellipsoidal; or a DEM)</source>
-        <translation>Niedrigste Höhe (m, ellipsoidisch; oder ein DGM)</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="120"/>
-        <source>Highest height (m, ellipsoidal; or a DEM)</source>
-        <translation>Höchste Höhe (m, ellipsoidisch; oder ein DGM)</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="122"/>
-        <source>DEM</source>
-        <translation>DGM</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="123"/>
-        <source>Vertical datum of the DEM</source>
-        <translation>Höhenbezug des DGM</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="124"/>
-        <source>DEM margin (m, searched on either side of the DEM)</source>
-        <translation>DGM-Spielraum (m, beiderseits des DGM durchsucht)</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="126"/>
-        <source>Reference points whose conjugates are wanted (optional)</source>
-        <translation>Referenzpunkte, deren homologe Punkte gesucht sind (optional)</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="129"/>
-        <source>Tie points already measured (optional: checked and passed on, nothing matched)</source>
-        <translation>Bereits gemessene Verknüpfungspunkte (optional: geprüft und weitergegeben, nichts wird zugeordnet)</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="132"/>
-        <source>Method</source>
-        <translation>Verfahren</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="133"/>
-        <source>Maximum points</source>
-        <translation>Höchstzahl der Punkte</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="135"/>
-        <source>Window (col_off,row_off,width,height in reference pixels)</source>
-        <translation>Fenster (col_off,row_off,Breite,Höhe in Referenzpixeln)</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="137"/>
-        <source>Area of interest</source>
-        <translation>Interessengebiet</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="138"/>
-        <source>Matching window (px, structure method)</source>
-        <translation>Zuordnungsfenster (px, Strukturverfahren)</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="140"/>
-        <source>Margin across the curves (target px, structure method)</source>
-        <translation>Suchbreite quer zu den Kurven (Zielpixel, Strukturverfahren)</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="143"/>
-        <source>Tie points</source>
-        <translation>Verknüpfungspunkte</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="145"/>
-        <source>Tie point report</source>
-        <translation>Bericht der Verknüpfungspunkte</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="145"/>
-        <source>HTML files (*.html)</source>
-        <translation>HTML-Dateien (*.html)</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="148"/>
-        <source>Number of tie points</source>
-        <translation>Anzahl der Verknüpfungspunkte</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="149"/>
-        <source>Median across-curve offset in the target (px)</source>
-        <translation>Median des Querversatzes zu den Kurven im Zielbild (px)</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="151"/>
-        <source>Robust sigma of the across-curve offsets (px)</source>
-        <translation>Robustes Sigma der Querversätze (px)</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="165"/>
-        <source>Give both HEIGHT_MIN and HEIGHT_MAX (m, ellipsoidal), or a DEM.</source>
-        <translation>Geben Sie HEIGHT_MIN und HEIGHT_MAX (m, ellipsoidisch) an, oder ein DGM.</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="174"/>
-        <source>The area of interest (AOI) is empty.</source>
-        <translation>Das Interessengebiet (AOI) ist leer.</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="184"/>
-        <source>WINDOW = {w!r} is not col_off,row_off,width,height (four numbers in reference pixels).</source>
-        <translation>WINDOW = {w!r} ist nicht col_off,row_off,Breite,Höhe (vier Zahlen in Referenzpixeln).</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="209"/>
-        <source>Row {n} of the points: {c}/{r} are not numbers.</source>
-        <translation>Zeile {n} der Punkte: {c}/{r} sind keine Zahlen.</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="214"/>
-        <source>Point {id} has no point geometry, and the points have no pixel fields (ref_col/ref_row or col/row; they have {have}).</source>
-        <translation>Punkt {id} hat keine Punktgeometrie, und die Punkte haben keine Pixelfelder (ref_col/ref_row oder col/row; vorhanden: {have}).</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="223"/>
-        <source>The reference points table (POINTS) is empty.</source>
-        <translation>Die Tabelle der Referenzpunkte (POINTS) ist leer.</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="224"/>
-        <source>{n} reference point(s) read.</source>
-        <translation>{n} Referenzpunkt(e) gelesen.</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="231"/>
-        <source>Give both the reference and the target image.</source>
-        <translation>Geben Sie Referenz- und Zielbild an.</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="241"/>
-        <source>tie point table</source>
-        <translation>Tabelle der Verknüpfungspunkte</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="243"/>
-        <source>Give either reference points to match (POINTS) or tie points already measured (TIE_POINTS), not both.</source>
-        <translation>Geben Sie entweder zuzuordnende Referenzpunkte (POINTS) oder bereits gemessene Verknüpfungspunkte (TIE_POINTS) an, nicht beides.</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="261"/>
-        <source>reference ({})</source>
-        <translation>Referenz ({})</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="261"/>
-        <source>target ({})</source>
-        <translation>Ziel ({})</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="285"/>
-        <source>{n} tie points ({method}); across-curve offset in the target: median {m:+.3f} px, robust sigma {sg:.3f} px.</source>
-        <translation>{n} Verknüpfungspunkte ({method}); Querversatz zu den Kurven im Zielbild: Median {m:+.3f} px, robustes Sigma {sg:.3f} px.</translation>
+        <location filename="../processing_provider/algorithms/tie_points.py" line="131"/>
+        <source>Tie points already measured (checked and passed on, nothing matched)</source>
+        <translation>Bereits gemessene Verknüpfungspunkte (geprüft und weitergegeben, nichts wird zugeordnet)</translation>
     </message>
 </context>
 </TS>

@@ -112,7 +112,7 @@ def build_model():
     add_param(QgsProcessingParameterRasterLayer("SAR_RASTER", "SAR image"), 120, 120)
     add_param(QgsProcessingParameterRasterLayer("OPTICAL_RASTER", "Optical image (with RPC)"), 120, 180)
     add_param(QgsProcessingParameterFeatureSource(
-        "TIE_POINTS", "Tie points (optional; ref_col, ref_row = SAR; tgt_col, tgt_row = optical; id, enabled, h; "
+        "TIE_POINTS", "Tie points (ref_col, ref_row = SAR; tgt_col, tgt_row = optical; id, enabled, h; "
         "empty: found automatically)", [SOURCE_VECTOR], optional=True), 120, 240)
     add_param(num("HEIGHT_MIN", "Lowest height (m, ellipsoidal)", type=num.Double, optional=True), 120, 300)
     add_param(num("HEIGHT_MAX", "Highest height (m, ellipsoidal)", type=num.Double, optional=True), 120, 360)

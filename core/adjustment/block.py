@@ -152,6 +152,13 @@ class AdjustmentResult:
     notes: list[str] = field(default_factory=list)
     #: the bias at the used points' centre split along and across the epipolar curve there (:func:`curve_split`)
     split: dict | None = None
+    #: each point's residual length with its leverage taken out, in units of sigma0 (a used point's
+    #: observations enter its own fit: its plain residual understates its error by sqrt(1 - leverage))
+    standardised: np.ndarray | None = None
+    #: the heights the points started from (own h, DEM, constant); ``heights`` are the estimated ones where
+    #: ``height_sigma`` (m, each prior's accuracy; NaN: that height held fixed) is set, else the same
+    height_prior: np.ndarray | None = None
+    height_sigma: np.ndarray | None = None
 
     @property
     def norm(self) -> np.ndarray:
@@ -312,9 +319,46 @@ def curve_split(ref_model, tgt_model, correction: BiasCorrection, cov: np.ndarra
     return out
 
 
+#: the standard deviation (m) that holds a height fixed when the others are estimated
+_FIXED_SIGMA_M = 1e-4
+
+
+def _height_sigmas(height_sigma, sources) -> np.ndarray | None:
+    """Each point's height sigma (m) from ``height_sigma``: None (every height fixed), a number (all), or a dict
+    by height source (``"tie point"``, ``"DEM"``, ``"constant"``; a source left out, or None, stays fixed)."""
+    if height_sigma is None:
+        return None
+    if isinstance(height_sigma, dict):
+        known = {"tie point", "DEM", "constant"}
+        if set(height_sigma) - known:
+            raise InputError(f"Unknown height source(s) {sorted(set(height_sigma) - known)}.",
+                             "Use 'tie point', 'DEM' and 'constant'.")
+        values = {k: v for k, v in height_sigma.items() if v is not None}
+        if not values:
+            return None
+        out = np.array([float(values.get(str(s), np.nan)) for s in sources])
+    else:
+        out = np.full(len(sources), float(height_sigma))
+    bad = np.isfinite(out) & ~(out > 0)
+    if bad.any() or np.isinf(out).any():
+        raise InputError("A height sigma must be a positive number of metres.",
+                         "Give the accuracy of the heights (e.g. 5 m for SRTM), or leave it empty to hold them fixed.")
+    return out
+
+
+def _raw_from_centred(model: str, xm: float, ym: float, scale: float) -> np.ndarray:
+    """(u, u) map of the coefficients on centred, scaled positions ((x - xm) / scale) to the raw ones
+    (dx = m0 + m1 x + m2 y): m0 = a0 - a1 xm / s - a2 ym / s, m1 = a1 / s, m2 = a2 / s (the same for n)."""
+    b = np.array([[1.0, -xm / scale, -ym / scale], [0.0, 1.0 / scale, 0.0], [0.0, 0.0, 1.0 / scale]])
+    full = np.zeros((6, 6))
+    full[:3, :3], full[3:, 3:] = b, b
+    idx = list(MODELS[model])
+    return full[np.ix_(idx, idx)]
+
+
 def adjust(ref_model, tgt_model, tie_points: TiePoints, model: str = "shift", dem=None, height: float | None = None,
            sigmas: float = 3.0, floor_px: float = 1.0, check: TiePoints | None = None, max_iterations: int = 100,
-           progress: Progress | None = None) -> AdjustmentResult:
+           height_sigma: float | None = None, progress: Progress | None = None) -> AdjustmentResult:
     """Adjust the target model to the reference one with tie points (see the module's text).
 
     Args:
@@ -327,6 +371,13 @@ def adjust(ref_model, tgt_model, tie_points: TiePoints, model: str = "shift", de
         sigmas, floor_px: the rejection threshold, ``max(sigmas * robust sigma, floor_px)`` on the
             residual length (px).
         check: independent check points with known heights (their ``h`` is required).
+        height_sigma: None (default): the points' heights are fixed.  A positive number (m), or a dict of them
+            by height source (``"tie point"``, ``"DEM"``, ``"constant"``): each point's height is an unknown too
+            (its ground point moves along the reference line of sight), tied to its starting height with that
+            standard deviation against 1 px in the images (Grodecki & Dial's formulation with ground points);
+            a source without a sigma stays fixed.  The bias along the curves then follows the accurate heights
+            (a LiDAR h with 0.3 m outweighs a DEM with 5 m), and the points with only a coarse height give
+            mostly the part across the curves.
     Raises:
         InputError/ValidityError: points without height, outside an image; NoOverlapError: the images
         do not overlap over the points' heights; InsufficientDataError: too few or collinear points.
@@ -349,21 +400,84 @@ def adjust(ref_model, tgt_model, tie_points: TiePoints, model: str = "shift", de
         raise ValidityError(f"Tie point(s) {', '.join(tp.ids[lost][:10])} cannot be localised with "
                             f"{model_name(ref_model)} at their heights.",
                             "Check their heights against the reference model's height range.")
-    c_ou, r_ou = np.full(len(tp), np.nan), np.full(len(tp), np.nan)
-    ok = np.isfinite(lon)
-    c_ou[ok], r_ou[ok] = tgt_model.project(lon[ok], lat[ok], h[ok])
     progress(0.3)
     x, y = tp.tgt_col, tp.tgt_row
-    l_all = np.concatenate([x - c_ou, y - r_ou])
     n = len(tp)
+    sigma_h = _height_sigmas(height_sigma, h_source)
+    estimate = sigma_h is not None
+    # the priors' weights against 1 px in the images; a height given no sigma stays (all but) fixed
+    weight = 1.0 / np.where(np.isfinite(sigma_h), sigma_h, _FIXED_SIGMA_M) ** 2 if estimate else np.zeros(n)
+    h_prior = h.copy()
+    # the design on centred and scaled target positions (well conditioned for any image size); the raw
+    # coefficients (dx = m0 + m1 x + m2 y) and their covariance follow by a linear map
+    xm, ym = float(np.mean(x[tp.enabled])), float(np.mean(y[tp.enabled]))
+    scale = max(float(np.ptp(x[tp.enabled])), float(np.ptp(y[tp.enabled])), 1.0)
+    to_raw = _raw_from_centred(model, xm, ym, scale)
+
+    def design(idx):
+        return _design(model, (x[idx] - xm) / scale, (y[idx] - ym) / scale)
+
+    def carry(hh):
+        """Reference pixels at heights hh -> target pixels (paper eq. iRPCa/b then RPCa1/b1); NaN where the
+        reference cannot localise."""
+        lon_, lat_ = ref_model.localise(tp.ref_col, tp.ref_row, hh, on_failure="nan")
+        c, r = np.full(n, np.nan), np.full(n, np.nan)
+        fine = np.isfinite(lon_) & np.isfinite(lat_)
+        if fine.any():
+            c[fine], r[fine] = tgt_model.project(lon_[fine], lat_[fine], hh[fine])
+        return c, r
+
+    def curve(hh):
+        """Projections at heights hh and the curve's tangent there (px per m)."""
+        c, r = carry(hh)
+        if not estimate:
+            return c, r, None, None
+        cp, rp = carry(hh + 0.5)
+        cm, rm = carry(hh - 0.5)
+        return c, r, cp - cm, rp - rm
+
+    c0, r0, _, _ = curve(h_prior)
+    before = np.concatenate([x - c0, y - r0])
+    all_idx = np.arange(n)
 
     def fit(sel):
+        """Least squares on the points ``sel``: centred parameters, their (u, u) cofactors, residuals of every
+        point (at its own estimated height), the heights, and each residual component's redundancy share."""
         idx = np.nonzero(sel)[0]
-        a = _design(model, x[idx], y[idx])
-        p, _, q = _solve(a, np.concatenate([l_all[:n][idx], l_all[n:][idx]]))
-        a_all = _design(model, x, y)
-        v = l_all - a_all @ p
-        return p, q, v[:n], v[n:]
+        k = idx.size
+        hh = h_prior.copy()
+        for _ in range(6 if estimate else 1):
+            c, r, uc, ur = curve(hh)
+            lx, ly = x - c, y - r
+            a = design(idx)
+            obs = np.concatenate([lx[idx], ly[idx]])
+            if estimate:
+                m = np.zeros((3 * k, a.shape[1] + k))
+                m[:2 * k, :a.shape[1]] = a
+                m[np.arange(k), a.shape[1] + np.arange(k)] = uc[idx]
+                m[k + np.arange(k), a.shape[1] + np.arange(k)] = ur[idx]
+                m[2 * k + np.arange(k), a.shape[1] + np.arange(k)] = np.sqrt(weight[idx])
+                obs = np.concatenate([obs, np.sqrt(weight[idx]) * (h_prior[idx] - hh[idx])])
+            else:
+                m = a
+            sol, _, qq = _solve(m, obs)
+            pc = sol[:a.shape[1]]
+            if not estimate:
+                break
+            a_all = design(all_idx)
+            vx0, vy0 = lx - a_all[:n] @ pc, ly - a_all[n:] @ pc
+            dh = (uc * vx0 + ur * vy0 + weight * (h_prior - hh)) / (uc * uc + ur * ur + weight)
+            hh = hh + dh
+            if np.nanmax(np.abs(dh)) < 1e-4:  # m: the curves bend by far less than a pixel over that
+                break
+        c, r, _, _ = curve(hh)
+        a_all = design(all_idx)
+        vx, vy = x - c - a_all[:n] @ pc, y - r - a_all[n:] @ pc
+        # redundancy shares of the used points' image residuals (1 - leverage); unused points: 1
+        lev = np.einsum("ij,jk,ik->i", m[:2 * k], qq, m[:2 * k])
+        rx, ry = np.ones(n), np.ones(n)
+        rx[idx], ry[idx] = np.clip(1.0 - lev[:k], 0.05, 1.0), np.clip(1.0 - lev[k:2 * k], 0.05, 1.0)
+        return pc, qq[:a.shape[1], :a.shape[1]], vx, vy, hh, rx, ry
 
     used = tp.enabled.copy()
     _require_geometry(model, x[used], y[used], tp.ids)
@@ -373,9 +487,10 @@ def adjust(ref_model, tgt_model, tie_points: TiePoints, model: str = "shift", de
     while True:
         check_cancelled(progress)
         iterations += 1
-        p, q, vx, vy = fit(used)
-        norm = np.hypot(vx, vy)
-        comps = np.concatenate([vx[used], vy[used]])
+        p, q, vx, vy, hh, rx, ry = fit(used)
+        wx, wy = vx / np.sqrt(rx), vy / np.sqrt(ry)  # standardised (up to sigma): leverage taken out
+        norm = np.hypot(wx, wy)
+        comps = np.concatenate([wx[used], wy[used]])
         sigma_robust = 1.4826 * float(np.median(np.abs(comps))) if comps.size else 0.0
         threshold = max(sigmas * sigma_robust, floor_px)
         over = used & (norm > threshold)
@@ -400,13 +515,18 @@ def adjust(ref_model, tgt_model, tie_points: TiePoints, model: str = "shift", de
         if used.tobytes() in seen or iterations >= max_iterations:  # stable, or back to a set tried before
             break
         seen.add(used.tobytes())
-    p, q, vx, vy = fit(used)
+    pc, qc, vx, vy, hh, rx, ry = fit(used)
     progress(0.6)
+    p = to_raw @ pc
+    q = to_raw @ qc @ to_raw.T
     u = p.size
     redundancy = 2 * int(used.sum()) - u
     v_used = np.concatenate([vx[used], vy[used]])
-    sigma0 = float(np.sqrt(v_used @ v_used / redundancy)) if redundancy > 0 else math.nan
+    h_res = h_prior - hh
+    ssq = float(v_used @ v_used) + float(np.sum(weight[used] * h_res[used] ** 2))
+    sigma0 = float(np.sqrt(ssq / redundancy)) if redundancy > 0 else math.nan
     p_std = np.sqrt(np.diag(q)) * sigma0 if redundancy > 0 else np.full(u, math.nan)
+    h = hh
     correction = BiasCorrection.from_parameters(model, p)
     corrected = CorrectedModel(tgt_model, correction)
     tgt_mpp = _metres_per_px(tgt_model, x, y, h)
@@ -424,8 +544,10 @@ def adjust(ref_model, tgt_model, tie_points: TiePoints, model: str = "shift", de
         model=model, correction=correction, parameter_std=p_std, sigma0_px=sigma0, tie_points=tp, heights=h,
         height_sources=h_source, dcol=vx, drow=vy, used=used, rejected=rejected, threshold_px=float(threshold),
         iterations=iterations, tgt_m_per_px=tgt_mpp, ref_dcol=rc - tp.ref_col, ref_drow=rr - tp.ref_row,
-        ref_m_per_px=ref_mpp, before_dcol=l_all[:n], before_drow=l_all[n:], corrected_model=corrected,
-        ref_image_size=ref_model.image_size, notes=notes)
+        ref_m_per_px=ref_mpp, before_dcol=before[:n], before_drow=before[n:], corrected_model=corrected,
+        ref_image_size=ref_model.image_size, notes=notes,
+        standardised=np.hypot(vx / np.sqrt(rx), vy / np.sqrt(ry)) / (sigma0 if sigma0 > 0 else math.nan),
+        height_prior=h_prior, height_sigma=sigma_h)
     centre = used if used.any() else tp.enabled
     cov = q * sigma0 ** 2 if redundancy > 0 else None
     result.split = curve_split(ref_model, tgt_model, correction, cov, model, float(np.mean(tp.ref_col[centre])),

@@ -34,6 +34,13 @@ def adjustment_report(result: AdjustmentResult, title: str, subtitle: str = "", 
         "Iterations": result.iterations,
         "Heights": ", ".join(f"{n} from {s}" for s, n in zip(*np.unique(result.height_sources, return_counts=True))),
     })
+    if result.height_sigma is not None:
+        moved = result.heights - result.height_prior
+        summary["Heights estimated"] = (
+            "; ".join(f"{src}: sigma {sg:g} m" for src, sg in sorted(
+                {str(s_): float(g) for s_, g in zip(result.height_sources, result.height_sigma)
+                 if np.isfinite(g)}.items()))
+            + f"; moved by up to {np.nanmax(np.abs(moved)):.2f} m (median {np.nanmedian(np.abs(moved)):.2f} m)")
     if result.split is not None:
         sp = result.split
         summary["Bias across the epipolar curves (px; what the tie points alone determine)"] = \

@@ -365,8 +365,9 @@ def structure_tie_points(ref_image, tgt_image, ref_model, tgt_model, *, h_min: f
     are the height sweep: the heights searched are the DEM's under the reference line of sight
     +- ``dem_margin`` (inside ``h_min``..``h_max``), or ``h_min``..``h_max`` without a DEM.  A large window
     mapped at one height matches the ground (buildings' layover, shadows and parallax differ between the
-    sensors and average out): the conjugate is the ground's, so the DEM height (where given) is the point's
-    height ``h`` and its height on the curves goes to ``summary["h_matched"]``.
+    sensors and average out): the conjugate is the ground's.  With a DEM its height is the DEM's, so ``h`` is
+    left NaN (the block adjustment takes the DEM's height, ``summary["h_dem"]``); without, ``h`` is where the
+    match meets the curve.  That height on the curves is ``summary["h_matched"]`` either way.
 
     Kept: matches whose peak is distinct (``distinctness >= min_distinctness``) and whose across-curve offsets
     agree (:func:`across_model`, as for :func:`feature_tie_points`).
@@ -448,10 +449,13 @@ def structure_tie_points(ref_image, tgt_image, ref_model, tgt_model, *, h_min: f
         bounds = (float(col[idx].min()), float(row[idx].min()), float(col[idx].max()), float(row[idx].max()))
         sel = _spread(col[idx], row[idx], found[idx, 4], bounds, grid, max_points)
         idx, h_m, across = idx[sel], h_m[sel], across[sel]
-    h = np.where(np.isfinite(h_dem[idx]), h_dem[idx], h_m)
+    # with a DEM the windows matched the ground at the DEM's height: h is left to the DEM (blockadjustment takes
+    # it there, as a "DEM" height whose accuracy it may be given); without, h is where the match meets the curve
+    h = np.where(np.isfinite(h_dem[idx]), np.nan, h_m)
     summary["points"] = int(idx.size)
     summary["h_matched"] = h_m
-    summary["heights_from"] = "DEM" if dem is not None else "matching"
+    summary["h_dem"] = h_dem[idx]
+    summary["heights_from"] = "DEM (h left empty)" if dem is not None else "matching"
     progress(1.0)
     return AutoTiePoints(ids=pid[idx], ref_col=col[idx], ref_row=row[idx], tgt_col=found[idx, 0],
                          tgt_row=found[idx, 1], h=h, score=found[idx, 3], distinctness=found[idx, 4],

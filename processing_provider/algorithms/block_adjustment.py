@@ -39,7 +39,8 @@ RESIDUAL_FIELDS = (("id", QVariant.Type.String), ("enabled", QVariant.Type.Bool)
                    ("before_row_px", QVariant.Type.Double), ("res_col_px", QVariant.Type.Double),
                    ("res_row_px", QVariant.Type.Double), ("res_px", QVariant.Type.Double),
                    ("res_m", QVariant.Type.Double),
-                   ("ref_res_col_px", QVariant.Type.Double), ("ref_res_row_px", QVariant.Type.Double))
+                   ("ref_res_col_px", QVariant.Type.Double), ("ref_res_row_px", QVariant.Type.Double),
+                   ("h_prior", QVariant.Type.Double), ("std_res", QVariant.Type.Double))
 
 
 class BlockAdjustmentAlgorithm(SarStereoAlgorithm):
@@ -56,6 +57,9 @@ class BlockAdjustmentAlgorithm(SarStereoAlgorithm):
     OUTLIER_THRESHOLD_PX = "OUTLIER_THRESHOLD_PX"
     OUTLIER_SIGMAS = "OUTLIER_SIGMAS"
     CHECK_POINTS = "CHECK_POINTS"
+    TIE_POINT_H_SIGMA = "TIE_POINT_H_SIGMA"
+    DEM_SIGMA = "DEM_SIGMA"
+    HEIGHT_SIGMA = "HEIGHT_SIGMA"
     OUTPUT_RASTER = "OUTPUT_RASTER"
     OUTPUT_RPC = "OUTPUT_RPC"
     OUTPUT_RESIDUALS = "OUTPUT_RESIDUALS"
@@ -94,7 +98,14 @@ class BlockAdjustmentAlgorithm(SarStereoAlgorithm):
             "BIAS_ROW_PX: its projection minus the true position, px), the RMS of the residuals (RMS_PX), the "
             "a-posteriori sigma, the points used and rejected; the bias at the points' centre split across the "
             "epipolar curves (BIAS_ACROSS_PX: what tie points alone determine) and along them (BIAS_ALONG_PX: "
-            "it rests on the heights; the report gives it in metres of height)."
+            "it rests on the heights; the report gives it in metres of height).\n\n"
+            "Heights as unknowns (advanced): give the accuracy of the tie points' own h (TIE_POINT_H_SIGMA), of "
+            "the DEM (DEM_SIGMA) and of the constant height (HEIGHT_SIGMA), in m, and each point's height is "
+            "estimated with the bias, tied to its starting height with that accuracy against 1 px in the images "
+            "(Grodecki & Dial with ground points); a source left empty stays fixed. The bias along the curves then "
+            "follows the accurate heights: on the sample scene 5 points with LiDAR heights (0.3 m) and 35 with DEM "
+            "heights (20 m) give the injected bias to 0.02 px, where holding the DEM heights fixed is 22 px off. "
+            "Rejection uses standardised residuals (the leverage of each point taken out)."
         )
 
     def initAlgorithm(self, config=None):  # noqa: N802
@@ -118,6 +129,11 @@ class BlockAdjustmentAlgorithm(SarStereoAlgorithm):
         self.addParameter(advanced(QgsProcessingParameterNumber(
             self.OUTLIER_SIGMAS, self.tr("Outlier sigmas (threshold = this x a robust sigma)"),
             type=NUMBER_DOUBLE, defaultValue=3.0, minValue=0.0)))
+        for name, label in ((self.TIE_POINT_H_SIGMA, self.tr("Accuracy of the tie points' own h (m; empty: fixed)")),
+                            (self.DEM_SIGMA, self.tr("Accuracy of the DEM heights (m; empty: fixed)")),
+                            (self.HEIGHT_SIGMA, self.tr("Accuracy of the constant height (m; empty: fixed)"))):
+            self.addParameter(advanced(QgsProcessingParameterNumber(name, label, type=NUMBER_DOUBLE, optional=True,
+                                                                    minValue=0.0)))
         self.addParameter(QgsProcessingParameterFeatureSource(
             self.CHECK_POINTS, self.tr("Check points (same fields, h required)"),
             [SOURCE_VECTOR_POINT, SOURCE_VECTOR], optional=True))
@@ -173,7 +189,8 @@ class BlockAdjustmentAlgorithm(SarStereoAlgorithm):
                         height=optional_number(self, parameters, self.HEIGHT, context),
                         sigmas=self.parameterAsDouble(parameters, self.OUTLIER_SIGMAS, context),
                         floor_px=self.parameterAsDouble(parameters, self.OUTLIER_THRESHOLD_PX, context),
-                        check=check, progress=SubProgress(progress, 0.0, 0.5))
+                        check=check, height_sigma=self._height_sigmas(parameters, context),
+                        progress=SubProgress(progress, 0.0, 0.5))
         rpc, refit = corrected_rpc(tgt_rpc, result.correction, progress=SubProgress(progress, 0.5, 0.9))
         refit_stats = refit.check.stats() if refit is not None else None
         for note in result.notes:
@@ -237,6 +254,18 @@ class BlockAdjustmentAlgorithm(SarStereoAlgorithm):
                                                        a=outputs["CHECK_RMSE_AFTER_PX"]))
         return outputs
 
+    def _height_sigmas(self, parameters, context):
+        """The heights' accuracies by source, or None (every height fixed, the default)."""
+        sig = {"tie point": optional_number(self, parameters, self.TIE_POINT_H_SIGMA, context),
+               "DEM": optional_number(self, parameters, self.DEM_SIGMA, context),
+               "constant": optional_number(self, parameters, self.HEIGHT_SIGMA, context)}
+        for value in sig.values():
+            if value is not None and not value > 0:
+                raise QgsProcessingException(self.tr(
+                    "A height accuracy of {v} m: give a positive number of metres, or leave it empty to hold those "
+                    "heights fixed.").format(v=value))
+        return sig if any(v is not None for v in sig.values()) else None
+
     def _residuals(self, parameters, context, result) -> dict:
         fields = QgsFields()
         for name, kind in RESIDUAL_FIELDS:
@@ -252,6 +281,7 @@ class BlockAdjustmentAlgorithm(SarStereoAlgorithm):
                 float(tp.ref_col[i]), float(tp.ref_row[i]), float(tp.tgt_col[i]), float(tp.tgt_row[i]),
                 float(result.heights[i]), str(result.height_sources[i]), float(result.before_dcol[i]),
                 float(result.before_drow[i]), float(result.dcol[i]), float(result.drow[i]), float(result.norm[i]),
-                float(result.norm[i] * result.tgt_m_per_px[i]), float(result.ref_dcol[i]), float(result.ref_drow[i])])
+                float(result.norm[i] * result.tgt_m_per_px[i]), float(result.ref_dcol[i]), float(result.ref_drow[i]),
+                float(result.height_prior[i]), float(result.standardised[i])])
             sink.addFeature(feature, QgsFeatureSink.Flag.FastInsert)
         return {self.OUTPUT_RESIDUALS: dest}

@@ -91,9 +91,11 @@ class TiePointsAlgorithm(SarStereoAlgorithm):
             "across-curve offset must agree with a robust affine model of all the offsets (a target RPC bias "
             "moves every match across the curves by about the same amount).\n\n"
             "Heights searched: Lowest and Highest height (HEIGHT_MIN, HEIGHT_MAX; m, ellipsoidal), or a DEM "
-            "(DEM, DEM_DATUM) whose heights +- DEM margin (DEM_MARGIN, m) are searched; with a DEM the "
-            "structure method gives each point the DEM height under it (its windows match the ground), else "
-            "the height where it meets the curve. Reference points (POINTS, optional: a table with ref_col, "
+            "(DEM; its Vertical datum, DEM_DATUM: auto, ellipsoid, egm96 or egm2008) whose heights +- DEM margin "
+            "(DEM_MARGIN, m) are searched; with a DEM the "
+            "structure method leaves h empty (its windows match the ground at the DEM's height: give "
+            "blockadjustment the same DEM), else h is the height where the point meets the curve. Reference "
+            "points (POINTS, optional: a table with ref_col, "
             "ref_row or col, row, and id, or a point layer in the reference's display coordinates): the "
             "conjugates of these pixels are wanted (structure method); without it the algorithm chooses up to "
             "Maximum points (MAX_POINTS) itself, spread over a grid, where the reference shows strong "
@@ -124,11 +126,12 @@ class TiePointsAlgorithm(SarStereoAlgorithm):
         self.addParameter(num(self.DEM_MARGIN, self.tr("DEM margin (m, searched on either side of the DEM)"),
                               type=NUMBER_DOUBLE, defaultValue=10.0, minValue=0.0))
         self.addParameter(QgsProcessingParameterFeatureSource(
-            self.POINTS, self.tr("Reference points whose conjugates are wanted (optional)"),
+            self.POINTS, self.tr("Reference points whose conjugates are wanted"),
             [SOURCE_VECTOR_POINT, SOURCE_VECTOR], optional=True))
         self.addParameter(QgsProcessingParameterFeatureSource(
-            self.TIE_POINTS, self.tr("Tie points already measured (optional: checked and passed on, nothing "
-                                     "matched)"), [SOURCE_VECTOR_POINT, SOURCE_VECTOR], optional=True))
+            self.TIE_POINTS, self.tr(
+                "Tie points already measured (checked and passed on, nothing matched)"),
+            [SOURCE_VECTOR_POINT, SOURCE_VECTOR], optional=True))
         self.addParameter(enum_parameter(self.METHOD, self.tr("Method"), METHODS, "auto"))
         self.addParameter(num(self.MAX_POINTS, self.tr("Maximum points"), type=num.Integer, defaultValue=200,
                               minValue=1))

@@ -224,7 +224,8 @@ def test_structure_tie_points_find_the_bias_across_the_curves_on_the_sample_scen
     job = find_tie_points(str(folder / "sar_rpc.vrt"), str(folder / "optical.tif"), dem=scene["dem"])
     pts = job.points
     assert job.method == "structure" and len(pts) >= 20  # measured 127 of 144 candidates
-    expected = _across_of_bias(scene, pts.ref_col, pts.ref_row, pts.h)
+    assert np.isnan(pts.h).all() and np.isfinite(pts.summary["h_dem"]).all()  # h left to the DEM
+    expected = _across_of_bias(scene, pts.ref_col, pts.ref_row, pts.summary["h_dem"])
     # px: the matching's systematic across error on this scene (buildings' layover and shadows) measured 0.17 px
     assert abs(np.median(pts.across_px - expected)) <= 0.3
     # each point against the true RPC: the match lies on its true curve to within the matching noise (measured
@@ -232,7 +233,7 @@ def test_structure_tie_points_find_the_bias_across_the_curves_on_the_sample_scen
     _, across_true, _ = intersect_on_curves(scene["sar"], scene["true"], pts.ref_col, pts.ref_row, pts.tgt_col,
                                             pts.tgt_row, *scene["sar"].height_range)
     assert np.mean(np.abs(across_true) <= 1.5) >= 0.8
-    assert np.all(np.isfinite(pts.h)) and pts.summary["heights_from"] == "DEM"
+    assert pts.summary["heights_from"].startswith("DEM")
 
 
 def test_find_tie_points_refuses_bad_requests(scene, shared_data):
@@ -271,3 +272,52 @@ def test_block_adjustment_splits_the_bias_along_and_across_the_curves(scene):
     assert sp["along_m"] == pytest.approx(sp["along_px"] / sp["px_per_m"], rel=1e-12)
     # the standard deviations: sigma0 (~0.3 px) over sqrt(38 points)
     assert 0.02 < sp["across_std_px"] < 0.1 and 0.02 < sp["along_std_px"] < 0.1
+
+
+def _scene_tie_points(scene, own_h: int | None = None):
+    import csv
+
+    with open(scene["folder"] / "tiepoints.csv", newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    v = {k: np.array([float(r[k]) for r in rows]) for k in ("ref_col", "ref_row", "tgt_col", "tgt_row", "h")}
+    h = None
+    if own_h is not None:
+        h = np.full(len(rows), np.nan)
+        h[:own_h] = v["h"][:own_h]
+    return TiePoints(np.array([r["id"] for r in rows], object), v["ref_col"], v["ref_row"], v["tgt_col"],
+                     v["tgt_row"], h=h), v["h"]
+
+
+def test_heights_as_unknowns_let_accurate_heights_decide_the_along_part(scene):
+    """The scene's roof-corner tie points, 5 with their true heights (LiDAR-like) and the rest with only the DEM's
+    (15 m too low on the roofs): held fixed, the DEM heights drag the bias along the curves by ~20 px; estimated
+    with the bias (Grodecki & Dial with ground points), the 5 accurate heights decide it and the DEM points'
+    heights move up to their roofs."""
+    tp, h_true = _scene_tie_points(scene, own_h=5)
+    truth = np.array([scene["truth"]["bias"]["col_px"], scene["truth"]["bias"]["row_px"]])
+    fixed = adjust(scene["sar"], scene["optical"], tp, model="shift", dem=scene["dem"])
+    assert np.hypot(*(np.array(fixed.bias_at_centre()) - truth)) > 10.0  # px: measured 22 (seed 19)
+    est = adjust(scene["sar"], scene["optical"], tp, model="shift", dem=scene["dem"],
+                 height_sigma={"tie point": 0.3, "DEM": 20.0})
+    # px: the 5 heights' 0.3 m at 1.84 px/m over sqrt(5), the points' 0.3 px noise: measured 0.02 px (seed 19)
+    np.testing.assert_allclose(est.bias_at_centre(), truth, atol=0.3)
+    good = est.used & (est.height_sources == "DEM")
+    # m: each roof height from its two image residuals with the bias known: 0.3 px / 1.84 px/m (measured 0.16)
+    assert np.median(np.abs(est.heights[good] - h_true[good])) < 0.5
+    assert np.all(est.heights[:5] == pytest.approx(h_true[:5], abs=0.05))  # m: held by their 0.3 m
+    with pytest.raises(InputError, match="positive number of metres"):
+        adjust(scene["sar"], scene["optical"], tp, dem=scene["dem"], height_sigma={"DEM": -1.0})
+
+
+def test_standardised_residuals_of_a_shift_take_out_each_points_leverage(scene):
+    """A shift from k points: each used point's leverage is 1/k in both components (the design is a column of
+    ones), so its standardised residual is |v| / (sigma0 sqrt(1 - 1/k))."""
+    tp, h_true = _scene_tie_points(scene)
+    tp.h = h_true
+    res = adjust(scene["sar"], scene["optical"], tp, model="shift")
+    k = res.n_used
+    expected = res.norm / (res.sigma0_px * np.sqrt(1.0 - 1.0 / k))
+    # round-off: a few operations on numbers of order 1 (bound 1e-9 relative)
+    np.testing.assert_allclose(res.standardised[res.used], expected[res.used], rtol=1e-9)
+    # rejected points are not in the fit: no leverage to take out
+    np.testing.assert_allclose(res.standardised[res.rejected], res.norm[res.rejected] / res.sigma0_px, rtol=1e-9)
