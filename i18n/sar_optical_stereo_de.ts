@@ -1837,6 +1837,16 @@ Bildausschnitt (WINDOW, col_off,row_off,width,height in Pixeln des Produkts; ein
         <source>Row {row} of the {what}: {field} = {value!r} is neither yes/no, true/false nor 1/0.</source>
         <translation>Zeile {row} von „{what}“: {field} = {value!r} ist weder yes/no noch true/false noch 1/0.</translation>
     </message>
+    <message>
+        <location filename="../processing_provider/algorithms/params.py" line="25"/>
+        <source>The area of interest (AOI) is empty.</source>
+        <translation>Das Interessengebiet (AOI) ist leer.</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/params.py" line="26"/>
+        <source>WINDOW = {w!r} is not col_off,row_off,width,height (four numbers in reference pixels).</source>
+        <translation>WINDOW = {w!r} ist nicht col_off,row_off,Breite,Höhe (vier Zahlen in Referenzpixeln).</translation>
+    </message>
 </context>
 <context>
     <name>SarStereoPointClouds</name>
@@ -1872,292 +1882,282 @@ Bildausschnitt (WINDOW, col_off,row_off,width,height in Pixeln des Produkts; ein
 <context>
     <name>SgmPointCloudAlgorithm</name>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="133"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="132"/>
         <source>SGM point cloud (dense matching along epipolar curves)</source>
         <translation>SGM-Punktwolke (dichte Bildzuordnung entlang der Epipolarkurven)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="206"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="205"/>
         <source>Reference image (with RPC)</source>
         <translation>Referenzbild (mit RPC)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="208"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="207"/>
         <source>Target image (with RPC)</source>
         <translation>Zielbild (mit RPC)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="209"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="208"/>
         <source>Lowest height (m, ellipsoidal)</source>
         <translation>Niedrigste Höhe (m, ellipsoidisch)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="211"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="210"/>
         <source>Highest height (m, ellipsoidal)</source>
         <translation>Größte Höhe (m, ellipsoidisch)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="213"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="212"/>
         <source>DEM (instead of the heights)</source>
         <translation>DGM (statt der Höhen)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="215"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="214"/>
         <source>Vertical datum of the DEM</source>
         <translation>Höhenbezug des DGM</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="216"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="215"/>
         <source>DEM margin (+- m)</source>
         <translation>Zuschlag zum DGM (+- m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="218"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="217"/>
         <source>Window (col_off,row_off,width,height in reference pixels)</source>
         <translation>Bildausschnitt (col_off,row_off,width,height in Referenzpixeln)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="220"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="219"/>
         <source>Area of interest</source>
         <translation>Untersuchungsgebiet</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="221"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="220"/>
         <source>Grid spacing (m; 0 = the reference&apos;s pixels)</source>
         <translation>Gitterweite (m; 0 = die Pixel des Referenzbildes)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="225"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="224"/>
         <source>Matching cost</source>
         <translation>Zuordnungskosten</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="226"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="225"/>
         <source>Weight of MI in the weighted cost (0..1)</source>
         <translation>Gewicht von MI in den gewichteten Kosten (0..1)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="230"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="229"/>
         <source>Aggregation paths</source>
         <translation>Aggregationspfade</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="233"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="232"/>
         <source>Small penalty P1 (cost units 0..63; empty = default)</source>
         <translation>Kleiner Strafterm P1 (Kosteneinheiten 0..63; leer = Vorgabe)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="240"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="239"/>
         <source>Left-right check</source>
         <translation>Links-Rechts-Prüfung</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="242"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="241"/>
         <source>Left-right threshold (height steps)</source>
         <translation>Schwelle der Links-Rechts-Prüfung (Höhenschritte)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="244"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="243"/>
         <source>Sub-pixel refinement</source>
         <translation>Subpixel-Verfeinerung</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="245"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="244"/>
         <source>Minimum region size (px; 0 = keep all)</source>
         <translation>Mindestgröße der Regionen (px; 0 = alle behalten)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="247"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="246"/>
         <source>Output CRS (empty = UTM zone)</source>
         <translation>Ausgabe-KBS (leer = UTM-Zone)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="251"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="250"/>
         <source>DSM resolution (CRS units; empty = grid spacing)</source>
         <translation>DOM-Auflösung (KBS-Einheiten; leer = Gitterweite)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="253"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="252"/>
         <source>Fill DSM holes up to (cells; 0 = none)</source>
         <translation>DOM-Lücken füllen bis (Zellen; 0 = keine)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="255"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="254"/>
         <source>Memory limit per tile (MB)</source>
         <translation>Speichergrenze je Kachel (MB)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="257"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="256"/>
         <source>Dask scheduler address (empty = run in QGIS)</source>
         <translation>Adresse des Dask-Schedulers (leer = in QGIS ausführen)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="259"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="258"/>
         <source>Point cloud (LAS)</source>
         <translation>Punktwolke (LAS)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="263"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="262"/>
         <source>DSM</source>
         <translation>DOM</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="265"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="264"/>
         <source>Height map in reference geometry</source>
         <translation>Höhenkarte in Referenzgeometrie</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="267"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="266"/>
         <source>Points (GeoPackage PointZ)</source>
         <translation>Punkte (GeoPackage PointZ)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="270"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="269"/>
         <source>Number of points</source>
         <translation>Anzahl der Punkte</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="271"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="270"/>
         <source>Fraction of reference pixels with a height</source>
         <translation>Anteil der Referenzpixel mit Höhe</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="283"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="282"/>
         <source>Give either a DEM (with DEM_MARGIN) or HEIGHT_MIN and HEIGHT_MAX, not both.</source>
         <translation>Geben Sie entweder ein DGM (mit DEM_MARGIN) oder HEIGHT_MIN und HEIGHT_MAX an, nicht beides.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="290"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="289"/>
         <source>No height range: give HEIGHT_MIN and HEIGHT_MAX (m, ellipsoidal), or a DEM with DEM_MARGIN.</source>
         <translation>Kein Höhenbereich: Geben Sie HEIGHT_MIN und HEIGHT_MAX (m, ellipsoidisch) oder ein DGM mit DEM_MARGIN an.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="301"/>
-        <source>The area of interest (AOI) is empty.</source>
-        <translation>Das Untersuchungsgebiet (AOI) ist leer.</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="312"/>
-        <source>WINDOW = {w!r} is not col_off,row_off,width,height (four numbers in reference pixels).</source>
-        <translation>WINDOW = {w!r} hat nicht die Form col_off,row_off,width,height (vier Zahlen in Referenzpixeln).</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="348"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="324"/>
         <source>OUTPUT_CRS {crs} is geographic; the point cloud needs a projected CRS in metres (leave it empty for the scene&apos;s UTM zone).</source>
         <translation>OUTPUT_CRS {crs} ist geografisch; die Punktwolke braucht ein projiziertes KBS in Metern (leer lassen für die UTM-Zone der Szene).</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="358"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="334"/>
         <source>Give both the reference and the target image.</source>
         <translation>Geben Sie das Referenz- und das Zielbild an.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="378"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="354"/>
         <source>{name} = {path}: give a {kind} file name.</source>
         <translation>{name} = {path}: Geben Sie einen Dateinamen mit der Endung {kind} an.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="381"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="357"/>
         <source>No output asked for: give OUTPUT_LAS, OUTPUT_DSM, OUTPUT_HEIGHT or OUTPUT_POINTS.</source>
         <translation>Keine Ausgabe angefordert: Geben Sie OUTPUT_LAS, OUTPUT_DSM, OUTPUT_HEIGHT oder OUTPUT_POINTS an.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="458"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="434"/>
         <source>This QGIS has no PDAL provider, so the LAS cannot be shown as a point cloud layer; the points are also written as a GeoPackage layer ({path}) and added to the map.</source>
         <translation>Dieses QGIS hat keinen PDAL-Provider, daher lässt sich die LAS-Datei nicht als Punktwolkenlayer anzeigen; die Punkte werden zusätzlich als GeoPackage-Layer ({path}) geschrieben und der Karte hinzugefügt.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="398"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="374"/>
         <source>Grid {w} x {h} (step {s:g} reference px) from ({c0:g}, {r0:g}); {n} heights {lo:.1f}..{hi:.1f} m every {dh:.3f} m; {t} tile(s) of at most {ts} px + {ov} px overlap, about {mb:.0f} MB each.</source>
         <translation>Gitter {w} x {h} (Schritt {s:g} Referenzpixel) ab ({c0:g}, {r0:g}); {n} Höhen {lo:.1f}..{hi:.1f} m alle {dh:.3f} m; {t} Kachel(n) von höchstens {ts} px + {ov} px Überlappung, je etwa {mb:.0f} MB.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="454"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="430"/>
         <source>DSM: {res:g} m cells, {f:.1f} % of them with points.</source>
         <translation>DOM: Zellen von {res:g} m, {f:.1f} % davon mit Punkten.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="228"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="227"/>
         <source>Census window (px: 3, 5 or 7)</source>
         <translation>Census-Fenster (px: 3, 5 oder 7)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="321"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="297"/>
         <source>CENSUS_WINDOW = {n}: the Census window is 3, 5 or 7 px (odd, and its n x n - 1 comparisons must fit 64 bits).</source>
         <translation>CENSUS_WINDOW = {n}: Das Census-Fenster ist 3, 5 oder 7 px groß (ungerade, und seine n x n - 1 Vergleiche müssen in 64 Bit passen).</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="259"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="258"/>
         <source>LAS files (*.las);;LAZ files (*.laz)</source>
         <translation>LAS-Dateien (*.las);;LAZ-Dateien (*.laz)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="235"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="234"/>
         <source>Large penalty P2 (cost units 0..192; empty = default)</source>
         <translation>Großer Strafterm P2 (Kosteneinheiten 0..192; leer = Vorgabe)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="237"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="236"/>
         <source>P2 adaptation to the reference&apos;s gradient (0 = constant P2; empty = 0.3)</source>
         <translation>Anpassung von P2 an den Gradienten des Referenzbildes (0 = konstantes P2; leer = 0,3)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="249"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="248"/>
         <source>Output vertical datum (heights)</source>
         <translation>Höhenbezug der Ausgabe (Höhen)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="273"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="272"/>
         <source>Fraction of the heights at the ends of their range (outer 5 % each)</source>
         <translation>Anteil der Höhen an den Enden ihres Bereichs (je die äußeren 5 %)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="405"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="381"/>
         <source>Left-right check: LR_THRESHOLD {t:g} height step(s) = {m:.3f} m, the same everywhere in the window.</source>
         <translation>Links-Rechts-Prüfung: LR_THRESHOLD {t:g} Höhenschritt(e) = {m:.3f} m, überall im Bildausschnitt gleich.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="434"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="410"/>
         <source>{n} points ({v:.1f} % of the reference pixels with data) in {crs}; heights {z1:.1f}..{z99:.1f} m (1..99 %, {datum}); matching {tm:.1f} s, in all {tt:.1f} s; geometry interpolation within {e:.4f} px.</source>
         <translation>{n} Punkte ({v:.1f} % der Referenzpixel mit Daten) in {crs}; Höhen {z1:.1f}..{z99:.1f} m (1..99 %, {datum}); Zuordnung {tm:.1f} s, insgesamt {tt:.1f} s; Geometrie-Interpolation auf {e:.4f} px genau.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="442"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="418"/>
         <source>the DEM +- DEM_MARGIN</source>
         <translation>das DGM +- DEM_MARGIN</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="442"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="418"/>
         <source>HEIGHT_MIN..HEIGHT_MAX = {lo:g}..{hi:g} m</source>
         <translation>den Bereich HEIGHT_MIN..HEIGHT_MAX = {lo:g}..{hi:g} m</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="444"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="420"/>
         <source>The heights suggest that the range misses the terrain: {share:.1f} % of them lie in the outer 5 % of their pixel&apos;s height range at either end (an even spread would put {even:.1f} % there; with the terrain inside the range it is far less), and {valid:.1f} % of the pixels kept a height. These heights are probably wrong. Check {span}: widen it around the terrain (inside both RPCs&apos; validity), or give a DEM in the right vertical datum.</source>
         <translation>Die Höhen deuten darauf hin, dass der Bereich das Gelände verfehlt: {share:.1f} % von ihnen liegen in den äußeren 5 % des Höhenbereichs ihres Pixels an einem der beiden Enden (eine gleichmäßige Verteilung brächte {even:.1f} % dorthin; liegt das Gelände im Bereich, sind es weit weniger), und {valid:.1f} % der Pixel haben eine Höhe behalten. Diese Höhen sind wahrscheinlich falsch. Prüfen Sie {span}: Erweitern Sie den Bereich um das Gelände herum (innerhalb des Gültigkeitsbereichs beider RPCs) oder geben Sie ein DGM im richtigen Höhenbezug an.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="498"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="474"/>
         <source>points</source>
         <translation>Punkte</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="473"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="449"/>
         <source>Heights of the point cloud, DSM and points: WGS84 ellipsoidal heights (the LAS CRS is 3-D, its third axis the ellipsoidal height).</source>
         <translation>Höhen von Punktwolke, DOM und Punkten: ellipsoidische Höhen über WGS84 (das LAS-KBS ist dreidimensional, seine dritte Achse ist die ellipsoidische Höhe).</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="475"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="451"/>
         <source>Heights of the point cloud, DSM and points: {name}, converted from the ellipsoidal heights through PROJ&apos;s geoid grid (their CRS is compound with {vertical}); the height map stays ellipsoidal.</source>
         <translation>Höhen von Punktwolke, DOM und Punkten: {name}, aus den ellipsoidischen Höhen über das Geoidgitter von PROJ umgerechnet (ihr KBS ist mit {vertical} zusammengesetzt); die Höhenkarte bleibt ellipsoidisch.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="495"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="471"/>
         <source>point cloud</source>
         <translation>Punktwolke</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="136"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="135"/>
         <source>Dense matching of a Reference image (REFERENCE_RASTER) against a Target image (TARGET_RASTER), both with RPCs (usually the SAR RPC VRT of sarstereo:sarrpc as the reference and the corrected optical VRT of sarstereo:blockadjustment as the target), without normal images: each reference pixel is matched over height hypotheses along its epipolar curve (the target position of every pixel and height comes from the RPC chain, interpolated to &lt;= 0.02 px), one target pixel apart, by semi-global matching; the winning hypothesis is the pixel&apos;s height.
 
 Heights: Lowest and Highest height (HEIGHT_MIN, HEIGHT_MAX; m, WGS84 ellipsoidal) for every pixel, or a DEM (DEM, its Vertical datum DEM_DATUM: auto, ellipsoid, egm96 or egm2008) +- DEM margin (DEM_MARGIN, m, default 20 as in the paper) per pixel. Both must lie inside both RPCs&apos; height validity. Where: the whole reference image, a Window (WINDOW: col_off,row_off,width,height in reference pixels) or an Area of interest (AOI, an extent in any CRS, mapped into the reference through its RPC). Grid spacing (GRID_SPACING, m; 0 = the reference&apos;s own pixels) matches on a coarser grid (the paper used 1 m); heights and points stay exact in the original geometry.
@@ -2178,32 +2178,32 @@ Ausführung: Kacheln mit Überlappung, jede nach Schätzung höchstens so groß 
 Ausgaben: Punktwolke (OUTPUT_LAS, LAS 1.4 oder LAZ, wenn der Name auf .laz endet, im Ausgabe-KBS, OUTPUT_CRS, Vorgabe die UTM-Zone der Szene; z in m im Höhenbezug der Ausgabe, OUTPUT_VERTICAL_DATUM: ellipsoid (Vorgabe, ellipsoidische Höhen über WGS84; das LAS-KBS ist dreidimensional mit einer ellipsoidischen Höhenachse), egm96 oder egm2008 (Geoidhöhen über das Gitter von PROJ; das LAS-KBS ist zusammengesetzt mit EGM96 height EPSG:5773 oder EGM2008 height EPSG:3855, egm2008 braucht us_nga_egm08_25.tif im Datenordner von PROJ); Intensität aus dem Referenzbild; Zusatzdimensionen cost und target_intensity), DOM (OUTPUT_DSM, GeoTIFF im selben Höhenbezug, den seine Metadaten und bei Geoidhöhen sein KBS angeben, Median der Höhen je Zelle der DOM-Auflösung DSM_RESOLUTION in KBS-Einheiten, Vorgabe die Bodenweite des Zuordnungsgitters; NoData, wo kein Punkt hineinfällt; DSM_FILL_HOLES füllt Lücken von höchstens so vielen Zellen, Vorgabe 0), Höhenkarte (OUTPUT_HEIGHT, float32-GeoTIFF in der Geometrie des Referenzbildes mit dessen RPC, NoData, wo keine Höhe vorliegt; stets ellipsoidische Höhen, wie die RPCs sie verwenden) und optional Punkte (OUTPUT_POINTS, GeoPackage PointZ, z im Höhenbezug der Ausgabe). Das DOM wird der Karte hinzugefügt; die LAS-Datei öffnet sich als Punktwolkenlayer, wenn QGIS einen PDAL-Provider hat, sonst wird der GeoPackage-Layer hinzugefügt. Ergebnisse: N_POINTS, VALID_FRACTION (Anteil an den Referenzpixeln, die Daten haben), RANGE_END_FRACTION (Anteil der Höhen in den äußeren 5 % des Bereichs ihres Pixels an einem der beiden Enden: Übersteigt er das 1,25-Fache der 10 % einer gleichmäßigen Verteilung oder verteilen sich die Höhen so gleichmäßig wie Rauschen, während weniger als die Hälfte der Pixel eine Höhe behalten hat, verfehlt der Bereich wahrscheinlich das Gelände, und eine Warnung weist darauf hin).</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="187"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="186"/>
         <source>The outputs are written tile by tile as the tiles come: memory follows the tile, not the scene, and the LAS, under its temporary name (with .partial- in it) until the run ends, opens at any time as the cloud of the tiles done so far.</source>
         <translation>Die Ausgaben werden Kachel für Kachel geschrieben, sobald die Kacheln fertig sind: der Speicherbedarf richtet sich nach der Kachel, nicht nach der Szene, und das LAS lässt sich unter seinem vorläufigen Namen (mit .partial- darin) bis zum Ende des Laufs jederzeit als Punktwolke der bisher fertigen Kacheln öffnen.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="223"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="222"/>
         <source>Matched grid (whose pixels are matched)</source>
         <translation>Zuordnungsraster (wessen Pixel zugeordnet werden)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="196"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="195"/>
         <source>Matched grid (MATCH_GRID): whose pixels are matched: auto (default: the optical image of a SAR-optical pair, else the reference), reference or target (the roles swap; WINDOW and AOI still choose the ground, the height map and VALID_FRACTION follow the matched image). On the sample scene, with mutual information, the optical image&apos;s pixels gave 2.65 x the points within 1 m of the truth at a lower median error (0.97 against 1.08 m).</source>
         <translation>Zuordnungsraster (MATCH_GRID): wessen Pixel zugeordnet werden: auto (Standard: das optische Bild eines SAR-optischen Paars, sonst die Referenz), reference oder target (die Rollen werden getauscht; WINDOW und AOI wählen weiterhin das Gelände, die Höhenkarte und VALID_FRACTION folgen dem zugeordneten Bild). In der Beispielszene ergaben die Pixel des optischen Bildes mit Transinformation 2,65-mal so viele Punkte innerhalb 1 m der Wahrheit bei kleinerem Median des Fehlers (0,97 gegenüber 1,08 m).</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="409"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="385"/>
         <source>The pair holds a SAR image. Census compares SAR speckle with optical texture poorly: on the sample scene it gave a median height error of 13 m, mutual information (COST=mi LEVELS=3 P1=30 P2=192) 0.97 m. Consider those settings for SAR-optical pairs.</source>
         <translation>Das Paar enthält ein SAR-Bild. Census vergleicht SAR-Speckle schlecht mit optischer Textur: in der Beispielszene ergab es einen Median des Höhenfehlers von 13 m, Transinformation (COST=mi LEVELS=3 P1=30 P2=192) 0,97 m. Diese Einstellungen empfehlen sich für SAR-optische Paare.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="191"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="190"/>
         <source>Cost auto (the default): for a pair with a SAR image mi with LEVELS 3, P1 30 and P2 192 (where those are left empty), for other pairs census with LEVELS 1; the log says what it chose. On the sample scene (the optical image&apos;s pixels) that gave a median height error of 0.97 m, 51 % of the points within 1 m of the truth.</source>
         <translation>Kosten auto (Standard): für ein Paar mit einem SAR-Bild mi mit LEVELS 3, P1 30 und P2 192 (wo diese leer bleiben), für andere Paare census mit LEVELS 1; das Protokoll nennt die Wahl. In der Beispielszene (auf den Pixeln des optischen Bildes) ergab das einen Median des Höhenfehlers von 0,97 m, 51 % der Punkte innerhalb 1 m der Wahrheit.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="231"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="230"/>
         <source>Hierarchy levels (1 = none; empty = as COST=auto chooses, else 1)</source>
         <translation>Hierarchiestufen (1 = keine; leer = wie COST=auto wählt, sonst 1)</translation>
     </message>
@@ -3114,7 +3114,7 @@ Aus seinem Dialog gestartet, fügt der Algorithmus sar_rpc.vrt, optical.tif und 
 <context>
     <name>TiePointsAlgorithm</name>
     <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="264"/>
+        <location filename="../processing_provider/algorithms/tie_points.py" line="244"/>
         <source>Automatic tie points</source>
         <translation>Automatische Verknüpfungspunkte</translation>
     </message>
@@ -3219,62 +3219,52 @@ Aus seinem Dialog gestartet, fügt der Algorithmus sar_rpc.vrt, optical.tif und 
         <translation>Geben Sie HEIGHT_MIN und HEIGHT_MAX (m, ellipsoidisch) an, oder ein DGM.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="177"/>
-        <source>The area of interest (AOI) is empty.</source>
-        <translation>Das Interessengebiet (AOI) ist leer.</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="187"/>
-        <source>WINDOW = {w!r} is not col_off,row_off,width,height (four numbers in reference pixels).</source>
-        <translation>WINDOW = {w!r} ist nicht col_off,row_off,Breite,Höhe (vier Zahlen in Referenzpixeln).</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="212"/>
+        <location filename="../processing_provider/algorithms/tie_points.py" line="192"/>
         <source>Row {n} of the points: {c}/{r} are not numbers.</source>
         <translation>Zeile {n} der Punkte: {c}/{r} sind keine Zahlen.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="217"/>
+        <location filename="../processing_provider/algorithms/tie_points.py" line="197"/>
         <source>Point {id} has no point geometry, and the points have no pixel fields (ref_col/ref_row or col/row; they have {have}).</source>
         <translation>Punkt {id} hat keine Punktgeometrie, und die Punkte haben keine Pixelfelder (ref_col/ref_row oder col/row; vorhanden: {have}).</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="226"/>
+        <location filename="../processing_provider/algorithms/tie_points.py" line="206"/>
         <source>The reference points table (POINTS) is empty.</source>
         <translation>Die Tabelle der Referenzpunkte (POINTS) ist leer.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="227"/>
+        <location filename="../processing_provider/algorithms/tie_points.py" line="207"/>
         <source>{n} reference point(s) read.</source>
         <translation>{n} Referenzpunkt(e) gelesen.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="234"/>
+        <location filename="../processing_provider/algorithms/tie_points.py" line="214"/>
         <source>Give both the reference and the target image.</source>
         <translation>Geben Sie Referenz- und Zielbild an.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="244"/>
+        <location filename="../processing_provider/algorithms/tie_points.py" line="224"/>
         <source>tie point table</source>
         <translation>Tabelle der Verknüpfungspunkte</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="246"/>
+        <location filename="../processing_provider/algorithms/tie_points.py" line="226"/>
         <source>Give either reference points to match (POINTS) or tie points already measured (TIE_POINTS), not both.</source>
         <translation>Geben Sie entweder zuzuordnende Referenzpunkte (POINTS) oder bereits gemessene Verknüpfungspunkte (TIE_POINTS) an, nicht beides.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="264"/>
+        <location filename="../processing_provider/algorithms/tie_points.py" line="244"/>
         <source>reference ({})</source>
         <translation>Referenz ({})</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="264"/>
+        <location filename="../processing_provider/algorithms/tie_points.py" line="244"/>
         <source>target ({})</source>
         <translation>Ziel ({})</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="288"/>
+        <location filename="../processing_provider/algorithms/tie_points.py" line="268"/>
         <source>{n} tie points ({method}); across-curve offset in the target: median {m:+.3f} px, robust sigma {sg:.3f} px.</source>
         <translation>{n} Verknüpfungspunkte ({method}); Querversatz zu den Kurven im Zielbild: Median {m:+.3f} px, robustes Sigma {sg:.3f} px.</translation>
     </message>

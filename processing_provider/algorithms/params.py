@@ -22,6 +22,10 @@ _MSG = {
     "missing": QT_TRANSLATE_NOOP("SarStereoParameters", "Row {row} of the {what} has no value in field {field}."),
     "flag": QT_TRANSLATE_NOOP("SarStereoParameters",
                               "Row {row} of the {what}: {field} = {value!r} is neither yes/no, true/false nor 1/0."),
+    "aoi": QT_TRANSLATE_NOOP("SarStereoParameters", "The area of interest (AOI) is empty."),
+    "window": QT_TRANSLATE_NOOP("SarStereoParameters",
+                                "WINDOW = {w!r} is not col_off,row_off,width,height "
+                                "(four numbers in reference pixels)."),
 }
 _TRUE = {"1", "true", "yes", "y", "t", "on"}
 _FALSE = {"0", "false", "no", "n", "f", "off"}
@@ -72,6 +76,29 @@ def optional_number(algorithm, parameters, name: str, context) -> float | None:
     if parameters.get(name) in (None, ""):
         return None
     return algorithm.parameterAsDouble(parameters, name, context)
+
+
+def window_and_box(algorithm, parameters, context, window: str = "WINDOW", aoi: str = "AOI"):
+    """``(window, box)``: the pixel window (col_off, row_off, width, height as floats) of a string parameter, and
+    the lon/lat box (lon_min, lat_min, lon_max, lat_max) of an extent parameter; None for each left empty."""
+    from qgis.core import QgsCoordinateReferenceSystem
+
+    text = algorithm.parameterAsString(parameters, window, context).strip()
+    box = None
+    if parameters.get(aoi) not in (None, ""):
+        extent = algorithm.parameterAsExtent(parameters, aoi, context, QgsCoordinateReferenceSystem("EPSG:4326"))
+        if extent.isNull() or extent.isEmpty():
+            raise QgsProcessingException(_message("aoi"))
+        box = (extent.xMinimum(), extent.yMinimum(), extent.xMaximum(), extent.yMaximum())
+    if not text:
+        return None, box
+    parts = [p for p in text.replace(";", ",").replace(" ", ",").split(",") if p]
+    try:
+        if len(parts) != 4:
+            raise ValueError
+        return tuple(float(p) for p in parts), box
+    except ValueError:
+        raise QgsProcessingException(_message("window").format(w=text)) from None
 
 
 def advanced(param):

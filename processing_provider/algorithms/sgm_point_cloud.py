@@ -6,7 +6,6 @@ import re
 from pathlib import Path
 
 from qgis.core import (
-    QgsCoordinateReferenceSystem,
     QgsGraduatedSymbolRenderer,
     QgsMarkerSymbol,
     QgsPointCloudLayer,
@@ -40,7 +39,7 @@ from ...core.vertical import DATUM_NAMES, VERTICAL_CRS, geoid_transformer
 from ..layers import raster_parameter_source
 from ..qgis_compat import SOURCE_VECTOR_POINT, WKT_PREFERRED
 from .base import SarStereoAlgorithm
-from .params import advanced, enum_parameter, enum_value, optional_number
+from .params import advanced, enum_parameter, enum_value, optional_number, window_and_box
 
 #: the matching costs ("auto": MI with a hierarchy for a pair with a SAR image, Census else; README)
 COSTS = ["census", "mi", "weighted", "auto"]
@@ -291,29 +290,6 @@ class SgmPointCloudAlgorithm(SarStereoAlgorithm):
                 "No height range: give HEIGHT_MIN and HEIGHT_MAX (m, ellipsoidal), or a DEM with DEM_MARGIN."))
         return h_min, h_max, None
 
-    def _area(self, parameters, context):
-        window = self.parameterAsString(parameters, self.WINDOW, context).strip()
-        box = None
-        if parameters.get(self.AOI) not in (None, ""):
-            wgs84 = QgsCoordinateReferenceSystem("EPSG:4326")
-            extent = self.parameterAsExtent(parameters, self.AOI, context, wgs84)
-            if extent.isNull() or extent.isEmpty():
-                raise QgsProcessingException(self.tr("The area of interest (AOI) is empty."))
-            box = (extent.xMinimum(), extent.yMinimum(), extent.xMaximum(), extent.yMaximum())
-        if window:
-            parts = [p for p in window.replace(";", ",").replace(" ", ",").split(",") if p]
-            if len(parts) != 4:
-                raise QgsProcessingException(self.tr(
-                    "WINDOW = {w!r} is not col_off,row_off,width,height (four numbers in reference pixels).")
-                    .format(w=window))
-            try:
-                window = tuple(float(p) for p in parts)
-            except ValueError:
-                raise QgsProcessingException(self.tr(
-                    "WINDOW = {w!r} is not col_off,row_off,width,height (four numbers in reference pixels).")
-                    .format(w=window)) from None
-        return (window or None), box
-
     def _params(self, parameters, context) -> SweepParams:
         n = self.parameterAsInt(parameters, self.CENSUS_WINDOW, context)
         if n % 2 == 0 or not 3 <= n <= 7:
@@ -361,7 +337,7 @@ class SgmPointCloudAlgorithm(SarStereoAlgorithm):
             if note:
                 feedback.pushInfo(note)
         h_min, h_max, dem = self._heights(parameters, context, feedback)
-        window, box = self._area(parameters, context)
+        window, box = window_and_box(self, parameters, context)
         params = self._params(parameters, context)
         crs = self._crs(parameters, context)
         datum = enum_value(self, parameters, self.OUTPUT_VERTICAL_DATUM, context)

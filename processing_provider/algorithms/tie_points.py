@@ -33,7 +33,7 @@ from ...core.rpc.io import pixel_grid_note
 from ..layers import raster_parameter_source
 from ..qgis_compat import NUMBER_DOUBLE, SOURCE_VECTOR, SOURCE_VECTOR_POINT, WKB_NO_GEOMETRY, new_field
 from .base import SarStereoAlgorithm
-from .params import advanced, enum_parameter, enum_value, optional_number, tie_point_table
+from .params import advanced, enum_parameter, enum_value, optional_number, tie_point_table, window_and_box
 
 DATUMS = ["auto", "ellipsoid", "egm96", "egm2008"]
 #: fields of OUTPUT, in order (the first nine are the table sarstereo:blockadjustment reads)
@@ -168,26 +168,6 @@ class TiePointsAlgorithm(SarStereoAlgorithm):
             raise QgsProcessingException(self.tr("Give both HEIGHT_MIN and HEIGHT_MAX (m, ellipsoidal), or a DEM."))
         return h_min, h_max, dem
 
-    def _area(self, parameters, context):
-        window = self.parameterAsString(parameters, self.WINDOW, context).strip()
-        box = None
-        if parameters.get(self.AOI) not in (None, ""):
-            extent = self.parameterAsExtent(parameters, self.AOI, context, QgsCoordinateReferenceSystem("EPSG:4326"))
-            if extent.isNull() or extent.isEmpty():
-                raise QgsProcessingException(self.tr("The area of interest (AOI) is empty."))
-            box = (extent.xMinimum(), extent.yMinimum(), extent.xMaximum(), extent.yMaximum())
-        if not window:
-            return None, box
-        parts = [p for p in window.replace(";", ",").replace(" ", ",").split(",") if p]
-        try:
-            if len(parts) != 4:
-                raise ValueError
-            return tuple(float(p) for p in parts), box
-        except ValueError:
-            raise QgsProcessingException(self.tr(
-                "WINDOW = {w!r} is not col_off,row_off,width,height (four numbers in reference pixels).")
-                .format(w=window)) from None
-
     def _points(self, parameters, context, ref_path, feedback):
         source = self.parameterAsSource(parameters, self.POINTS, context)
         if source is None:
@@ -238,7 +218,7 @@ class TiePointsAlgorithm(SarStereoAlgorithm):
             if note:
                 feedback.pushInfo(note)
         h_min, h_max, dem = self._heights(parameters, context, feedback)
-        window, box = self._area(parameters, context)
+        window, box = window_and_box(self, parameters, context)
         points, ids = self._points(parameters, context, ref_path, feedback)
         given_source = self.parameterAsSource(parameters, self.TIE_POINTS, context)
         given = tie_point_table(given_source, what=self.tr("tie point table")) if given_source is not None else None
