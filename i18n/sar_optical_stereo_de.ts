@@ -2425,214 +2425,219 @@ Aus seinem Dialog gestartet, fügt der Algorithmus sar_rpc.vrt, optical.tif und 
 <context>
     <name>TiePointController</name>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="68"/>
+        <location filename="../plugin/tiepoints/controller.py" line="71"/>
         <source>Along the epipolar curve a bias of the target image and a height error look alike, so the adjustment takes each point&apos;s height from elsewhere: its own h (typed into the table or loaded from a file), else the DEM (best for points on the ground), else the constant height.</source>
         <translation>Entlang der Epipolarkurve sind ein Bias des Zielbildes und ein Höhenfehler nicht zu unterscheiden; daher bezieht die Ausgleichung die Höhe jedes Punktes von außerhalb: sein eigenes h (in die Tabelle eingegeben oder aus einer Datei geladen), sonst das DGM (am besten für Punkte am Boden), sonst die konstante Höhe.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="119"/>
+        <location filename="../plugin/tiepoints/suggestion.py" line="50"/>
         <source>The raster {path} has no band.</source>
         <translation>Das Raster {path} hat kein Band.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="137"/>
+        <location filename="../plugin/tiepoints/suggestion.py" line="68"/>
         <source>GDAL cannot read the window ({col}, {row}, {width} x {height} px) of {path}.</source>
         <translation>GDAL kann den Ausschnitt ({col}, {row}, {width} x {height} px) von {path} nicht lesen.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="197"/>
+        <location filename="../plugin/tiepoints/controller.py" line="149"/>
         <source>residuals</source>
         <translation>Residuen</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="223"/>
+        <location filename="../plugin/tiepoints/controller.py" line="186"/>
         <source>Click a point of the source image on the map: its epipolar curve and a suggested conjugate appear in the view below. Enter accepts the suggestion, a click in the view places the point by hand, Esc drops it. Select a row to see its curve: a click in the view then moves its target pixel, Del deletes it. Shift-click in the view: the curve back in the source image.</source>
         <translation>Klicken Sie in der Karte auf einen Punkt des Quellbildes: Seine Epipolarkurve und ein vorgeschlagener Gegenpunkt erscheinen in der Ansicht unten. Enter übernimmt den Vorschlag, ein Klick in die Ansicht setzt den Punkt von Hand, Esc verwirft ihn. Wählen Sie eine Zeile, um ihre Kurve zu sehen: Ein Klick in die Ansicht verschiebt dann ihr Zielpixel, Entf löscht sie. Umschalt-Klick in die Ansicht: die Kurve zurück im Quellbild.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="595"/>
+        <location filename="../plugin/tiepoints/controller.py" line="561"/>
         <source>Choose two images with sensor models first.</source>
         <translation>Wählen Sie zuerst zwei Bilder mit Sensormodellen.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="373"/>
+        <location filename="../plugin/tiepoints/controller.py" line="339"/>
         <source>The point cannot be transformed into the layer&apos;s coordinate reference system.</source>
         <translation>Der Punkt lässt sich nicht in das Koordinatenbezugssystem des Layers umrechnen.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="306"/>
+        <location filename="../plugin/tiepoints/controller.py" line="269"/>
         <source>The point ({col:.1f}, {row:.1f}) lies outside the source image ({w} x {h} px).</source>
         <translation>Der Punkt ({col:.1f}, {row:.1f}) liegt außerhalb des Quellbildes ({w} x {h} px).</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="319"/>
+        <location filename="../plugin/tiepoints/controller.py" line="282"/>
         <source>no epipolar curve: {detail}</source>
         <translation>keine Epipolarkurve: {detail}</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="351"/>
+        <location filename="../plugin/tiepoints/controller.py" line="315"/>
         <source>No point to accept: click a point of the source image first.</source>
         <translation>Kein Punkt zum Übernehmen: Klicken Sie zuerst auf einen Punkt des Quellbildes.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="354"/>
+        <location filename="../plugin/tiepoints/controller.py" line="320"/>
         <source>Point {id} has no suggestion ({problem}); click its conjugate in the view below to place it by hand, or Esc to drop it.</source>
         <translation>Punkt {id} hat keinen Vorschlag ({problem}); klicken Sie in der Ansicht unten auf seinen Gegenpunkt, um ihn von Hand zu setzen, oder drücken Sie Esc, um ihn zu verwerfen.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="354"/>
+        <location filename="../plugin/tiepoints/controller.py" line="320"/>
         <source>none found</source>
         <translation>keiner gefunden</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="361"/>
+        <location filename="../plugin/tiepoints/controller.py" line="327"/>
         <source>Point {id}: the suggestion ({col:.2f}, {row:.2f}) accepted</source>
         <translation>Punkt {id}: Vorschlag ({col:.2f}, {row:.2f}) übernommen</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="367"/>
+        <location filename="../plugin/tiepoints/controller.py" line="333"/>
         <source>Click a point of the source image on the map first (or select a tie point in the table to move it).</source>
         <translation>Klicken Sie zuerst in der Karte auf einen Punkt des Quellbildes (oder wählen Sie einen Verknüpfungspunkt in der Tabelle, um ihn zu verschieben).</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="384"/>
+        <location filename="../plugin/tiepoints/controller.py" line="350"/>
         <source>Point {id} placed by hand at ({col:.2f}, {row:.2f})</source>
         <translation>Punkt {id} von Hand bei ({col:.2f}, {row:.2f}) gesetzt</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="395"/>
+        <location filename="../plugin/tiepoints/controller.py" line="361"/>
         <source>Point {id} moved to ({col:.2f}, {row:.2f})</source>
         <translation>Punkt {id} nach ({col:.2f}, {row:.2f}) verschoben</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="406"/>
+        <location filename="../plugin/tiepoints/controller.py" line="372"/>
         <source>Point {id} dropped. {ready}</source>
         <translation>Punkt {id} verworfen. {ready}</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="425"/>
+        <location filename="../plugin/tiepoints/controller.py" line="391"/>
         <source>Point {id} selected (its curve is drawn): a click in the view below moves its target pixel, Del deletes it, Esc ends the selection.</source>
         <translation>Punkt {id} ausgewählt (seine Kurve ist eingezeichnet): Ein Klick in die Ansicht unten verschiebt sein Zielpixel, Entf löscht ihn, Esc beendet die Auswahl.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="444"/>
+        <location filename="../plugin/tiepoints/controller.py" line="410"/>
         <source>A pixel coordinate must be a number.</source>
         <translation>Eine Pixelkoordinate muss eine Zahl sein.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="466"/>
+        <location filename="../plugin/tiepoints/controller.py" line="432"/>
         <source>Deleted point(s) {ids}.</source>
         <translation>Punkt(e) {ids} gelöscht.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="492"/>
+        <location filename="../plugin/tiepoints/controller.py" line="458"/>
         <source>{source} does not fit in memory.</source>
         <translation>{source} passt nicht in den Arbeitsspeicher.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="497"/>
+        <location filename="../plugin/tiepoints/controller.py" line="463"/>
         <source>The DEM is not used: {problem}</source>
         <translation>Das DGM wird nicht verwendet: {problem}</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="516"/>
+        <location filename="../plugin/tiepoints/controller.py" line="482"/>
         <source>the constant height {h:.1f} m</source>
         <translation>die konstante Höhe {h:.1f} m</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="517"/>
+        <location filename="../plugin/tiepoints/controller.py" line="483"/>
         <source>no constant height</source>
         <translation>keine konstante Höhe</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="519"/>
+        <location filename="../plugin/tiepoints/controller.py" line="485"/>
         <source>Points without h take their heights from {dem}, else {constant}.</source>
         <translation>Punkte ohne h erhalten ihre Höhen aus {dem}, sonst {constant}.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="524"/>
+        <location filename="../plugin/tiepoints/controller.py" line="490"/>
         <source>Points without h take {constant} (no DEM).</source>
         <translation>Punkte ohne h erhalten {constant} (kein DGM).</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="563"/>
+        <location filename="../plugin/tiepoints/controller.py" line="529"/>
         <source>Loaded {n} tie points from {path}; they are written to {store}.</source>
         <translation>{n} Verknüpfungspunkte aus {path} geladen; sie werden in {store} geschrieben.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="589"/>
+        <location filename="../plugin/tiepoints/controller.py" line="555"/>
         <source>Exported {n} tie points to {path}.</source>
         <translation>{n} Verknüpfungspunkte nach {path} exportiert.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="604"/>
+        <location filename="../plugin/tiepoints/controller.py" line="570"/>
         <source>The tie points are written to {path} from now on.</source>
         <translation>Die Verknüpfungspunkte werden ab jetzt in {path} geschrieben.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="616"/>
+        <location filename="../plugin/tiepoints/controller.py" line="582"/>
         <source>There is no tie point table.</source>
         <translation>Es gibt keine Verknüpfungspunkttabelle.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="688"/>
+        <location filename="../plugin/tiepoints/controller.py" line="637"/>
         <source>Adjustment: {error}</source>
         <translation>Ausgleichung: {error}</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="691"/>
+        <location filename="../plugin/tiepoints/controller.py" line="640"/>
         <source>{model}: RMS {rms:.2f} px over {used} points.</source>
         <translation>{model}: RMS {rms:.2f} px über {used} Punkte.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="798"/>
+        <location filename="../plugin/tiepoints/controller.py" line="735"/>
         <source>{id}: {method} {score:.2f} · distinct {distinct:.2f} · Enter</source>
         <translation>{id}: {method} {score:.2f} · Eindeutigkeit {distinct:.2f} · Enter</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="851"/>
+        <location filename="../plugin/tiepoints/controller.py" line="791"/>
         <source>Point {id} at source pixel ({col:.1f}, {row:.1f})</source>
         <translation>Punkt {id} am Quellpixel ({col:.1f}, {row:.1f})</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="855"/>
+        <location filename="../plugin/tiepoints/controller.py" line="798"/>
         <source>{where}: no suggestion ({problem}). Click its conjugate in the view below to place it by hand, Esc drops it.</source>
         <translation>{where}: kein Vorschlag ({problem}). Klicken Sie in der Ansicht unten auf seinen Gegenpunkt, um ihn von Hand zu setzen; Esc verwirft ihn.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="857"/>
+        <location filename="../plugin/tiepoints/controller.py" line="800"/>
         <source>{where}: suggested conjugate ({col:.2f}, {row:.2f}) at {h:.1f} m, {method} {score:.3f}, distinctness {distinct:.2f} ({ms:.0f} ms). Enter accepts it, a click in the view below places the point by hand, Esc drops it.</source>
         <translation>{where}: vorgeschlagener Gegenpunkt ({col:.2f}, {row:.2f}) in {h:.1f} m Höhe, {method} {score:.3f}, Eindeutigkeit {distinct:.2f} ({ms:.0f} ms). Enter übernimmt ihn, ein Klick in die Ansicht unten setzt den Punkt von Hand, Esc verwirft ihn.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="869"/>
+        <location filename="../plugin/tiepoints/controller.py" line="812"/>
         <source>, on the curve at {h:.1f} m</source>
         <translation>, auf der Kurve in {h:.1f} m Höhe</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="871"/>
+        <location filename="../plugin/tiepoints/controller.py" line="814"/>
         <source> ({dist:.1f} px from it)</source>
         <translation> ({dist:.1f} px davon entfernt)</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="874"/>
+        <location filename="../plugin/tiepoints/controller.py" line="817"/>
         <source>; its height for the adjustment: its own h, {h:.1f} m.</source>
         <translation>; seine Höhe für die Ausgleichung: sein eigenes h, {h:.1f} m.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="876"/>
+        <location filename="../plugin/tiepoints/controller.py" line="819"/>
         <source>; its height for the adjustment: the DEM&apos;s, {h:.1f} m.</source>
         <translation>; seine Höhe für die Ausgleichung: die des DGM, {h:.1f} m.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="878"/>
+        <location filename="../plugin/tiepoints/controller.py" line="821"/>
         <source>; its height for the adjustment: the constant height, {h:.1f} m.</source>
         <translation>; seine Höhe für die Ausgleichung: die konstante Höhe, {h:.1f} m.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="880"/>
+        <location filename="../plugin/tiepoints/controller.py" line="823"/>
         <source>; it has no height (type its h into the table, or choose a DEM or a constant height).</source>
         <translation>; er hat keine Höhe (geben Sie sein h in die Tabelle ein oder wählen Sie ein DGM oder eine konstante Höhe).</translation>
+    </message>
+    <message>
+        <location filename="../plugin/tiepoints/controller.py" line="795"/>
+        <source>{where}: suggesting its conjugate along the curve... A click in the view below places the point by hand, Esc drops it.</source>
+        <translation>{where}: der homologe Punkt wird entlang der Kurve gesucht ... Ein Klick in die Ansicht unten setzt den Punkt von Hand, Esc verwirft ihn.</translation>
     </message>
 </context>
 <context>

@@ -9,7 +9,9 @@ between canvas points and pixels, and draws the epipolar curves.
    curve in the target view (over the dock's heights, through the current
    correction) and the conjugate ``core.adjustment.conjugate.suggest_conjugate``
    suggests, searched along that curve in windows read with GDAL from the two
-   rasters that hold the sensor models (:class:`ImageWindows`).
+   rasters that hold the sensor models (:class:`ImageWindows`), on a worker thread
+   (:mod:`.suggestion`): the click returns at once and the suggestion is drawn
+   when it arrives.
 2. Enter accepts the suggestion; a click in the target view places the point
    there instead.  Esc drops the pending point.  Either way the point gets *no*
    height (``h`` NaN) unless the user types one into the table: the height where
@@ -32,7 +34,6 @@ between canvas points and pixels, and draws the epipolar curves.
 from __future__ import annotations
 
 import math
-import time
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -40,16 +41,19 @@ from qgis.core import QgsCsException, QgsPointXY, QgsProject, QgsWkbTypes
 from qgis.PyQt.QtCore import QCoreApplication, QObject, Qt, pyqtSignal
 from qgis.PyQt.QtWidgets import QApplication
 
-from ...core.adjustment import MODELS, TiePoints, adjust
-from ...core.adjustment.conjugate import METHODS, suggest_conjugate
+from ...core.adjustment import MODELS
+from ...core.adjustment.conjugate import METHODS
 from ...core.errors import InputError, SarStereoError
 from ...core.io.dem import Dem
-from ...core.io.raster import open_raster
 from ..epipolar.canvas_items import KEPT_COLOUR, HeightTicksItem, NumberLabelItem, make_marker, make_rubber_band
 from ..epipolar.controller import NoCurve
 from ..epipolar.map_tool import Role
+from .adjustment import DEFAULT_MODEL, AdjustmentState
 from .canvas_items import PointMark, SuggestionItem, TiePointsItem
 from .store import TiePoint, TiePointStore, default_store_path, pair_key, read_tie_points, write_csv
+from .suggestion import ImageWindows, Request, Suggester
+
+__all__ = ["ImageWindows", "Pending", "TiePointController", "height_on_curve", "heights_reason"]
 
 #: the project entry (scope, key prefix) remembering each image pair's tie point file
 PROJECT_SCOPE = "sar_optical_stereo"
@@ -58,7 +62,6 @@ PROJECT_KEY = "tiepoints/"
 DEFAULT_WINDOW = 41
 DEFAULT_MARGIN_PX = 6.0
 DEFAULT_METHOD = "mi"
-DEFAULT_MODEL = "shift"
 #: the fields of a point the table may edit
 EDITABLE = ("ref_col", "ref_row", "tgt_col", "tgt_row", "h")
 
@@ -96,55 +99,6 @@ def height_on_curve(curve_col, curve_row, heights, col: float, row: float) -> tu
     return float(h[k] + t[k] * (h[k + 1] - h[k])), float(dist[k])
 
 
-class ImageWindows:
-    """Reads windows of a raster with GDAL for ``suggest_conjugate`` (``read(col_off, row_off, width, height)``).
-
-    Complex pixels give their modulus; three bands or more their mean (of the first three); the no-data value
-    becomes NaN.  A context manager: the raster is open only inside ``with`` (no GDAL handle outlives a click,
-    nor QGIS's GDAL teardown at exit).
-    """
-
-    def __init__(self, path: str):
-        self.path = path
-        self.size = None
-        self._ds = None
-        self._bands = []
-
-    def __enter__(self) -> ImageWindows:
-        self._ds = open_raster(self.path, "image")
-        self.size = (int(self._ds.RasterXSize), int(self._ds.RasterYSize))
-        count = self._ds.RasterCount
-        if count < 1:
-            self.close()
-            raise InputError(QCoreApplication.translate("TiePointController", "The raster {path} has no band.").format(
-                path=self.path))
-        self._bands = [self._ds.GetRasterBand(i) for i in range(1, min(count, 3) + 1)] if count >= 3 \
-            else [self._ds.GetRasterBand(1)]
-        return self
-
-    def __exit__(self, *exc) -> None:
-        self.close()
-
-    def close(self) -> None:
-        self._bands = []
-        self._ds = None
-
-    def read(self, col_off: int, row_off: int, width: int, height: int) -> np.ndarray:
-        out = None
-        for band in self._bands:
-            data = band.ReadAsArray(int(col_off), int(row_off), int(width), int(height))
-            if data is None:
-                text = QCoreApplication.translate("TiePointController", "GDAL cannot read the window ({col}, {row}, "
-                                                  "{width} x {height} px) of {path}.")
-                raise InputError(text.format(col=col_off, row=row_off, width=width, height=height, path=self.path))
-            data = np.abs(data).astype(np.float64) if np.iscomplexobj(data) else data.astype(np.float64)
-            nodata = band.GetNoDataValue()
-            if nodata is not None and math.isfinite(nodata):
-                data[data == nodata] = np.nan
-            out = data if out is None else out + data
-        return out / len(self._bands)
-
-
 @dataclass
 class Pending:
     """The point being measured: clicked in the source image, not accepted yet."""
@@ -157,6 +111,9 @@ class Pending:
     suggestion: object = None
     suggestion_ms: float = math.nan
     problem: str = ""
+    #: the suggester's token of this point's request, and whether its answer is still awaited
+    token: int = 0
+    suggesting: bool = False
 
 
 class TiePointController(QObject):
@@ -178,16 +135,11 @@ class TiePointController(QObject):
         super().__init__(parent)
         self.epipolar = epipolar
         self.canvases = epipolar.canvases
-        self.model = DEFAULT_MODEL
+        self.adjustment = AdjustmentState(DEFAULT_MODEL)
         self.method = DEFAULT_METHOD
         self.window = DEFAULT_WINDOW
         self.margin_px = DEFAULT_MARGIN_PX
         self.store: TiePointStore | None = None
-        self.dem: Dem | None = None
-        self.dem_source = ""
-        self.height: float | None = None
-        self.result = None
-        self.adjustment_error = ""
         self.pending: Pending | None = None
         self.selected: int | None = None
         self.suggestion_times_ms: list[float] = []
@@ -203,9 +155,20 @@ class TiePointController(QObject):
         self._pending_number = None
         for canvas in self.canvases.values():
             canvas.destinationCrsChanged.connect(self._redraw)
+        self.suggester = Suggester(self)
+        self.suggester.finished.connect(self._suggestion_arrived)
 
     def tr(self, text: str) -> str:
         return QCoreApplication.translate("TiePointController", text)
+
+    # the adjustment's settings and outcome live in .adjustment.AdjustmentState; these read and set them
+    model = property(lambda self: self.adjustment.model, lambda self, v: setattr(self.adjustment, "model", v))
+    dem = property(lambda self: self.adjustment.dem, lambda self, v: setattr(self.adjustment, "dem", v))
+    dem_source = property(lambda self: self.adjustment.dem_source,
+                          lambda self, v: setattr(self.adjustment, "dem_source", v))
+    height = property(lambda self: self.adjustment.height, lambda self, v: setattr(self.adjustment, "height", v))
+    result = property(lambda self: self.adjustment.result)
+    adjustment_error = property(lambda self: self.adjustment.error)
 
     # -- state --------------------------------------------------------------------------------------
     @property
@@ -320,29 +283,30 @@ class TiePointController(QObject):
         self._suggest(pending)
         self._redraw()
         self.pendingChanged.emit()
-        self._status(self._pending_text(pending), error=pending.suggestion is None)
+        self._status(self._pending_text(pending), error=not pending.suggesting and pending.suggestion is None)
         return pending
 
     def _suggest(self, pending: Pending) -> None:
+        """Ask the worker for the conjugate (:mod:`.suggestion`); it arrives in :meth:`_suggestion_arrived`."""
         if pending.curve is None:
             return
         source, target = self.epipolar.pair()
-        QApplication.setOverrideCursor(Qt.CursorShape.WaitCursor)
-        started = time.perf_counter()
-        try:
-            with ImageWindows(source.sensor) as ref_reader, ImageWindows(target.sensor) as tgt_reader:
-                pending.suggestion = suggest_conjugate(
-                    ref_reader.read, tgt_reader.read, source.rpc, self.epipolar.target_model, pending.ref_col,
-                    pending.ref_row, self.epipolar.h_min, self.epipolar.h_max, window=self.window,
-                    margin_px=self.margin_px, method=self.method, ref_size=ref_reader.size,
-                    tgt_size=tgt_reader.size, keep_surface=False)
-        except SarStereoError as err:
-            pending.problem = str(err)
-        finally:
-            QApplication.restoreOverrideCursor()
-        pending.suggestion_ms = 1000.0 * (time.perf_counter() - started)
+        pending.token = self.suggester.request(Request(
+            source.sensor, target.sensor, source.rpc, self.epipolar.target_model, pending.ref_col, pending.ref_row,
+            self.epipolar.h_min, self.epipolar.h_max, self.window, self.margin_px, self.method))
+        pending.suggesting = True
+
+    def _suggestion_arrived(self, answer) -> None:
+        pending = self.pending
+        if pending is None or not pending.suggesting or pending.token != answer.token:
+            return  # a point dropped or superseded meanwhile
+        pending.suggesting = False
+        pending.suggestion, pending.problem, pending.suggestion_ms = answer.suggestion, answer.problem, answer.ms
         if pending.suggestion is not None:
             self.suggestion_times_ms.append(pending.suggestion_ms)
+        self._redraw()
+        self.pendingChanged.emit()
+        self._status(self._pending_text(pending), error=pending.suggestion is None)
 
     def accept(self) -> TiePoint | None:
         """Enter: the pending point with the suggested conjugate becomes a tie point."""
@@ -350,6 +314,8 @@ class TiePointController(QObject):
         if pending is None:
             self._status(self.tr("No point to accept: click a point of the source image first."), error=True)
             return None
+        if pending.suggesting:  # Enter before the answer: wait for it (the worker is on it already)
+            self.suggester.wait()
         if pending.suggestion is None:
             self._status(self.tr("Point {id} has no suggestion ({problem}); click its conjugate in the view "
                                  "below to place it by hand, or Esc to drop it.").format(
@@ -644,22 +610,16 @@ class TiePointController(QObject):
         self.pointsChanged.emit()
 
     def _adjust(self) -> None:
-        self.result = None
-        self.adjustment_error = ""
-        points = self.points
         target_model = None
-        if points:
+        if self.points:
             try:
                 source, target = self.epipolar.pair()
-                tie_points = TiePoints(np.array([str(p.id) for p in points], dtype=object),
-                                       [p.ref_col for p in points], [p.ref_row for p in points],
-                                       [p.tgt_col for p in points], [p.tgt_row for p in points],
-                                       [p.h for p in points], [p.enabled for p in points])
-                self.result = adjust(source.rpc, target.rpc, tie_points, model=self.model, dem=self.dem,
-                                     height=self.height)
-                target_model = self.result.corrected_model
             except SarStereoError as err:
-                self.adjustment_error = str(err)
+                self.adjustment.result, self.adjustment.error = None, str(err)
+            else:
+                target_model = self.adjustment.run(self.points, source.rpc, target.rpc)
+        else:
+            self.adjustment.run([], None, None)
         self.epipolar.set_target_model(target_model)
         if self.pending is not None:  # its curve through the new correction
             try:
@@ -668,19 +628,8 @@ class TiePointController(QObject):
                 pass
 
     def summary(self) -> dict:
-        """What the table's summary shows: model, RMS (px), used, rejected ids, bias at the centre (px)."""
-        r = self.result
-        if r is None:
-            return {"model": self.model, "error": self.adjustment_error, "n": len(self.points)}
-        stats = r.stats()
-        bias = r.bias_at_centre()
-        sources = [str(s) for s in r.height_sources[r.tie_points.enabled]]
-        return {"model": self.model, "error": "", "n": len(self.points), "rms_px": stats["rms"],
-                "n_used": r.n_used, "rejected": [str(i) for i in r.tie_points.ids[r.rejected]],
-                "bias_col_px": bias[0], "bias_row_px": bias[1], "sigma0_px": r.sigma0_px,
-                "description": r.correction.describe(), "notes": list(r.notes),
-                "heights": {key: sources.count(key) for key in ("tie point", "DEM", "constant")
-                            if key in sources}}
+        """What the table's summary shows (:meth:`.adjustment.AdjustmentState.summary`)."""
+        return self.adjustment.summary(len(self.points))
 
     def _summary_text(self) -> str:
         s = self.summary()
@@ -692,25 +641,13 @@ class TiePointController(QObject):
             model=s["model"], rms=s["rms_px"], used=s["n_used"])
 
     def height_used(self, point_id: int) -> tuple[float, str]:
-        """(height, source) the adjustment took for a point: source "tie point" (its own h), "DEM" or
-        "constant"; (NaN, "") without an adjustment."""
-        r = self.result
-        if r is None:
-            return math.nan, ""
-        k = np.nonzero(r.tie_points.ids == str(point_id))[0]
-        if k.size == 0:
-            return math.nan, ""
-        return float(r.heights[k[0]]), str(r.height_sources[k[0]])
+        """(height, source) the adjustment took for a point (:meth:`.adjustment.AdjustmentState.height_used`)."""
+        return self.adjustment.height_used(point_id)
 
     def residuals(self, point_id: int) -> tuple[float, float, float, str]:
         """(res col, res row, length (px, target image), state) of a point; NaN without an adjustment."""
-        r = self.result
         point = self.point(point_id)
-        if r is None or point is None:
-            return math.nan, math.nan, math.nan, "off" if point is not None and not point.enabled else ""
-        k = int(np.nonzero(r.tie_points.ids == str(point_id))[0][0])
-        state = "rejected" if r.rejected[k] else ("used" if r.used[k] else "off")
-        return float(r.dcol[k]), float(r.drow[k]), float(r.norm[k]), state
+        return self.adjustment.residuals(point_id, None if point is None else point.enabled)
 
     # -- drawing ----------------------------------------------------------------------------------------
     def _curve_of(self, point: TiePoint):
@@ -800,6 +737,8 @@ class TiePointController(QObject):
                                                                        score=s.score, distinct=s.distinctness))
 
     def _drop_pending(self) -> None:
+        if self.pending is not None and self.pending.suggesting:
+            self.suggester.cancel()
         self.pending = None
         for item in (self._pending_marker, self._pending_number):
             _remove(item)
@@ -836,6 +775,7 @@ class TiePointController(QObject):
 
     def cleanup(self) -> None:
         self._drop_pending()
+        self.suggester.shutdown()
         for item in self.canvas_items():
             _remove(item)
         self._items = {}
@@ -851,6 +791,9 @@ class TiePointController(QObject):
         where = self.tr("Point {id} at source pixel ({col:.1f}, {row:.1f})").format(
             id=pending.id, col=pending.ref_col, row=pending.ref_row)
         s = pending.suggestion
+        if pending.suggesting:
+            return self.tr("{where}: suggesting its conjugate along the curve... A click in the view below places "
+                           "the point by hand, Esc drops it.").format(where=where)
         if s is None:
             return self.tr("{where}: no suggestion ({problem}). Click its conjugate in the view below to place "
                            "it by hand, Esc drops it.").format(where=where, problem=pending.problem)

@@ -145,7 +145,12 @@ def measure():
     for i, (sar_point, optical_point) in enumerate(zip(ctx["sar_points"], ctx["optical_points"])):
         started = time.perf_counter()
         _click(canvas, sar_point)
-        clicks.append({"click_ms": 1000.0 * (time.perf_counter() - started),
+        click_ms = 1000.0 * (time.perf_counter() - started)  # how long the click held the GUI thread
+        while tp.suggester.busy and time.perf_counter() - started < 60:  # the answer comes from the worker
+            QApplication.processEvents()
+            time.sleep(0.005)
+        clicks.append({"click_ms": click_ms,
+                       "answer_ms": 1000.0 * (time.perf_counter() - started),
                        "suggestion_ms": tp.pending.suggestion_ms if tp.pending is not None else None,
                        "suggested": tp.pending is not None and tp.pending.suggestion is not None})
         if i < 4:  # the suggestion is off: the user clicks the right pixel in the optical view ...

@@ -41,6 +41,9 @@ def test_tool_state_in_the_desktop(desktop_state):
     assert all(c["suggested"] for c in s["clicks"])  # every click got its suggestion ...
     # ... in well under 2 s (measured ~0.1 s); the first may compile the matching kernels (numba, ~2 s cold)
     assert all(c["suggestion_ms"] < 2000 for c in s["clicks"][1:]) and s["clicks"][0]["suggestion_ms"] < 30000
+    # the suggestion runs on a worker thread: the click itself returns at once, even the first (which compiles
+    # the kernels); measured a few ms (a curve and the canvas items), bound 500 ms for a loaded machine
+    assert all(c["click_ms"] < 500 for c in s["clicks"]), [c["click_ms"] for c in s["clicks"]]
     assert s["pending"] is True and s["suggestion_visible"] is True and "Enter" in s["suggestion_text"]
     assert s["arrows_target"] == s["arrows_source"] == 5 and s["legend_target"].startswith("residuals ×")
     assert s["table_rows"] == 5 and s["headers"][0] == "ID" and s["headers"][-1] == "State"

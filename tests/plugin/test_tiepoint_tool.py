@@ -31,6 +31,7 @@ from qgis.core import QgsCoordinateReferenceSystem, QgsPointXY, QgsProject, QgsR
 from qgis.gui import QgsMapMouseEvent
 from qgis.PyQt.QtCore import QCoreApplication, QEvent, QPoint, Qt
 from qgis.PyQt.QtTest import QTest
+from qgis.PyQt.QtWidgets import QApplication
 
 from sar_optical_stereo.core.adjustment import TiePoints, adjust
 from sar_optical_stereo.core.adjustment.conjugate import suggest_conjugate
@@ -128,10 +129,23 @@ def mouse(canvas, kind, point, button=Qt.MouseButton.LeftButton, buttons=Qt.Mous
     return event
 
 
-def click_source(dock, point):
-    """A click in the SAR image on the main map."""
+def click_source(dock, point, wait=True):
+    """A click in the SAR image on the main map; then (``wait``) the event loop runs until the suggestion, made
+    on the worker thread, has arrived."""
     dock.source_tool.canvasPressEvent(mouse(dock.main_canvas, QEvent.Type.MouseButtonPress, point))
     dock.source_tool.canvasReleaseEvent(mouse(dock.main_canvas, QEvent.Type.MouseButtonRelease, point))
+    if wait:
+        wait_for_suggestion(dock)
+
+
+def wait_for_suggestion(dock, timeout_s: float = 60.0):
+    import time
+
+    started = time.perf_counter()
+    while dock.tiepoints.suggester.busy:
+        assert time.perf_counter() - started < timeout_s, "no suggestion within the timeout"
+        QApplication.processEvents()
+        time.sleep(0.002)
 
 
 def click_target(dock, point, modifiers=Qt.KeyboardModifier.NoModifier):
@@ -264,6 +278,39 @@ def test_a_click_suggests_the_conjugate_and_enter_accepts_it(dock, scene, images
     assert "RMS" in dock.panel.summary_label.text() and "heights: 1 constant" in dock.panel.summary_label.text()
     tip = dock.panel.table.item(0, COLUMN["h"]).toolTip()
     assert "constant height" in tip and f"{s.h:.2f}" in tip
+
+
+def test_the_click_returns_before_the_suggestion_which_only_the_last_click_gets(dock, scene):
+    """The suggestion is made on a worker thread (plugin/tiepoints/suggestion.py): right after the click the point
+    is pending without it (its answer can only arrive through the event loop), the status says so; a second
+    click before the answer cancels the first's; Enter before the answer waits for it and accepts it."""
+    first, second = scene.good[0], scene.good[1]
+    finished = []
+    dock.tiepoints.suggester.finished.connect(finished.append)
+    try:
+        click_source(dock, sar_point(scene, first["sar_col"], first["sar_row"]), wait=False)
+        pending = dock.tiepoints.pending
+        assert pending.suggesting and pending.suggestion is None
+        assert "suggesting its conjugate" in dock.status_text() and dock.status_label.property("error") is False
+        first_token = pending.token
+        click_source(dock, sar_point(scene, second["sar_col"], second["sar_row"]), wait=False)
+        pending = dock.tiepoints.pending
+        assert pending.token == first_token + 1 and pending.suggesting
+        wait_for_suggestion(dock)
+        assert [a.token for a in finished] == [pending.token]  # the first click's answer was dropped
+        assert pending.suggestion is not None and not pending.suggesting
+        np.testing.assert_allclose([pending.ref_col, pending.ref_row], [second["sar_col"], second["sar_row"]],
+                                   atol=1e-6)
+        # Enter at once after a click: it waits for the worker's answer and accepts that
+        click_source(dock, sar_point(scene, first["sar_col"], first["sar_row"]), wait=False)
+        pending = dock.tiepoints.pending
+        key(dock.main_canvas, Qt.Key.Key_Return)
+        assert dock.tiepoints.pending is None
+        (point,) = [p for p in dock.tiepoints.points if p.id == pending.id]
+        assert point.placed == "suggestion"
+        assert (point.tgt_col, point.tgt_row) == (pending.suggestion.col, pending.suggestion.row)
+    finally:
+        dock.tiepoints.suggester.finished.disconnect(finished.append)
 
 
 def test_suggestions_at_the_small_scenes_tie_points(dock, scene, images, artifacts):
