@@ -773,157 +773,157 @@ Epipolarkurven (OUTPUT) enthält eine Linie je Punkt in den Anzeigekoordinaten d
 <context>
     <name>EpipolarDock</name>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="360"/>
+        <location filename="../plugin/epipolar/dock.py" line="361"/>
         <source>Epipolar curves</source>
         <translation>Epipolarkurven</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="220"/>
+        <location filename="../plugin/epipolar/dock.py" line="221"/>
         <source>The image shown on the main map: hover over it to see curves</source>
         <translation>Das Bild in der Hauptkarte: Fahren Sie darüber, um Kurven zu sehen</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="223"/>
+        <location filename="../plugin/epipolar/dock.py" line="224"/>
         <source>The image shown in the view below, where the curves are drawn</source>
         <translation>Das Bild in der Ansicht unten, in der die Kurven gezeichnet werden</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="224"/>
+        <location filename="../plugin/epipolar/dock.py" line="225"/>
         <source>Source image (main map)</source>
         <translation>Quellbild (Hauptkarte)</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="225"/>
+        <location filename="../plugin/epipolar/dock.py" line="226"/>
         <source>Target image (view below)</source>
         <translation>Zielbild (Ansicht unten)</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="228"/>
+        <location filename="../plugin/epipolar/dock.py" line="229"/>
         <source>Lowest height of the curves, m above the WGS84 ellipsoid</source>
         <translation>Niedrigste Höhe der Kurven, m über dem WGS84-Ellipsoid</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="229"/>
+        <location filename="../plugin/epipolar/dock.py" line="230"/>
         <source>Highest height of the curves, m above the WGS84 ellipsoid</source>
         <translation>Größte Höhe der Kurven, m über dem WGS84-Ellipsoid</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="230"/>
+        <location filename="../plugin/epipolar/dock.py" line="231"/>
         <source>Height step between the curves&apos; vertices, m</source>
         <translation>Höhenschritt zwischen den Stützpunkten der Kurven, m</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="235"/>
+        <location filename="../plugin/epipolar/dock.py" line="236"/>
         <source>min</source>
         <translation>von</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="235"/>
+        <location filename="../plugin/epipolar/dock.py" line="236"/>
         <source>max</source>
         <translation>bis</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="235"/>
+        <location filename="../plugin/epipolar/dock.py" line="236"/>
         <source>step</source>
         <translation>Schritt</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="239"/>
+        <location filename="../plugin/epipolar/dock.py" line="240"/>
         <source>RPC range</source>
         <translation>RPC-Bereich</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="240"/>
+        <location filename="../plugin/epipolar/dock.py" line="241"/>
         <source>Use the heights both RPCs are valid for</source>
         <translation>Die Höhen verwenden, für die beide RPCs gelten</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="242"/>
+        <location filename="../plugin/epipolar/dock.py" line="243"/>
         <source>Heights (m, ellipsoidal)</source>
         <translation>Höhen (m, ellipsoidisch)</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="271"/>
+        <location filename="../plugin/epipolar/dock.py" line="272"/>
         <source>Display copies in pixel space</source>
         <translation>Anzeigekopien im Pixelraum</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="272"/>
+        <location filename="../plugin/epipolar/dock.py" line="273"/>
         <source>Write pixel-space copies (VRT) of both images, load them and use them: both images in their raw geometry, side by side</source>
         <translation>Pixelraum-Kopien (VRT) beider Bilder schreiben, laden und verwenden: beide Bilder in ihrer Rohgeometrie nebeneinander</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="278"/>
+        <location filename="../plugin/epipolar/dock.py" line="279"/>
         <source>Clear</source>
         <translation>Löschen</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="279"/>
+        <location filename="../plugin/epipolar/dock.py" line="280"/>
         <source>Remove every curve (Esc on a canvas does the same)</source>
         <translation>Alle Kurven entfernen (Esc in einer Kartenansicht tut dasselbe)</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="847"/>
+        <location filename="../plugin/epipolar/dock.py" line="848"/>
         <source>There are no kept curves to save: click on the source image to keep one.</source>
         <translation>Es gibt keine behaltenen Kurven zu speichern: Klicken Sie auf das Quellbild, um eine zu behalten.</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="932"/>
+        <location filename="../plugin/epipolar/dock.py" line="933"/>
         <source>Choose a source and a target raster layer first.</source>
         <translation>Wählen Sie zuerst einen Quell- und einen Ziel-Rasterlayer.</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="966"/>
+        <location filename="../plugin/epipolar/dock.py" line="967"/>
         <source>{name} (pixel space)</source>
         <translation>{name} (Pixelraum)</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="968"/>
+        <location filename="../plugin/epipolar/dock.py" line="969"/>
         <source>QGIS cannot open the display copy {path}.</source>
         <translation>QGIS kann die Anzeigekopie {path} nicht öffnen.</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="926"/>
+        <location filename="../plugin/epipolar/dock.py" line="927"/>
         <source>Display copies (pixel space)</source>
         <translation>Anzeigekopien (Pixelraum)</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="274"/>
+        <location filename="../plugin/epipolar/dock.py" line="275"/>
         <source>Save curves…</source>
         <translation>Kurven speichern…</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="275"/>
+        <location filename="../plugin/epipolar/dock.py" line="276"/>
         <source>Save the kept curves to a GeoPackage (lines with their heights as Z, their straightness, and every vertex), in the coordinates of the image they lie in, and add them above that image</source>
         <translation>Die behaltenen Kurven in ein GeoPackage speichern (Linien mit ihren Höhen als Z, ihrer Geradheit und jedem Stützpunkt), in den Koordinaten des Bildes, in dem sie liegen, und über diesem Bild einfügen</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="518"/>
+        <location filename="../plugin/epipolar/dock.py" line="519"/>
         <source>QGIS does not draw the complex pixels of {name}; &quot;Display copies in pixel space&quot; shows their amplitude.</source>
         <translation>QGIS zeichnet die komplexen Pixel von {name} nicht; „Anzeigekopien im Pixelraum“ zeigt ihre Amplitude.</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="870"/>
+        <location filename="../plugin/epipolar/dock.py" line="871"/>
         <source>Saved {n} curves to {path} ({names}), in the coordinates of the image they lie in.</source>
         <translation>{n} Kurven nach {path} gespeichert ({names}), in den Koordinaten des Bildes, in dem sie liegen.</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="878"/>
+        <location filename="../plugin/epipolar/dock.py" line="879"/>
         <source>Save epipolar curves</source>
         <translation>Epipolarkurven speichern</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="878"/>
+        <location filename="../plugin/epipolar/dock.py" line="879"/>
         <source>GeoPackage (*.gpkg)</source>
         <translation>GeoPackage-Dateien (*.gpkg)</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="886"/>
+        <location filename="../plugin/epipolar/dock.py" line="887"/>
         <source>QGIS cannot open the table {table} of {path}.</source>
         <translation>QGIS kann die Tabelle {table} von {path} nicht öffnen.</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="892"/>
+        <location filename="../plugin/epipolar/dock.py" line="893"/>
         <source>Epipolar curves in {name}</source>
         <translation>Epipolarkurven in {name}</translation>
     </message>
@@ -933,102 +933,102 @@ Epipolarkurven (OUTPUT) enthält eine Linie je Punkt in den Anzeigekoordinaten d
         <translation>Epipolarkurven und Verknüpfungspunkte</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="244"/>
+        <location filename="../plugin/epipolar/dock.py" line="245"/>
         <source>measures a tie point (suggests its conjugate)</source>
         <translation>misst einen Verknüpfungspunkt (schlägt seinen Gegenpunkt vor)</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="245"/>
+        <location filename="../plugin/epipolar/dock.py" line="246"/>
         <source>keeps its epipolar curve</source>
         <translation>behält seine Epipolarkurve</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="246"/>
+        <location filename="../plugin/epipolar/dock.py" line="247"/>
         <source>What a click in the source image on the main map does</source>
         <translation>Was ein Klick ins Quellbild in der Hauptkarte bewirkt</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="249"/>
+        <location filename="../plugin/epipolar/dock.py" line="250"/>
         <source>A click in the source image</source>
         <translation>Ein Klick ins Quellbild</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="258"/>
+        <location filename="../plugin/epipolar/dock.py" line="259"/>
         <source>Target image. Drag to pan, wheel to zoom. A click places the pending tie point (or moves the selected one), Shift-click draws the curve back in the source image.</source>
         <translation>Zielbild. Ziehen verschiebt die Ansicht, das Mausrad zoomt. Ein Klick setzt den offenen Verknüpfungspunkt (oder verschiebt den ausgewählten), Umschalt-Klick zeichnet die Kurve zurück im Quellbild.</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="589"/>
+        <location filename="../plugin/epipolar/dock.py" line="590"/>
         <source>The DEM is not used: {problem}</source>
         <translation>Das DGM wird nicht verwendet: {problem}</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="783"/>
+        <location filename="../plugin/epipolar/dock.py" line="784"/>
         <source>Load tie points</source>
         <translation>Verknüpfungspunkte laden</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="778"/>
+        <location filename="../plugin/epipolar/dock.py" line="779"/>
         <source>Tie points (*.gpkg *.csv);;GeoPackage (*.gpkg);;CSV (*.csv)</source>
         <translation>Verknüpfungspunkte (*.gpkg *.csv);;GeoPackage-Dateien (*.gpkg);;CSV-Dateien (*.csv)</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="783"/>
+        <location filename="../plugin/epipolar/dock.py" line="784"/>
         <source>The {n} tie points of the table are replaced by those of {path}. Go on?</source>
         <translation>Die {n} Verknüpfungspunkte der Tabelle werden durch die aus {path} ersetzt. Fortfahren?</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="795"/>
+        <location filename="../plugin/epipolar/dock.py" line="796"/>
         <source>Save tie points as</source>
         <translation>Verknüpfungspunkte speichern unter</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="807"/>
+        <location filename="../plugin/epipolar/dock.py" line="808"/>
         <source>Export tie points</source>
         <translation>Verknüpfungspunkte exportieren</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="807"/>
+        <location filename="../plugin/epipolar/dock.py" line="808"/>
         <source>CSV (*.csv)</source>
         <translation>CSV-Dateien (*.csv)</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="819"/>
+        <location filename="../plugin/epipolar/dock.py" line="820"/>
         <source>There are no tie points to adjust: click a point of the source image first.</source>
         <translation>Es gibt keine Verknüpfungspunkte zum Ausgleichen: Klicken Sie zuerst auf einen Punkt des Quellbildes.</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="435"/>
+        <location filename="../plugin/epipolar/dock.py" line="436"/>
         <source>Generate its RPC…</source>
         <translation>Seinen RPC erzeugen…</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="304"/>
+        <location filename="../plugin/epipolar/dock.py" line="305"/>
         <source>Open SAR RPC from product metadata (sarstereo:sarrpc) with this SAR image, its product metadata and a height range filled in; the SAR image with the RPC it writes is then chosen here</source>
         <translation>Den Algorithmus SAR-RPC aus Produktmetadaten (sarstereo:sarrpc) mit diesem SAR-Bild, seinen Produktmetadaten und einem Höhenbereich vorausgefüllt öffnen; das SAR-Bild mit dem dort geschriebenen RPC wird danach hier ausgewählt</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="435"/>
+        <location filename="../plugin/epipolar/dock.py" line="436"/>
         <source>Use {name}</source>
         <translation>{name} verwenden</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="503"/>
+        <location filename="../plugin/epipolar/dock.py" line="504"/>
         <source>QGIS cannot open {path}.</source>
         <translation>QGIS kann {path} nicht öffnen.</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="658"/>
+        <location filename="../plugin/epipolar/dock.py" line="659"/>
         <source>{ready} Points without h take their heights from the DEM {name}.</source>
         <translation>{ready} Punkte ohne h erhalten ihre Höhen aus dem DGM {name}.</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="677"/>
+        <location filename="../plugin/epipolar/dock.py" line="678"/>
         <source>{n} of the points take the constant height ({h} m) on a SAR-optical pair: along the epipolar curve a height error looks like a bias, so those points bias the adjustment. Choose a DEM, or type their h (double-click the h cell).</source>
         <translation>{n} der Punkte erhalten bei einem SAR-Optik-Paar die konstante Höhe ({h} m): Entlang der Epipolarkurve sieht ein Höhenfehler wie ein Bias aus, daher verfälschen diese Punkte die Ausgleichung. Wählen Sie ein DGM oder geben Sie ihr h ein (Doppelklick auf die h-Zelle).</translation>
     </message>
     <message>
-        <location filename="../plugin/epipolar/dock.py" line="683"/>
+        <location filename="../plugin/epipolar/dock.py" line="684"/>
         <source>{n} of the points take the ground heights of the DEM {name}: a point on a roof or a tree gets a height too low by the object&apos;s height, which biases the adjustment as much; type the h of such points, or choose a surface model (DSM).</source>
         <translation>{n} der Punkte erhalten die Geländehöhen des DGM {name}: Ein Punkt auf einem Dach oder Baum erhält eine um die Objekthöhe zu niedrige Höhe, was die Ausgleichung ebenso verfälscht; geben Sie das h solcher Punkte ein oder wählen Sie ein Oberflächenmodell (DOM).</translation>
     </message>
@@ -2445,199 +2445,219 @@ Aus seinem Dialog gestartet, fügt der Algorithmus sar_rpc.vrt, optical.tif und 
         <translation>Residuen</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="186"/>
+        <location filename="../plugin/tiepoints/controller.py" line="188"/>
         <source>Click a point of the source image on the map: its epipolar curve and a suggested conjugate appear in the view below. Enter accepts the suggestion, a click in the view places the point by hand, Esc drops it. Select a row to see its curve: a click in the view then moves its target pixel, Del deletes it. Shift-click in the view: the curve back in the source image.</source>
         <translation>Klicken Sie in der Karte auf einen Punkt des Quellbildes: Seine Epipolarkurve und ein vorgeschlagener Gegenpunkt erscheinen in der Ansicht unten. Enter übernimmt den Vorschlag, ein Klick in die Ansicht setzt den Punkt von Hand, Esc verwirft ihn. Wählen Sie eine Zeile, um ihre Kurve zu sehen: Ein Klick in die Ansicht verschiebt dann ihr Zielpixel, Entf löscht sie. Umschalt-Klick in die Ansicht: die Kurve zurück im Quellbild.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="561"/>
+        <location filename="../plugin/tiepoints/controller.py" line="609"/>
         <source>Choose two images with sensor models first.</source>
         <translation>Wählen Sie zuerst zwei Bilder mit Sensormodellen.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="339"/>
+        <location filename="../plugin/tiepoints/controller.py" line="387"/>
         <source>The point cannot be transformed into the layer&apos;s coordinate reference system.</source>
         <translation>Der Punkt lässt sich nicht in das Koordinatenbezugssystem des Layers umrechnen.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="269"/>
+        <location filename="../plugin/tiepoints/controller.py" line="271"/>
         <source>The point ({col:.1f}, {row:.1f}) lies outside the source image ({w} x {h} px).</source>
         <translation>Der Punkt ({col:.1f}, {row:.1f}) liegt außerhalb des Quellbildes ({w} x {h} px).</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="282"/>
+        <location filename="../plugin/tiepoints/controller.py" line="284"/>
         <source>no epipolar curve: {detail}</source>
         <translation>keine Epipolarkurve: {detail}</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="315"/>
+        <location filename="../plugin/tiepoints/controller.py" line="363"/>
         <source>No point to accept: click a point of the source image first.</source>
         <translation>Kein Punkt zum Übernehmen: Klicken Sie zuerst auf einen Punkt des Quellbildes.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="320"/>
+        <location filename="../plugin/tiepoints/controller.py" line="368"/>
         <source>Point {id} has no suggestion ({problem}); click its conjugate in the view below to place it by hand, or Esc to drop it.</source>
         <translation>Punkt {id} hat keinen Vorschlag ({problem}); klicken Sie in der Ansicht unten auf seinen Gegenpunkt, um ihn von Hand zu setzen, oder drücken Sie Esc, um ihn zu verwerfen.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="320"/>
+        <location filename="../plugin/tiepoints/controller.py" line="368"/>
         <source>none found</source>
         <translation>keiner gefunden</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="327"/>
+        <location filename="../plugin/tiepoints/controller.py" line="375"/>
         <source>Point {id}: the suggestion ({col:.2f}, {row:.2f}) accepted</source>
         <translation>Punkt {id}: Vorschlag ({col:.2f}, {row:.2f}) übernommen</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="333"/>
+        <location filename="../plugin/tiepoints/controller.py" line="381"/>
         <source>Click a point of the source image on the map first (or select a tie point in the table to move it).</source>
         <translation>Klicken Sie zuerst in der Karte auf einen Punkt des Quellbildes (oder wählen Sie einen Verknüpfungspunkt in der Tabelle, um ihn zu verschieben).</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="350"/>
+        <location filename="../plugin/tiepoints/controller.py" line="398"/>
         <source>Point {id} placed by hand at ({col:.2f}, {row:.2f})</source>
         <translation>Punkt {id} von Hand bei ({col:.2f}, {row:.2f}) gesetzt</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="361"/>
+        <location filename="../plugin/tiepoints/controller.py" line="409"/>
         <source>Point {id} moved to ({col:.2f}, {row:.2f})</source>
         <translation>Punkt {id} nach ({col:.2f}, {row:.2f}) verschoben</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="372"/>
+        <location filename="../plugin/tiepoints/controller.py" line="420"/>
         <source>Point {id} dropped. {ready}</source>
         <translation>Punkt {id} verworfen. {ready}</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="391"/>
+        <location filename="../plugin/tiepoints/controller.py" line="439"/>
         <source>Point {id} selected (its curve is drawn): a click in the view below moves its target pixel, Del deletes it, Esc ends the selection.</source>
         <translation>Punkt {id} ausgewählt (seine Kurve ist eingezeichnet): Ein Klick in die Ansicht unten verschiebt sein Zielpixel, Entf löscht ihn, Esc beendet die Auswahl.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="410"/>
+        <location filename="../plugin/tiepoints/controller.py" line="458"/>
         <source>A pixel coordinate must be a number.</source>
         <translation>Eine Pixelkoordinate muss eine Zahl sein.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="432"/>
+        <location filename="../plugin/tiepoints/controller.py" line="480"/>
         <source>Deleted point(s) {ids}.</source>
         <translation>Punkt(e) {ids} gelöscht.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="458"/>
+        <location filename="../plugin/tiepoints/controller.py" line="506"/>
         <source>{source} does not fit in memory.</source>
         <translation>{source} passt nicht in den Arbeitsspeicher.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="463"/>
+        <location filename="../plugin/tiepoints/controller.py" line="511"/>
         <source>The DEM is not used: {problem}</source>
         <translation>Das DGM wird nicht verwendet: {problem}</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="482"/>
+        <location filename="../plugin/tiepoints/controller.py" line="530"/>
         <source>the constant height {h:.1f} m</source>
         <translation>die konstante Höhe {h:.1f} m</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="483"/>
+        <location filename="../plugin/tiepoints/controller.py" line="531"/>
         <source>no constant height</source>
         <translation>keine konstante Höhe</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="485"/>
+        <location filename="../plugin/tiepoints/controller.py" line="533"/>
         <source>Points without h take their heights from {dem}, else {constant}.</source>
         <translation>Punkte ohne h erhalten ihre Höhen aus {dem}, sonst {constant}.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="490"/>
+        <location filename="../plugin/tiepoints/controller.py" line="538"/>
         <source>Points without h take {constant} (no DEM).</source>
         <translation>Punkte ohne h erhalten {constant} (kein DGM).</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="529"/>
+        <location filename="../plugin/tiepoints/controller.py" line="577"/>
         <source>Loaded {n} tie points from {path}; they are written to {store}.</source>
         <translation>{n} Verknüpfungspunkte aus {path} geladen; sie werden in {store} geschrieben.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="555"/>
+        <location filename="../plugin/tiepoints/controller.py" line="603"/>
         <source>Exported {n} tie points to {path}.</source>
         <translation>{n} Verknüpfungspunkte nach {path} exportiert.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="570"/>
+        <location filename="../plugin/tiepoints/controller.py" line="618"/>
         <source>The tie points are written to {path} from now on.</source>
         <translation>Die Verknüpfungspunkte werden ab jetzt in {path} geschrieben.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="582"/>
+        <location filename="../plugin/tiepoints/controller.py" line="630"/>
         <source>There is no tie point table.</source>
         <translation>Es gibt keine Verknüpfungspunkttabelle.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="637"/>
+        <location filename="../plugin/tiepoints/controller.py" line="685"/>
         <source>Adjustment: {error}</source>
         <translation>Ausgleichung: {error}</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="640"/>
+        <location filename="../plugin/tiepoints/controller.py" line="688"/>
         <source>{model}: RMS {rms:.2f} px over {used} points.</source>
         <translation>{model}: RMS {rms:.2f} px über {used} Punkte.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="735"/>
+        <location filename="../plugin/tiepoints/controller.py" line="783"/>
         <source>{id}: {method} {score:.2f} · distinct {distinct:.2f} · Enter</source>
         <translation>{id}: {method} {score:.2f} · Eindeutigkeit {distinct:.2f} · Enter</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="791"/>
+        <location filename="../plugin/tiepoints/controller.py" line="840"/>
         <source>Point {id} at source pixel ({col:.1f}, {row:.1f})</source>
         <translation>Punkt {id} am Quellpixel ({col:.1f}, {row:.1f})</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="798"/>
+        <location filename="../plugin/tiepoints/controller.py" line="847"/>
         <source>{where}: no suggestion ({problem}). Click its conjugate in the view below to place it by hand, Esc drops it.</source>
         <translation>{where}: kein Vorschlag ({problem}). Klicken Sie in der Ansicht unten auf seinen Gegenpunkt, um ihn von Hand zu setzen; Esc verwirft ihn.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="800"/>
+        <location filename="../plugin/tiepoints/controller.py" line="849"/>
         <source>{where}: suggested conjugate ({col:.2f}, {row:.2f}) at {h:.1f} m, {method} {score:.3f}, distinctness {distinct:.2f} ({ms:.0f} ms). Enter accepts it, a click in the view below places the point by hand, Esc drops it.</source>
         <translation>{where}: vorgeschlagener Gegenpunkt ({col:.2f}, {row:.2f}) in {h:.1f} m Höhe, {method} {score:.3f}, Eindeutigkeit {distinct:.2f} ({ms:.0f} ms). Enter übernimmt ihn, ein Klick in die Ansicht unten setzt den Punkt von Hand, Esc verwirft ihn.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="812"/>
+        <location filename="../plugin/tiepoints/controller.py" line="861"/>
         <source>, on the curve at {h:.1f} m</source>
         <translation>, auf der Kurve in {h:.1f} m Höhe</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="814"/>
+        <location filename="../plugin/tiepoints/controller.py" line="863"/>
         <source> ({dist:.1f} px from it)</source>
         <translation> ({dist:.1f} px davon entfernt)</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="817"/>
+        <location filename="../plugin/tiepoints/controller.py" line="866"/>
         <source>; its height for the adjustment: its own h, {h:.1f} m.</source>
         <translation>; seine Höhe für die Ausgleichung: sein eigenes h, {h:.1f} m.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="819"/>
+        <location filename="../plugin/tiepoints/controller.py" line="868"/>
         <source>; its height for the adjustment: the DEM&apos;s, {h:.1f} m.</source>
         <translation>; seine Höhe für die Ausgleichung: die des DGM, {h:.1f} m.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="821"/>
+        <location filename="../plugin/tiepoints/controller.py" line="870"/>
         <source>; its height for the adjustment: the constant height, {h:.1f} m.</source>
         <translation>; seine Höhe für die Ausgleichung: die konstante Höhe, {h:.1f} m.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="823"/>
+        <location filename="../plugin/tiepoints/controller.py" line="872"/>
         <source>; it has no height (type its h into the table, or choose a DEM or a constant height).</source>
         <translation>; er hat keine Höhe (geben Sie sein h in die Tabelle ein oder wählen Sie ein DGM oder eine konstante Höhe).</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="795"/>
+        <location filename="../plugin/tiepoints/controller.py" line="844"/>
         <source>{where}: suggesting its conjugate along the curve... A click in the view below places the point by hand, Esc drops it.</source>
         <translation>{where}: der homologe Punkt wird entlang der Kurve gesucht ... Ein Klick in die Ansicht unten setzt den Punkt von Hand, Esc verwirft ihn.</translation>
+    </message>
+    <message>
+        <location filename="../plugin/tiepoints/controller.py" line="321"/>
+        <source>The automatic tie points are still being found.</source>
+        <translation>Die automatischen Verknüpfungspunkte werden noch gesucht.</translation>
+    </message>
+    <message>
+        <location filename="../plugin/tiepoints/controller.py" line="333"/>
+        <source>Finding tie points automatically over the whole pair (a few seconds)...</source>
+        <translation>Verknüpfungspunkte werden automatisch über das ganze Bildpaar gesucht (einige Sekunden) ...</translation>
+    </message>
+    <message>
+        <location filename="../plugin/tiepoints/controller.py" line="339"/>
+        <source>No automatic tie points: {problem}</source>
+        <translation>Keine automatischen Verknüpfungspunkte: {problem}</translation>
+    </message>
+    <message>
+        <location filename="../plugin/tiepoints/controller.py" line="352"/>
+        <source>{n} tie points found automatically ({method}, {s:.1f} s; across the curves {across:+.2f} px); their heights for the adjustment: the DEM&apos;s, else the constant height. {summary}</source>
+        <translation>{n} Verknüpfungspunkte automatisch gefunden ({method}, {s:.1f} s; quer zu den Kurven {across:+.2f} px); ihre Höhen für die Ausgleichung: die des DGM, sonst die konstante Höhe. {summary}</translation>
     </message>
 </context>
 <context>
@@ -2683,7 +2703,7 @@ Aus seinem Dialog gestartet, fügt der Algorithmus sar_rpc.vrt, optical.tif und 
         <translation>Höhen der Punkte ohne h:</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="320"/>
+        <location filename="../plugin/tiepoints/panel.py" line="325"/>
         <source>DEM</source>
         <translation>DGM</translation>
     </message>
@@ -2838,162 +2858,162 @@ Aus seinem Dialog gestartet, fügt der Algorithmus sar_rpc.vrt, optical.tif und 
         <translation>Die ausgewählten Verknüpfungspunkte löschen (Entf)</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="226"/>
+        <location filename="../plugin/tiepoints/panel.py" line="231"/>
         <source>Load…</source>
         <translation>Laden…</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="227"/>
+        <location filename="../plugin/tiepoints/panel.py" line="232"/>
         <source>Load tie points from a GeoPackage or a CSV file (fields ref_col, ref_row, tgt_col, tgt_row; id, enabled, h); they take the place of the table&apos;s points</source>
         <translation>Verknüpfungspunkte aus einem GeoPackage oder einer CSV-Datei laden (Felder ref_col, ref_row, tgt_col, tgt_row; id, enabled, h); sie ersetzen die Punkte der Tabelle</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="230"/>
+        <location filename="../plugin/tiepoints/panel.py" line="235"/>
         <source>Save as…</source>
         <translation>Speichern unter…</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="231"/>
+        <location filename="../plugin/tiepoints/panel.py" line="236"/>
         <source>Write the tie points to another GeoPackage and go on writing there</source>
         <translation>Die Verknüpfungspunkte in ein anderes GeoPackage schreiben und dort weiterschreiben</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="233"/>
+        <location filename="../plugin/tiepoints/panel.py" line="238"/>
         <source>Export CSV…</source>
         <translation>CSV exportieren…</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="234"/>
+        <location filename="../plugin/tiepoints/panel.py" line="239"/>
         <source>Write the tie points to a CSV file (with their ground points)</source>
         <translation>Die Verknüpfungspunkte in eine CSV-Datei schreiben (mit ihren Bodenpunkten)</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="235"/>
+        <location filename="../plugin/tiepoints/panel.py" line="240"/>
         <source>Run adjustment…</source>
         <translation>Ausgleichung starten…</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="236"/>
+        <location filename="../plugin/tiepoints/panel.py" line="241"/>
         <source>Open the Processing algorithm Block adjustment with these images, tie points, model and heights of the points without h (DEM, constant height): it writes the target image with the corrected RPC</source>
         <translation>Den Processing-Algorithmus Blockausgleichung mit diesen Bildern, Verknüpfungspunkten, dem Modell und den Höhen der Punkte ohne h (DGM, konstante Höhe) öffnen: Er schreibt das Zielbild mit dem korrigierten RPC</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="282"/>
+        <location filename="../plugin/tiepoints/panel.py" line="287"/>
         <source>placed: {how}</source>
         <translation>gesetzt: {how}</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="284"/>
+        <location filename="../plugin/tiepoints/panel.py" line="289"/>
         <source>, score {score:.3f}</source>
         <translation>, Bewertung {score:.3f}</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="298"/>
+        <location filename="../plugin/tiepoints/panel.py" line="303"/>
         <source>used</source>
         <translation>verwendet</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="298"/>
+        <location filename="../plugin/tiepoints/panel.py" line="303"/>
         <source>✗ rejected</source>
         <translation>✗ verworfen</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="298"/>
+        <location filename="../plugin/tiepoints/panel.py" line="303"/>
         <source>off</source>
         <translation>aus</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="344"/>
+        <location filename="../plugin/tiepoints/panel.py" line="349"/>
         <source>Its own height: {h:.2f} m (ellipsoidal).</source>
         <translation>Eigene Höhe: {h:.2f} m (ellipsoidisch).</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="346"/>
+        <location filename="../plugin/tiepoints/panel.py" line="351"/>
         <source>No height of its own (double-click to type one): the adjustment takes the DEM&apos;s, {h:.2f} m.</source>
         <translation>Keine eigene Höhe (Doppelklick zum Eingeben): Die Ausgleichung verwendet die des DGM, {h:.2f} m.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="349"/>
+        <location filename="../plugin/tiepoints/panel.py" line="354"/>
         <source>No height of its own (double-click to type one): the adjustment takes the constant height, {h:.2f} m.</source>
         <translation>Keine eigene Höhe (Doppelklick zum Eingeben): Die Ausgleichung verwendet die konstante Höhe, {h:.2f} m.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="352"/>
+        <location filename="../plugin/tiepoints/panel.py" line="357"/>
         <source>No height of its own (double-click to type one).</source>
         <translation>Keine eigene Höhe (Doppelklick zum Eingeben).</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="354"/>
+        <location filename="../plugin/tiepoints/panel.py" line="359"/>
         <source>On its epipolar curve at {h:.2f} m: for information only, the adjustment never uses it.</source>
         <translation>Auf seiner Epipolarkurve in {h:.2f} m Höhe: nur zur Information, die Ausgleichung verwendet diesen Wert nie.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="359"/>
+        <location filename="../plugin/tiepoints/panel.py" line="364"/>
         <source>the suggestion accepted</source>
         <translation>Vorschlag übernommen</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="359"/>
+        <location filename="../plugin/tiepoints/panel.py" line="364"/>
         <source>by hand</source>
         <translation>von Hand</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="360"/>
+        <location filename="../plugin/tiepoints/panel.py" line="365"/>
         <source>loaded from a file</source>
         <translation>aus einer Datei geladen</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="360"/>
+        <location filename="../plugin/tiepoints/panel.py" line="365"/>
         <source>moved or typed in</source>
         <translation>verschoben oder eingegeben</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="365"/>
+        <location filename="../plugin/tiepoints/panel.py" line="370"/>
         <source>Adjustment ({model}): {error}</source>
         <translation>Ausgleichung ({model}): {error}</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="368"/>
+        <location filename="../plugin/tiepoints/panel.py" line="373"/>
         <source>No tie points yet: click a point of the source image on the map.</source>
         <translation>Noch keine Verknüpfungspunkte: Klicken Sie in der Karte auf einen Punkt des Quellbildes.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="372"/>
+        <location filename="../plugin/tiepoints/panel.py" line="377"/>
         <source>{model}: RMS {rms:.2f} px · {used} used, {n_rej} rejected{ids} · bias at the image centre {bc:+.2f}, {br:+.2f} px (col, row)</source>
         <translation>{model}: RMS {rms:.2f} px · {used} verwendet, {n_rej} verworfen{ids} · Bias in der Bildmitte {bc:+.2f}, {br:+.2f} px (Spalte, Zeile)</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="378"/>
+        <location filename="../plugin/tiepoints/panel.py" line="383"/>
         <source> · σ0 {s:.2f} px</source>
         <translation> · Sigma0 {s:.2f} px</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="380"/>
+        <location filename="../plugin/tiepoints/panel.py" line="385"/>
         <source>{n} own</source>
         <translation>{n} eigene</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="380"/>
+        <location filename="../plugin/tiepoints/panel.py" line="385"/>
         <source>{n} DEM</source>
         <translation>{n} aus DGM</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="381"/>
+        <location filename="../plugin/tiepoints/panel.py" line="386"/>
         <source>{n} constant</source>
         <translation>{n} konstant</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="384"/>
+        <location filename="../plugin/tiepoints/panel.py" line="389"/>
         <source> · heights: {parts}</source>
         <translation> · Höhen: {parts}</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="410"/>
+        <location filename="../plugin/tiepoints/panel.py" line="415"/>
         <source>Saved as they are made to: {path}</source>
         <translation>Wird laufend gespeichert in: {path}</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="407"/>
+        <location filename="../plugin/tiepoints/panel.py" line="412"/>
         <source>Not saved: no tie point table (choose two images).</source>
         <translation>Nicht gespeichert: keine Verknüpfungspunkttabelle (wählen Sie zwei Bilder).</translation>
     </message>
@@ -3008,110 +3028,120 @@ Aus seinem Dialog gestartet, fügt der Algorithmus sar_rpc.vrt, optical.tif und 
         <translation>Die Höhe, die die Ausgleichung für den Punkt verwendet, m über dem WGS84-Ellipsoid, und ihre Herkunft: eigene (das h des Punktes), DGM oder konstant (die konstante Höhe)</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="320"/>
+        <location filename="../plugin/tiepoints/panel.py" line="325"/>
         <source>own</source>
         <translation>eigene</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/panel.py" line="320"/>
+        <location filename="../plugin/tiepoints/panel.py" line="325"/>
         <source>constant</source>
         <translation>konstant</translation>
+    </message>
+    <message>
+        <location filename="../plugin/tiepoints/panel.py" line="226"/>
+        <source>Find automatically</source>
+        <translation>Automatisch suchen</translation>
+    </message>
+    <message>
+        <location filename="../plugin/tiepoints/panel.py" line="227"/>
+        <source>Find tie points over the whole pair without clicking (as sarstereo:tiepoints: structure windows for a SAR image, else SIFT features; the heights above, and the DEM where chosen) and add them to the table</source>
+        <translation>Verknüpfungspunkte über das ganze Bildpaar ohne Klicken suchen (wie sarstereo:tiepoints: Strukturfenster für ein SAR-Bild, sonst SIFT-Merkmale; die Höhen oben und das DGM, wo gewählt) und der Tabelle hinzufügen</translation>
     </message>
 </context>
 <context>
     <name>TiePointStore</name>
     <message>
-        <location filename="../plugin/tiepoints/store.py" line="170"/>
+        <location filename="../plugin/tiepoints/store.py" line="171"/>
         <source>Cannot write the tie points to {path}: {message}</source>
         <translation>Die Verknüpfungspunkte lassen sich nicht nach {path} schreiben: {message}</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/store.py" line="206"/>
+        <location filename="../plugin/tiepoints/store.py" line="207"/>
         <source>Cannot create the folder {folder}: {error}</source>
         <translation>Der Ordner {folder} lässt sich nicht anlegen: {error}</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/store.py" line="211"/>
+        <location filename="../plugin/tiepoints/store.py" line="212"/>
         <source>QGIS cannot open the tie point table of {path}.</source>
         <translation>QGIS kann die Verknüpfungspunkttabelle von {path} nicht öffnen.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/store.py" line="228"/>
+        <location filename="../plugin/tiepoints/store.py" line="229"/>
         <source>Cannot add the fields {names} to the tie point table of {path}.</source>
         <translation>Die Felder {names} lassen sich nicht zur Verknüpfungspunkttabelle von {path} hinzufügen.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/store.py" line="256"/>
+        <location filename="../plugin/tiepoints/store.py" line="257"/>
         <source>add tie point {id}</source>
         <translation>Hinzufügen von Verknüpfungspunkt {id}</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/store.py" line="265"/>
+        <location filename="../plugin/tiepoints/store.py" line="266"/>
         <source>change tie point {id}</source>
         <translation>Ändern von Verknüpfungspunkt {id}</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/store.py" line="271"/>
+        <location filename="../plugin/tiepoints/store.py" line="272"/>
         <source>delete tie points {ids}</source>
         <translation>Löschen der Verknüpfungspunkte {ids}</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/store.py" line="287"/>
+        <location filename="../plugin/tiepoints/store.py" line="288"/>
         <source>write the loaded tie points</source>
         <translation>Schreiben der geladenen Verknüpfungspunkte</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/store.py" line="315"/>
+        <location filename="../plugin/tiepoints/store.py" line="316"/>
         <source>Cannot {what} in {path}{errors}.</source>
         <translation>Das {what} in {path} ist fehlgeschlagen{errors}.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/store.py" line="331"/>
+        <location filename="../plugin/tiepoints/store.py" line="332"/>
         <source>Row {row} of {where} has no {field}.</source>
         <translation>Zeile {row} von {where} hat keinen Wert im Feld {field}.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/store.py" line="337"/>
+        <location filename="../plugin/tiepoints/store.py" line="338"/>
         <source>Row {row} of {where}: {field} = {value!r} is not a number.</source>
         <translation>Zeile {row} von {where}: {field} = {value!r} ist keine Zahl.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/store.py" line="340"/>
+        <location filename="../plugin/tiepoints/store.py" line="341"/>
         <source>Row {row} of {where}: {field} is not a finite number.</source>
         <translation>Zeile {row} von {where}: {field} ist keine endliche Zahl.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/store.py" line="358"/>
+        <location filename="../plugin/tiepoints/store.py" line="359"/>
         <source>Row {row} of {where}: enabled = {value!r} is neither yes nor no.</source>
         <translation>Zeile {row} von {where}: enabled = {value!r} ist weder yes noch no.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/store.py" line="391"/>
+        <location filename="../plugin/tiepoints/store.py" line="392"/>
         <source>The tie point file {path} does not exist.</source>
         <translation>Die Verknüpfungspunktdatei {path} existiert nicht.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/store.py" line="410"/>
+        <location filename="../plugin/tiepoints/store.py" line="411"/>
         <source>The CSV file {path} lacks the field(s) {fields}; tie points need ref_col, ref_row, tgt_col and tgt_row (id, enabled and h are optional).</source>
         <translation>In der CSV-Datei {path} fehlen die Felder {fields}; Verknüpfungspunkte brauchen ref_col, ref_row, tgt_col und tgt_row (id, enabled und h sind optional).</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/store.py" line="416"/>
+        <location filename="../plugin/tiepoints/store.py" line="417"/>
         <source>Cannot read {path}: {error}</source>
         <translation>{path} lässt sich nicht lesen: {error}</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/store.py" line="425"/>
+        <location filename="../plugin/tiepoints/store.py" line="426"/>
         <source>GDAL cannot open {path} as a GeoPackage or vector file.</source>
         <translation>GDAL kann {path} nicht als GeoPackage oder Vektordatei öffnen.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/store.py" line="436"/>
+        <location filename="../plugin/tiepoints/store.py" line="437"/>
         <source>{path} has no table with the fields ref_col, ref_row, tgt_col and tgt_row.</source>
         <translation>{path} enthält keine Tabelle mit den Feldern ref_col, ref_row, tgt_col und tgt_row.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/store.py" line="472"/>
+        <location filename="../plugin/tiepoints/store.py" line="473"/>
         <source>Cannot write {path}: {error}</source>
         <translation>{path} lässt sich nicht schreiben: {error}</translation>
     </message>

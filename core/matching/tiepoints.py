@@ -304,7 +304,8 @@ CANDIDATE_MAX_SIDE = 2048
 def structure_candidates(image, grid: int, border: int, offset=(0, 0), smooth_px: float = 1.5,
                          integrate_px: float = 8.0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Reference pixels ``(col, row, strength)`` where the image shows strong two-dimensional structure: in each
-    of ``grid`` x ``grid`` cells of the image (less ``border`` px on each side) the maximum of the smaller
+    of ``grid`` x ``grid`` cells of the image (less ``border`` px on each side; fewer cells where the image is too
+    small for cells of 8 px) the maximum of the smaller
     eigenvalue of the structure tensor (Shi & Tomasi) of the log image (smoothed by ``smooth_px``, the tensor
     integrated over ``integrate_px``), a corner or line crossing rather than an edge or speckle.
 
@@ -330,10 +331,12 @@ def structure_candidates(image, grid: int, border: int, offset=(0, 0), smooth_px
     lam[~(ndimage.minimum_filter(valid.astype(np.uint8), size=3) > 0)] = -np.inf
     b = int(math.ceil(border / f))
     h, w = lam.shape
-    if h - 2 * b < grid or w - 2 * b < grid:
-        raise InsufficientDataError(f"The reference window ({w * f} x {h * f} px) is too small for {grid} x {grid} "
-                                    f"cells of tie points with a border of {border} px.",
-                                    "Give a larger window, or a smaller matching window or grid.")
+    # a small window: fewer cells (each at least 8 px), down to one
+    grid = min(int(grid), max(0, min(h - 2 * b, w - 2 * b) // max(1, int(math.ceil(8 / f)))))
+    if grid < 1:
+        raise InsufficientDataError(f"The reference window ({w * f} x {h * f} px) is too small for tie points with "
+                                    f"a border of {border} px (half the matching window).",
+                                    "Give a larger window, or a smaller matching window.")
     out = []
     r_edges = np.linspace(b, h - b, grid + 1).astype(int)
     c_edges = np.linspace(b, w - b, grid + 1).astype(int)

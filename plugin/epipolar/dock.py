@@ -184,6 +184,7 @@ class EpipolarDock(QgsDockWidget):
         self.panel.height_spin.valueChanged.connect(self._constant_height_changed)
         self.panel.accept_button.clicked.connect(self.accept_suggestion)
         self.panel.load_button.clicked.connect(lambda: self.load_tie_points())
+        self.panel.find_button.clicked.connect(lambda: self.tiepoints.find_automatic())
         self.panel.save_as_button.clicked.connect(lambda: self.save_tie_points_as())
         self.panel.export_button.clicked.connect(lambda: self.export_tie_points())
         self.panel.run_button.clicked.connect(lambda: self.run_adjustment())

@@ -51,7 +51,7 @@ from ..epipolar.map_tool import Role
 from .adjustment import DEFAULT_MODEL, AdjustmentState
 from .canvas_items import PointMark, SuggestionItem, TiePointsItem
 from .store import TiePoint, TiePointStore, default_store_path, pair_key, read_tie_points, write_csv
-from .suggestion import ImageWindows, Request, Suggester
+from .suggestion import Finder, ImageWindows, Request, Suggester
 
 __all__ = ["ImageWindows", "Pending", "TiePointController", "height_on_curve", "heights_reason"]
 
@@ -157,6 +157,8 @@ class TiePointController(QObject):
             canvas.destinationCrsChanged.connect(self._redraw)
         self.suggester = Suggester(self)
         self.suggester.finished.connect(self._suggestion_arrived)
+        self.finder = Finder(self)
+        self.finder.finished.connect(self._found)
 
     def tr(self, text: str) -> str:
         return QCoreApplication.translate("TiePointController", text)
@@ -307,6 +309,52 @@ class TiePointController(QObject):
         self._redraw()
         self.pendingChanged.emit()
         self._status(self._pending_text(pending), error=pending.suggestion is None)
+
+    def find_automatic(self) -> bool:
+        """Find tie points over the whole pair with ``sarstereo:tiepoints``'s finder (structure windows for a SAR
+        image, else SIFT features; the dock's heights, and its DEM where chosen), on a worker thread; they are
+        added to the table when found (:meth:`_found`).  False: nothing started (no pair, or already running)."""
+        if self.store is None:
+            self._status(self.tr("Choose two images with sensor models first."), error=True)
+            return False
+        if self.finder.busy:
+            self._status(self.tr("The automatic tie points are still being found."), error=False)
+            return False
+        try:
+            source, target = self.epipolar.pair()
+        except SarStereoError as err:
+            self._status(str(err), error=True)
+            return False
+        from ...core.matching.tiepoint_job import find_tie_points
+
+        paths, h_min, h_max, dem = (source.sensor, target.sensor), self.epipolar.h_min, self.epipolar.h_max, self.dem
+        self.finder.start(lambda progress: find_tie_points(*paths, h_min=h_min, h_max=h_max, dem=dem,
+                                                           keep_quicklooks=False, progress=progress))
+        self._status(self.tr("Finding tie points automatically over the whole pair (a few seconds)..."), error=False)
+        return True
+
+    def _found(self, answer) -> None:
+        job = answer.suggestion
+        if job is None:
+            self._status(self.tr("No automatic tie points: {problem}").format(problem=answer.problem), error=True)
+            return
+        if self.store is None:
+            return
+        found, first = job.points, self.store.next_id()
+        h_matched = found.summary.get("h_matched", found.h)
+        new = [TiePoint(first + k, True, float(found.ref_col[k]), float(found.ref_row[k]), float(found.tgt_col[k]),
+                        float(found.tgt_row[k]), h=math.nan, score=float(found.score[k]), placed="auto",
+                        h_curve=float(h_matched[k])) for k in range(len(found))]
+        if not self._write(lambda: self.store.replace_all(self.points + new)):
+            return
+        self._after_change()
+        s = found.summary
+        self._status(self.tr("{n} tie points found automatically ({method}, {s:.1f} s; across the curves "
+                             "{across:+.2f} px); their heights for the adjustment: the DEM's, else the constant "
+                             "height. {summary}").format(n=len(new), method=job.method, s=answer.ms / 1000.0,
+                                                         across=s.get("across_median_px", math.nan),
+                                                         summary=self._summary_text()),
+                     error=bool(self.adjustment_error))
 
     def accept(self) -> TiePoint | None:
         """Enter: the pending point with the suggested conjugate becomes a tie point."""
@@ -776,6 +824,7 @@ class TiePointController(QObject):
     def cleanup(self) -> None:
         self._drop_pending()
         self.suggester.shutdown()
+        self.finder.shutdown()
         for item in self.canvas_items():
             _remove(item)
         self._items = {}

@@ -223,6 +223,11 @@ class TiePointPanel(QWidget):
                                               "image (Enter on a map does the same)"))
         self.delete_button = QPushButton(self.tr("Delete"), self)
         self.delete_button.setToolTip(self.tr("Delete the selected tie points (Del)"))
+        self.find_button = QPushButton(self.tr("Find automatically"), self)
+        self.find_button.setToolTip(self.tr("Find tie points over the whole pair without clicking (as "
+                                            "sarstereo:tiepoints: structure windows for a SAR image, else SIFT "
+                                            "features; the heights above, and the DEM where chosen) and add them "
+                                            "to the table"))
         self.load_button = QPushButton(self.tr("Load…"), self)
         self.load_button.setToolTip(self.tr("Load tie points from a GeoPackage or a CSV file (fields ref_col, "
                                             "ref_row, tgt_col, tgt_row; id, enabled, h); they take the place of "
@@ -236,7 +241,7 @@ class TiePointPanel(QWidget):
         self.run_button.setToolTip(self.tr("Open the Processing algorithm Block adjustment with these images, tie "
                                            "points, model and heights of the points without h (DEM, constant "
                                            "height): it writes the target image with the corrected RPC"))
-        for button in (self.accept_button, self.delete_button):
+        for button in (self.accept_button, self.delete_button, self.find_button):
             buttons.addWidget(button)
         buttons.addStretch(1)
         for button in (self.load_button, self.save_as_button, self.export_button, self.run_button):

@@ -57,7 +57,7 @@ FIELD_NAMES = tuple(name for name, _ in FIELDS)
 #: the fields a tie point file must have
 REQUIRED = ("ref_col", "ref_row", "tgt_col", "tgt_row")
 #: how a point's target pixel was found
-PLACED = ("suggestion", "hand", "file", "edited")
+PLACED = ("suggestion", "hand", "file", "edited", "auto")
 _TRUE = {"1", "true", "yes", "y", "t", "on"}
 _FALSE = {"0", "false", "no", "n", "f", "off"}
 
@@ -74,7 +74,8 @@ class TiePoint:
         h: its height, m ellipsoidal, known from outside the image pair (typed in, or from a file); NaN:
             unknown (the adjustment takes the DEM's or the constant height).
         score: the similarity of the accepted suggestion (NaN for points placed by hand).
-        placed: ``suggestion``, ``hand``, ``file`` or ``edited``.
+        placed: ``suggestion``, ``hand``, ``file``, ``edited`` or ``auto`` (found by ``sarstereo:tiepoints``'s
+            finder, the dock's *Find automatically*).
         h_curve: the height where the target pixel lies on the point's epipolar curve (m ellipsoidal; NaN:
             not measured), information only: the adjustment never uses it.
     """

@@ -24,7 +24,7 @@ from ...core.adjustment.conjugate import suggest_conjugate
 from ...core.errors import Cancelled, InputError, SarStereoError
 from ...core.io.raster import open_raster
 
-__all__ = ["Answer", "ImageWindows", "Suggester"]
+__all__ = ["Answer", "Finder", "ImageWindows", "Suggester"]
 
 
 class ImageWindows:
@@ -213,3 +213,55 @@ def _answer_of_waited(future: Future, token: int, timeout_s: float | None) -> An
         return future.result(timeout=timeout_s)
     except Exception as err:
         return Answer(token, problem=f"{type(err).__name__}: {err}")
+
+
+class Finder(QObject):
+    """Runs one long job at a time (``core.matching.tiepoint_job.find_tie_points`` for the dock) on its own worker
+    thread; ``finished(Answer)`` arrives on the GUI thread with the job's result in ``suggestion`` (or ``problem``).
+    ``cancel`` stops the running job at its next check (its answer is dropped)."""
+
+    finished = pyqtSignal(object)
+    _arrived = pyqtSignal(object)
+
+    def __init__(self, parent=None):
+        super().__init__(parent)
+        self._executor = ThreadPoolExecutor(max_workers=1, thread_name_prefix="sarstereo-tiepoints")
+        self._cancel: _Cancel | None = None
+        self._future: Future | None = None
+        self._arrived.connect(self._deliver)
+
+    @property
+    def busy(self) -> bool:
+        return self._future is not None and not self._future.done()
+
+    def start(self, job) -> bool:
+        """Run ``job(progress)``; False (nothing started) while another runs."""
+        if self.busy:
+            return False
+        cancel = _Cancel()
+        self._cancel = cancel
+
+        def work() -> Answer:
+            started = time.perf_counter()
+            try:
+                return Answer(0, job(cancel), "", 1000.0 * (time.perf_counter() - started))
+            except Cancelled:
+                return Answer(0, cancelled=True)
+            except SarStereoError as err:
+                return Answer(0, problem=str(err), ms=1000.0 * (time.perf_counter() - started))
+
+        self._future = self._executor.submit(work)
+        self._future.add_done_callback(lambda f: self._arrived.emit(_answer_of(f, 0)))
+        return True
+
+    def cancel(self) -> None:
+        if self._cancel is not None:
+            self._cancel.flag.set()
+
+    def shutdown(self) -> None:
+        self.cancel()
+        self._executor.shutdown(wait=True)
+
+    def _deliver(self, answer: Answer) -> None:
+        if not answer.cancelled:
+            self.finished.emit(answer)

@@ -158,8 +158,9 @@ def test_structure_candidates_fall_on_corners_not_on_edges_or_flat_ground():
     inside = (col > 50) & (col < 150) & (row > 50) & (row < 150)
     assert inside.all()  # on the bright side of each corner, on its diagonal
     np.testing.assert_allclose(np.abs(col - 100.0), np.abs(row - 100.0), atol=1.0)
+    assert structure_candidates(img, grid=20, border=80)[0].size == 25  # 40 px left: 5 x 5 cells of 8 px
     with pytest.raises(InsufficientDataError, match="too small"):
-        structure_candidates(img, grid=20, border=95)
+        structure_candidates(img, grid=20, border=97)
 
 
 @pytest.fixture(scope="module")

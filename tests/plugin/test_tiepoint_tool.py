@@ -313,6 +313,41 @@ def test_the_click_returns_before_the_suggestion_which_only_the_last_click_gets(
         dock.tiepoints.suggester.finished.disconnect(finished.append)
 
 
+def test_find_automatically_adds_the_finders_points(dock, scene, images):
+    """The panel's *Find automatically*: sarstereo:tiepoints's finder over the whole pair on a worker thread; its
+    points join the table (placed "auto", no h of their own) and the adjustment; their across-curve offsets are the
+    delivered optical RPC's, as the simulator's truth gives them."""
+    import time
+
+    from sar_optical_stereo.core.matching.tiepoint_job import find_tie_points
+    from sar_optical_stereo.core.matching.tiepoints import intersect_on_curves
+    from sar_optical_stereo.core.rpc.model import Rpc
+
+    dock.panel.find_button.click()
+    assert dock.tiepoints.finder.busy or dock.tiepoints.points  # started (or, on a fast machine, done already)
+    assert "Finding tie points automatically" in dock.status_text()
+    started = time.perf_counter()
+    while dock.tiepoints.finder.busy or not dock.tiepoints.points:
+        assert time.perf_counter() - started < 120, dock.status_text()
+        QApplication.processEvents()
+        time.sleep(0.01)
+    QApplication.processEvents()
+    points = dock.tiepoints.points
+    h_min, h_max, _ = heights_of(dock)
+    direct = find_tie_points(str(scene.sar), str(scene.optical), h_min=h_min, h_max=h_max, keep_quicklooks=False)
+    assert len(points) == len(direct.points) >= 5 and {p.placed for p in points} == {"auto"}
+    assert all(math.isnan(p.h) for p in points)
+    # the same points as the finder called directly (the worker reads the same files)
+    np.testing.assert_allclose([p.tgt_col for p in points], direct.points.tgt_col, atol=PX_TOL)
+    # against the truth: each lies near its true epipolar curve (the true optical RPC), across the curve
+    true = Rpc.from_gdal_metadata(scene.truth["optical"]["true_rpc"])
+    _, across, _ = intersect_on_curves(images.sar_rpc, true, [p.ref_col for p in points], [p.ref_row for p in points],
+                                       [p.tgt_col for p in points], [p.tgt_row for p in points], h_min, h_max)
+    assert np.median(np.abs(across)) < 1.0  # px: the structure matches' noise (robust sigma ~0.6 px)
+    assert "found automatically" in dock.status_text() and dock.tiepoints.result is not None
+    assert (row["state"] in ("used", "rejected") for row in table_rows(dock))
+
+
 def test_suggestions_at_the_small_scenes_tie_points(dock, scene, images, artifacts):
     """Every good truth tie point clicked and accepted: the adjustment of the GUI is core's on the same points;
     how many suggestions lie within 2 px of the truth is written to the artifacts (a figure of the matcher)."""
