@@ -49,7 +49,8 @@ from ..epipolar.canvas_items import KEPT_COLOUR, HeightTicksItem, NumberLabelIte
 from ..epipolar.controller import NoCurve
 from ..epipolar.map_tool import Role
 from .adjustment import DEFAULT_MODEL, AdjustmentState
-from .canvas_items import PointMark, SuggestionItem, TiePointsItem
+from .canvas_items import SuggestionItem, TiePointsItem
+from .drawing import point_marks
 from .store import TiePoint, TiePointStore, default_store_path, pair_key, read_tie_points, write_csv
 from .suggestion import Finder, ImageWindows, Request, Suggester
 
@@ -714,46 +715,13 @@ class TiePointController(QObject):
         """Draw the points, their residuals, the pending or selected point's curve and the suggestion again."""
         if not self._items:
             return
-        marks = {Role.SOURCE: [], Role.TARGET: []}
-        r = self.result
-        points = self.points
         try:
             self.epipolar.pair()
             usable = True
         except SarStereoError:
             usable = False
-        if usable and points:
-            k_of = {str(i): k for k, i in enumerate(r.tie_points.ids)} if r is not None else {}
-            at = [k_of.get(str(p.id)) for p in points]
-            ref_x, ref_y = self.epipolar.pixels_to_canvas(Role.SOURCE, [p.ref_col for p in points],
-                                                          [p.ref_row for p in points])
-            tgt_x, tgt_y = self.epipolar.pixels_to_canvas(Role.TARGET, [p.tgt_col for p in points],
-                                                          [p.tgt_row for p in points])
-            tips = {Role.SOURCE: (None, None), Role.TARGET: (None, None)}
-            if r is not None:  # each point moved by its residual (not exaggerated), as map coordinates
-                tips[Role.TARGET] = self.epipolar.pixels_to_canvas(
-                    Role.TARGET, [p.tgt_col + r.dcol[j] for p, j in zip(points, at)],
-                    [p.tgt_row + r.drow[j] for p, j in zip(points, at)])
-                tips[Role.SOURCE] = self.epipolar.pixels_to_canvas(
-                    Role.SOURCE, [p.ref_col + r.ref_dcol[j] for p, j in zip(points, at)],
-                    [p.ref_row + r.ref_drow[j] for p, j in zip(points, at)])
-            for k, (p, j) in enumerate(zip(points, at)):
-                state = "off" if not p.enabled else "unadjusted"
-                length = {Role.SOURCE: math.nan, Role.TARGET: math.nan}
-                if r is not None:
-                    state = "rejected" if r.rejected[j] else ("used" if r.used[j] else "off")
-                    length = {Role.TARGET: float(r.norm[j]),
-                              Role.SOURCE: float(math.hypot(r.ref_dcol[j], r.ref_drow[j]))}
-                for role, (xs, ys) in ((Role.SOURCE, (ref_x, ref_y)), (Role.TARGET, (tgt_x, tgt_y))):
-                    if not (math.isfinite(xs[k]) and math.isfinite(ys[k])):
-                        continue
-                    tip = None
-                    tx, ty = tips[role]
-                    if state in ("used", "rejected") and tx is not None and math.isfinite(tx[k]) \
-                            and math.isfinite(ty[k]):
-                        tip = QgsPointXY(float(tx[k]), float(ty[k]))
-                    marks[role].append(PointMark(QgsPointXY(float(xs[k]), float(ys[k])), str(p.id), state, tip,
-                                                 length[role], selected=p.id == self.selected))
+        marks = point_marks(self.points if usable else [], self.result, self.epipolar.pixels_to_canvas,
+                            self.selected)
         for role, item in self._items.items():
             item.set_marks(marks[role])
         self._draw_curve()

@@ -100,3 +100,36 @@ def test_suggester_answers_on_the_gui_thread_as_core_does(qgis_app, scene):
         assert answers[-1].suggestion is None and "outside" in answers[-1].problem
     finally:
         suggester.shutdown()
+
+
+def test_point_marks_carry_states_and_residual_tips(scene):
+    """The marks of the drawing (plugin/tiepoints/drawing.py) with a plain pixel -> canvas map (x = col,
+    y = -row): each used or rejected point's tip is its pixel moved by its own residual, a switched-off one has
+    none, and without a result every point is 'unadjusted'."""
+    from dataclasses import replace
+
+    from sar_optical_stereo.plugin.epipolar.map_tool import Role
+    from sar_optical_stereo.plugin.tiepoints.drawing import point_marks
+
+    folder, points, sar, optical = scene
+    points = [replace(p, enabled=(k != 2)) for k, p in enumerate(points)]
+    state = AdjustmentState()
+    state.height = 560.0
+    state.run(points, sar, optical)
+    r = state.result
+
+    def to_canvas(role, cols, rows):
+        return np.asarray(cols, float), -np.asarray(rows, float)
+
+    marks = point_marks(points, r, to_canvas, selected=points[0].id)
+    assert len(marks[Role.SOURCE]) == len(marks[Role.TARGET]) == len(points)
+    for k, (p, m) in enumerate(zip(points, marks[Role.TARGET])):
+        if k == 2:
+            assert m.state == "off" and m.tip is None
+            continue
+        assert m.state == ("rejected" if r.rejected[k] else "used")
+        # exact: the same additions the drawing makes
+        assert (m.tip.x(), m.tip.y()) == (p.tgt_col + r.dcol[k], -(p.tgt_row + r.drow[k]))
+    assert marks[Role.TARGET][0].selected and not marks[Role.TARGET][1].selected
+    assert {m.state for m in point_marks(points, None, to_canvas)[Role.SOURCE]} == {"off", "unadjusted"}
+    assert point_marks([], r, to_canvas) == {Role.SOURCE: [], Role.TARGET: []}
