@@ -109,8 +109,8 @@ def load_scene(preset: str) -> dict:
 
 
 def evaluate(scene: dict, points: list[dict], method: str) -> dict:
-    from sar_optical_stereo.core.adjustment.conjugate import suggest_conjugate
     from sar_optical_stereo.core.errors import SarStereoError
+    from sar_optical_stereo.core.matching.conjugate import suggest_conjugate
 
     sar_rpc, opt_rpc = scene["sar_rpc"], scene["opt_rpc"]
     lo, hi = sar_rpc.height_range
@@ -142,7 +142,7 @@ def evaluate(scene: dict, points: list[dict], method: str) -> dict:
 def time_long_curve(scene: dict, target_px: float = 300.0) -> None:
     """Time per call on curves of about ``target_px``: a SAR RPC fitted over 25 m more on either side, and the
     height range widened to give such curves (inside both RPCs' validity)."""
-    from sar_optical_stereo.core.adjustment.conjugate import suggest_conjugate
+    from sar_optical_stereo.core.matching.conjugate import suggest_conjugate
 
     wide = scene["sar_rpc_wide"]
     lo, hi = scene["sar_rpc"].height_range

@@ -2425,7 +2425,7 @@ Aus seinem Dialog gestartet, fügt der Algorithmus sar_rpc.vrt, optical.tif und 
 <context>
     <name>TiePointController</name>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="71"/>
+        <location filename="../plugin/tiepoints/controller.py" line="72"/>
         <source>Along the epipolar curve a bias of the target image and a height error look alike, so the adjustment takes each point&apos;s height from elsewhere: its own h (typed into the table or loaded from a file), else the DEM (best for points on the ground), else the constant height.</source>
         <translation>Entlang der Epipolarkurve sind ein Bias des Zielbildes und ein Höhenfehler nicht zu unterscheiden; daher bezieht die Ausgleichung die Höhe jedes Punktes von außerhalb: sein eigenes h (in die Tabelle eingegeben oder aus einer Datei geladen), sonst das DGM (am besten für Punkte am Boden), sonst die konstante Höhe.</translation>
     </message>
@@ -2440,222 +2440,222 @@ Aus seinem Dialog gestartet, fügt der Algorithmus sar_rpc.vrt, optical.tif und 
         <translation>GDAL kann den Ausschnitt ({col}, {row}, {width} x {height} px) von {path} nicht lesen.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="149"/>
+        <location filename="../plugin/tiepoints/controller.py" line="150"/>
         <source>residuals</source>
         <translation>Residuen</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="188"/>
+        <location filename="../plugin/tiepoints/controller.py" line="189"/>
         <source>Click a point of the source image on the map: its epipolar curve and a suggested conjugate appear in the view below. Enter accepts the suggestion, a click in the view places the point by hand, Esc drops it. Select a row to see its curve: a click in the view then moves its target pixel, Del deletes it. Shift-click in the view: the curve back in the source image.</source>
         <translation>Klicken Sie in der Karte auf einen Punkt des Quellbildes: Seine Epipolarkurve und ein vorgeschlagener Gegenpunkt erscheinen in der Ansicht unten. Enter übernimmt den Vorschlag, ein Klick in die Ansicht setzt den Punkt von Hand, Esc verwirft ihn. Wählen Sie eine Zeile, um ihre Kurve zu sehen: Ein Klick in die Ansicht verschiebt dann ihr Zielpixel, Entf löscht sie. Umschalt-Klick in die Ansicht: die Kurve zurück im Quellbild.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="609"/>
+        <location filename="../plugin/tiepoints/controller.py" line="610"/>
         <source>Choose two images with sensor models first.</source>
         <translation>Wählen Sie zuerst zwei Bilder mit Sensormodellen.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="387"/>
+        <location filename="../plugin/tiepoints/controller.py" line="388"/>
         <source>The point cannot be transformed into the layer&apos;s coordinate reference system.</source>
         <translation>Der Punkt lässt sich nicht in das Koordinatenbezugssystem des Layers umrechnen.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="271"/>
+        <location filename="../plugin/tiepoints/controller.py" line="272"/>
         <source>The point ({col:.1f}, {row:.1f}) lies outside the source image ({w} x {h} px).</source>
         <translation>Der Punkt ({col:.1f}, {row:.1f}) liegt außerhalb des Quellbildes ({w} x {h} px).</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="284"/>
+        <location filename="../plugin/tiepoints/controller.py" line="285"/>
         <source>no epipolar curve: {detail}</source>
         <translation>keine Epipolarkurve: {detail}</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="363"/>
+        <location filename="../plugin/tiepoints/controller.py" line="364"/>
         <source>No point to accept: click a point of the source image first.</source>
         <translation>Kein Punkt zum Übernehmen: Klicken Sie zuerst auf einen Punkt des Quellbildes.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="368"/>
+        <location filename="../plugin/tiepoints/controller.py" line="369"/>
         <source>Point {id} has no suggestion ({problem}); click its conjugate in the view below to place it by hand, or Esc to drop it.</source>
         <translation>Punkt {id} hat keinen Vorschlag ({problem}); klicken Sie in der Ansicht unten auf seinen Gegenpunkt, um ihn von Hand zu setzen, oder drücken Sie Esc, um ihn zu verwerfen.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="368"/>
+        <location filename="../plugin/tiepoints/controller.py" line="369"/>
         <source>none found</source>
         <translation>keiner gefunden</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="375"/>
+        <location filename="../plugin/tiepoints/controller.py" line="376"/>
         <source>Point {id}: the suggestion ({col:.2f}, {row:.2f}) accepted</source>
         <translation>Punkt {id}: Vorschlag ({col:.2f}, {row:.2f}) übernommen</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="381"/>
+        <location filename="../plugin/tiepoints/controller.py" line="382"/>
         <source>Click a point of the source image on the map first (or select a tie point in the table to move it).</source>
         <translation>Klicken Sie zuerst in der Karte auf einen Punkt des Quellbildes (oder wählen Sie einen Verknüpfungspunkt in der Tabelle, um ihn zu verschieben).</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="398"/>
+        <location filename="../plugin/tiepoints/controller.py" line="399"/>
         <source>Point {id} placed by hand at ({col:.2f}, {row:.2f})</source>
         <translation>Punkt {id} von Hand bei ({col:.2f}, {row:.2f}) gesetzt</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="409"/>
+        <location filename="../plugin/tiepoints/controller.py" line="410"/>
         <source>Point {id} moved to ({col:.2f}, {row:.2f})</source>
         <translation>Punkt {id} nach ({col:.2f}, {row:.2f}) verschoben</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="420"/>
+        <location filename="../plugin/tiepoints/controller.py" line="421"/>
         <source>Point {id} dropped. {ready}</source>
         <translation>Punkt {id} verworfen. {ready}</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="439"/>
+        <location filename="../plugin/tiepoints/controller.py" line="440"/>
         <source>Point {id} selected (its curve is drawn): a click in the view below moves its target pixel, Del deletes it, Esc ends the selection.</source>
         <translation>Punkt {id} ausgewählt (seine Kurve ist eingezeichnet): Ein Klick in die Ansicht unten verschiebt sein Zielpixel, Entf löscht ihn, Esc beendet die Auswahl.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="458"/>
+        <location filename="../plugin/tiepoints/controller.py" line="459"/>
         <source>A pixel coordinate must be a number.</source>
         <translation>Eine Pixelkoordinate muss eine Zahl sein.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="480"/>
+        <location filename="../plugin/tiepoints/controller.py" line="481"/>
         <source>Deleted point(s) {ids}.</source>
         <translation>Punkt(e) {ids} gelöscht.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="506"/>
+        <location filename="../plugin/tiepoints/controller.py" line="507"/>
         <source>{source} does not fit in memory.</source>
         <translation>{source} passt nicht in den Arbeitsspeicher.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="511"/>
+        <location filename="../plugin/tiepoints/controller.py" line="512"/>
         <source>The DEM is not used: {problem}</source>
         <translation>Das DGM wird nicht verwendet: {problem}</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="530"/>
+        <location filename="../plugin/tiepoints/controller.py" line="531"/>
         <source>the constant height {h:.1f} m</source>
         <translation>die konstante Höhe {h:.1f} m</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="531"/>
+        <location filename="../plugin/tiepoints/controller.py" line="532"/>
         <source>no constant height</source>
         <translation>keine konstante Höhe</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="533"/>
+        <location filename="../plugin/tiepoints/controller.py" line="534"/>
         <source>Points without h take their heights from {dem}, else {constant}.</source>
         <translation>Punkte ohne h erhalten ihre Höhen aus {dem}, sonst {constant}.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="538"/>
+        <location filename="../plugin/tiepoints/controller.py" line="539"/>
         <source>Points without h take {constant} (no DEM).</source>
         <translation>Punkte ohne h erhalten {constant} (kein DGM).</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="577"/>
+        <location filename="../plugin/tiepoints/controller.py" line="578"/>
         <source>Loaded {n} tie points from {path}; they are written to {store}.</source>
         <translation>{n} Verknüpfungspunkte aus {path} geladen; sie werden in {store} geschrieben.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="603"/>
+        <location filename="../plugin/tiepoints/controller.py" line="604"/>
         <source>Exported {n} tie points to {path}.</source>
         <translation>{n} Verknüpfungspunkte nach {path} exportiert.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="618"/>
+        <location filename="../plugin/tiepoints/controller.py" line="619"/>
         <source>The tie points are written to {path} from now on.</source>
         <translation>Die Verknüpfungspunkte werden ab jetzt in {path} geschrieben.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="630"/>
+        <location filename="../plugin/tiepoints/controller.py" line="631"/>
         <source>There is no tie point table.</source>
         <translation>Es gibt keine Verknüpfungspunkttabelle.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="685"/>
+        <location filename="../plugin/tiepoints/controller.py" line="686"/>
         <source>Adjustment: {error}</source>
         <translation>Ausgleichung: {error}</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="688"/>
+        <location filename="../plugin/tiepoints/controller.py" line="689"/>
         <source>{model}: RMS {rms:.2f} px over {used} points.</source>
         <translation>{model}: RMS {rms:.2f} px über {used} Punkte.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="783"/>
+        <location filename="../plugin/tiepoints/controller.py" line="751"/>
         <source>{id}: {method} {score:.2f} · distinct {distinct:.2f} · Enter</source>
         <translation>{id}: {method} {score:.2f} · Eindeutigkeit {distinct:.2f} · Enter</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="840"/>
+        <location filename="../plugin/tiepoints/controller.py" line="808"/>
         <source>Point {id} at source pixel ({col:.1f}, {row:.1f})</source>
         <translation>Punkt {id} am Quellpixel ({col:.1f}, {row:.1f})</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="847"/>
+        <location filename="../plugin/tiepoints/controller.py" line="815"/>
         <source>{where}: no suggestion ({problem}). Click its conjugate in the view below to place it by hand, Esc drops it.</source>
         <translation>{where}: kein Vorschlag ({problem}). Klicken Sie in der Ansicht unten auf seinen Gegenpunkt, um ihn von Hand zu setzen; Esc verwirft ihn.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="849"/>
+        <location filename="../plugin/tiepoints/controller.py" line="817"/>
         <source>{where}: suggested conjugate ({col:.2f}, {row:.2f}) at {h:.1f} m, {method} {score:.3f}, distinctness {distinct:.2f} ({ms:.0f} ms). Enter accepts it, a click in the view below places the point by hand, Esc drops it.</source>
         <translation>{where}: vorgeschlagener Gegenpunkt ({col:.2f}, {row:.2f}) in {h:.1f} m Höhe, {method} {score:.3f}, Eindeutigkeit {distinct:.2f} ({ms:.0f} ms). Enter übernimmt ihn, ein Klick in die Ansicht unten setzt den Punkt von Hand, Esc verwirft ihn.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="861"/>
+        <location filename="../plugin/tiepoints/controller.py" line="829"/>
         <source>, on the curve at {h:.1f} m</source>
         <translation>, auf der Kurve in {h:.1f} m Höhe</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="863"/>
+        <location filename="../plugin/tiepoints/controller.py" line="831"/>
         <source> ({dist:.1f} px from it)</source>
         <translation> ({dist:.1f} px davon entfernt)</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="866"/>
+        <location filename="../plugin/tiepoints/controller.py" line="834"/>
         <source>; its height for the adjustment: its own h, {h:.1f} m.</source>
         <translation>; seine Höhe für die Ausgleichung: sein eigenes h, {h:.1f} m.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="868"/>
+        <location filename="../plugin/tiepoints/controller.py" line="836"/>
         <source>; its height for the adjustment: the DEM&apos;s, {h:.1f} m.</source>
         <translation>; seine Höhe für die Ausgleichung: die des DGM, {h:.1f} m.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="870"/>
+        <location filename="../plugin/tiepoints/controller.py" line="838"/>
         <source>; its height for the adjustment: the constant height, {h:.1f} m.</source>
         <translation>; seine Höhe für die Ausgleichung: die konstante Höhe, {h:.1f} m.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="872"/>
+        <location filename="../plugin/tiepoints/controller.py" line="840"/>
         <source>; it has no height (type its h into the table, or choose a DEM or a constant height).</source>
         <translation>; er hat keine Höhe (geben Sie sein h in die Tabelle ein oder wählen Sie ein DGM oder eine konstante Höhe).</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="844"/>
+        <location filename="../plugin/tiepoints/controller.py" line="812"/>
         <source>{where}: suggesting its conjugate along the curve... A click in the view below places the point by hand, Esc drops it.</source>
         <translation>{where}: der homologe Punkt wird entlang der Kurve gesucht ... Ein Klick in die Ansicht unten setzt den Punkt von Hand, Esc verwirft ihn.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="321"/>
+        <location filename="../plugin/tiepoints/controller.py" line="322"/>
         <source>The automatic tie points are still being found.</source>
         <translation>Die automatischen Verknüpfungspunkte werden noch gesucht.</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="333"/>
+        <location filename="../plugin/tiepoints/controller.py" line="334"/>
         <source>Finding tie points automatically over the whole pair (a few seconds)...</source>
         <translation>Verknüpfungspunkte werden automatisch über das ganze Bildpaar gesucht (einige Sekunden) ...</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="339"/>
+        <location filename="../plugin/tiepoints/controller.py" line="340"/>
         <source>No automatic tie points: {problem}</source>
         <translation>Keine automatischen Verknüpfungspunkte: {problem}</translation>
     </message>
     <message>
-        <location filename="../plugin/tiepoints/controller.py" line="352"/>
+        <location filename="../plugin/tiepoints/controller.py" line="353"/>
         <source>{n} tie points found automatically ({method}, {s:.1f} s; across the curves {across:+.2f} px); their heights for the adjustment: the DEM&apos;s, else the constant height. {summary}</source>
         <translation>{n} Verknüpfungspunkte automatisch gefunden ({method}, {s:.1f} s; quer zu den Kurven {across:+.2f} px); ihre Höhen für die Ausgleichung: die des DGM, sonst die konstante Höhe. {summary}</translation>
     </message>

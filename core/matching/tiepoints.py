@@ -362,7 +362,7 @@ def structure_tie_points(ref_image, tgt_image, ref_model, tgt_model, *, h_min: f
 
     Each reference point (``points``, an (n, 2) array of reference pixels, or chosen by
     :func:`structure_candidates` on a ``grid`` x ``grid`` grid) is matched by
-    :func:`core.adjustment.conjugate.suggest_conjugate`: a ``window`` x ``window`` reference window mapped into
+    :func:`core.matching.conjugate.suggest_conjugate`: a ``window`` x ``window`` reference window mapped into
     the target at one height and shifted over its epipolar curve and ``margin_px`` across it, scored by the
     oriented-gradient structure cost (``method="cfog"``; ``"mi"`` and ``"mi+cfog"`` too).  Shifts along the curve
     are the height sweep: the heights searched are the DEM's under the reference line of sight
@@ -375,9 +375,9 @@ def structure_tie_points(ref_image, tgt_image, ref_model, tgt_model, *, h_min: f
     Kept: matches whose peak is distinct (``distinctness >= min_distinctness``) and whose across-curve offsets
     agree (:func:`across_model`, as for :func:`feature_tie_points`).
     """
-    from ..adjustment.conjugate import suggest_conjugate
     from ..errors import SarStereoError
     from ..sensor import localise_on_dem
+    from .conjugate import suggest_conjugate
 
     progress = ensure_progress(progress)
     if not (math.isfinite(h_min) and math.isfinite(h_max) and h_max > h_min):

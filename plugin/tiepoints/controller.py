@@ -7,7 +7,7 @@ between canvas points and pixels, and draws the epipolar curves.
 
 1. A click in the source image starts a *pending* point: its pixel, its epipolar
    curve in the target view (over the dock's heights, through the current
-   correction) and the conjugate ``core.adjustment.conjugate.suggest_conjugate``
+   correction) and the conjugate ``core.matching.conjugate.suggest_conjugate``
    suggests, searched along that curve in windows read with GDAL from the two
    rasters that hold the sensor models (:class:`ImageWindows`), on a worker thread
    (:mod:`.suggestion`): the click returns at once and the suggestion is drawn
@@ -42,9 +42,9 @@ from qgis.PyQt.QtCore import QCoreApplication, QObject, Qt, pyqtSignal
 from qgis.PyQt.QtWidgets import QApplication
 
 from ...core.adjustment import MODELS
-from ...core.adjustment.conjugate import METHODS
 from ...core.errors import InputError, SarStereoError
 from ...core.io.dem import Dem
+from ...core.matching.conjugate import METHODS
 from ..epipolar.canvas_items import KEPT_COLOUR, HeightTicksItem, NumberLabelItem, make_marker, make_rubber_band
 from ..epipolar.controller import NoCurve
 from ..epipolar.map_tool import Role
@@ -59,7 +59,7 @@ __all__ = ["ImageWindows", "Pending", "TiePointController", "height_on_curve", "
 #: the project entry (scope, key prefix) remembering each image pair's tie point file
 PROJECT_SCOPE = "sar_optical_stereo"
 PROJECT_KEY = "tiepoints/"
-#: defaults of the suggestion (core.adjustment.conjugate.suggest_conjugate)
+#: defaults of the suggestion (core.matching.conjugate.suggest_conjugate)
 DEFAULT_WINDOW = 41
 DEFAULT_MARGIN_PX = 6.0
 DEFAULT_METHOD = "mi"

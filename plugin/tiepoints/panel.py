@@ -30,7 +30,7 @@ from qgis.PyQt.QtWidgets import (
 )
 
 from ...core.adjustment import MODELS
-from ...core.adjustment.conjugate import METHODS
+from ...core.matching.conjugate import METHODS
 from ...processing_provider.qgis_compat import LAYER_FILTER_RASTER
 from .controller import DEFAULT_METHOD, DEFAULT_MODEL, DEFAULT_WINDOW, EDITABLE, heights_reason
 

@@ -1,7 +1,7 @@
 """The tie-point tool's suggestions, off the GUI thread.
 
 A click asks :class:`Suggester` for the conjugate of a source pixel; it runs
-``core.adjustment.conjugate.suggest_conjugate`` on one worker thread (windows read
+``core.matching.conjugate.suggest_conjugate`` on one worker thread (windows read
 with GDAL by :class:`ImageWindows`, opened in that thread) and delivers the answer
 on the GUI thread with the signal ``finished``.  A new request cancels the one
 still running (``core.progress``'s protocol), and its answer is dropped, so only
@@ -20,9 +20,9 @@ from dataclasses import dataclass
 import numpy as np
 from qgis.PyQt.QtCore import QCoreApplication, QObject, pyqtSignal
 
-from ...core.adjustment.conjugate import suggest_conjugate
 from ...core.errors import Cancelled, InputError, SarStereoError
 from ...core.io.raster import open_raster
+from ...core.matching.conjugate import suggest_conjugate
 
 __all__ = ["Answer", "Finder", "ImageWindows", "Suggester"]
 
@@ -95,7 +95,7 @@ class Request:
 
 @dataclass
 class Answer:
-    """A suggestion's outcome: ``suggestion`` (a ``core.adjustment.conjugate.Suggestion``) or ``problem``."""
+    """A suggestion's outcome: ``suggestion`` (a ``core.matching.conjugate.Suggestion``) or ``problem``."""
 
     token: int
     suggestion: object = None

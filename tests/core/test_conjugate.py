@@ -13,9 +13,9 @@ import numpy as np
 import pytest
 from scipy import ndimage
 
-from sar_optical_stereo.core.adjustment import _kernels
-from sar_optical_stereo.core.adjustment.conjugate import METHODS, _RankQuantiser, cfog_descriptor, suggest_conjugate
 from sar_optical_stereo.core.errors import Cancelled, InputError, InsufficientDataError, NoOverlapError, ValidityError
+from sar_optical_stereo.core.matching import _conjugate_kernels as _kernels
+from sar_optical_stereo.core.matching.conjugate import METHODS, _RankQuantiser, cfog_descriptor, suggest_conjugate
 from sar_optical_stereo.core.progress import CallbackProgress
 
 RNG = np.random.default_rng(11)

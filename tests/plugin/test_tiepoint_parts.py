@@ -13,8 +13,8 @@ import pytest
 from qgis.PyQt.QtWidgets import QApplication
 
 from sar_optical_stereo.core.adjustment import TiePoints, adjust
-from sar_optical_stereo.core.adjustment.conjugate import suggest_conjugate
 from sar_optical_stereo.core.io.raster import read_raster
+from sar_optical_stereo.core.matching.conjugate import suggest_conjugate
 from sar_optical_stereo.core.rpc.readers import read_raster_rpc
 from sar_optical_stereo.plugin.tiepoints.adjustment import AdjustmentState
 from sar_optical_stereo.plugin.tiepoints.store import TiePoint

@@ -2,7 +2,7 @@
 
 Clicks and keys are synthesised as in test_epipolar_tool.py (segment-reshape's way: map-tool events with
 ``mapPoint`` overridden; keys through ``QTest`` into the canvases and the table).  Every suggestion is compared
-with ``core.adjustment.conjugate.suggest_conjugate`` called directly on the whole images, every adjustment with
+with ``core.matching.conjugate.suggest_conjugate`` called directly on the whole images, every adjustment with
 ``core.adjustment.adjust`` on the same points, and the GeoPackage is read back with sqlite3 (a connection of its
 own, as after a crash of QGIS) after every change.
 
@@ -34,11 +34,11 @@ from qgis.PyQt.QtTest import QTest
 from qgis.PyQt.QtWidgets import QApplication
 
 from sar_optical_stereo.core.adjustment import TiePoints, adjust
-from sar_optical_stereo.core.adjustment.conjugate import suggest_conjugate
 from sar_optical_stereo.core.epipolar import compute_epipolar_curves
 from sar_optical_stereo.core.io.dem import Dem
 from sar_optical_stereo.core.io.display import DisplayMapping
 from sar_optical_stereo.core.io.raster import read_raster
+from sar_optical_stereo.core.matching.conjugate import suggest_conjugate
 from sar_optical_stereo.core.rpc.io import read_raster_rpc
 from sar_optical_stereo.plugin.epipolar import dock as dock_module
 from sar_optical_stereo.plugin.epipolar.dock import EpipolarDock

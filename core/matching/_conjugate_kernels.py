@@ -4,7 +4,7 @@ Both kernels score one reference window against many windows of one target array
 resampled into the reference geometry): candidate k's window has the reference window's shape
 and its top-left element at ``(top[k], left[k])`` of the target array.  Invalid elements are
 negative (quantised values) or NaN (descriptors) and are left out, pair by pair.  The wrappers
-in :mod:`core.adjustment.conjugate` allocate the outputs, check the indices and hold
+in :mod:`core.matching.conjugate` allocate the outputs, check the indices and hold
 ``core._jit.PARALLEL_LOCK`` while the parallel ones run; ``mi_one`` and ``ncc_one`` score one
 window serially (no thread start: the sub-pixel refinement scores a few windows one at a time).
 """

@@ -70,7 +70,7 @@ from .._jit import PARALLEL_LOCK
 from ..errors import InputError, InsufficientDataError, NoOverlapError, ValidityError
 from ..progress import check_cancelled, ensure_progress
 from ..sensor import check_height_range, model_name, transfer
-from . import _kernels
+from . import _conjugate_kernels as _kernels
 
 __all__ = ["METHODS", "Peak", "ScoreSurface", "Suggestion", "cfog_descriptor", "suggest_conjugate"]
 
