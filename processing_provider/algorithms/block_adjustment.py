@@ -20,14 +20,21 @@ from qgis.PyQt.QtCore import QVariant
 
 from ...core.adjustment import MODELS, adjust, corrected_rpc
 from ...core.adjustment.report import adjustment_report
-from ...core.io.dem import Dem
 from ...core.io.outputs import OutputSet, refuse_overwrite
 from ...core.progress import SubProgress, check_cancelled
 from ...core.rpc.io import pixel_grid_note, read_raster_rpc, write_rpc_raster, write_rpc_txt
 from ..layers import raster_parameter_source
 from ..qgis_compat import NUMBER_DOUBLE, SOURCE_VECTOR, SOURCE_VECTOR_POINT, WKB_NO_GEOMETRY, new_field
 from .base import SarStereoAlgorithm
-from .params import VrtDestination, advanced, enum_parameter, enum_value, optional_number, tie_point_table
+from .params import (
+    VrtDestination,
+    advanced,
+    enum_parameter,
+    enum_value,
+    open_dem,
+    optional_number,
+    tie_point_table,
+)
 
 DATUMS = ["auto", "ellipsoid", "egm96", "egm2008"]
 #: fields of OUTPUT_RESIDUALS, in order
@@ -178,12 +185,7 @@ class BlockAdjustmentAlgorithm(SarStereoAlgorithm):
         check_source = self.parameterAsSource(parameters, self.CHECK_POINTS, context)
         check = tie_point_table(check_source, what=self.tr("check point table"), require_h=True) \
             if check_source is not None else None
-        dem = None
-        dem_path = raster_parameter_source(self, parameters, self.DEM, context)
-        if dem_path is not None:
-            dem = Dem.open(dem_path, vertical_datum=enum_value(self, parameters, self.DEM_DATUM, context))
-            if dem.datum_note:
-                feedback.pushInfo(dem.datum_note)
+        dem, _ = open_dem(self, parameters, self.DEM, self.DEM_DATUM, context, feedback)
         model = enum_value(self, parameters, self.MODEL, context)
         result = adjust(ref_rpc, tgt_rpc, tie_points, model=model, dem=dem,
                         height=optional_number(self, parameters, self.HEIGHT, context),

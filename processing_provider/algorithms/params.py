@@ -78,6 +78,20 @@ def optional_number(algorithm, parameters, name: str, context) -> float | None:
     return algorithm.parameterAsDouble(parameters, name, context)
 
 
+def open_dem(algorithm, parameters, name: str, datum_name: str, context, feedback):
+    """The optional DEM parameter as a :class:`core.io.dem.Dem` (its datum note logged), or None."""
+    from ...core.io.dem import Dem
+    from ..layers import raster_parameter_source
+
+    path = raster_parameter_source(algorithm, parameters, name, context)
+    if path is None:
+        return None, None
+    dem = Dem.open(path, vertical_datum=enum_value(algorithm, parameters, datum_name, context))
+    if dem.datum_note:
+        feedback.pushInfo(dem.datum_note)
+    return dem, path
+
+
 def window_and_box(algorithm, parameters, context, window: str = "WINDOW", aoi: str = "AOI"):
     """``(window, box)``: the pixel window (col_off, row_off, width, height as floats) of a string parameter, and
     the lon/lat box (lon_min, lat_min, lon_max, lat_max) of an extent parameter; None for each left empty."""

@@ -16,13 +16,11 @@ from qgis.core import (
 )
 from qgis.PyQt.QtCore import QCoreApplication
 
-from ...core.io.dem import Dem
 from ...core.io.outputs import OutputSet, refuse_overwrite
 from ...core.progress import SubProgress, check_cancelled
-from ..layers import raster_parameter_source
 from ..qgis_compat import FILE_BEHAVIOUR_FILE
 from .base import SarStereoAlgorithm
-from .params import advanced, enum_parameter, enum_value, optional_number
+from .params import advanced, enum_parameter, enum_value, open_dem, optional_number
 
 DATUMS = ["auto", "ellipsoid", "egm96", "egm2008"]
 #: the formats the cloud readers take (core.accuracy.cloud)
@@ -83,17 +81,6 @@ def load_cloud(path: str, layer: str | None, crs: str | None, feedback, vertical
     for note in notes:
         feedback.pushInfo(f"{role}: {note}" if role else note)
     return cloud
-
-
-def open_dem(algorithm, parameters, name: str, datum_name: str, context, feedback):
-    """The optional DEM parameter as a :class:`core.io.dem.Dem` (its datum note logged), or None."""
-    path = raster_parameter_source(algorithm, parameters, name, context)
-    if path is None:
-        return None, None
-    dem = Dem.open(path, vertical_datum=enum_value(algorithm, parameters, datum_name, context))
-    if dem.datum_note:
-        feedback.pushInfo(dem.datum_note)
-    return dem, path
 
 
 class PointCloudAccuracyAlgorithm(SarStereoAlgorithm):

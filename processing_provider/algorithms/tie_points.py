@@ -24,7 +24,6 @@ from qgis.core import (
 )
 from qgis.PyQt.QtCore import QVariant
 
-from ...core.io.dem import Dem
 from ...core.io.display import DisplayMapping, sensor_raster
 from ...core.io.outputs import OutputSet, refuse_overwrite
 from ...core.matching.tiepoint_job import METHODS, find_tie_points, tie_point_report
@@ -33,7 +32,15 @@ from ...core.rpc.io import pixel_grid_note
 from ..layers import raster_parameter_source
 from ..qgis_compat import NUMBER_DOUBLE, SOURCE_VECTOR, SOURCE_VECTOR_POINT, WKB_NO_GEOMETRY, new_field
 from .base import SarStereoAlgorithm
-from .params import advanced, enum_parameter, enum_value, optional_number, tie_point_table, window_and_box
+from .params import (
+    advanced,
+    enum_parameter,
+    enum_value,
+    open_dem,
+    optional_number,
+    tie_point_table,
+    window_and_box,
+)
 
 DATUMS = ["auto", "ellipsoid", "egm96", "egm2008"]
 #: fields of OUTPUT, in order (the first nine are the table sarstereo:blockadjustment reads)
@@ -158,13 +165,8 @@ class TiePointsAlgorithm(SarStereoAlgorithm):
     def _heights(self, parameters, context, feedback):
         h_min = optional_number(self, parameters, self.HEIGHT_MIN, context)
         h_max = optional_number(self, parameters, self.HEIGHT_MAX, context)
-        dem = None
-        dem_path = raster_parameter_source(self, parameters, self.DEM, context)
-        if dem_path is not None:
-            dem = Dem.open(dem_path, vertical_datum=enum_value(self, parameters, self.DEM_DATUM, context))
-            if dem.datum_note:
-                feedback.pushInfo(dem.datum_note)
-        elif (h_min is None) != (h_max is None):
+        dem, _ = open_dem(self, parameters, self.DEM, self.DEM_DATUM, context, feedback)
+        if dem is None and (h_min is None) != (h_max is None):
             raise QgsProcessingException(self.tr("Give both HEIGHT_MIN and HEIGHT_MAX (m, ellipsoidal), or a DEM."))
         return h_min, h_max, dem
 
