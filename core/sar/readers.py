@@ -63,6 +63,16 @@ def read_sar_metadata(path, polarisation: str | None = None) -> SarGeometry:
             return read_sentinel1(path, polarisation)
         if root.tag == "level1Product":
             return read_terrasarx(path, polarisation)
+        if root.tag == "SICD":
+            from .sicd import read_sicd_xml
+
+            meta = read_sicd_xml(path)  # a bistatic, incomplete or unknown SICD is refused naming the element
+            raise MetadataError(
+                f"{path} is a SICD {meta.version} ({meta.collector or 'unknown collector'}, grid {meta.grid_type}, "
+                f"{meta.image_form_algo}): it is read, but the SICD projection (SICD Volume 3) is not built yet, so "
+                "its geometry cannot be used.",
+                "Use the product's other metadata where the vendor ships it (e.g. a sensor model in another "
+                "format), or wait for SICD support.")
         raise _unknown(path, f"the XML root element is {root.tag!r}")
     raise _unknown(path, "the file is neither XML, JSON nor manifest.safe")
 
