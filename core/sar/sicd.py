@@ -239,7 +239,7 @@ def read_sicd_xml(path_or_text, source: str | None = None) -> SicdMetadata:
         root = parse_xml_bytes(text.encode("utf-8"), source)
     except MetadataError:
         raise
-    except Exception as err:  # noqa: BLE001 -- the parser's own message says where
+    except Exception as err:
         raise MetadataError(f"The SICD {source} is not well-formed XML: {str(err)[:200]}") from None
     version = _version(root, text, source)
     doc = _Doc(root, source)
