@@ -159,39 +159,30 @@ class _Doc:
         node = self.need(path, base)
         return np.array([self.number(k, node) for k in ("X", "Y", "Z")])
 
-    def poly1(self, path: str, base=None) -> Poly1D:
+    def _coefs(self, path: str, base, dims: int) -> np.ndarray:
+        """The ``Coef`` children of a polynomial element (``exponent1`` [, ``exponent2``]) as a dense array."""
         node = self.need(path, base)
+        names = ("exponent1", "exponent2")[:dims]
         coefs = {}
         for c in node:
             if _local(c.tag) != "Coef":
                 continue
             try:
-                coefs[int(c.get("exponent1"))] = float(c.text)
+                coefs[tuple(int(c.get(n)) for n in names)] = float(c.text)
             except (TypeError, ValueError):
                 raise MetadataError(f"The SICD {self.source}: a coefficient of {path} is malformed.") from None
         if not coefs:
             raise MetadataError(f"The SICD {self.source}: {path} has no coefficients.")
-        out = np.zeros(max(coefs) + 1)
+        out = np.zeros(tuple(max(k[d] for k in coefs) + 1 for d in range(dims)))
         for k, v in coefs.items():
             out[k] = v
-        return Poly1D(out)
+        return out
+
+    def poly1(self, path: str, base=None) -> Poly1D:
+        return Poly1D(self._coefs(path, base, 1))
 
     def poly2(self, path: str, base=None) -> Poly2D:
-        node = self.need(path, base)
-        coefs = {}
-        for c in node:
-            if _local(c.tag) != "Coef":
-                continue
-            try:
-                coefs[(int(c.get("exponent1")), int(c.get("exponent2")))] = float(c.text)
-            except (TypeError, ValueError):
-                raise MetadataError(f"The SICD {self.source}: a coefficient of {path} is malformed.") from None
-        if not coefs:
-            raise MetadataError(f"The SICD {self.source}: {path} has no coefficients.")
-        out = np.zeros((max(j for j, _ in coefs) + 1, max(k for _, k in coefs) + 1))
-        for (j, k), v in coefs.items():
-            out[j, k] = v
-        return Poly2D(out)
+        return Poly2D(self._coefs(path, base, 2))
 
     def xyz_poly(self, path: str, base=None) -> XyzPoly:
         node = self.need(path, base)
