@@ -95,7 +95,9 @@ def test_gaussian_perpendicular_errors_match_sampling_theory():
     for i in range(3):
         assert s.std[i] == pytest.approx(sigma * abs(NORMAL[i]), abs=4 * se_std * abs(NORMAL[i]))
         assert s.mean[i] == pytest.approx(0.0, abs=4 * se_mean * abs(NORMAL[i]))
-        assert s.rmse[i] ** 2 == pytest.approx(s.mean[i] ** 2 + s.std[i] ** 2, rel=1e-12)  # population STD
+        # population STD: rmse^2 = mean^2 + std^2 exactly in real arithmetic; each side is a sum of positive
+        # terms over the sample (pairwise: log2(n) eps ~ 4e-15 relative, any order or SIMD width): rel 1e-12
+        assert s.rmse[i] ** 2 == pytest.approx(s.mean[i] ** 2 + s.std[i] ** 2, rel=1e-12)
     # |e| is half-normal: mean sigma sqrt(2/pi), quantiles sigma * Phi^-1((1 + p) / 2)
     assert s.mean_distance == pytest.approx(sigma * math.sqrt(2 / math.pi), abs=4 * sigma * 0.6 / math.sqrt(n))
     for q_, p in ((s.q25, 0.25), (s.q50, 0.5), (s.q75, 0.75)):

@@ -175,7 +175,9 @@ def test_egm96_heights_are_converted_to_ellipsoidal():
     lo, hi = dem.height_range
     x, y = centres(gt, 4, 4)
     _, _, h_cells = geoid_to_ellipsoid.transform(x.ravel(), y.ravel(), np.full(16, 100.0))
-    assert (lo, hi) == pytest.approx((h_cells.min(), h_cells.max()), abs=1e-12)  # m; measured 0
+    # m: the same PROJ transformation of the same cell centres (centres differing by an ulp, 1e-15 deg, move the
+    # geoid by < 1e-13 m); heights ~117 m have an ulp of 1.4e-14 m: bound 1e-12 m (measured 0)
+    assert (lo, hi) == pytest.approx((h_cells.min(), h_cells.max()), abs=1e-12)
 
 
 def test_egm2008_needs_its_grid():
@@ -227,7 +229,8 @@ def test_declared_and_undeclared_datums_when_opened(tmp_path):
     assert plain.vertical_datum == "egm96" and "declares no vertical datum; EGM96" in plain.datum_note
     assert abs(float(plain.height(lon, lat)) - (100.0 + n)) <= 1e-9  # m; measured 0
     ellips = Dem.open(paths["ellips.tif"])
-    assert ellips.vertical_datum == "ellipsoid" and abs(float(ellips.height(lon, lat)) - 100.0) <= 1e-12  # m; 0
+    # m: bilinear weights of a constant 100 m grid sum to 1 within 4 eps, so 100 m within 1e-13 m (measured 0)
+    assert ellips.vertical_datum == "ellipsoid" and abs(float(ellips.height(lon, lat)) - 100.0) <= 1e-12
     assert Dem.open(paths["plain.tif"], vertical_datum="ellipsoid").vertical_datum == "ellipsoid"
     with pytest.raises(InputError, match="Leave the DEM's vertical datum to auto"):
         Dem.open(paths["declared.tif"], vertical_datum="egm2008")

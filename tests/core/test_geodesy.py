@@ -80,8 +80,9 @@ def test_shapes_broadcast_and_scalars_work():
     x, y, z = geodetic_to_ecef(np.zeros((2, 3)), 45.0, np.array([0.0, 10.0, 20.0]))
     assert x.shape == y.shape == z.shape == (2, 3)
     lon, lat, h = ecef_to_geodetic(6378137.0, 0.0, 0.0)
+    # z = 0 gives atan2(0, x > 0) = 0 exactly (IEEE); h: a metre-scale difference of 6.4e6 m values, ulp 9e-10 m
     assert float(lon) == 0.0 and abs(float(lat)) < 1e-15 and abs(float(h)) < 1e-8  # deg, m; measured 0, 0
-    # the poles
+    # the poles: an input's ulp (9e-10 m) over 6.4e6 m is 1.4e-16 rad = 8e-15 deg, so 1e-13 deg; h as above
     _, lat_n, h_n = ecef_to_geodetic(0.0, 0.0, geodesy.WGS84_B + 100.0)
     assert abs(float(lat_n) - 90.0) < 1e-13 and abs(float(h_n) - 100.0) < 1e-8  # deg, m; measured 0, 0
 

@@ -60,7 +60,9 @@ def test_track_reports_each_item_and_stops_on_cancel():
             if item == 3:
                 state["stop"] = True
     assert done == [0, 1, 2, 3]
-    assert seen == pytest.approx([0.1, 0.2, 0.3, 0.4], abs=1e-15)  # measured 0
+    # (k + 1) / n is one correctly rounded IEEE division, the same double as the literal: exact on any
+    # processor; 1e-15 only allows another formula such as k * (1 / n) (one more rounding, 5.6e-17)
+    assert seen == pytest.approx([0.1, 0.2, 0.3, 0.4], abs=1e-15)
 
 
 def test_check_cancelled():

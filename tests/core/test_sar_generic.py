@@ -105,7 +105,8 @@ def test_the_documented_example_reads_and_works(tmp_path):
     path.write_text(example)
     geometry = read_sar_metadata(path)
     assert geometry.image_size == (2000, 1500) and geometry.name == "simulated-scene-001"
-    # m; measured 0, 0
+    # m: read from the JSON's decimal text (exact), or derived by one division (<= 1 ulp: 4.4e-16 m at 2 m,
+    # 1.2e-10 m at 800 km); measured 0, 0
     assert abs(geometry.slant_range_spacing - 2.0) < 1e-14 and abs(geometry.near_slant_range - 800e3) < 1e-9
     lon, lat = geometry.footprint(0.0)
     col, row = geometry.project(lon, lat, 0.0)

@@ -82,8 +82,10 @@ def test_raw_doppler_products_use_the_annotated_doppler_polynomial(tmp_path):
     assert len(g.doppler_centroids) == 1
     dc = g.doppler_centroids[0]
     assert dc.coefficients == (35.0, -2500000.0)
-    # at the reference range time the Doppler is the constant term
-    assert abs(float(g.doppler_centroid(0.0, 0.5 * SPEED_OF_LIGHT * dc.t0)) - 35.0) < 1e-13  # Hz; measured 0
+    # at the reference range time the Doppler is the constant term.  Error budget: the range 0.5 c t0 and back
+    # (2 r / c) round twice, so tau - t0 may be up to 2 ulp(t0) (t0 ~ 5 ms: 1.7e-18 s), times the slope 2.5e6 Hz/s
+    # is 4.3e-12 Hz, plus ulp(35 Hz) = 7e-15: bound 1e-11 Hz (measured 0)
+    assert abs(float(g.doppler_centroid(0.0, 0.5 * SPEED_OF_LIGHT * dc.t0)) - 35.0) < 1e-11
     lon, lat = zero.localise(6000.0, 7500.0, 0.0)
     row0 = zero.project(lon, lat, 0.0)[1]
     row1 = g.project(lon, lat, 0.0)[1]

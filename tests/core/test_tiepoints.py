@@ -270,6 +270,8 @@ def test_block_adjustment_splits_the_bias_along_and_across_the_curves(scene):
     # px: the shift from 38 points with 0.3 px noise is within 0.1 px of the injected one (test_block_adjustment)
     assert sp["along_px"] == pytest.approx(b @ t, abs=0.1)
     assert sp["across_px"] == pytest.approx(b @ np.array([-t[1], t[0]]), abs=0.1)
+    # along_m is computed as this very quotient of the same two doubles: equal bit for bit (rel 1e-12 allows
+    # the dot product b.t to be formed once more in another order: <= 2 eps)
     assert sp["along_m"] == pytest.approx(sp["along_px"] / sp["px_per_m"], rel=1e-12)
     # the standard deviations: sigma0 (~0.3 px) over sqrt(38 points)
     assert 0.02 < sp["across_std_px"] < 0.1 and 0.02 < sp["along_std_px"] < 0.1

@@ -558,6 +558,8 @@ def test_save_curves_to_a_geopackage(dock, scene, tmp_path, find_leftovers):
             np.testing.assert_allclose(row["_geometry"][:, 2], curves.heights, rtol=0, atol=1e-9)  # Z = height, m
             stats = straightness(curves.col[0], curves.row[0])
             for key in ("lin_rms_px", "lin_max_px", "quad_max_px", "length_px"):
+                # the same fit on the same curve in another process and stored as float64: equal up to the
+                # fit's summation order (~1e-15 relative); abs 1e-12 px only for a straight curve's zero residual
                 assert row[key] == pytest.approx(stats[key], rel=1e-9, abs=1e-12), key
             assert row["n_outside"] == int(np.sum(~curves.inside[0]))
         vertices_rows, kind = read_gpkg_table(path, "vertices_in_optical_true")

@@ -62,7 +62,9 @@ def test_despeckle_keeps_the_rpc_and_measures_the_enl(sarstereo_provider, small_
     col, row = rng.uniform(0, w, 40), rng.uniform(0, h, 40)
     for height in (550.0, 600.0):
         lonlat = _pixel_to_ground(src, col, row, height)
-        np.testing.assert_allclose(_pixel_to_ground(out, col, row, height), lonlat, rtol=0, atol=1e-12)  # degrees
+        # degrees: GDAL's transformer on identical RPC metadata (asserted above) repeats the same computation bit
+        # for bit; 1e-12 deg (0.1 um) only allows its iteration to stop one step apart
+        np.testing.assert_allclose(_pixel_to_ground(out, col, row, height), lonlat, rtol=0, atol=1e-12)
         np.testing.assert_allclose(_ground_to_pixel(out, lonlat[:, 0], lonlat[:, 1], height),
                                    _ground_to_pixel(src, lonlat[:, 0], lonlat[:, 1], height), rtol=0, atol=1e-9)
     # the results are the ENL a plain numpy search of the least varying block finds (float32 output: 1e-6)
