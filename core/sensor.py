@@ -295,6 +295,8 @@ def transfer(source, target, col, row, h):
     broadcast against each other; NaN where the source cannot localise or the ground point lies outside the
     target model's validity."""
     col, row, h = (np.asarray(v, np.float64) for v in np.broadcast_arrays(col, row, h))
+    shape = h.shape
+    col, row, h = col.ravel(), row.ravel(), h.ravel()  # scalars too (0-d arrays take no masked assignment)
     lon, lat = source.localise(col, row, h, on_failure="nan")
     lon, lat = np.asarray(lon, np.float64), np.asarray(lat, np.float64)
     ok = np.isfinite(lon) & np.isfinite(lat)
@@ -304,7 +306,17 @@ def transfer(source, target, col, row, h):
     tr = np.full(h.shape, np.nan)
     if ok.any():
         tc[ok], tr[ok] = target.project(lon[ok], lat[ok], h[ok])
-    return tc, tr
+    return tc.reshape(shape), tr.reshape(shape)
+
+
+def curve_tangent(source, target, col, row, h, dh: float = 1.0):
+    """``(tc, tr, uc, ur)``: the target pixels of source pixels at heights h (:func:`transfer`) and the tangent of
+    their epipolar curves there, target px per metre of height (central differences over +- ``dh``)."""
+    tc, tr = transfer(source, target, col, row, h)
+    h = np.asarray(h, np.float64)
+    cp, rp = transfer(source, target, col, row, h + dh)
+    cm, rm = transfer(source, target, col, row, h - dh)
+    return tc, tr, (cp - cm) / (2 * dh), (rp - rm) / (2 * dh)
 
 
 def localise_on_dem(model, col, row, dem, tol_m: float = 1e-3, max_iter: int = 60, on_failure: str = "raise"):

@@ -37,7 +37,7 @@ import numpy as np
 from ..errors import InputError, InsufficientDataError, ValidityError
 from ..geodesy import geodetic_to_ecef
 from ..progress import Progress, check_cancelled, ensure_progress
-from ..sensor import in_image, localise_on_dem, model_name, require_overlap
+from ..sensor import curve_tangent, in_image, localise_on_dem, model_name, require_overlap
 from .bias import MODELS, BiasCorrection, CorrectedModel, parameter_names
 
 __all__ = ["AdjustmentResult", "CheckResult", "TiePoints", "adjust", "check_points_residuals", "curve_split",
@@ -297,11 +297,8 @@ def curve_split(ref_model, tgt_model, correction: BiasCorrection, cov: np.ndarra
     correction's parameters (px^2), propagated to the two parts' standard deviations.  None where the curve has
     no direction (the models cannot carry the pixel).
     """
-    from ..sensor import transfer
-
-    c, r = np.array([ref_col, ref_col], float), np.array([ref_row, ref_row], float)
-    tc, tr = transfer(ref_model, tgt_model, c, r, np.array([h + 1.0, h - 1.0]))
-    d = np.array([tc[0] - tc[1], tr[0] - tr[1]]) / 2.0
+    _, _, uc, ur = curve_tangent(ref_model, tgt_model, ref_col, ref_row, h)
+    d = np.array([float(uc), float(ur)])
     rate = float(np.hypot(*d))
     if not (math.isfinite(rate) and rate > 0):
         return None

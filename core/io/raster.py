@@ -19,7 +19,8 @@ from osgeo import gdal, osr
 from ..errors import InputError, OutputError
 from .outputs import atomic_output
 
-__all__ = ["create_geotiff", "is_gdal_connection", "open_raster", "raster_size", "read_raster", "write_geotiff"]
+__all__ = ["RasterWindows", "amplitude", "create_geotiff", "is_gdal_connection", "open_raster", "raster_size",
+           "read_raster", "write_geotiff"]
 
 _CONNECTION = re.compile(r"^(/vsi[a-z0-9_]+/|[A-Za-z][A-Za-z0-9_]+:)")
 
@@ -52,6 +53,61 @@ def open_raster(name: str | os.PathLike, what: str = "raster"):
         raise InputError(f"GDAL cannot open the {what} {text}{': ' + message if message else ''}.",
                          "Give a raster GDAL reads (GeoTIFF, VRT, ...).")
     return ds
+
+
+def amplitude(data: np.ndarray, nodata=None, dtype=np.float32) -> np.ndarray:
+    """A band's pixels as real values for matching and display: complex pixels as their modulus, the no-data
+    value and non-finite pixels as NaN, in ``dtype``."""
+    out = np.abs(data) if np.iscomplexobj(data) else data
+    out = np.array(out, dtype=dtype)
+    if nodata is not None and not np.isnan(nodata):
+        out[out == nodata] = np.nan
+    out[~np.isfinite(out)] = np.nan
+    return out
+
+
+class RasterWindows:
+    """Windows of a raster read with GDAL: ``read(col_off, row_off, width, height)`` (the signature of GDAL's
+    ``band.ReadAsArray``) as float64 :func:`amplitude`; with three bands or more the mean of the first three.
+
+    A context manager: the raster is open only inside ``with`` (no GDAL handle outlives the work, nor GDAL's
+    teardown at exit) and used only by the thread that opened it.
+    """
+
+    def __init__(self, path, what: str = "image"):
+        self.path, self.what = str(path), what
+        self.size = None
+        self._ds = None
+        self._bands = []
+
+    def __enter__(self) -> RasterWindows:
+        self._ds = open_raster(self.path, self.what)
+        self.size = (int(self._ds.RasterXSize), int(self._ds.RasterYSize))
+        count = self._ds.RasterCount
+        if count < 1:
+            self.close()
+            raise InputError(f"The raster {self.path} has no band.")
+        self._bands = [self._ds.GetRasterBand(i) for i in range(1, min(count, 3) + 1)] if count >= 3 \
+            else [self._ds.GetRasterBand(1)]
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+    def close(self) -> None:
+        self._bands = []
+        self._ds = None
+
+    def read(self, col_off: int, row_off: int, width: int, height: int) -> np.ndarray:
+        out = None
+        for band in self._bands:
+            data = band.ReadAsArray(int(col_off), int(row_off), int(width), int(height))
+            if data is None:
+                raise InputError(f"GDAL cannot read the window ({col_off}, {row_off}, {width} x {height} px) of "
+                                 f"{self.path}.")
+            data = amplitude(data, band.GetNoDataValue(), np.float64)
+            out = data if out is None else out + data
+        return out / len(self._bands)
 
 
 def raster_size(name: str | os.PathLike) -> tuple[int, int]:

@@ -41,6 +41,7 @@ from scipy import ndimage
 
 from .._jit import PARALLEL_LOCK, jit, prange
 from ..errors import InputError, NoOverlapError, ValidityError
+from ..io.raster import amplitude
 from ..progress import SubProgress, check_cancelled, ensure_progress
 from .band import curve_positions, curve_samples, match_band
 from .filters import remove_small_regions
@@ -293,12 +294,7 @@ def read_grid_image(path: str, band: int, grid: Grid) -> np.ndarray:
                          resample_alg=gdal.GRIORA_Average if grid.step != 1 else gdal.GRIORA_NearestNeighbour)
     if data is None:
         raise InputError(f"GDAL could not read {path}.")
-    if np.iscomplexobj(data):
-        data = np.abs(data)
-    data = data.astype(np.float32)
-    if nodata is not None and not math.isnan(nodata):
-        data[data == nodata] = np.nan
-    out[gy0:gy1, gx0:gx1] = data
+    out[gy0:gy1, gx0:gx1] = amplitude(data, nodata)
     return out
 
 
@@ -321,12 +317,7 @@ class TargetWindow:
         data = b.ReadAsArray(x0, y0, x1 - x0, y1 - y0, buf_xsize=max(1, (x1 - x0) // f),
                              buf_ysize=max(1, (y1 - y0) // f),
                              resample_alg=gdal.GRIORA_Average if f > 1 else gdal.GRIORA_NearestNeighbour)
-        if np.iscomplexobj(data):
-            data = np.abs(data)
-        data = data.astype(np.float32)
-        if nodata is not None and not math.isnan(nodata):
-            data[data == nodata] = np.nan
-        self.data = data
+        self.data = amplitude(data, nodata)
 
 
 # --- one tile ---------------------------------------------------------------------------------------------

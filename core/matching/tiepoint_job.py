@@ -48,25 +48,11 @@ class TiePointJob:
 
 
 def _read(path: str, window, role: str) -> np.ndarray:
-    """One band (the first) of a window as float32, no-data and non-finite values NaN, complex pixels as
-    their amplitude."""
-    from osgeo import gdal
+    """A window (col_off, row_off, width, height) as float32 amplitudes (:class:`core.io.raster.RasterWindows`)."""
+    from ..io.raster import RasterWindows
 
-    ds = gdal.Open(str(path))
-    if ds is None:
-        raise InputError(f"The {role} raster {path} cannot be opened.")
-    band = ds.GetRasterBand(1)
-    c0, r0, w, h = window
-    a = band.ReadAsArray(int(c0), int(r0), int(w), int(h))
-    if a is None:
-        raise InputError(f"The {role} window {window} cannot be read from {path}.")
-    a = np.abs(a) if np.iscomplexobj(a) else a
-    out = np.asarray(a, np.float32)
-    nodata = band.GetNoDataValue()
-    if nodata is not None and math.isfinite(nodata):
-        out[a == nodata] = np.nan
-    out[~np.isfinite(out)] = np.nan
-    return out
+    with RasterWindows(path, f"{role} raster") as windows:
+        return windows.read(*window).astype(np.float32)
 
 
 def _clip_window(c0, r0, c1, r1, size) -> tuple[int, int, int, int]:

@@ -32,7 +32,7 @@ import numpy as np
 
 from ..errors import InputError, InsufficientDataError
 from ..progress import Progress, check_cancelled, ensure_progress
-from ..sensor import transfer
+from ..sensor import curve_tangent
 
 __all__ = ["AutoTiePoints", "across_model", "feature_tie_points", "given_tie_points", "intersect_on_curves",
            "structure_candidates",
@@ -114,19 +114,12 @@ def intersect_on_curves(ref_model, tgt_model, ref_col, ref_row, tgt_col, tgt_row
     """
     rc, rr, tc, tr = (np.asarray(v, np.float64).ravel() for v in (ref_col, ref_row, tgt_col, tgt_row))
     h = np.full(rc.shape, 0.5 * (h_min + h_max))
-    dh = 1.0
     for _ in range(iterations):
-        c0, r0 = transfer(ref_model, tgt_model, rc, rr, h)
-        cp, rp = transfer(ref_model, tgt_model, rc, rr, h + dh)
-        cm, rm = transfer(ref_model, tgt_model, rc, rr, h - dh)
-        uc, ur = (cp - cm) / (2 * dh), (rp - rm) / (2 * dh)
+        c0, r0, uc, ur = curve_tangent(ref_model, tgt_model, rc, rr, h)
         norm2 = uc * uc + ur * ur
         step = ((tc - c0) * uc + (tr - r0) * ur) / np.where(norm2 > 0, norm2, np.nan)
         h = np.clip(h + step, h_min, h_max)
-    c0, r0 = transfer(ref_model, tgt_model, rc, rr, h)
-    cp, rp = transfer(ref_model, tgt_model, rc, rr, h + dh)
-    cm, rm = transfer(ref_model, tgt_model, rc, rr, h - dh)
-    uc, ur = cp - cm, rp - rm
+    c0, r0, uc, ur = curve_tangent(ref_model, tgt_model, rc, rr, h)
     norm = np.hypot(uc, ur)
     uc, ur = uc / norm, ur / norm
     dc, dr = tc - c0, tr - r0

@@ -9,7 +9,7 @@ between canvas points and pixels, and draws the epipolar curves.
    curve in the target view (over the dock's heights, through the current
    correction) and the conjugate ``core.matching.conjugate.suggest_conjugate``
    suggests, searched along that curve in windows read with GDAL from the two
-   rasters that hold the sensor models (:class:`ImageWindows`), on a worker thread
+   rasters that hold the sensor models (``core.io.raster.RasterWindows``), on a worker thread
    (:mod:`.suggestion`): the click returns at once and the suggestion is drawn
    when it arrives.
 2. Enter accepts the suggestion; a click in the target view places the point
@@ -52,9 +52,9 @@ from .adjustment import DEFAULT_MODEL, AdjustmentState
 from .canvas_items import SuggestionItem, TiePointsItem
 from .drawing import point_marks
 from .store import TiePoint, TiePointStore, default_store_path, pair_key, read_tie_points, write_csv
-from .suggestion import Finder, ImageWindows, Request, Suggester
+from .suggestion import Finder, Request, Suggester
 
-__all__ = ["ImageWindows", "Pending", "TiePointController", "height_on_curve", "heights_reason"]
+__all__ = ["Pending", "TiePointController", "height_on_curve", "heights_reason"]
 
 #: the project entry (scope, key prefix) remembering each image pair's tie point file
 PROJECT_SCOPE = "sar_optical_stereo"

@@ -324,3 +324,25 @@ def test_standardised_residuals_of_a_shift_take_out_each_points_leverage(scene):
     np.testing.assert_allclose(res.standardised[res.used], expected[res.used], rtol=1e-9)
     # rejected points are not in the fit: no leverage to take out
     np.testing.assert_allclose(res.standardised[res.rejected], res.norm[res.rejected] / res.sigma0_px, rtol=1e-9)
+
+
+def test_transfer_and_curve_tangent_take_scalars_and_arrays_alike(pair):
+    """core.sensor.transfer on scalars gives the array call's numbers (the localisation's Newton iteration stops
+    within its 1e-9 px threshold; measured 7e-12 px apart, as a batch may take one more step), and
+    curve_tangent's slope is the chord over +-1 m of GDAL's own chain on the Pleiades pair (a smooth RPC: the
+    central difference's error is ~1e-9 px/m, GDAL's iterative inverse 1e-9 px: bound 1e-6 px/m)."""
+    from sar_optical_stereo.core.sensor import curve_tangent, transfer
+
+    paths, ra, rb = pair
+    cols, rows, hs = np.array([100.5, 700.25]), np.array([200.5, 650.75]), np.array([2300.0, 2350.0])
+    tc, tr = transfer(ra, rb, cols, rows, hs)
+    for k in range(2):
+        c, r = transfer(ra, rb, float(cols[k]), float(rows[k]), float(hs[k]))
+        assert np.shape(c) == ()
+        np.testing.assert_allclose([float(c), float(r)], [tc[k], tr[k]], atol=2e-9)  # px: two thresholds
+    c0, r0, uc, ur = curve_tangent(ra, rb, cols, rows, hs)
+    assert np.array_equal(c0, tc) and np.array_equal(r0, tr)
+    gp = _gdal_pixels(paths, cols, rows, hs + 1.0)
+    gm = _gdal_pixels(paths, cols, rows, hs - 1.0)
+    np.testing.assert_allclose(uc, (gp[0] - gm[0]) / 2.0, atol=1e-6)
+    np.testing.assert_allclose(ur, (gp[1] - gm[1]) / 2.0, atol=1e-6)
