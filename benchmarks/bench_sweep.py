@@ -28,7 +28,7 @@ from _children import REPO, link, runner
 def child(scene: Path, cost: str, runs: int) -> dict:
     sys.path.insert(0, link())
     from sar_optical_stereo.core.matching.sweep import SweepGeometry, SweepParams
-    from sar_optical_stereo.core.matching.tiles import _open_rpc, plan_sweep
+    from sar_optical_stereo.core.matching.tiles import open_rpc, plan_sweep
     from sar_optical_stereo.core.pointcloud.pipeline import PointCloudOutputs, sgm_point_cloud
 
     ref, tgt = str(scene / "sar_rpc.vrt"), str(scene / "optical_adjusted.vrt")
@@ -44,8 +44,8 @@ def child(scene: Path, cost: str, runs: int) -> dict:
         times.append(time.perf_counter() - t0)
         summary = run.summary
     # the geometry's share: the lattice of the biggest tile, alone
-    rmodel, _, _ = _open_rpc(ref, "reference")
-    tmodel, _, _ = _open_rpc(tgt, "target")
+    rmodel, _, _ = open_rpc(ref, "reference")
+    tmodel, _, _ = open_rpc(tgt, "target")
     job = max(plan.jobs, key=lambda j: j.grid.width * j.grid.height)
     t0 = time.perf_counter()
     geom = SweepGeometry(rmodel, tmodel, job.grid, job.heights)

@@ -42,197 +42,197 @@
 <context>
     <name>BlockAdjustmentAlgorithm</name>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="72"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="79"/>
         <source>Block adjustment (RPC bias correction)</source>
         <translation>Blockausgleichung (RPC-Bias-Korrektur)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="112"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="119"/>
         <source>Reference image (with RPC; stays fixed)</source>
         <translation>Referenzbild (mit RPC; bleibt unverändert)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="114"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="121"/>
         <source>Target image (with the RPC to correct)</source>
         <translation>Zielbild (mit dem zu korrigierenden RPC)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="116"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="123"/>
         <source>Tie points (fields ref_col, ref_row, tgt_col, tgt_row; id, enabled, h)</source>
         <translation>Verknüpfungspunkte (Felder ref_col, ref_row, tgt_col, tgt_row; id, enabled, h)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="119"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="126"/>
         <source>Height of points without h or DEM (m, ellipsoidal)</source>
         <translation>Höhe der Punkte ohne h oder DGM (m, ellipsoidisch)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="122"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="129"/>
         <source>DEM for points without h</source>
         <translation>DGM für Punkte ohne h</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="124"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="131"/>
         <source>Vertical datum of the DEM</source>
         <translation>Höhenbezug des DGM</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="125"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="132"/>
         <source>Correction model</source>
         <translation>Korrekturmodell</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="126"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="133"/>
         <source>Outlier threshold, at least (px)</source>
         <translation>Ausreißerschwelle, mindestens (px)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="129"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="136"/>
         <source>Outlier sigmas (threshold = this x a robust sigma)</source>
         <translation>Ausreißer-Sigmas (Schwelle = dieser Wert x ein robustes Sigma)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="137"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="144"/>
         <source>Check points (same fields, h required)</source>
         <translation>Kontrollpunkte (dieselben Felder, h erforderlich)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="140"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="147"/>
         <source>Target image with the corrected RPC (VRT)</source>
         <translation>Zielbild mit korrigiertem RPC (VRT)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="142"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="149"/>
         <source>Corrected RPC (GDAL _RPC.TXT)</source>
         <translation>Korrigierter RPC (GDAL _RPC.TXT)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="142"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="149"/>
         <source>RPC text (*.txt *.TXT)</source>
         <translation>RPC-Text (*.txt *.TXT)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="145"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="152"/>
         <source>Tie point residuals</source>
         <translation>Residuen der Verknüpfungspunkte</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="148"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="155"/>
         <source>Block adjustment report</source>
         <translation>Bericht der Blockausgleichung</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="148"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="155"/>
         <source>HTML files (*.html)</source>
         <translation>HTML-Dateien (*.html)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="152"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="159"/>
         <source>Bias of the target RPC at the image centre, columns (px)</source>
         <translation>Bias des Ziel-RPC in der Bildmitte, Spalten (px)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="153"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="160"/>
         <source>Bias of the target RPC at the image centre, rows (px)</source>
         <translation>Bias des Ziel-RPC in der Bildmitte, Zeilen (px)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="158"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="165"/>
         <source>RMS of the residuals of the used tie points (px)</source>
         <translation>RMS der Residuen der verwendeten Verknüpfungspunkte (px)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="159"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="166"/>
         <source>A-posteriori sigma (px)</source>
         <translation>A-posteriori-Sigma (px)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="160"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="167"/>
         <source>Tie points used</source>
         <translation>Verwendete Verknüpfungspunkte</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="161"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="168"/>
         <source>Tie points rejected</source>
         <translation>Verworfene Verknüpfungspunkte</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="162"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="169"/>
         <source>Check points: RMSE in the reference before (px)</source>
         <translation>Kontrollpunkte: RMSE im Referenzbild vorher (px)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="163"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="170"/>
         <source>Check points: RMSE in the reference after (px)</source>
         <translation>Kontrollpunkte: RMSE im Referenzbild nachher (px)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="164"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="171"/>
         <source>Refitted RPC: largest check-grid residual (px; 0 for a shift)</source>
         <translation>Neu angepasster RPC: größtes Residuum des Kontrollgitters (px; 0 beim Modell shift)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="173"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="180"/>
         <source>Give both the reference and the target image.</source>
         <translation>Geben Sie das Referenz- und das Zielbild an.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="176"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="183"/>
         <source>tie point table</source>
         <translation>Verknüpfungspunkttabelle</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="179"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="186"/>
         <source>check point table</source>
         <translation>Kontrollpunkttabelle</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="218"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="220"/>
         <source>Block adjustment</source>
         <translation>Blockausgleichung</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="218"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="220"/>
         <source>reference ({})</source>
         <translation>Referenz ({})</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="218"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="220"/>
         <source>target ({})</source>
         <translation>Ziel ({})</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="239"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="241"/>
         <source>{model}: bias of the target RPC {c:+.3f}, {r:+.3f} px (columns, rows) at the image centre; {used} tie points used, {rej} rejected ({ids}); RMS {rms:.3f} px, sigma0 {s0:.3f} px.</source>
         <translation>{model}: Bias des Ziel-RPC {c:+.3f}, {r:+.3f} px (Spalten, Zeilen) in der Bildmitte; {used} Verknüpfungspunkte verwendet, {rej} verworfen ({ids}); RMS {rms:.3f} px, Sigma0 {s0:.3f} px.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="239"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="241"/>
         <source>none</source>
         <translation>keine</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="252"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="254"/>
         <source>Check points in the reference image: RMSE {b:.3f} px before, {a:.3f} px after.</source>
         <translation>Kontrollpunkte im Referenzbild: RMSE {b:.3f} px vorher, {a:.3f} px nachher.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="154"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="161"/>
         <source>Bias across the epipolar curves at the points&apos; centre (px; from the tie points alone)</source>
         <translation>Versatz quer zu den Epipolarkurven im Schwerpunkt der Punkte (px; allein aus den Verknüpfungspunkten)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="156"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="163"/>
         <source>Bias along the epipolar curves at the points&apos; centre (px; rests on the heights)</source>
         <translation>Versatz entlang der Epipolarkurven im Schwerpunkt der Punkte (px; beruht auf den Höhen)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="246"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="248"/>
         <source>At the points&apos; centre: {a:+.3f} px across the epipolar curves (what the tie points alone determine), {b:+.3f} px along them ({m:+.2f} m of height: this part rests on the points&apos; heights, {r:.2f} px per metre).</source>
         <translation>Im Schwerpunkt der Punkte: {a:+.3f} px quer zu den Epipolarkurven (was die Verknüpfungspunkte allein bestimmen), {b:+.3f} px entlang ({m:+.2f} m Höhe: dieser Anteil beruht auf den Höhen der Punkte, {r:.2f} px je Meter).</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="75"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="82"/>
         <source>Corrects the RPC of a Target image (TARGET_RASTER, usually the optical image) to a Reference image (REFERENCE_RASTER, usually the SAR image with the RPC of sarstereo:sarrpc, whose geolocation is the accurate one and stays fixed) with Tie points (TIE_POINTS): a table or layer with the fields ref_col, ref_row, tgt_col, tgt_row (pixels, GDAL convention: 0,0 is the top-left corner) and optionally id, enabled (yes/no) and h (m, ellipsoidal); the simulator&apos;s tiepoints.csv loads as it is. Each tie point is localised in the reference at its height (its own h, else the DEM under it, else the constant Height, HEIGHT; Vertical datum of the DEM, DEM_DATUM: auto, ellipsoid, egm96 or egm2008) and projected with the target RPC; the difference to the target pixel is modelled by the Correction model (MODEL): shift (2 coefficients), shift_drift (a shift and a drift with the image row, 4) or affine (6) (Grodecki &amp; Dial; the paper&apos;s equation BA), estimated by iterative least squares. Tie points whose residual exceeds Outlier sigmas (OUTLIER_SIGMAS, default 3) times a robust sigma, but at least the Outlier threshold (OUTLIER_THRESHOLD_PX, px), are rejected one at a time and the adjustment repeated until the set is stable. Heights matter: along the epipolar curve a bias and a height error look alike (on the sample scene 1 m of height is 1.84 optical px), so give each point its height (e.g. from LiDAR), or use ground-level points with a DEM.
 
 Outputs: Target image with the corrected RPC (OUTPUT_RASTER, a VRT), the corrected RPC (OUTPUT_RPC, GDAL _RPC.TXT; a shift is folded exactly into the offsets, a drift or affine correction refitted to &lt;= 0.001 px), Tie point residuals (OUTPUT_RESIDUALS, a table with each point&apos;s residuals and a rejected flag) and an HTML report with the paper&apos;s two tables and a residual picture. With Check points (CHECK_POINTS, same fields, h required) the residuals of those independent points in the reference image are reported before and after (the paper&apos;s verification with LiDAR heights). Results: the target RPC&apos;s bias at the image centre (BIAS_COL_PX, BIAS_ROW_PX: its projection minus the true position, px), the RMS of the residuals (RMS_PX), the a-posteriori sigma, the points used and rejected; the bias at the points&apos; centre split across the epipolar curves (BIAS_ACROSS_PX: what tie points alone determine) and along them (BIAS_ALONG_PX: it rests on the heights; the report gives it in metres of height).
@@ -245,22 +245,22 @@ Ausgaben: Zielbild mit korrigiertem RPC (OUTPUT_RASTER, ein VRT), der korrigiert
 Höhen als Unbekannte (erweitert): geben Sie die Genauigkeit der eigenen h der Verknüpfungspunkte (TIE_POINT_H_SIGMA), des DGM (DEM_SIGMA) und der konstanten Höhe (HEIGHT_SIGMA) in m an, und die Höhe jedes Punkts wird mit dem Versatz geschätzt, an ihre Ausgangshöhe gebunden mit dieser Genauigkeit gegenüber 1 px in den Bildern (Grodecki &amp; Dial mit Bodenpunkten); eine leer gelassene Quelle bleibt fest. Der Versatz entlang der Kurven folgt dann den genauen Höhen: in der Beispielszene geben 5 Punkte mit LiDAR-Höhen (0,3 m) und 35 mit DGM-Höhen (20 m) den eingebrachten Versatz auf 0,02 px genau, wo feste DGM-Höhen 22 px daneben liegen. Verworfen wird nach standardisierten Residuen (die Hebelwirkung jedes Punkts herausgerechnet).</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="132"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="139"/>
         <source>Accuracy of the tie points&apos; own h (m; empty: fixed)</source>
         <translation>Genauigkeit der eigenen h der Verknüpfungspunkte (m; leer: fest)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="132"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="139"/>
         <source>Accuracy of the DEM heights (m; empty: fixed)</source>
         <translation>Genauigkeit der DGM-Höhen (m; leer: fest)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="132"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="139"/>
         <source>Accuracy of the constant height (m; empty: fixed)</source>
         <translation>Genauigkeit der konstanten Höhe (m; leer: fest)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/block_adjustment.py" line="264"/>
+        <location filename="../processing_provider/algorithms/block_adjustment.py" line="266"/>
         <source>A height accuracy of {v} m: give a positive number of metres, or leave it empty to hold those heights fixed.</source>
         <translation>Eine Höhengenauigkeit von {v} m: geben Sie eine positive Zahl von Metern an, oder lassen Sie das Feld leer, um diese Höhen festzuhalten.</translation>
     </message>
@@ -622,97 +622,87 @@ Ergebnisse: die äquivalente Anzahl der Looks (ENL = Mittelwert^2 / Varianz der 
 <context>
     <name>EpipolarCurvesAlgorithm</name>
     <message>
-        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="123"/>
+        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="120"/>
         <source>Epipolar curves</source>
         <translation>Epipolarkurven</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="103"/>
+        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="100"/>
         <source>Source image (with RPC)</source>
         <translation>Quellbild (mit RPC)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="104"/>
+        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="101"/>
         <source>Target image (with RPC)</source>
         <translation>Zielbild (mit RPC)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="114"/>
+        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="111"/>
         <source>Lowest height (m, ellipsoidal; empty: from the RPCs)</source>
         <translation>Niedrigste Höhe (m, ellipsoidisch; leer: aus den RPCs)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="117"/>
+        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="114"/>
         <source>Highest height (m, ellipsoidal; empty: from the RPCs)</source>
         <translation>Größte Höhe (m, ellipsoidisch; leer: aus den RPCs)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="120"/>
+        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="117"/>
         <source>Height step (m)</source>
         <translation>Höhenschritt (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="125"/>
+        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="122"/>
         <source>Epipolar curve vertices</source>
         <translation>Stützpunkte der Epipolarkurven</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="128"/>
+        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="125"/>
         <source>Straightness and conjugacy report</source>
         <translation>Bericht zu Geradheit und Konjugiertheit</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="128"/>
+        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="125"/>
         <source>HTML files (*.html)</source>
         <translation>HTML-Dateien (*.html)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="131"/>
+        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="128"/>
         <source>Number of curves</source>
         <translation>Anzahl der Kurven</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="132"/>
+        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="129"/>
         <source>Points skipped</source>
         <translation>Übersprungene Punkte</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="184"/>
-        <source>The points table is empty.</source>
-        <translation>Die Punkttabelle ist leer.</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="185"/>
-        <source>point geometries ({})</source>
-        <translation>Punktgeometrien ({})</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="187"/>
+        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="155"/>
         <source>{n} source point(s) read from {how}.</source>
         <translation>{n} Quellpunkt(e) gelesen aus {how}.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="195"/>
+        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="163"/>
         <source>Give both the source and the target image.</source>
         <translation>Geben Sie das Quell- und das Zielbild an.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="228"/>
+        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="195"/>
         <source>Point {id} skipped: {why}.</source>
         <translation>Punkt {id} übersprungen: {why}.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="252"/>
+        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="219"/>
         <source>Heights {lo:g}..{hi:g} m every {st:g} m; the target is {how}.</source>
         <translation>Höhen {lo:g}..{hi:g} m alle {st:g} m; das Ziel ist {how}.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="244"/>
+        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="211"/>
         <source>Epipolar curves: straightness and conjugacy</source>
         <translation>Epipolarkurven: Geradheit und Konjugiertheit</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="79"/>
+        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="76"/>
         <source>Epipolar curves of pixels of a Source image in a Target image (SOURCE_RASTER, TARGET_RASTER: any rasters with an RPC: a file, a VRT from sarstereo:sarrpc or sarstereo:attachrpc, a layer; rasters that also carry GCPs work too): each pixel is localised with the source RPC at the heights Lowest height, Lowest height + Height step, ..., Highest height (HEIGHT_MIN, HEIGHT_STEP, HEIGHT_MAX; m, ellipsoidal; default: the heights both RPCs are valid for; heights outside an RPC's HEIGHT_OFF ± HEIGHT_SCALE are refused) and projected with the target RPC.
 
 Source points (POINTS) is a point layer or a table (a CSV such as the simulator's tiepoints.csv). With the Column field and Row field (COL_FIELD, ROW_FIELD; default: fields col and row, else ref_col and ref_row) the source pixels are read from the attributes (GDAL convention: 0,0 is the image's top-left corner); without such fields, from the point geometries, in the source raster's display coordinates as QGIS shows it (EPSG:4326 for a raster shown through its RPC, pixel space x = col, y = -row for a raster without georeferencing).
@@ -725,49 +715,44 @@ Quellpunkte (POINTS) ist ein Punktlayer oder eine Tabelle (eine CSV-Datei wie di
 Epipolarkurven (OUTPUT) enthält eine Linie je Punkt in den Anzeigekoordinaten des Zielrasters, Stützpunkte nach Höhe geordnet, mit der Geradheit der Kurve (RMS und größtes Residuum einer Geradenanpassung, größtes Residuum einer Parabelanpassung, Länge, in Zielpixeln) und der Zahl ihrer Stützpunkte außerhalb des Zielbildes; Stützpunkte der Epipolarkurven (OUTPUT_POINTS) jeden Stützpunkt mit seiner Höhe, seinem Zielpixel und ob er im Zielbild liegt. Punkte außerhalb des Quellbildes und Kurven, die ganz außerhalb des Zielbildes liegen, werden gemeldet und übersprungen; erreicht keine Kurve das Zielbild, überlappen die Bilder in diesen Höhen nicht, und der Algorithmus bricht mit dieser Meldung ab.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="105"/>
+        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="102"/>
         <source>Source points (point layer, or table with pixel fields)</source>
         <translation>Quellpunkte (Punktlayer oder Tabelle mit Pixelfeldern)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="108"/>
+        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="105"/>
         <source>Column field (source pixels)</source>
         <translation>Spaltenfeld (Quellpixel)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="111"/>
+        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="108"/>
         <source>Row field (source pixels)</source>
         <translation>Zeilenfeld (Quellpixel)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="143"/>
+        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="140"/>
         <source>Give both the column and the row field; the points have the fields {have}.</source>
         <translation>Geben Sie Spalten- und Zeilenfeld an; die Punkte haben die Felder {have}.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="143"/>
+        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="140"/>
         <source>none</source>
         <translation>keine</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="167"/>
-        <source>Point {id}: {c}/{r} are not numbers.</source>
-        <translation>Punkt {id}: {c}/{r} sind keine Zahlen.</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="172"/>
-        <source>Point {id} has no point geometry, and the points have no pixel fields (col/row or ref_col/ref_row; they have {have}). Choose the Column field and Row field (COL_FIELD, ROW_FIELD).</source>
-        <translation>Punkt {id} hat keine Punktgeometrie, und die Punkte haben keine Pixelfelder (col/row oder ref_col/ref_row; sie haben {have}). Wählen Sie Spaltenfeld und Zeilenfeld (COL_FIELD, ROW_FIELD).</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="185"/>
-        <source>fields {c}/{r}</source>
-        <translation>Feldern {c}/{r}</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="237"/>
+        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="204"/>
         <source>{n} of {m} point(s) have no curve in the target image.</source>
         <translation>{n} von {m} Punkt(en) haben keine Kurve im Zielbild.</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="151"/>
+        <source>points</source>
+        <translation>Punkte</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/epipolar_curves.py" line="151"/>
+        <source>Name pixel fields col/row or ref_col/ref_row, or choose the Column field and Row field (COL_FIELD, ROW_FIELD).</source>
+        <translation>Benennen Sie Pixelfelder col/row oder ref_col/ref_row, oder wählen Sie das Spalten- und das Zeilenfeld (COL_FIELD, ROW_FIELD).</translation>
     </message>
 </context>
 <context>
@@ -1157,252 +1142,252 @@ Epipolarkurven (OUTPUT) enthält eine Linie je Punkt in den Anzeigekoordinaten d
 <context>
     <name>PointCloudAccuracyAlgorithm</name>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="120"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="107"/>
         <source>Point cloud accuracy (against a reference cloud)</source>
         <translation>Genauigkeit einer Punktwolke (gegenüber einer Referenzpunktwolke)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="168"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="155"/>
         <source>Point cloud to assess</source>
         <translation>Zu bewertende Punktwolke</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="168"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="155"/>
         <source>The reconstructed cloud: LAS/LAZ, PLY, CSV or XYZ (x, y, z; m) or a GeoPackage point layer.</source>
         <translation>Die rekonstruierte Punktwolke: LAS/LAZ, PLY, CSV oder XYZ (x, y, z; m) oder ein GeoPackage-Punktlayer.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="171"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="158"/>
         <source>Reference point cloud (e.g. LiDAR)</source>
         <translation>Referenzpunktwolke (z. B. LiDAR)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="171"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="158"/>
         <source>The reference, e.g. airborne LiDAR (LAS/LAZ, PLY, CSV, XYZ or GeoPackage); its CRS is the CRS of the comparison.</source>
         <translation>Die Referenz, z. B. luftgestütztes LiDAR (LAS/LAZ, PLY, CSV, XYZ oder GeoPackage); ihr KBS ist das KBS des Vergleichs.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="175"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="162"/>
         <source>Reference points per plane (k)</source>
         <translation>Referenzpunkte je Ebene (k)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="175"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="162"/>
         <source>How many nearest reference points the plane of each point is fitted to (at least 3; the paper used 6).</source>
         <translation>An wie viele nächste Referenzpunkte die Ebene jedes Punktes angepasst wird (mindestens 3; der Artikel verwendete 6).</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="180"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="167"/>
         <source>Largest neighbour distance (m)</source>
         <translation>Größter Nachbarabstand (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="193"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="180"/>
         <source>DEM for the outlier filter (e.g. SRTM)</source>
         <translation>DGM für den Ausreißerfilter (z. B. SRTM)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="193"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="180"/>
         <source>A DEM: points farther than the DEM threshold from it (in height) are removed for the second set of statistics.</source>
         <translation>Ein DGM: Punkte, die (in der Höhe) weiter als die DGM-Schwelle davon entfernt sind, werden für die zweite Statistik entfernt.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="197"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="184"/>
         <source>Vertical datum of the DEM</source>
         <translation>Höhenbezug des DGM</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="197"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="184"/>
         <source>auto: as the DEM declares (EGM96 where it declares none); ellipsoid, egm96 or egm2008: the DEM&apos;s heights are of that datum.</source>
         <translation>auto: wie im DGM angegeben (EGM96, wenn es keinen angibt); ellipsoid, egm96 oder egm2008: Die Höhen des DGM beziehen sich auf diesen Höhenbezug.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="201"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="188"/>
         <source>DEM threshold (m)</source>
         <translation>DGM-Schwelle (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="201"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="188"/>
         <source>Points whose height differs from the DEM (ellipsoidal) by more than this (m) are outliers (the paper: 5 m from SRTM).</source>
         <translation>Punkte, deren Höhe um mehr als diesen Wert (m) vom DGM (ellipsoidisch) abweicht, sind Ausreißer (im Artikel: 5 m gegenüber SRTM).</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="205"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="192"/>
         <source>CRS of clouds that have none</source>
         <translation>KBS von Punktwolken ohne KBS</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="205"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="192"/>
         <source>The CRS of a cloud whose file declares none (CSV, XYZ, PLY); a projected CRS in metres.</source>
         <translation>Das KBS einer Punktwolke, deren Datei keines angibt (CSV, XYZ, PLY); ein projiziertes KBS in Metern.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="208"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="195"/>
         <source>Accuracy report</source>
         <translation>Genauigkeitsbericht</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="208"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="195"/>
         <source>HTML files (*.html)</source>
         <translation>HTML-Dateien (*.html)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="208"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="195"/>
         <source>HTML report with the paper&apos;s tables, histograms and a map of the distances.</source>
         <translation>HTML-Bericht mit den Tabellen des Artikels, Histogrammen und einer Karte der Abstände.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="212"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="199"/>
         <source>Accuracy statistics (CSV)</source>
         <translation>Genauigkeitsstatistik (CSV)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="212"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="199"/>
         <source>CSV files (*.csv)</source>
         <translation>CSV-Dateien (*.csv)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="212"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="199"/>
         <source>One row per set (all, dem_filtered), the columns named as the results (m; counts).</source>
         <translation>Eine Zeile je Menge (all, dem_filtered), die Spalten benannt wie die Ergebnisse (m; Anzahlen).</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="216"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="203"/>
         <source>Points with their distance</source>
         <translation>Punkte mit ihrem Abstand</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="216"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="203"/>
         <source>GeoPackage (*.gpkg);;CSV files (*.csv);;LAS files (*.las)</source>
         <translation>GeoPackage (*.gpkg);;CSV-Dateien (*.csv);;LAS-Dateien (*.las)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="216"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="203"/>
         <source>Every point of the cloud (in the reference&apos;s CRS) with distance, dx, dy, dz (m) and reason; GeoPackage PointZ, CSV or LAS by the extension.</source>
         <translation>Jeder Punkt der Punktwolke (im KBS der Referenz) mit distance, dx, dy, dz (m) und reason; GeoPackage PointZ, CSV oder LAS je nach Endung.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="223"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="210"/>
         <source>Mean of the X components (m)</source>
         <translation>Mittelwert der X-Komponenten (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="223"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="210"/>
         <source>Mean of the Y components (m)</source>
         <translation>Mittelwert der Y-Komponenten (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="224"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="211"/>
         <source>Mean of the Z components (m)</source>
         <translation>Mittelwert der Z-Komponenten (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="224"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="211"/>
         <source>STD of the X components (m)</source>
         <translation>Standardabweichung der X-Komponenten (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="225"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="212"/>
         <source>STD of the Y components (m)</source>
         <translation>Standardabweichung der Y-Komponenten (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="225"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="212"/>
         <source>STD of the Z components (m)</source>
         <translation>Standardabweichung der Z-Komponenten (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="226"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="213"/>
         <source>RMSE of the X components (m)</source>
         <translation>RMSE der X-Komponenten (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="226"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="213"/>
         <source>RMSE of the Y components (m)</source>
         <translation>RMSE der Y-Komponenten (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="227"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="214"/>
         <source>RMSE of the Z components (m)</source>
         <translation>RMSE der Z-Komponenten (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="228"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="215"/>
         <source>25 % quantile of the absolute distance (m)</source>
         <translation>25-%-Quantil des absoluten Abstands (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="229"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="216"/>
         <source>Median of the absolute distance (m)</source>
         <translation>Median des absoluten Abstands (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="230"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="217"/>
         <source>75 % quantile of the absolute distance (m)</source>
         <translation>75-%-Quantil des absoluten Abstands (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="231"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="218"/>
         <source>Mean of the absolute distance (m)</source>
         <translation>Mittelwert des absoluten Abstands (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="232"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="219"/>
         <source>Points evaluated</source>
         <translation>Bewertete Punkte</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="232"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="219"/>
         <source>Points excluded</source>
         <translation>Ausgeschlossene Punkte</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="237"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="224"/>
         <source>{what}, after the DEM filter</source>
         <translation>{what}, nach dem DGM-Filter</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="239"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="226"/>
         <source>Points removed by the DEM filter</source>
         <translation>Vom DGM-Filter entfernte Punkte</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="248"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="235"/>
         <source>Give both the point cloud and the reference point cloud.</source>
         <translation>Geben Sie sowohl die Punktwolke als auch die Referenzpunktwolke an.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="254"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="241"/>
         <source>OUTPUT_POINTS {path}: give a .gpkg, .csv or .las file.</source>
         <translation>OUTPUT_POINTS {path}: Geben Sie eine .gpkg-, .csv- oder .las-Datei an.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="285"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="272"/>
         <source>Point cloud accuracy</source>
         <translation>Genauigkeit der Punktwolke</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="307"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="294"/>
         <source>all points</source>
         <translation>alle Punkte</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="309"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="296"/>
         <source>after the DEM filter ({n} removed, |z - DEM| &gt; {t:g} m)</source>
         <translation>nach dem DGM-Filter ({n} entfernt, |z - DGM| &gt; {t:g} m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="314"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="301"/>
         <source>{which}: {n} points evaluated, {x} excluded; mean X, Y, Z {mx:+.3f}, {my:+.3f}, {mz:+.3f} m; STD {sx:.3f}, {sy:.3f}, {sz:.3f} m; RMSE {rx:.3f}, {ry:.3f}, {rz:.3f} m; absolute distance: quantiles 25/50/75 % {q25:.3f}, {q50:.3f}, {q75:.3f} m, mean {md:.3f} m.</source>
         <translation>{which}: {n} Punkte bewertet, {x} ausgeschlossen; Mittelwert X, Y, Z {mx:+.3f}, {my:+.3f}, {mz:+.3f} m; Standardabweichung {sx:.3f}, {sy:.3f}, {sz:.3f} m; RMSE {rx:.3f}, {ry:.3f}, {rz:.3f} m; absoluter Abstand: Quantile 25/50/75 % {q25:.3f}, {q50:.3f}, {q75:.3f} m, Mittelwert {md:.3f} m.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="180"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="167"/>
         <source>Points whose k nearest reference points are not all within this 3-D distance (m) are excluded (also points far above or below the reference); empty: no limit.</source>
         <translation>Punkte, deren k nächste Referenzpunkte nicht alle innerhalb dieses 3-D-Abstands (m) liegen, werden ausgeschlossen (auch Punkte weit über oder unter der Referenz); leer: keine Grenze.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="123"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="110"/>
         <source>Step 5 of the paper: the accuracy of a reconstructed Point cloud (POINT_CLOUD, e.g. the LAS of sarstereo:sgmpointcloud) against a Reference point cloud (REFERENCE, e.g. airborne LiDAR such as the simulator&apos;s reference.las). Both are files: LAS/LAZ, PLY, CSV or XYZ/TXT (x, y, z columns) or a GeoPackage point layer (file.gpkg|layername=... picks a layer). For every point a plane is fitted to its K nearest reference points (K_NEIGHBOURS, at least 3, default 6 as in the paper); its perpendicular distance to that plane (m) is the error, split into X, Y and Z components. Points whose nearest reference points lie farther than the Largest neighbour distance (MAX_NEIGHBOUR_DISTANCE, m; empty = no limit; a 3-D distance, so it also drops points far above or below the reference, the worst errors) or whose neighbours are degenerate (collinear, coincident) are excluded and counted. Points outside the reference&apos;s area (no reference point within 5 times the reference&apos;s typical point spacing in plan view) are left out and counted. The cloud is taken into the reference&apos;s CRS; a cloud without a CRS (CSV, XYZ, PLY) takes the CRS given (CRS); projected CRSs in metres suit best.
 
 Vertical datums: heights are compared in the reference&apos;s datum. The Vertical datum of the cloud (CLOUD_VERTICAL_DATUM) and of the reference (REFERENCE_VERTICAL_DATUM) are auto, ellipsoid, egm96 or egm2008: auto takes what the file&apos;s CRS declares (a compound CRS such as EPSG:32632+5773 for EGM96 heights, a 3-D CRS for ellipsoidal heights), else WGS84 ellipsoidal heights (what sarstereo:sgmpointcloud writes), as the log says; a datum chosen overrides the file&apos;s (logged). Where the two differ the cloud&apos;s heights are converted through PROJ&apos;s geoid grid (egm2008 needs us_nga_egm08_25.tif in PROJ&apos;s data folder).
@@ -1419,42 +1404,42 @@ Ausreißerentfernung mit einem DGM wie im Artikel (SRTM, 5 m): Mit einem DGM (DE
 Ausgaben: ein HTML-Bericht (OUTPUT_REPORT) mit den beiden Tabellen des Artikels (Mittelwert, Standardabweichung und RMSE der X-, Y-, Z-Komponenten; 25-/50-/75-%-Quantile und Mittelwert des absoluten Abstands) neben den Werten des Artikels für München und Berlin, den Ausschlüssen, Histogrammen der Abstände vor und nach dem DGM-Filter und einer Karte der Punkte nach Abstand (die näher als 1 m in Grün); die Statistiken als CSV-Tabelle (OUTPUT_TABLE, eine Zeile je Menge: all, dem_filtered); optional die Punkte mit ihrem Abstand (OUTPUT_POINTS: GeoPackage PointZ, CSV oder LAS je nach Endung; Felder distance, dx, dy, dz, reason: 0 verwendet, 1 zu wenige Referenzpunkte in Reichweite, 2 entartete Nachbarschaft, 3 nicht endlich, 4 vom DGM-Filter entfernt, 5 außerhalb des Gebiets der Referenz). Ergebnisse: MEAN_X, MEAN_Y, MEAN_Z, STD_X, STD_Y, STD_Z, RMSE_X, RMSE_Y, RMSE_Z (m), Q25, Q50, Q75, MEAN_DIST (m, des absoluten Abstands), N_EVALUATED, N_EXCLUDED für alle Punkte; dieselben mit _FILTERED nach dem DGM-Filter (NaN ohne DGM) sowie N_REMOVED (vom DGM-Filter entfernte Punkte).</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="185"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="172"/>
         <source>Vertical datum of the point cloud</source>
         <translation>Höhenbezug der Punktwolke</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="185"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="172"/>
         <source>auto: as the file&apos;s CRS declares (compound or 3-D), else ellipsoidal heights; ellipsoid, egm96 or egm2008: the cloud&apos;s heights are of that datum.</source>
         <translation>auto: wie im KBS der Datei angegeben (zusammengesetzt oder 3-D), sonst ellipsoidische Höhen; ellipsoid, egm96 oder egm2008: Die Höhen der Punktwolke beziehen sich auf diesen Höhenbezug.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="189"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="176"/>
         <source>Vertical datum of the reference</source>
         <translation>Höhenbezug der Referenz</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="189"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="176"/>
         <source>auto: as the file&apos;s CRS declares (compound or 3-D), else ellipsoidal heights; ellipsoid, egm96 or egm2008: the reference&apos;s heights are of that datum (LiDAR often comes in geoid heights).</source>
         <translation>auto: wie im KBS der Datei angegeben (zusammengesetzt oder 3-D), sonst ellipsoidische Höhen; ellipsoid, egm96 oder egm2008: Die Höhen der Referenz beziehen sich auf diesen Höhenbezug (LiDAR liegt oft in Geoidhöhen vor).</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="259"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="246"/>
         <source>Point cloud</source>
         <translation>Punktwolke</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="263"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="250"/>
         <source>Reference</source>
         <translation>Referenz</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="326"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="313"/>
         <source>{datum} (both clouds)</source>
         <translation>{datum} (beide Punktwolken)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="327"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="314"/>
         <source>{datum} (the reference&apos;s); the point cloud&apos;s {other} converted</source>
         <translation>{datum} (Höhenbezug der Referenz); {other} der Punktwolke umgerechnet</translation>
     </message>
@@ -1806,6 +1791,44 @@ Bildausschnitt (WINDOW, col_off,row_off,width,height in Pixeln des Produkts; ein
     </message>
 </context>
 <context>
+    <name>SarStereoLayers</name>
+    <message>
+        <location filename="../processing_provider/layers.py" line="28"/>
+        <source>The layer {name} is read by the {provider} provider, not from a file GDAL opens; save it as a GeoTIFF first.</source>
+        <translation>Der Layer {name} wird vom Anbieter {provider} gelesen, nicht aus einer Datei, die GDAL öffnet; speichern Sie ihn zuerst als GeoTIFF.</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/layers.py" line="30"/>
+        <source>Point {id}: {c}/{r} are not numbers.</source>
+        <translation>Punkt {id}: {c}/{r} sind keine Zahlen.</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/layers.py" line="31"/>
+        <source>Point {id} has no point geometry, and the {what} have no pixel fields (they have {have}).</source>
+        <translation>Punkt {id} hat keine Punktgeometrie, und die {what} haben keine Pixelfelder (vorhanden: {have}).</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/layers.py" line="33"/>
+        <source>none</source>
+        <translation>keine</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/layers.py" line="34"/>
+        <source>The {what} table is empty.</source>
+        <translation>Die Tabelle der {what} ist leer.</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/layers.py" line="35"/>
+        <source>fields {c}/{r}</source>
+        <translation>Feldern {c}/{r}</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/layers.py" line="36"/>
+        <source>point geometries ({})</source>
+        <translation>Punktgeometrien ({})</translation>
+    </message>
+</context>
+<context>
     <name>SarStereoParameters</name>
     <message>
         <location filename="../processing_provider/algorithms/params.py" line="17"/>
@@ -1851,7 +1874,7 @@ Bildausschnitt (WINDOW, col_off,row_off,width,height in Pixeln des Produkts; ein
 <context>
     <name>SarStereoPointClouds</name>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="37"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="35"/>
         <source>Point clouds ({patterns});;All files (*.*)</source>
         <translation>Punktwolken ({patterns});;Alle Dateien (*.*)</translation>
     </message>
@@ -2428,16 +2451,6 @@ Aus seinem Dialog gestartet, fügt der Algorithmus sar_rpc.vrt, optical.tif und 
         <location filename="../plugin/tiepoints/controller.py" line="72"/>
         <source>Along the epipolar curve a bias of the target image and a height error look alike, so the adjustment takes each point&apos;s height from elsewhere: its own h (typed into the table or loaded from a file), else the DEM (best for points on the ground), else the constant height.</source>
         <translation>Entlang der Epipolarkurve sind ein Bias des Zielbildes und ein Höhenfehler nicht zu unterscheiden; daher bezieht die Ausgleichung die Höhe jedes Punktes von außerhalb: sein eigenes h (in die Tabelle eingegeben oder aus einer Datei geladen), sonst das DGM (am besten für Punkte am Boden), sonst die konstante Höhe.</translation>
-    </message>
-    <message>
-        <location filename="../plugin/tiepoints/suggestion.py" line="50"/>
-        <source>The raster {path} has no band.</source>
-        <translation>Das Raster {path} hat kein Band.</translation>
-    </message>
-    <message>
-        <location filename="../plugin/tiepoints/suggestion.py" line="68"/>
-        <source>GDAL cannot read the window ({col}, {row}, {width} x {height} px) of {path}.</source>
-        <translation>GDAL kann den Ausschnitt ({col}, {row}, {width} x {height} px) von {path} nicht lesen.</translation>
     </message>
     <message>
         <location filename="../plugin/tiepoints/controller.py" line="150"/>
@@ -3149,162 +3162,142 @@ Aus seinem Dialog gestartet, fügt der Algorithmus sar_rpc.vrt, optical.tif und 
 <context>
     <name>TiePointsAlgorithm</name>
     <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="244"/>
+        <location filename="../processing_provider/algorithms/tie_points.py" line="216"/>
         <source>Automatic tie points</source>
         <translation>Automatische Verknüpfungspunkte</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="116"/>
+        <location filename="../processing_provider/algorithms/tie_points.py" line="120"/>
         <source>Reference image (with RPC; usually the SAR image)</source>
         <translation>Referenzbild (mit RPC; meist das SAR-Bild)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="118"/>
+        <location filename="../processing_provider/algorithms/tie_points.py" line="122"/>
         <source>Target image (with RPC; the one to be corrected)</source>
         <translation>Zielbild (mit RPC; das zu korrigierende)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="120"/>
+        <location filename="../processing_provider/algorithms/tie_points.py" line="124"/>
         <source>Lowest height (m, ellipsoidal; or a DEM)</source>
         <translation>Niedrigste Höhe (m, ellipsoidisch; oder ein DGM)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="122"/>
+        <location filename="../processing_provider/algorithms/tie_points.py" line="126"/>
         <source>Highest height (m, ellipsoidal; or a DEM)</source>
         <translation>Höchste Höhe (m, ellipsoidisch; oder ein DGM)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="124"/>
+        <location filename="../processing_provider/algorithms/tie_points.py" line="128"/>
         <source>DEM</source>
         <translation>DGM</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="125"/>
+        <location filename="../processing_provider/algorithms/tie_points.py" line="129"/>
         <source>Vertical datum of the DEM</source>
         <translation>Höhenbezug des DGM</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="126"/>
+        <location filename="../processing_provider/algorithms/tie_points.py" line="130"/>
         <source>DEM margin (m, searched on either side of the DEM)</source>
         <translation>DGM-Spielraum (m, beiderseits des DGM durchsucht)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="135"/>
+        <location filename="../processing_provider/algorithms/tie_points.py" line="139"/>
         <source>Method</source>
         <translation>Verfahren</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="136"/>
+        <location filename="../processing_provider/algorithms/tie_points.py" line="140"/>
         <source>Maximum points</source>
         <translation>Höchstzahl der Punkte</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="138"/>
+        <location filename="../processing_provider/algorithms/tie_points.py" line="142"/>
         <source>Window (col_off,row_off,width,height in reference pixels)</source>
         <translation>Fenster (col_off,row_off,Breite,Höhe in Referenzpixeln)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="140"/>
+        <location filename="../processing_provider/algorithms/tie_points.py" line="144"/>
         <source>Area of interest</source>
         <translation>Interessengebiet</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="141"/>
+        <location filename="../processing_provider/algorithms/tie_points.py" line="145"/>
         <source>Matching window (px, structure method)</source>
         <translation>Zuordnungsfenster (px, Strukturverfahren)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="143"/>
+        <location filename="../processing_provider/algorithms/tie_points.py" line="147"/>
         <source>Margin across the curves (target px, structure method)</source>
         <translation>Suchbreite quer zu den Kurven (Zielpixel, Strukturverfahren)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="146"/>
+        <location filename="../processing_provider/algorithms/tie_points.py" line="150"/>
         <source>Tie points</source>
         <translation>Verknüpfungspunkte</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="148"/>
+        <location filename="../processing_provider/algorithms/tie_points.py" line="152"/>
         <source>Tie point report</source>
         <translation>Bericht der Verknüpfungspunkte</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="148"/>
+        <location filename="../processing_provider/algorithms/tie_points.py" line="152"/>
         <source>HTML files (*.html)</source>
         <translation>HTML-Dateien (*.html)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="151"/>
+        <location filename="../processing_provider/algorithms/tie_points.py" line="155"/>
         <source>Number of tie points</source>
         <translation>Anzahl der Verknüpfungspunkte</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="152"/>
+        <location filename="../processing_provider/algorithms/tie_points.py" line="156"/>
         <source>Median across-curve offset in the target (px)</source>
         <translation>Median des Querversatzes zu den Kurven im Zielbild (px)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="154"/>
+        <location filename="../processing_provider/algorithms/tie_points.py" line="158"/>
         <source>Robust sigma of the across-curve offsets (px)</source>
         <translation>Robustes Sigma der Querversätze (px)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="168"/>
+        <location filename="../processing_provider/algorithms/tie_points.py" line="167"/>
         <source>Give both HEIGHT_MIN and HEIGHT_MAX (m, ellipsoidal), or a DEM.</source>
         <translation>Geben Sie HEIGHT_MIN und HEIGHT_MAX (m, ellipsoidisch) an, oder ein DGM.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="192"/>
-        <source>Row {n} of the points: {c}/{r} are not numbers.</source>
-        <translation>Zeile {n} der Punkte: {c}/{r} sind keine Zahlen.</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="197"/>
-        <source>Point {id} has no point geometry, and the points have no pixel fields (ref_col/ref_row or col/row; they have {have}).</source>
-        <translation>Punkt {id} hat keine Punktgeometrie, und die Punkte haben keine Pixelfelder (ref_col/ref_row oder col/row; vorhanden: {have}).</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="206"/>
-        <source>The reference points table (POINTS) is empty.</source>
-        <translation>Die Tabelle der Referenzpunkte (POINTS) ist leer.</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="207"/>
-        <source>{n} reference point(s) read.</source>
-        <translation>{n} Referenzpunkt(e) gelesen.</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="214"/>
+        <location filename="../processing_provider/algorithms/tie_points.py" line="186"/>
         <source>Give both the reference and the target image.</source>
         <translation>Geben Sie Referenz- und Zielbild an.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="224"/>
+        <location filename="../processing_provider/algorithms/tie_points.py" line="196"/>
         <source>tie point table</source>
         <translation>Tabelle der Verknüpfungspunkte</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="226"/>
+        <location filename="../processing_provider/algorithms/tie_points.py" line="198"/>
         <source>Give either reference points to match (POINTS) or tie points already measured (TIE_POINTS), not both.</source>
         <translation>Geben Sie entweder zuzuordnende Referenzpunkte (POINTS) oder bereits gemessene Verknüpfungspunkte (TIE_POINTS) an, nicht beides.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="244"/>
+        <location filename="../processing_provider/algorithms/tie_points.py" line="216"/>
         <source>reference ({})</source>
         <translation>Referenz ({})</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="244"/>
+        <location filename="../processing_provider/algorithms/tie_points.py" line="216"/>
         <source>target ({})</source>
         <translation>Ziel ({})</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="268"/>
+        <location filename="../processing_provider/algorithms/tie_points.py" line="240"/>
         <source>{n} tie points ({method}); across-curve offset in the target: median {m:+.3f} px, robust sigma {sg:.3f} px.</source>
         <translation>{n} Verknüpfungspunkte ({method}); Querversatz zu den Kurven im Zielbild: Median {m:+.3f} px, robustes Sigma {sg:.3f} px.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="79"/>
+        <location filename="../processing_provider/algorithms/tie_points.py" line="83"/>
         <source>Finds tie points between a Reference image (REFERENCE_RASTER, usually the SAR image with the RPC of sarstereo:sarrpc) and a Target image (TARGET_RASTER, the optical image whose RPC sarstereo:blockadjustment corrects), both with RPCs, and writes the table blockadjustment reads (id, ref_col, ref_row, tgt_col, tgt_row, h, score, distinctness, method, plus across_px and h_matched), as CSV or GeoPackage.
 
 Method (METHOD): features (SIFT features of both images, Lowe&apos;s ratio test and mutual matches, for two optical images), structure (for a SAR image: a window of Matching window px, MATCH_WINDOW, around each reference point mapped into the target at one height and searched along its epipolar curve, the height sweep, and Margin px, MARGIN_PX, across it, scored by oriented gradients), or auto (structure when either image is SAR, else features). Every match is then checked against the RPCs: its height is where it meets the reference pixel&apos;s epipolar curve, its across-curve offset must agree with a robust affine model of all the offsets (a target RPC bias moves every match across the curves by about the same amount).
@@ -3325,14 +3318,24 @@ Der Bericht (OUTPUT_REPORT) zählt jeden Schritt, gibt den Querversatz zu den Ku
 Bereits gemessene Verknüpfungspunkte (TIE_POINTS, die Tabelle von blockadjustment): nichts wird zugeordnet; die Punkte werden mit den RPCs geprüft (across_px, h_matched, der Bericht) und unverändert ausgegeben (ihre h und enabled wie angegeben), so dass ein Modell die Tabelle eines Nutzers nehmen kann, wo es eine gibt, und die Punkte sucht, wo keine ist.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="128"/>
+        <location filename="../processing_provider/algorithms/tie_points.py" line="132"/>
         <source>Reference points whose conjugates are wanted</source>
         <translation>Referenzpunkte, deren homologe Punkte gesucht sind</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/tie_points.py" line="131"/>
+        <location filename="../processing_provider/algorithms/tie_points.py" line="135"/>
         <source>Tie points already measured (checked and passed on, nothing matched)</source>
         <translation>Bereits gemessene Verknüpfungspunkte (geprüft und weitergegeben, nichts wird zugeordnet)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/tie_points.py" line="177"/>
+        <source>reference points (POINTS)</source>
+        <translation>Referenzpunkte (POINTS)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/tie_points.py" line="179"/>
+        <source>{n} reference point(s) read from {how}.</source>
+        <translation>{n} Referenzpunkt(e) gelesen aus {how}.</translation>
     </message>
 </context>
 </TS>

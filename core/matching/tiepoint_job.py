@@ -15,9 +15,12 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import InputError, NoOverlapError
+from ..io.raster import RasterWindows
 from ..progress import SubProgress, check_cancelled, ensure_progress
-from ..sensor import require_overlap, transfer
+from ..rpc.fit import whole_pixel_window
+from ..sensor import check_height_range, require_overlap, transfer
 from .tiepoints import AutoTiePoints, feature_tie_points, given_tie_points, structure_tie_points
+from .tiles import is_sar_image, open_rpc, window_from_lonlat
 
 __all__ = ["METHODS", "TiePointJob", "find_tie_points", "tie_point_report"]
 
@@ -49,8 +52,6 @@ class TiePointJob:
 
 def _read(path: str, window, role: str) -> np.ndarray:
     """A window (col_off, row_off, width, height) as float32 amplitudes (:class:`core.io.raster.RasterWindows`)."""
-    from ..io.raster import RasterWindows
-
     with RasterWindows(path, f"{role} raster") as windows:
         return windows.read(*window).astype(np.float32)
 
@@ -116,14 +117,11 @@ def find_tie_points(reference_path: str, target_path: str, *, h_min: float | Non
         given: tie points measured elsewhere (:class:`core.adjustment.block.TiePoints`): nothing is matched,
             they are checked and passed on (:func:`.tiepoints.given_tie_points`; method ``given``).
     """
-    from ..rpc.fit import whole_pixel_window
-    from .tiles import _open_rpc, is_sar_image, window_from_lonlat
-
     progress = ensure_progress(progress)
     if method not in METHODS:
         raise InputError(f"Unknown tie point method {method!r}.", f"Use one of {', '.join(METHODS)}.")
-    ref_model, _, ref_size = _open_rpc(reference_path, "reference")
-    tgt_model, _, tgt_size = _open_rpc(target_path, "target")
+    ref_model, _, ref_size = open_rpc(reference_path, "reference")
+    tgt_model, _, tgt_size = open_rpc(target_path, "target")
     lo = max(ref_model.height_range[0], tgt_model.height_range[0])
     hi = min(ref_model.height_range[1], tgt_model.height_range[1])
     if h_min is None or h_max is None:
@@ -138,8 +136,6 @@ def find_tie_points(reference_path: str, target_path: str, *, h_min: float | Non
     if not h_max > h_min:
         raise InputError(f"The height range {h_min:g}..{h_max:g} m is empty.",
                          "Give HEIGHT_MIN < HEIGHT_MAX, or a DEM inside both RPCs' height ranges.")
-    from ..sensor import check_height_range
-
     check_height_range(ref_model, h_min, h_max, "reference")
     check_height_range(tgt_model, h_min, h_max, "target")
     require_overlap(ref_model, tgt_model, h_min, h_max, names=("reference", "target"))

@@ -29,10 +29,13 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
+from scipy import ndimage
 
-from ..errors import InputError, InsufficientDataError
+from ..adjustment.block import TiePoints
+from ..errors import InputError, InsufficientDataError, SarStereoError
 from ..progress import Progress, check_cancelled, ensure_progress
-from ..sensor import curve_tangent
+from ..sensor import curve_tangent, localise_on_dem
+from .conjugate import suggest_conjugate
 
 __all__ = ["AutoTiePoints", "across_model", "feature_tie_points", "given_tie_points", "intersect_on_curves",
            "structure_candidates",
@@ -73,8 +76,6 @@ class AutoTiePoints:
 
     def to_tie_points(self):
         """The points as :class:`core.adjustment.block.TiePoints` (their heights included)."""
-        from ..adjustment.block import TiePoints
-
         return TiePoints(self.ids, self.ref_col, self.ref_row, self.tgt_col, self.tgt_row, h=self.h,
                          enabled=self.enabled)
 
@@ -305,8 +306,6 @@ def structure_candidates(image, grid: int, border: int, offset=(0, 0), smooth_px
     Images with a side over :data:`CANDIDATE_MAX_SIDE` are block-averaged first (the candidates then fall on
     the centres of the blocks).  Cells without a valid pixel give no candidate.
     """
-    from scipy import ndimage
-
     img = np.asarray(image, np.float64)
     f = max(1, int(math.ceil(max(img.shape) / CANDIDATE_MAX_SIDE)))
     if f > 1:
@@ -368,9 +367,6 @@ def structure_tie_points(ref_image, tgt_image, ref_model, tgt_model, *, h_min: f
     Kept: matches whose peak is distinct (``distinctness >= min_distinctness``) and whose across-curve offsets
     agree (:func:`across_model`, as for :func:`feature_tie_points`).
     """
-    from ..errors import SarStereoError
-    from ..sensor import localise_on_dem
-    from .conjugate import suggest_conjugate
 
     progress = ensure_progress(progress)
     if not (math.isfinite(h_min) and math.isfinite(h_max) and h_max > h_min):

@@ -178,7 +178,7 @@ def tile_memory_mb(width: int, height: int, n_hyp: int, cost: str = "census") ->
 def _open_model(path: str, role: str, model=None):
     """(sensor model, RPC metadata or {}, raster size): the given model, or the raster's RPC."""
     if model is None:
-        return _open_rpc(path, role)
+        return open_rpc(path, role)
     from ..sensor import SensorModel
 
     if not isinstance(model, SensorModel):
@@ -195,7 +195,7 @@ def _open_raster(path: str, role: str):
         raise InputError(f"The {role} raster {path} cannot be opened: {exc}") from None
 
 
-def _open_rpc(path: str, role: str):
+def open_rpc(path: str, role: str):
     from ..rpc.model import Rpc
 
     ds = _open_raster(path, role)

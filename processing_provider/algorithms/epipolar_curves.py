@@ -2,10 +2,8 @@
 
 from __future__ import annotations
 
-import numpy as np
 from qgis.core import (
     QgsCoordinateReferenceSystem,
-    QgsCoordinateTransform,
     QgsFeature,
     QgsFeatureSink,
     QgsFields,
@@ -21,7 +19,6 @@ from qgis.core import (
     QgsProcessingParameterFileDestination,
     QgsProcessingParameterNumber,
     QgsProcessingParameterRasterLayer,
-    QgsWkbTypes,
 )
 from qgis.PyQt.QtCore import QVariant
 
@@ -32,7 +29,7 @@ from ...core.io.outputs import OutputSet
 from ...core.progress import check_cancelled
 from ...core.rpc.io import pixel_grid_note, read_raster_rpc
 from ...core.sensor import common_height_range
-from ..layers import raster_parameter_source
+from ..layers import points_as_pixels, raster_parameter_source
 from ..qgis_compat import (
     FIELD_NUMERIC,
     NUMBER_DOUBLE,
@@ -149,43 +146,14 @@ class EpipolarCurvesAlgorithm(SarStereoAlgorithm):
                 return fields[c], fields[r]
         return None
 
-    def _source_pixels(self, source, parameters, layer_crs, mapping, context, feedback):
-        fields = {f.name().lower(): f.name() for f in source.fields()}
-        id_field = fields.get("id") or fields.get("src_id")
+    def _source_pixels(self, source, parameters, mapping, context, feedback):
         pixel_fields = self._pixel_fields(source, parameters, context)
-        ids, cols, rows = [], [], []
-        transform = None
-        if pixel_fields is None and mapping.kind != "pixel":
-            transform = QgsCoordinateTransform(source.sourceCrs(), layer_crs, context.transformContext())
-        for feature in source.getFeatures():
-            ident = feature[id_field] if id_field else feature.id()
-            if pixel_fields is not None:
-                try:
-                    cols.append(float(feature[pixel_fields[0]]))
-                    rows.append(float(feature[pixel_fields[1]]))
-                except (TypeError, ValueError) as err:
-                    raise QgsProcessingException(self.tr("Point {id}: {c}/{r} are not numbers.").format(
-                        id=ident, c=pixel_fields[0], r=pixel_fields[1])) from err
-            else:
-                geom = feature.geometry()
-                if geom.isNull() or geom.type() != QgsWkbTypes.GeometryType.PointGeometry:
-                    raise QgsProcessingException(self.tr(
-                        "Point {id} has no point geometry, and the points have no pixel fields (col/row or "
-                        "ref_col/ref_row; they have {have}). Choose the Column field and Row field "
-                        "(COL_FIELD, ROW_FIELD).").format(id=ident, have=", ".join(fields.values()) or "none"))
-                pt = geom.asPoint() if not geom.isMultipart() else geom.asMultiPoint()[0]
-                if transform is not None and layer_crs.isValid() and source.sourceCrs().isValid():
-                    pt = transform.transform(pt)
-                c, r = mapping.to_pixel(pt.x(), pt.y())
-                cols.append(float(c))
-                rows.append(float(r))
-            ids.append(ident)
-        if not ids:
-            raise QgsProcessingException(self.tr("The points table is empty."))
-        how = (self.tr("fields {c}/{r}").format(c=pixel_fields[0], r=pixel_fields[1]) if pixel_fields
-               else self.tr("point geometries ({})").format(mapping.describe()))
+        ids, cols, rows, how = points_as_pixels(
+            source, mapping, context, pixel_fields, id_fields=("id", "src_id"), what=self.tr("points"),
+            hint=self.tr("Name pixel fields col/row or ref_col/ref_row, or choose the Column field and Row field "
+                         "(COL_FIELD, ROW_FIELD)."))
         feedback.pushInfo(self.tr("{n} source point(s) read from {how}.").format(n=len(ids), how=how))
-        return ids, np.array(cols), np.array(rows)
+        return ids, cols, rows
 
     # -- running -----------------------------------------------------------------------------
     def compute(self, parameters, context, feedback, progress):
@@ -210,8 +178,7 @@ class EpipolarCurvesAlgorithm(SarStereoAlgorithm):
         source = self.parameterAsSource(parameters, self.POINTS, context)
         if source is None:
             raise QgsProcessingException(self.invalidSourceError(parameters, self.POINTS))
-        src_layer_crs = _crs(src_map) if src_map.kind != "pixel" else QgsCoordinateReferenceSystem()
-        ids, cols, rows = self._source_pixels(source, parameters, src_layer_crs, src_map, context, feedback)
+        ids, cols, rows = self._source_pixels(source, parameters, src_map, context, feedback)
         progress(0.2)
         curves = compute_epipolar_curves(src_rpc, tgt_rpc, cols, rows, h_min, h_max, h_step,
                                          source_size=(src_map.width, src_map.height),

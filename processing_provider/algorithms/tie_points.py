@@ -6,8 +6,6 @@ from pathlib import Path
 
 import numpy as np
 from qgis.core import (
-    QgsCoordinateReferenceSystem,
-    QgsCoordinateTransform,
     QgsFeature,
     QgsFeatureSink,
     QgsFields,
@@ -20,7 +18,6 @@ from qgis.core import (
     QgsProcessingParameterNumber,
     QgsProcessingParameterRasterLayer,
     QgsProcessingParameterString,
-    QgsWkbTypes,
 )
 from qgis.PyQt.QtCore import QVariant
 
@@ -29,7 +26,7 @@ from ...core.io.outputs import OutputSet, refuse_overwrite
 from ...core.matching.tiepoint_job import METHODS, find_tie_points, tie_point_report
 from ...core.progress import SubProgress, check_cancelled
 from ...core.rpc.io import pixel_grid_note
-from ..layers import raster_parameter_source
+from ..layers import points_as_pixels, raster_parameter_source
 from ..qgis_compat import NUMBER_DOUBLE, SOURCE_VECTOR, SOURCE_VECTOR_POINT, WKB_NO_GEOMETRY, new_field
 from .base import SarStereoAlgorithm
 from .params import (
@@ -177,37 +174,10 @@ class TiePointsAlgorithm(SarStereoAlgorithm):
         fields = {f.name().lower(): f.name() for f in source.fields()}
         pixel = next(((fields[c], fields[r]) for c, r in (("ref_col", "ref_row"), ("col", "row"))
                       if c in fields and r in fields), None)
-        mapping = transform = None
-        if pixel is None:
-            mapping = DisplayMapping.for_raster(ref_path)
-            if mapping.kind != "pixel" and mapping.crs and source.sourceCrs().isValid():
-                transform = QgsCoordinateTransform(source.sourceCrs(), QgsCoordinateReferenceSystem(mapping.crs),
-                                                   context.transformContext())
-        ids, pts = [], []
-        for n, feature in enumerate(source.getFeatures(), 1):
-            ident = str(feature[fields["id"]]) if "id" in fields and feature[fields["id"]] not in (None, "") \
-                else str(feature.id())
-            if pixel is not None:
-                try:
-                    pts.append((float(feature[pixel[0]]), float(feature[pixel[1]])))
-                except (TypeError, ValueError):
-                    raise QgsProcessingException(self.tr("Row {n} of the points: {c}/{r} are not numbers.").format(
-                        n=n, c=pixel[0], r=pixel[1])) from None
-            else:
-                geom = feature.geometry()
-                if geom.isNull() or geom.type() != QgsWkbTypes.GeometryType.PointGeometry:
-                    raise QgsProcessingException(self.tr(
-                        "Point {id} has no point geometry, and the points have no pixel fields (ref_col/ref_row "
-                        "or col/row; they have {have}).").format(id=ident, have=", ".join(fields.values())))
-                pt = geom.asPoint() if not geom.isMultipart() else geom.asMultiPoint()[0]
-                if transform is not None:
-                    pt = transform.transform(pt)
-                pts.append(tuple(float(v) for v in mapping.to_pixel(pt.x(), pt.y())))
-            ids.append(ident)
-        if not pts:
-            raise QgsProcessingException(self.tr("The reference points table (POINTS) is empty."))
-        feedback.pushInfo(self.tr("{n} reference point(s) read.").format(n=len(pts)))
-        return np.array(pts, np.float64), np.array(ids, dtype=object)
+        ids, cols, rows, how = points_as_pixels(source, DisplayMapping.for_raster(ref_path), context, pixel,
+                                                what=self.tr("reference points (POINTS)"))
+        feedback.pushInfo(self.tr("{n} reference point(s) read from {how}.").format(n=len(ids), how=how))
+        return np.column_stack([cols, rows]), np.array(ids, dtype=object)
 
     def compute(self, parameters, context, feedback, progress):
         ref_path = raster_parameter_source(self, parameters, self.REFERENCE_RASTER, context)

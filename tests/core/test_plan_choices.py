@@ -25,7 +25,7 @@ def test_the_plan_takes_the_gradients_from_the_images(small_scene_folder):
 
 
 def test_the_plan_matches_on_the_optical_grid_of_a_sar_optical_pair(small_scene_folder):
-    from sar_optical_stereo.core.matching.tiles import _open_rpc, plan_sweep
+    from sar_optical_stereo.core.matching.tiles import open_rpc, plan_sweep
 
     sar, opt = str(small_scene_folder / "sar_rpc.vrt"), str(small_scene_folder / "optical_true.vrt")
     plain = plan_sweep(sar, opt, h_min=550.0, h_max=600.0)
@@ -39,8 +39,8 @@ def test_the_plan_matches_on_the_optical_grid_of_a_sar_optical_pair(small_scene_
     # within the window's relief displacement of the grid)
     window = (40, 60, 80, 90)
     plan = plan_sweep(sar, opt, h_min=550.0, h_max=600.0, window=window, grid_image="auto")
-    smodel, _, _ = _open_rpc(sar, "reference")
-    omodel, _, _ = _open_rpc(opt, "target")
+    smodel, _, _ = open_rpc(sar, "reference")
+    omodel, _, _ = open_rpc(opt, "target")
     lon, lat = smodel.localise(np.array([80.0]), np.array([105.0]), np.array([575.0]))
     c, r = omodel.project(lon, lat, np.array([575.0]))
     g = plan.grid
