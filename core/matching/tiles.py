@@ -196,6 +196,8 @@ def _open_raster(path: str, role: str):
 
 
 def open_rpc(path: str, role: str):
+    """(RPC with the raster's image size, its RPC metadata dict, (width, height)) of a raster; InputError naming
+    the ``role`` ("reference", "target") where it cannot be opened or carries no RPC."""
     from ..rpc.model import Rpc
 
     ds = _open_raster(path, role)
