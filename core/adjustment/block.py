@@ -391,13 +391,6 @@ def adjust(ref_model, tgt_model, tie_points: TiePoints, model: str = "shift", de
     require_overlap(ref_model, tgt_model, float(enabled_h.min()), float(max(enabled_h.max(), enabled_h.min() + 1.0)),
                     names=("reference", "target"))
     check_cancelled(progress)
-    lon, lat = ref_model.localise(tp.ref_col, tp.ref_row, h, on_failure="nan")
-    lost = tp.enabled & ~(np.isfinite(lon) & np.isfinite(lat))
-    if lost.any():
-        raise ValidityError(f"Tie point(s) {', '.join(tp.ids[lost][:10])} cannot be localised with "
-                            f"{model_name(ref_model)} at their heights.",
-                            "Check their heights against the reference model's height range.")
-    progress(0.3)
     x, y = tp.tgt_col, tp.tgt_row
     n = len(tp)
     sigma_h = _height_sigmas(height_sigma, h_source)
@@ -425,15 +418,19 @@ def adjust(ref_model, tgt_model, tie_points: TiePoints, model: str = "shift", de
         return c, r
 
     def curve(hh):
-        """Projections at heights hh and the curve's tangent there (px per m)."""
+        """Projections at heights hh and the curve's tangent there (px per m), for the estimated heights."""
         c, r = carry(hh)
-        if not estimate:
-            return c, r, None, None
         cp, rp = carry(hh + 0.5)
         cm, rm = carry(hh - 0.5)
         return c, r, cp - cm, rp - rm
 
-    c0, r0, _, _ = curve(h_prior)
+    c0, r0 = carry(h_prior)  # at the starting heights: the fixed heights' projections, computed once
+    lost = tp.enabled & ~np.isfinite(c0)
+    if lost.any():
+        raise ValidityError(f"Tie point(s) {', '.join(tp.ids[lost][:10])} cannot be localised with "
+                            f"{model_name(ref_model)} at their heights.",
+                            "Check their heights against the reference model's height range.")
+    progress(0.3)
     before = np.concatenate([x - c0, y - r0])
     all_idx = np.arange(n)
 
@@ -444,7 +441,7 @@ def adjust(ref_model, tgt_model, tie_points: TiePoints, model: str = "shift", de
         k = idx.size
         hh = h_prior.copy()
         for _ in range(6 if estimate else 1):
-            c, r, uc, ur = curve(hh)
+            c, r, uc, ur = curve(hh) if estimate else (c0, r0, None, None)
             lx, ly = x - c, y - r
             a = design(idx)
             obs = np.concatenate([lx[idx], ly[idx]])
@@ -467,7 +464,7 @@ def adjust(ref_model, tgt_model, tie_points: TiePoints, model: str = "shift", de
             hh = hh + dh
             if np.nanmax(np.abs(dh)) < 1e-4:  # m: the curves bend by far less than a pixel over that
                 break
-        c, r, _, _ = curve(hh)
+        c, r = carry(hh) if estimate else (c0, r0)
         a_all = design(all_idx)
         vx, vy = x - c - a_all[:n] @ pc, y - r - a_all[n:] @ pc
         # redundancy shares of the used points' image residuals (1 - leverage); unused points: 1
