@@ -122,6 +122,7 @@ _GDAL_TYPES = {
     np.dtype(np.int32): gdal.GDT_Int32,
     np.dtype(np.float32): gdal.GDT_Float32,
     np.dtype(np.float64): gdal.GDT_Float64,
+    np.dtype(np.complex64): gdal.GDT_CFloat32,
 }
 
 

@@ -105,6 +105,15 @@ def _source_element(parent: ET.Element, tag: str, filename: str, relative: bool,
     ET.SubElement(src, "DstRect", xOff="0", yOff="0", xSize=w, ySize=h)
 
 
+def iq_bands(ds) -> bool:
+    """True for a raster whose two bands are the in-phase and quadrature parts of complex pixels (a SICD NITF:
+    image subcategories ``I`` and ``Q``)."""
+    if ds is None or ds.RasterCount != 2:
+        return False
+    cats = [(ds.GetRasterBand(i).GetMetadataItem("NITF_ISUBCAT") or "").strip().upper() for i in (1, 2)]
+    return cats == ["I", "Q"]
+
+
 def check_window(window, size: tuple[int, int]) -> tuple[int, int, int, int]:
     """``window`` (col_off, row_off, width, height) as whole pixels inside a raster of ``size`` (width, height).
 
@@ -160,6 +169,18 @@ def _vrt_xml(ds, filename: str, relative: bool, rpc: Rpc, metadata: dict[str, st
     for k, v in rpc.to_gdal_metadata().items():
         ET.SubElement(md_el, "MDI", key=k).text = v
     first_band = ds.GetRasterBand(1) if ds.RasterCount else None
+    if iq_bands(ds):
+        # a SICD NITF's complex pixels, which GDAL reads as two real bands (I and Q): one complex band, as every
+        # other SLC raster has, through GDAL's "complex" pixel function
+        el = ET.SubElement(root, "VRTRasterBand", dataType="CFloat32", band="1", subClass="VRTDerivedRasterBand")
+        ET.SubElement(el, "Description").text = "complex (I + jQ of the NITF's bands 1 and 2)"
+        ET.SubElement(el, "PixelFunctionType").text = "complex"
+        for i in (1, 2):
+            bx, by = ds.GetRasterBand(i).GetBlockSize()
+            _source_element(el, "SimpleSource", filename, relative, str(i), ds,
+                            (gdal.GetDataTypeName(ds.GetRasterBand(i).DataType), bx, by), window)
+        ET.indent(root, space="  ")
+        return ET.tostring(root, encoding="utf-8") + b"\n"
     for i in range(1, ds.RasterCount + 1):
         band = ds.GetRasterBand(i)
         dt = band.DataType
@@ -203,7 +224,7 @@ def _check_vrt(tmp: Path, ds, rpc: Rpc, size: tuple[int, int]) -> None:
                           "This is a bug: please report it with the raster's gdalinfo.")
     try:
         with _QuietGdal():
-            same = (vrt.RasterXSize, vrt.RasterYSize, vrt.RasterCount) == (*size, ds.RasterCount)
+            same = (vrt.RasterXSize, vrt.RasterYSize, vrt.RasterCount) == (*size, 1 if iq_bands(ds) else ds.RasterCount)
             md = vrt.GetMetadata("RPC") or {}
             same = same and vrt.GetGCPCount() == 0
         if not same or md != rpc.to_gdal_metadata():
@@ -335,7 +356,7 @@ def _check_geotiff(tmp: Path, ds, rpc: Rpc, size: tuple[int, int]) -> None:
     try:
         with _QuietGdal():
             md = back.GetMetadata("RPC") or {}
-            same = (back.RasterXSize, back.RasterYSize, back.RasterCount) == (*size, ds.RasterCount)
+            same = (back.RasterXSize, back.RasterYSize, back.RasterCount) == (*size, 1 if iq_bands(ds) else ds.RasterCount)
         ours = rpc.to_gdal_metadata()
         good = same and all(k in md for k in _SCALARS + _COEFFS)
         for k in _SCALARS + _COEFFS if good else ():

@@ -10,6 +10,8 @@ from ..io.xmlsafe import parse_xml
 from .generic import FORMAT_ID, is_generic_json, read_generic_json
 from .geometry import SarGeometry
 from .sentinel1 import is_sentinel1, read_sentinel1
+from .sicd import NITF_SUFFIXES, is_sicd_nitf, is_sicd_xml
+from .sicd_model import SicdModel, read_sicd
 from .terrasarx import find_terrasarx_xml, read_terrasarx
 
 __all__ = ["KNOWN_FORMATS", "find_sar_metadata", "read_sar_metadata"]
@@ -19,6 +21,7 @@ KNOWN_FORMATS = (
     "Sentinel-1 SAFE (folder, manifest.safe or annotation/s1?-*.xml; SM SLC and SM/IW/EW GRD)",
     "TerraSAR-X / TanDEM-X / PAZ level-1b main XML (level1Product; SSC and MGD) or its folder",
     f"generic SAR geometry JSON (format {FORMAT_ID!r}, docs/generic_sar_json.md)",
+    "SICD 1.1-1.5 (Umbra, Capella, ICEYE, ...): the NITF, or the SICD XML beside its image",
 )
 
 
@@ -28,12 +31,21 @@ def _unknown(path: Path, what: str) -> MetadataError:
                          "Give the product's metadata file or folder.")
 
 
-def read_sar_metadata(path, polarisation: str | None = None) -> SarGeometry:
+def _nitf_magic(path: Path) -> bool:
+    try:
+        with open(path, "rb") as fh:
+            return fh.read(4) in (b"NITF", b"NSIF")
+    except OSError:
+        return False
+
+
+def read_sar_metadata(path, polarisation: str | None = None) -> SarGeometry | SicdModel:
     """Read the rigorous SAR geometry of a product, whatever its supported format.
 
     Args:
         path: a Sentinel-1 SAFE folder / manifest.safe / annotation XML, a TerraSAR-X
-            level1Product XML or folder, or a generic SAR geometry JSON file.
+            level1Product XML or folder, a generic SAR geometry JSON file, or a SICD NITF or XML
+            (its model is a :class:`~.sicd_model.SicdModel`, SICD Volume 3's projection).
         polarisation: the polarisation to use where the product has several (Sentinel-1
             annotations differ per polarisation; TerraSAR-X layers share one geometry).
 
@@ -64,16 +76,10 @@ def read_sar_metadata(path, polarisation: str | None = None) -> SarGeometry:
         if root.tag == "level1Product":
             return read_terrasarx(path, polarisation)
         if root.tag == "SICD":
-            from .sicd import read_sicd_xml
-
-            meta = read_sicd_xml(path)  # a bistatic, incomplete or unknown SICD is refused naming the element
-            raise MetadataError(
-                f"{path} is a SICD {meta.version} ({meta.collector or 'unknown collector'}, grid {meta.grid_type}, "
-                f"{meta.image_form_algo}): it is read, but the SICD projection (SICD Volume 3) is not built yet, so "
-                "its geometry cannot be used.",
-                "Use the product's other metadata where the vendor ships it (e.g. a sensor model in another "
-                "format), or wait for SICD support.")
+            return read_sicd(path)  # an incomplete or unsupported SICD is refused naming the element
         raise _unknown(path, f"the XML root element is {root.tag!r}")
+    if name.endswith(NITF_SUFFIXES) or _nitf_magic(path):
+        return read_sicd(path)
     raise _unknown(path, "the file is neither XML, JSON nor manifest.safe")
 
 
@@ -86,7 +92,8 @@ def find_sar_metadata(raster_path) -> Path | None:
     """The SAR product metadata lying beside a raster, which :func:`read_sar_metadata` reads, or None.
 
     Looked for, in this order: a generic SAR JSON ``<stem>.json`` beside the raster (the
-    simulator's ``sar.tif`` and ``sar.json``), else the only generic SAR JSON in its folder;
+    simulator's ``sar.tif`` and ``sar.json``); a SICD NITF raster itself, or a SICD XML ``<stem>.xml``
+    beside the raster; else the only generic SAR JSON in its folder;
     a Sentinel-1 SAFE folder holding the raster (``<x>.SAFE/measurement/<raster>``) or beside it;
     a TerraSAR-X level-1b folder holding the raster (``<product>/IMAGEDATA/<raster>``) or the
     raster's own folder.  Only names and the first bytes of candidate files are read.
@@ -98,6 +105,11 @@ def find_sar_metadata(raster_path) -> Path | None:
     own = folder / f"{path.stem}.json"
     if is_generic_json(own):
         return own
+    if path.suffix.lower() in NITF_SUFFIXES and is_sicd_nitf(path):  # a SICD NITF carries its own metadata
+        return path
+    sicd = folder / f"{path.stem}.xml"
+    if is_sicd_xml(sicd):
+        return sicd
     jsons = [p for p in sorted(folder.glob("*.json")) if is_generic_json(p)]
     if len(jsons) == 1:
         return jsons[0]

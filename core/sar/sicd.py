@@ -27,8 +27,11 @@ import numpy as np
 from ..errors import MetadataError
 from ..io.xmlsafe import parse_xml_bytes
 
-__all__ = ["GRID_TYPES", "Poly1D", "Poly2D", "SicdMetadata", "XyzPoly", "gdal_from_sicd", "is_sicd_xml",
-           "read_sicd_xml", "sicd_from_gdal"]
+__all__ = ["GRID_TYPES", "NITF_SUFFIXES", "Poly1D", "Poly2D", "SicdMetadata", "XyzPoly", "gdal_from_sicd",
+           "is_sicd_nitf", "is_sicd_xml", "read_sicd_file", "read_sicd_xml", "sicd_from_gdal", "sicd_xml_of_nitf"]
+
+#: the file name endings of NITF files
+NITF_SUFFIXES = (".nitf", ".ntf", ".nsf")
 
 #: the grid types SICD defines (Grid/Type)
 GRID_TYPES = ("RGAZIM", "RGZERO", "XRGYCR", "XCTYAT", "PLANE")
@@ -109,6 +112,20 @@ class SicdMetadata:
     image_form_algo: str
     pfa: dict = field(default_factory=dict)
     inca: dict = field(default_factory=dict)
+    #: RGAZCOMP's azimuth spatial frequency scale factor (RgAzComp/AzSF), else None
+    az_sf: float | None = None
+    #: bistatic collections: ``tx_poly`` (Position/TxAPCPoly), ``rcv_poly`` (the mean of the processed channels'
+    #: Position/RcvAPC/RcvAPCPoly), ``grp_poly`` (Position/GRPPoly); empty for monostatic ones
+    bistatic: dict = field(default_factory=dict)
+
+    @property
+    def is_bistatic(self) -> bool:
+        return self.collect_type == "BISTATIC"
+
+    @property
+    def look(self) -> int:
+        """+1 for a left-looking collection (SCPCOA/SideOfTrack L), -1 for a right-looking one."""
+        return 1 if self.side_of_track == "L" else -1
 
     @property
     def image_size(self) -> tuple[int, int]:
@@ -212,12 +229,116 @@ def is_sicd_xml(path) -> bool:
     return b"urn:SICD:" in head and b"<SICD" in head
 
 
+def _des_text(des) -> str | None:
+    """The content of one ``<des>`` of GDAL's ``xml:DES`` metadata: base64 in a ``value`` attribute of the
+    ``DESDATA`` field (GDAL < 3.9) or the XML inline in it (GDAL >= 3.9)."""
+    import base64
+    import xml.etree.ElementTree as ET
+
+    field_ = next((f for f in des.iter("field") if f.get("name") == "DESDATA"), None)
+    if field_ is None:
+        return None
+    if field_.get("value"):
+        try:
+            return base64.b64decode(field_.get("value")).decode("utf-8", errors="replace")
+        except ValueError:
+            return None
+    inner = next(iter(field_), None)
+    if inner is None:
+        return field_.text
+    body = next(iter(inner), None) if _local(inner.tag) != "SICD" else inner
+    return ET.tostring(body if body is not None else inner, encoding="unicode")
+
+
+def sicd_xml_of_nitf(path) -> str | None:
+    """The SICD XML in a NITF's data extension segments (``XML_DATA_CONTENT``), through GDAL's NITF driver; None
+    for a NITF without one.
+
+    Raises:
+        MetadataError: GDAL cannot open the file, or the NITF holds several image segments (a SICD too large for
+            one, which this reader does not join).
+    """
+    import xml.etree.ElementTree as ET
+
+    from osgeo import gdal
+
+    with _gdal_errors_quiet():
+        ds = gdal.OpenEx(str(path), gdal.OF_RASTER, allowed_drivers=["NITF"])
+    if ds is None:
+        raise MetadataError(f"GDAL's NITF driver cannot open {path}: {gdal.GetLastErrorMsg().strip() or 'not a NITF'}.",
+                            "Check that the file is a complete NITF (a SICD product).")
+    subs = [name for name, _ in (ds.GetSubDatasets() or []) if name.upper().startswith("NITF_IM:")]
+    segments = (ds.GetMetadata("xml:DES") or [])
+    ds = None
+    for doc in segments:
+        try:
+            root = ET.fromstring(doc)
+        except ET.ParseError:
+            continue
+        for des in root.iter("des"):
+            if (des.get("name") or "").strip() not in ("XML_DATA_CONTENT", "SICD_XML"):
+                continue
+            text = _des_text(des)
+            if text and "urn:SICD:" in text[:4096]:
+                if len(subs) > 1:
+                    raise MetadataError(
+                        f"The SICD NITF {path} holds its image in {len(subs)} image segments; only single-segment "
+                        "SICD NITFs are read so far.", "Use a product with one image segment (up to 10 GB), or "
+                        "a SICD XML with its image as one raster.")
+                return text
+    return None
+
+
+class _gdal_errors_quiet:
+    def __enter__(self):
+        from osgeo import gdal
+
+        gdal.PushErrorHandler("CPLQuietErrorHandler")
+
+    def __exit__(self, *exc):
+        from osgeo import gdal
+
+        gdal.PopErrorHandler()
+
+
+def is_sicd_nitf(path) -> bool:
+    """True for a NITF file (by its first bytes) that carries a SICD XML."""
+    p = Path(path)
+    try:
+        with open(p, "rb") as fh:
+            head = fh.read(9)
+    except OSError:
+        return False
+    if head[:4] not in (b"NITF", b"NSIF"):
+        return False
+    try:
+        return sicd_xml_of_nitf(p) is not None
+    except MetadataError:
+        return False
+
+
+def read_sicd_file(path) -> SicdMetadata:
+    """The SICD metadata of a SICD XML file or of a SICD NITF (its XML data extension segment)."""
+    p = Path(path)
+    if not p.is_file():
+        raise MetadataError(f"The SICD file {p} does not exist.", "Check the path.")
+    with open(p, "rb") as fh:
+        head = fh.read(9)
+    if head[:4] in (b"NITF", b"NSIF"):
+        text = sicd_xml_of_nitf(p)
+        if text is None:
+            raise MetadataError(f"The NITF {p} carries no SICD XML (no XML_DATA_CONTENT data extension segment in "
+                                "the urn:SICD namespace).", "Give a SICD NITF or its SICD XML.")
+        return read_sicd_xml(text, source=str(p))
+    return read_sicd_xml(p)
+
+
 def read_sicd_xml(path_or_text, source: str | None = None) -> SicdMetadata:
     """Read a SICD XML (a file's path, or its text) into :class:`SicdMetadata`.
 
     Raises:
-        MetadataError: not a SICD, or a required element missing or malformed; a collection the projection
-            does not handle yet (bistatic), an unknown grid type.
+        MetadataError: not a SICD, or a required element missing or malformed; an unknown collection or grid
+            type; a bistatic collection without its transmit/receive polynomials; adjustable parameter offsets.
     """
     if isinstance(path_or_text, (str, Path)) and not str(path_or_text).lstrip().startswith("<"):
         p = Path(path_or_text)
@@ -236,13 +357,25 @@ def read_sicd_xml(path_or_text, source: str | None = None) -> SicdMetadata:
     doc = _Doc(root, source)
     collect_type = doc.text("CollectionInfo/CollectType") if doc.find("CollectionInfo/CollectType") is not None \
         else "MONOSTATIC"
-    if collect_type != "MONOSTATIC":
-        raise MetadataError(f"The SICD {source} is a {collect_type} collection (CollectionInfo/CollectType): "
-                            "only monostatic SICDs are supported so far.",
-                            "Use a monostatic product (Umbra, Capella and ICEYE deliver monostatic SICDs).")
+    if collect_type not in ("MONOSTATIC", "BISTATIC"):
+        raise MetadataError(f"The SICD {source} has the unknown collection type {collect_type!r} "
+                            "(CollectionInfo/CollectType).", "SICD defines MONOSTATIC and BISTATIC.")
     if doc.find("Position/ARPPoly") is None:
         raise MetadataError(f"The SICD {source} has no Position/ARPPoly element (the aperture reference point's "
                             "polynomial), which the projection needs.", "The file is incomplete.")
+    if doc.find("ErrorStatistics/AdjustableParameterOffsets") is not None:
+        raise MetadataError(
+            f"The SICD {source} carries adjustable parameter offsets (ErrorStatistics/AdjustableParameterOffsets), "
+            "which correct the sensor's position and timing; applying them is not supported yet, and ignoring them "
+            "would misplace the image.", "Use the product without the offsets, or one whose geometry is final.")
+    bistatic = {}
+    if collect_type == "BISTATIC":
+        for element in ("Position/TxAPCPoly", "Position/GRPPoly", "ImageFormation/RcvChanProc/ChanIndex"):
+            if doc.find(element) is None:
+                raise MetadataError(f"The SICD {source} is a bistatic collection (CollectionInfo/CollectType) "
+                                    f"without {element}, which its projection needs.", "The file is incomplete.")
+        bistatic = {"tx_poly": doc.xyz_poly("Position/TxAPCPoly"), "grp_poly": doc.xyz_poly("Position/GRPPoly"),
+                    "rcv_poly": _receive_polynomial(doc)}
     grid_type = doc.text("Grid/Type")
     if grid_type not in GRID_TYPES:
         raise MetadataError(f"The SICD {source} has the unknown grid type {grid_type!r} (Grid/Type).",
@@ -272,7 +405,9 @@ def read_sicd_xml(path_or_text, source: str | None = None) -> SicdMetadata:
         row_sgn=int(doc.number("Grid/Row/Sgn")), col_sgn=int(doc.number("Grid/Col/Sgn")),
         time_coa=doc.poly2("Grid/TimeCOAPoly"), arp_poly=doc.xyz_poly("Position/ARPPoly"),
         scp_time=doc.number("SCPCOA/SCPTime"), arp_pos=doc.xyz("SCPCOA/ARPPos"), arp_vel=doc.xyz("SCPCOA/ARPVel"),
-        side_of_track=doc.text("SCPCOA/SideOfTrack"), image_form_algo=algo)
+        side_of_track=doc.text("SCPCOA/SideOfTrack"), image_form_algo=algo, bistatic=bistatic)
+    if meta.side_of_track not in ("L", "R"):
+        raise MetadataError(f"The SICD {source}: SCPCOA/SideOfTrack is {meta.side_of_track!r}, not L or R.")
     if meta.num_rows < 1 or meta.num_cols < 1:
         raise MetadataError(f"The SICD {source} has an empty image ({meta.num_rows} x {meta.num_cols}).")
     if not (meta.row_ss > 0 and meta.col_ss > 0):
@@ -289,9 +424,52 @@ def read_sicd_xml(path_or_text, source: str | None = None) -> SicdMetadata:
     if grid_type == "RGZERO" and not meta.inca:
         raise MetadataError(f"The SICD {source} has the grid type RGZERO but no RMA/INCA element, which defines "
                             "its range and azimuth.", "The file is incomplete.")
-    if grid_type == "RGAZIM" and algo == "PFA" and not meta.pfa:
-        raise MetadataError(f"The SICD {source} has a polar-format grid but no PFA element.")
+    if algo == "RGAZCOMP":
+        meta.az_sf = doc.number("RgAzComp/AzSF")
+    if grid_type == "RGAZIM" and algo not in ("PFA", "RGAZCOMP"):
+        raise MetadataError(f"The SICD {source} has the grid type RGAZIM with the image formation {algo!r} "
+                            "(ImageFormation/ImageFormAlgo); SICD defines RGAZIM grids for PFA and RGAZCOMP only.")
+    if grid_type == "RGAZIM" and algo == "RGAZCOMP" and meta.is_bistatic:
+        raise MetadataError(f"The SICD {source}: a bistatic collection (CollectionInfo/CollectType) with a "
+                            "RGAZCOMP image formation (ImageFormation/ImageFormAlgo), which SICD does not define.")
+    if grid_type == "RGZERO" and meta.is_bistatic:
+        raise MetadataError(f"The SICD {source}: a bistatic collection (CollectionInfo/CollectType) with the grid "
+                            "type RGZERO (Grid/Type), which SICD Volume 3 defines for monostatic collections only.")
     return meta
+
+
+def _receive_polynomial(doc: _Doc) -> XyzPoly:
+    """The receive APC polynomial of a bistatic SICD: the mean of the polynomials of the channels processed
+    (ImageFormation/RcvChanProc/ChanIndex -> RadarCollection/RcvChannels/ChanParameters/RcvAPCIndex ->
+    Position/RcvAPC/RcvAPCPoly), as SICD Volume 3's metadata parameter list says for several receive APCs."""
+    def indexed(path: str, index: str):
+        parent, name = path.rsplit("/", 1)
+        node = doc.find(parent)
+        return next((c for c in (node if node is not None else ()) if _local(c.tag) == name
+                     and (c.get("index") or "").strip() == index), None)
+
+    channels = [(c.text or "").strip() for c in doc.need("ImageFormation/RcvChanProc") if _local(c.tag) == "ChanIndex"]
+    polys = []
+    for chan in channels:
+        params = indexed("RadarCollection/RcvChannels/ChanParameters", chan)
+        apc = doc.find("RcvAPCIndex", params) if params is not None else None
+        if apc is None:
+            continue
+        node = indexed("Position/RcvAPC/RcvAPCPoly", (apc.text or "").strip())
+        if node is not None:
+            polys.append(XyzPoly(*(doc.poly1(k, node) for k in "XYZ")))
+    if not polys:
+        raise MetadataError(f"The SICD {doc.source} is a bistatic collection without a receive APC polynomial for "
+                            "its processed channels (Position/RcvAPC/RcvAPCPoly).", "The file is incomplete.")
+
+    def mean(axis: str) -> Poly1D:
+        arrays = [getattr(p, axis).coefs for p in polys]
+        out = np.zeros(max(a.size for a in arrays))
+        for a in arrays:
+            out[:a.size] += a
+        return Poly1D(out / len(arrays))
+
+    return XyzPoly(mean("x"), mean("y"), mean("z"))
 
 
 def gdal_from_sicd(row, col):
