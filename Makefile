@@ -23,7 +23,7 @@ TR_SOURCES := $(sort $(wildcard plugin/*.py plugin/*/*.py processing_provider/*.
 TS_FILES   := i18n/sar_optical_stereo_de.ts
 QM_FILES   := $(TS_FILES:.ts=.qm)
 
-.PHONY: help setup system-packages venv demo test test-core test-generic test-debian13 test-debian-testing lint translations \
+.PHONY: help setup system-packages venv sarkit-venv demo test test-core test-generic test-debian13 test-debian-testing lint translations \
         translations-update package install-plugin qgis help-pages bench clean
 
 help:
@@ -80,15 +80,26 @@ translations: translations-update $(QM_FILES)
 lint: venv
 	$(VENV)/bin/ruff check .
 
-test: setup lint
+# NGA's sarkit, the SICD projection's independent truth in the tests: its own venv (it needs numpy 2, QGIS 3.22's
+# numpy is 1.24), run by tools/sarkit_truth.py as a subprocess; never imported by the plugin
+SARKIT_VENV := build/sarkit-venv
+$(SARKIT_VENV)/.stamp: requirements-truth.txt
+	@[ -x $(SARKIT_VENV)/bin/python ] || $(SYS_PYTHON) -m venv $(SARKIT_VENV)
+	$(SARKIT_VENV)/bin/python -m pip install --disable-pip-version-check -q -r requirements-truth.txt
+	$(SARKIT_VENV)/bin/python -c "import sarkit.sicd.projection, lxml"
+	@touch $@
+
+sarkit-venv: $(SARKIT_VENV)/.stamp
+
+test: setup lint sarkit-venv
 	$(PY) -m pytest -n $(TEST_WORKERS) --dist loadgroup --durations=15 $(PYTEST_ARGS)
 
-test-core: venv
+test-core: venv sarkit-venv
 	$(PY) -m pytest -p no:pytest_qgis -n $(TEST_WORKERS) tests/core $(PYTEST_ARGS)
 
 # The numerical tests again, computed as another processor would (tools/another_processor.py): their
 # round-off bounds must hold with or without FMA, at any SIMD width.  CI runs it after make test.
-test-generic: venv
+test-generic: venv sarkit-venv
 	$(PY) tools/another_processor.py --show $(PY) -m pytest -p no:pytest_qgis -n $(TEST_WORKERS) \
 	  --durations=15 tests/core $(PYTEST_ARGS)
 

@@ -140,6 +140,36 @@ def leftovers(folder: Path) -> list[Path]:
     return [p for p in Path(folder).rglob("*") if ".partial-" in p.name or p.name.startswith("partial-")]
 
 
+#: the Python that has NGA's sarkit (numpy 2; ``make sarkit-venv``): the SICD projection's independent truth,
+#: run as a subprocess (tools/sarkit_truth.py) because QGIS 3.22's numpy 1.24 cannot import it
+SARKIT_PYTHON = Path(os.environ.get("SARSTEREO_SARKIT_PYTHON", REPO / "build" / "sarkit-venv" / "bin" / "python"))
+
+
+@pytest.fixture(scope="session")
+def sarkit():
+    """``sarkit(request_dict) -> answer_dict``: tools/sarkit_truth.py under sarkit's Python.  Where that Python is
+    missing the test fails naming ``make sarkit-venv``; SARSTEREO_OFFLINE=1 skips instead."""
+    import json
+    import subprocess
+
+    if not SARKIT_PYTHON.exists():
+        message = (f"sarkit's Python {SARKIT_PYTHON} does not exist: the SICD projection is compared with NGA's "
+                   "sarkit. Run `make sarkit-venv` (make test does), set SARSTEREO_SARKIT_PYTHON to a Python that "
+                   "has sarkit 1.8, or SARSTEREO_OFFLINE=1 to skip.")
+        if OFFLINE:
+            pytest.skip(message)
+        pytest.fail(message, pytrace=False)
+
+    def run(request: dict) -> dict:
+        done = subprocess.run([str(SARKIT_PYTHON), str(REPO / "tools" / "sarkit_truth.py")], input=json.dumps(request),
+                              capture_output=True, text=True, timeout=600)
+        if done.returncode != 0:
+            pytest.fail(f"tools/sarkit_truth.py failed: {done.stderr[-3000:]}", pytrace=False)
+        return json.loads(done.stdout)
+
+    return run
+
+
 @pytest.fixture
 def find_leftovers():
     """``find_leftovers(folder)`` lists temporary output files left behind."""

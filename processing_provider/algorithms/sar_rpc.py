@@ -76,8 +76,10 @@ class SarRpcAlgorithm(SarStereoAlgorithm):
             "residual (MAX_CHECK_ERROR_PX, default 0.1 px) is not written: the error says why and which "
             "Image window fits.\n\n"
             "SAR product metadata (SAR_METADATA): Sentinel-1 SAFE (folder, manifest.safe or annotation XML; "
-            "stripmap SLC and GRD), TerraSAR-X/TanDEM-X/PAZ level-1b XML, or the plugin's generic SAR JSON "
-            "(written by the scene simulator).\n\n"
+            "stripmap SLC and GRD), TerraSAR-X/TanDEM-X/PAZ level-1b XML, a SICD (versions 1.1-1.5: the NITF "
+            "as Umbra, Capella and ICEYE deliver it, or the SICD XML beside its image; SICD Volume 3's projection), "
+            "or the plugin's generic SAR JSON (written by the scene simulator). A SICD image's rows are range and "
+            "its columns azimuth, as the file stores them; the RPC and the VRT keep that pixel grid.\n\n"
             "Heights are ellipsoidal metres: give Lowest height and Highest height (HEIGHT_MIN, HEIGHT_MAX), or "
             "a DEM whose heights under the image, plus Margin around the DEM's heights (DEM_MARGIN), set the "
             "range. Vertical datum of the DEM (DEM_DATUM): auto (what the file declares; a DEM that declares "
@@ -100,9 +102,9 @@ class SarRpcAlgorithm(SarStereoAlgorithm):
     def initAlgorithm(self, config=None):  # noqa: N802
         self.addParameter(QgsProcessingParameterFile(
             self.SAR_METADATA, self.tr("SAR product metadata (SAFE folder or manifest.safe, annotation XML, "
-                                       "TerraSAR-X XML, generic JSON)"),
+                                       "TerraSAR-X XML, SICD NITF or XML, generic JSON)"),
             behavior=FILE_BEHAVIOUR_FILE, fileFilter=self.tr(
-                "SAR metadata (manifest.safe *.xml *.XML *.json);;All files (*)")))
+                "SAR metadata (manifest.safe *.xml *.XML *.json *.nitf *.ntf *.NTF);;All files (*)")))
         self.addParameter(advanced(QgsProcessingParameterString(
             self.POLARISATION, self.tr("Polarisation (Sentinel-1, e.g. VV)"), optional=True)))
         self.addParameter(QgsProcessingParameterRasterLayer(

@@ -44,9 +44,24 @@ def test_monostatic_sicds_are_read_consistently(shared_data, version):
 
 
 @pytest.mark.parametrize("version", BISTATIC)
-def test_bistatic_sicds_are_refused_naming_the_element(shared_data, version):
-    with pytest.raises(MetadataError, match=r"BISTATIC collection \(CollectionInfo/CollectType\)"):
-        read_sicd_xml(_path(shared_data, version))
+def test_bistatic_sicds_are_read_with_their_transmit_and_receive_polynomials(shared_data, version):
+    """The transmit and receive APCs at the SCP's COA, through the light time to the GRP (SICD Volume 3), are where
+    and when the file's SCPCOA/Bistatic says (the file states both; 1e-6 s, 1e-3 m: the file's own rounding)."""
+    from sar_optical_stereo.core.geodesy import SPEED_OF_LIGHT
+    from sar_optical_stereo.core.io.xmlsafe import parse_xml
+
+    m = read_sicd_xml(_path(shared_data, version))
+    assert m.is_bistatic and set(m.bistatic) == {"tx_poly", "rcv_poly", "grp_poly"}
+    root = parse_xml(_path(shared_data, version))
+    t = m.scp_time
+    grp = m.bistatic["grp_poly"](t)
+    for key, platform, sign in (("tx_poly", "TxPlatform", -1), ("rcv_poly", "RcvPlatform", 1)):
+        poly = m.bistatic[key]
+        t_apc = t + sign * np.linalg.norm(poly(t) - grp) / SPEED_OF_LIGHT
+        node = root.find(f"SCPCOA/Bistatic/{platform}")
+        assert t_apc == pytest.approx(float(node.findtext("Time")), abs=1e-6)
+        pos = np.array([float(node.findtext(f"Pos/{k}")) for k in "XYZ"])
+        assert np.linalg.norm(poly(t_apc) - pos) < 1e-3
 
 
 def test_incomplete_or_unknown_sicds_are_refused_naming_the_element(shared_data, tmp_path):
@@ -73,12 +88,11 @@ def test_pixel_conventions_round_trip():
     np.testing.assert_array_equal(c, [0.0, 3.0])
 
 
-def test_sar_metadata_readers_say_what_a_sicd_lacks(shared_data):
-    """The reader every algorithm uses recognises a SICD and says it is read but not yet projected (instead of
-    "unknown format"); a bistatic one is refused for its collection type."""
+def test_sar_metadata_reader_takes_every_shared_sicd(shared_data):
+    """The reader every algorithm uses returns SICD Volume 3's model for a SICD XML of any version."""
     from sar_optical_stereo.core.sar import read_sar_metadata
+    from sar_optical_stereo.core.sar.sicd_model import SicdModel
 
-    with pytest.raises(MetadataError, match=r"is a SICD 1\.3\.0 .*grid RGAZIM, PFA.*projection"):
-        read_sar_metadata(_path(shared_data, "1.3.0"))
-    with pytest.raises(MetadataError, match="BISTATIC"):
-        read_sar_metadata(_path(shared_data, "1.5"))
+    for version in MONOSTATIC + BISTATIC:
+        model = read_sar_metadata(_path(shared_data, version))
+        assert isinstance(model, SicdModel) and f"SICD {version}" in model.describe()
