@@ -2,7 +2,8 @@
 
 :func:`simulate` renders a scene in memory (:class:`Simulation`);
 :func:`write_simulation` writes the sample-scene folder the issue specifies:
-``sar.tif``, ``sar.json``, ``sar_rpc.vrt`` (``sar.tif`` with its RPC fitted to the
+``sar.tif``, ``sar.json``, ``sar_sicd.xml`` and ``sar_sicd.tif`` (the same as a RGZERO SICD, transposed:
+its rows are range), ``sar_rpc.vrt`` (``sar.tif`` with its RPC fitted to the
 rigorous SAR model, as ``sarstereo:sarrpc`` writes it), ``optical.tif`` (biased RPC), ``optical_true.vrt``,
 ``truth_dsm.tif``, ``visibility.tif`` (which sensor sees each DSM cell), ``dem.tif``, ``reference.las``,
 ``tiepoints.csv``, ``truth.json``, ``report.html`` and quicklook PNGs.  All pixel coordinates are
@@ -530,6 +531,7 @@ def write_simulation(sim: Simulation, folder, progress: Progress | None = None) 
     from ..io.raster import write_geotiff
     from ..rpc.io import write_rpc_vrt
     from ..sar.generic import write_generic_json
+    from ..sar.sicd_writer import write_sicd
     from . import report as sim_report
 
     progress = ensure_progress(progress)
@@ -545,6 +547,9 @@ def write_simulation(sim: Simulation, folder, progress: Progress | None = None) 
                       metadata={"SARSTEREO_CONTENT": "simulated SAR amplitude, slant range image geometry",
                                 "SARSTEREO_METADATA": "sar.json"})
         write_generic_json(sim.sar, out("sar.json"))
+        # the same image and geometry as a SICD (RGZERO): rows are range, columns azimuth (sar.tif transposed)
+        sim.figures["sicd"] = write_sicd(sim.sar, sim.sar_amplitude, out("sar_sicd.xml"), out("sar_sicd.tif"),
+                                         scp_height=float(np.median(scene.dsm)))
         if sim.sar_rpc is not None:  # the SAR image with its RPC, ready for GDAL, QGIS and the plugin's dock
             write_rpc_vrt(out("sar.tif"), sim.sar_rpc, out("sar_rpc.vrt"),
                           metadata={"SARSTEREO_RPC": sim.sar_rpc.source})
@@ -605,6 +610,9 @@ def truth_document(sim: Simulation) -> dict:
         "bias": {"col_px": sim.params.bias_col_px, "row_px": sim.params.bias_row_px,
                  "meaning": "delivered optical RPC projection minus true projection, pixels"},
         "sar": {"metadata": "sar.json", "image_size": list(sim.sar.image_size), "look_side": sim.sar.look_side,
+                "sicd": {"metadata": "sar_sicd.xml", "raster": "sar_sicd.tif", "grid": "RGZERO",
+                         "pixels": "sar.tif transposed: SICD rows are range samples, columns azimuth lines, so "
+                                   "GDAL (col, row) of sar_sicd.tif is (row, col) of sar.tif"},
                 "pass": sim.params.sar_pass, "pixel_m": sim.params.sar_pixel_m, "looks": sim.params.sar_looks,
                 "despeckled": sim.params.sar_despeckle, "radiometry": sim.params.sar_radiometry,
                 "point_scatterers": int(sim.sar_render.point_scatterers.shape[0])},

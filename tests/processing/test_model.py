@@ -226,3 +226,63 @@ def test_the_model_without_tie_points_finds_them(sarstereo_provider, default_sce
         "TIE_POINTS": str(scene / "tiepoints.csv"), "MODEL": "shift"})
     # px: measured +2.135 automatic (129 points) against +2.056 given; the issue's goal 0.3 px
     assert children["blockadjustment"]["BIAS_ACROSS_PX"] == pytest.approx(given["BIAS_ACROSS_PX"], abs=0.3)
+
+
+def _transposed_tie_points(scene, path):
+    """The scene's tie points in the SICD's pixel grid: its columns are sar.tif's rows and its rows its columns."""
+    with open(scene / "tiepoints.csv", newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    with open(path, "w", newline="") as fh:
+        out = csv.DictWriter(fh, fieldnames=list(rows[0]))
+        out.writeheader()
+        for r in rows:
+            out.writerow({**r, "ref_col": r["ref_row"], "ref_row": r["ref_col"]})
+    return path
+
+
+@pytest.mark.slow
+def test_the_model_on_the_simulators_sicd_equals_the_model_on_its_json(sarstereo_provider, small_scene_folder,
+                                                                       errors_against_truth, tmp_path):
+    """The simulator's SAR image as a SICD (sar_sicd.xml + sar_sicd.tif: RGZERO, rows are range) through the
+    whole model gives what the generic JSON gives: the SICD RPC meets the truth points to 0.01 px, and the bias
+    and the cloud agree within the noise of matching a transposed image (measured on the small scene, seed 42: truth
+    points 1e-9 px (JSON) and 2.5e-5 px (SICD: its ARP polynomial), bias 1.3e-6 px apart, 22,766 against 22,641
+    points, median error 0.889 m against 0.879 m)."""
+    from osgeo import gdal
+
+    from sar_optical_stereo.core.rpc.model import Rpc
+
+    scene = small_scene_folder
+    lo, hi = _height_range(scene)
+    truth = json.loads((scene / "truth.json").read_text())
+    runs = {}
+    for kind, meta, raster, tie in (("json", "sar.json", "sar.tif", scene / "tiepoints.csv"),
+                                    ("sicd", "sar_sicd.xml", "sar_sicd.tif",
+                                     _transposed_tie_points(scene, tmp_path / "tiepoints_sicd.csv"))):
+        out = tmp_path / kind
+        out.mkdir()
+        results = processing.run(MODEL_ID, {**_inputs(scene, HEIGHT_MIN=lo, HEIGHT_MAX=hi, DEM=str(scene / "dem.tif"),
+                                                      REFERENCE_CLOUD=str(scene / "reference.las"),
+                                                      SAR_METADATA=str(scene / meta), SAR_RASTER=str(scene / raster),
+                                                      TIE_POINTS=str(tie)),
+                                            **{key: str(out / name) for key, name in OUTPUTS.items()}})
+        _check_outputs(out, results)
+        rpc = Rpc.from_gdal_metadata(gdal.Open(str(out / "sar_rpc.vrt")).GetMetadata("RPC"))
+        pts = truth["tie_points"]
+        c, r = rpc.project(np.array([p["lon"] for p in pts]), np.array([p["lat"] for p in pts]),
+                           np.array([p["h"] for p in pts]))
+        sar_c, sar_r = np.array([p["sar_col"] for p in pts]), np.array([p["sar_row"] for p in pts])
+        if kind == "sicd":
+            sar_c, sar_r = sar_r, sar_c
+        runs[kind] = {"truth_px": float(np.max(np.hypot(c - sar_c, r - sar_r))),
+                      "ba": results["CHILD_RESULTS"]["blockadjustment"],
+                      "err": errors_against_truth(out / "point_cloud.las", scene / "truth_dsm.tif")}
+    for kind in runs:
+        assert runs[kind]["truth_px"] <= 0.01, kind  # the issue's goal
+    a, b = runs["json"], runs["sicd"]
+    # the same tie points measure the same bias (px; the SICD's RPC differs from the JSON's by 2.5e-5 px)
+    assert b["ba"]["BIAS_COL_PX"] == pytest.approx(a["ba"]["BIAS_COL_PX"], abs=0.01)
+    assert b["ba"]["BIAS_ROW_PX"] == pytest.approx(a["ba"]["BIAS_ROW_PX"], abs=0.01)
+    # the cloud: matching a transposed reference visits the pixels in another order, the rest is the same
+    assert b["err"].size == pytest.approx(a["err"].size, rel=0.05)
+    assert np.median(b["err"]) == pytest.approx(np.median(a["err"]), abs=0.1)  # m
