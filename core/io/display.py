@@ -19,6 +19,11 @@ QGIS opens rasters through GDAL:
   so it is the same polynomial;
 * a raster with neither shows in pixel space: x = col, y = -row.
 
+A SICD's pixels are stored with rows along range and columns along azimuth, the transpose of every other
+SAR product's (lines along azimuth); a raster that says so (metadata item :data:`PIXEL_ORDER_KEY` =
+:data:`SICD_ORDER`, which ``sarstereo:sarrpc`` and the simulator write) gets a display copy whose geotransform
+swaps the axes, x = row, y = -col: range across, azimuth time down, as the other SAR images show.
+
 :class:`DisplayMapping` converts between a raster's display coordinates and its
 GDAL pixel coordinates for these four cases; :func:`write_pixel_space_vrt` makes
 a display copy of a raster that shows in pixel space (for side-by-side work in
@@ -38,10 +43,31 @@ from ..errors import InputError, RpcError
 from .outputs import atomic_output
 from .raster import is_gdal_connection, open_raster
 
-__all__ = ["DisplayMapping", "sensor_raster", "write_pixel_space_vrt"]
+__all__ = ["PIXEL_ORDER_KEY", "SICD_ORDER", "DisplayMapping", "is_sicd_order", "sensor_raster",
+           "write_pixel_space_vrt"]
 
 #: metadata item of a display copy naming the raster whose RPC is its sensor model
 SENSOR_RASTER_KEY = "SARSTEREO_SENSOR_RASTER"
+#: metadata item saying how a SAR raster's pixels are ordered; :data:`SICD_ORDER` for a SICD's
+PIXEL_ORDER_KEY = "SARSTEREO_PIXEL_ORDER"
+SICD_ORDER = "SICD: rows are range, columns azimuth"
+_PIXEL_GT = (0.0, 1.0, 0.0, 0.0, 0.0, -1.0)        # x = col, y = -row
+_TRANSPOSED_GT = (0.0, 0.0, 1.0, 0.0, -1.0, 0.0)   # x = row, y = -col
+
+
+def is_sicd_order(raster_path) -> bool:
+    """True for a raster whose metadata says its pixels are in SICD order (rows along range)."""
+    name = str(raster_path)
+    if name.startswith("DERIVED_SUBDATASET:"):
+        name = name.split(":", 2)[2]
+    gdal.PushErrorHandler("CPLQuietErrorHandler")
+    try:
+        ds = gdal.Open(name)
+        return ds is not None and (ds.GetMetadataItem(PIXEL_ORDER_KEY) or "") == SICD_ORDER
+    except RuntimeError:
+        return False
+    finally:
+        gdal.PopErrorHandler()
 
 
 
@@ -145,22 +171,30 @@ class DisplayMapping:
                 "pixel": "shown in pixel space (x = column, y = -row)"}[self.kind]
 
 
-def write_pixel_space_vrt(raster_path: str | os.PathLike, vrt_path: str | os.PathLike) -> Path:
-    """A VRT of the raster that QGIS shows in pixel space (x = col, y = -row), without RPC or CRS."""
+def write_pixel_space_vrt(raster_path: str | os.PathLike, vrt_path: str | os.PathLike,
+                          transpose: bool | None = None) -> Path:
+    """A VRT of the raster that QGIS shows in pixel space (x = col, y = -row), without RPC or CRS.
+
+    ``transpose``: show it with the axes swapped (x = row, y = -col); None: where the raster is in SICD order
+    (:func:`is_sicd_order`), so that range runs across and azimuth down as for every other SAR image.
+    """
     src = Path(raster_path).resolve() if not is_gdal_connection(raster_path) else raster_path
+    if transpose is None:
+        transpose = is_sicd_order(raster_path)
+    gt = _TRANSPOSED_GT if transpose else _PIXEL_GT
     ds = open_raster(src)
     out = Path(vrt_path)
     with atomic_output(out) as tmp:
         vrt = gdal.Translate(str(tmp), ds, format="VRT")
         vrt.SetGCPs([], "")  # GCPs would make GDAL and QGIS warp the copy
-        vrt.SetGeoTransform((0.0, 1.0, 0.0, 0.0, 0.0, -1.0))
+        vrt.SetGeoTransform(gt)
         vrt.SetMetadata({}, "RPC")
-        vrt.SetMetadataItem("SARSTEREO_DISPLAY", "pixel space: x = column, y = -row")
+        vrt.SetMetadataItem("SARSTEREO_DISPLAY", "pixel space, transposed (SICD order): x = row, y = -column"
+                            if transpose else "pixel space: x = column, y = -row")
         vrt.SetMetadataItem(SENSOR_RASTER_KEY, str(src))
         vrt = None
     check = gdal.Open(str(out))
-    if check is None or check.GetMetadata("RPC") or check.GetGCPCount() or \
-            check.GetGeoTransform() != (0.0, 1.0, 0.0, 0.0, 0.0, -1.0):
+    if check is None or check.GetMetadata("RPC") or check.GetGCPCount() or check.GetGeoTransform() != gt:
         raise InputError(f"GDAL did not write a pixel-space copy of {raster_path} as asked.")
     return out
 

@@ -224,7 +224,8 @@ def _check_vrt(tmp: Path, ds, rpc: Rpc, size: tuple[int, int]) -> None:
                           "This is a bug: please report it with the raster's gdalinfo.")
     try:
         with _QuietGdal():
-            same = (vrt.RasterXSize, vrt.RasterYSize, vrt.RasterCount) == (*size, 1 if iq_bands(ds) else ds.RasterCount)
+            bands = 1 if iq_bands(ds) else ds.RasterCount
+            same = (vrt.RasterXSize, vrt.RasterYSize, vrt.RasterCount) == (*size, bands)
             md = vrt.GetMetadata("RPC") or {}
             same = same and vrt.GetGCPCount() == 0
         if not same or md != rpc.to_gdal_metadata():
@@ -356,7 +357,8 @@ def _check_geotiff(tmp: Path, ds, rpc: Rpc, size: tuple[int, int]) -> None:
     try:
         with _QuietGdal():
             md = back.GetMetadata("RPC") or {}
-            same = (back.RasterXSize, back.RasterYSize, back.RasterCount) == (*size, 1 if iq_bands(ds) else ds.RasterCount)
+            bands = 1 if iq_bands(ds) else ds.RasterCount
+            same = (back.RasterXSize, back.RasterYSize, back.RasterCount) == (*size, bands)
         ours = rpc.to_gdal_metadata()
         good = same and all(k in md for k in _SCALARS + _COEFFS)
         for k in _SCALARS + _COEFFS if good else ():

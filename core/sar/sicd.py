@@ -262,7 +262,7 @@ def sicd_xml_of_nitf(path) -> str | None:
 
     from osgeo import gdal
 
-    with _gdal_errors_quiet():
+    with _QuietGdal():
         ds = gdal.OpenEx(str(path), gdal.OF_RASTER, allowed_drivers=["NITF"])
     if ds is None:
         raise MetadataError(f"GDAL's NITF driver cannot open {path}: {gdal.GetLastErrorMsg().strip() or 'not a NITF'}.",
@@ -289,7 +289,7 @@ def sicd_xml_of_nitf(path) -> str | None:
     return None
 
 
-class _gdal_errors_quiet:
+class _QuietGdal:
     def __enter__(self):
         from osgeo import gdal
 

@@ -36,6 +36,7 @@ from pathlib import Path
 import numpy as np
 
 from ..geodesy import SPEED_OF_LIGHT, WGS84_A, WGS84_E2, ecef_to_geodetic, enu_basis, geodetic_to_ecef
+from ..io.display import SICD_ORDER
 from ..sensor import EARTH_HEIGHTS, Failure, check_on_failure, screen_pixels, settle_failures
 from .sicd import SicdMetadata, read_sicd_file
 
@@ -140,6 +141,9 @@ class SicdModel:
         meta: the SICD metadata (:func:`core.sar.sicd.read_sicd_xml`).
         name: a short label (the file's name).
     """
+
+    #: how the image's pixels are ordered (``core.io.display.PIXEL_ORDER_KEY``): rows along range
+    pixel_order = SICD_ORDER
 
     def __init__(self, meta: SicdMetadata, name: str = ""):
         self.meta = meta

@@ -171,7 +171,8 @@ def sicd_xml_from_geometry(geometry, scp_height: float = 0.0, collector: str = "
         f"{i}<RgAutofocus>NO</RgAutofocus>\n  </ImageFormation>\n",
         f"  <SCPCOA>\n{i}<SCPTime>{t_scp!r}</SCPTime>\n" + _xyz("ARPPos", arp_scp, i) + _xyz("ARPVel", varp_scp, i)
         + _xyz("ARPAcc", aarp_scp, i)
-        + f"{i}<SideOfTrack>{look}</SideOfTrack>\n{i}<SlantRange>{float(np.linalg.norm(arp_scp - scp))!r}</SlantRange>\n"
+        + f"{i}<SideOfTrack>{look}</SideOfTrack>\n"
+        f"{i}<SlantRange>{float(np.linalg.norm(arp_scp - scp))!r}</SlantRange>\n"
         f"{i}<GroundRange>{ground_range!r}</GroundRange>\n{i}<DopplerConeAng>{dca!r}</DopplerConeAng>\n"
         f"{i}<GrazeAng>{graze!r}</GrazeAng>\n{i}<IncidenceAng>{90.0 - graze!r}</IncidenceAng>\n"
         f"{i}<TwistAng>{twist!r}</TwistAng>\n{i}<SlopeAng>{slope!r}</SlopeAng>\n{i}<AzimAng>{azim!r}</AzimAng>\n"
@@ -190,6 +191,7 @@ def write_sicd(geometry, amplitude: np.ndarray, xml_path, raster_path, scp_heigh
     """Write a slant-range image (lines x samples, amplitude) and its geometry as a SICD: the XML and beside it a
     complex GeoTIFF in SICD order (rows = range samples, columns = azimuth lines; zero phase).  Both are written
     under temporary names and renamed when complete.  Returns the writer's figures (``arp_fit_max_m``)."""
+    from ..io.display import PIXEL_ORDER_KEY, SICD_ORDER
     from ..io.raster import write_geotiff
 
     amplitude = np.asarray(amplitude)
@@ -200,7 +202,8 @@ def write_sicd(geometry, amplitude: np.ndarray, xml_path, raster_path, scp_heigh
     xml_path, raster_path = Path(os.fspath(xml_path)), Path(os.fspath(raster_path))
     write_geotiff(raster_path, np.ascontiguousarray(amplitude.T).astype(np.complex64), nodata=None,
                   metadata={"SARSTEREO_CONTENT": "simulated SAR, complex (zero phase), SICD order: rows are range "
-                            "samples, columns azimuth lines", "SARSTEREO_METADATA": xml_path.name})
+                            "samples, columns azimuth lines", "SARSTEREO_METADATA": xml_path.name,
+                            PIXEL_ORDER_KEY: SICD_ORDER})
     tmp = xml_path.with_name(xml_path.name + ".partial-write")
     try:
         tmp.write_text(text, encoding="utf-8")

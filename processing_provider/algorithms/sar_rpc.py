@@ -15,6 +15,7 @@ from qgis.core import (
 )
 
 from ...core.io.dem import Dem
+from ...core.io.display import PIXEL_ORDER_KEY
 from ...core.io.outputs import OutputSet, refuse_overwrite
 from ...core.io.raster import raster_size
 from ...core.progress import check_cancelled
@@ -235,8 +236,10 @@ class SarRpcAlgorithm(SarStereoAlgorithm):
             write_rpc_txt(rpc, outs.add(rpc_path))
             outputs[self.OUTPUT_RPC] = rpc_path
             if raster_out:
-                write_rpc_raster(raster, rpc, outs.add(raster_out), metadata={"SARSTEREO_RPC": rpc.source},
-                                 window=window)
+                metadata = {"SARSTEREO_RPC": rpc.source}
+                if getattr(geometry, "pixel_order", None):  # a SICD: rows along range (the dock's copies swap axes)
+                    metadata[PIXEL_ORDER_KEY] = geometry.pixel_order
+                write_rpc_raster(raster, rpc, outs.add(raster_out), metadata=metadata, window=window)
                 outputs[self.OUTPUT_RASTER] = raster_out
             if report_path:
                 fit_report(result, rpc, self.tr("SAR RPC fit"), subtitle=str(meta_path), info={

@@ -54,8 +54,8 @@ def simulated_sicd(tmp_path_factory):
 
     lon0, lat0, h0 = 11.58, 48.14, 520.0
     d = 0.004
-    bounds = (np.array([lon0 - d, lon0 + d, lon0 + d, lon0 - d] * 2), np.array([lat0 - d, lat0 - d, lat0 + d, lat0 + d] * 2),
-              np.array([h0 - 50] * 4 + [h0 + 150] * 4))
+    bounds = (np.array([lon0 - d, lon0 + d, lon0 + d, lon0 - d] * 2),
+              np.array([lat0 - d, lat0 - d, lat0 + d, lat0 + d] * 2), np.array([h0 - 50] * 4 + [h0 + 150] * 4))
     geometry = build_sar_geometry((lon0, lat0, h0), bounds, pixel_m=1.0)
     text, figures = sicd_xml_from_geometry(geometry, scp_height=h0)
     path = tmp_path_factory.mktemp("sicd-sim") / "sar_sicd.xml"
@@ -208,7 +208,6 @@ def test_a_nitf_without_sicd_is_refused(tmp_path):
     from sar_optical_stereo.core.sar import read_sar_metadata
 
     path = tmp_path / "plain.ntf"
-    ds = gdal.GetDriverByName("NITF").Create(str(path), 8, 8, 1, gdal.GDT_Byte)
-    ds = None
+    gdal.GetDriverByName("NITF").Create(str(path), 8, 8, 1, gdal.GDT_Byte).FlushCache()
     with pytest.raises(MetadataError, match="carries no SICD XML"):
         read_sar_metadata(path)

@@ -122,6 +122,33 @@ def test_plain_raster_and_pixel_space_copy_are_shown_in_pixel_space(tmp_path, qg
         np.testing.assert_allclose(mapping.to_pixel(x, y), [cols + 0.5, rows + 0.5], atol=1e-12)
 
 
+def test_a_sicd_order_raster_gets_a_transposed_pixel_space_copy(tmp_path, qgis_processing):
+    """A raster in SICD order (rows along range) is shown by its display copy with the axes swapped: x = row,
+    y = -column, so range runs across and azimuth down as in every other SAR image; what QGIS samples at a display
+    point is the pixel the mapping says."""
+    from sar_optical_stereo.core.io.display import PIXEL_ORDER_KEY, SICD_ORDER
+
+    path = _index_raster(tmp_path / "sicd_index.tif", 120, 90)
+    ds = gdal.Open(str(path), gdal.GA_Update)
+    ds.SetMetadataItem(PIXEL_ORDER_KEY, SICD_ORDER)
+    ds = None
+    copy = write_pixel_space_vrt(path, tmp_path / "copy.vrt")
+    assert gdal.Open(str(copy)).GetGeoTransform() == (0.0, 0.0, 1.0, 0.0, -1.0, 0.0)
+    mapping = DisplayMapping.for_raster(copy)
+    layer = QgsRasterLayer(str(copy), "idx")
+    ext = layer.extent()
+    assert (ext.xMinimum(), ext.xMaximum(), ext.yMinimum(), ext.yMaximum()) == (0.0, 90.0, -120.0, 0.0)
+    cols, rows = _pixel_centres(120, 90)
+    x, y = mapping.to_display(cols + 0.5, rows + 0.5)
+    np.testing.assert_array_equal(x, rows + 0.5)
+    np.testing.assert_array_equal(y, -(cols + 0.5))
+    assert [_shown(layer, a, b, 120) for a, b in zip(x, y)] == list(zip(cols.tolist(), rows.tolist()))
+    np.testing.assert_allclose(mapping.to_pixel(x, y), [cols + 0.5, rows + 0.5], atol=1e-12)  # as above
+    # asked explicitly, the plain order stays
+    plain = write_pixel_space_vrt(path, tmp_path / "plain.vrt", transpose=False)
+    assert gdal.Open(str(plain)).GetGeoTransform() == (0.0, 1.0, 0.0, 0.0, 0.0, -1.0)
+
+
 def test_georeferenced_raster_is_shown_through_its_geotransform(tmp_path, qgis_processing):
     gt = (690000.0, 0.5, 0.0, 5336000.0, 0.0, -0.5)
     path = _index_raster(tmp_path / "geo_index.tif", 80, 60, geotransform=gt, epsg=32632)

@@ -381,3 +381,41 @@ def test_sarrpc_warns_of_absurd_height_ranges(sarstereo_provider, s1_slc, tmp_pa
     processing.run("sarstereo:sarrpc", {"SAR_METADATA": str(s1_slc), "HEIGHT_MIN": -50, "HEIGHT_MAX": 2500,
                                         "OUTPUT_RPC": str(tmp_path / "b_RPC.TXT")}, feedback=log)
     assert not any("far beyond the terrain" in w for w in log.warnings)
+
+
+@pytest.mark.parametrize("version", ("1.1.0", "1.2.1", "1.3.0", "1.4.0", "1.5"))
+def test_sarrpc_on_every_shared_sicd_passes_its_check_points(sarstereo_provider, shared_data, tmp_path, version):
+    """The issue's "done when": sarrpc on each SICD of ../shared/data/sicd (monostatic and bistatic polar format)
+    passes its check points (measured 1.5e-9 .. 4.4e-5 px; the default limit is far above)."""
+    src = shared_data / "sicd" / f"example-sicd-{version}.xml"
+    result = processing.run("sarstereo:sarrpc", {"SAR_METADATA": str(src), "HEIGHT_MIN": -100, "HEIGHT_MAX": 500,
+                                                 "OUTPUT_RPC": str(tmp_path / "rpc.txt")})
+    assert result["CHECK_MAX_PX"] < 1e-3 and result["FIT_MAX_PX"] < 1e-3  # px (measured <= 9.4e-5)
+    from sar_optical_stereo.core.sar.sicd import read_sicd_xml
+
+    meta = read_sicd_xml(src)
+    rpc = read_rpc(tmp_path / "rpc.txt")
+    assert rpc.height_off == pytest.approx(200.0)  # the middle of the heights fitted
+    # the SCP's pixel (SICD index + 0.5 = GDAL) at the SCP's height through the RPC: the SCP's position (the file
+    # states both; 1e-6 deg = 0.1 m, the RPC's error there is 1e-9 px)
+    lon, lat = rpc.localise(meta.scp_col + 0.5, meta.scp_row + 0.5, meta.scp_llh[2])
+    assert float(lat) == pytest.approx(meta.scp_llh[0], abs=1e-6) and float(lon) == pytest.approx(meta.scp_llh[1],
+                                                                                                  abs=1e-6)
+
+
+@pytest.mark.parametrize("change, message", [
+    (("<ARPPoly>", "<ARPPolyX>", "</ARPPoly>", "</ARPPolyX>"), r"Position/ARPPoly"),
+    (("<Type>RGAZIM</Type>", "<Type>FANCY</Type>"), r"unknown grid type 'FANCY' \(Grid/Type\)"),
+    (("<CollectType>MONOSTATIC</CollectType>", "<CollectType>MULTISTATIC</CollectType>"),
+     r"unknown collection type 'MULTISTATIC' \(CollectionInfo/CollectType\)"),
+])
+def test_sarrpc_refuses_a_bad_sicd_naming_the_element(sarstereo_provider, shared_data, tmp_path, change, message):
+    text = (shared_data / "sicd" / "example-sicd-1.3.0.xml").read_text(encoding="utf-8")
+    for old, new in zip(change[::2], change[1::2]):
+        text = text.replace(old, new)
+    bad = tmp_path / "bad.xml"
+    bad.write_text(text, encoding="utf-8")
+    with pytest.raises(QgsProcessingException, match=message):
+        processing.run("sarstereo:sarrpc", {"SAR_METADATA": str(bad), "HEIGHT_MIN": 0, "HEIGHT_MAX": 100,
+                                            "OUTPUT_RPC": str(tmp_path / "x.txt")})
+    assert not (tmp_path / "x.txt").exists()
