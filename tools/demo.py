@@ -140,6 +140,7 @@ def main(argv=None) -> int:
     dsm_lo, dsm_hi = (round(v) for v in truth_ds.GetRasterBand(1).ComputeRasterMinMax(False))
     outputs = {"sarrpc:sar_rpc": out / "sar_RPC.TXT", "sarrpc:sar_with_rpc": out / "sar_rpc.vrt",
                "sarrpc:rpc_report": out / "sar_rpc.html",
+               "tiepoints:tie_points": out / "tie_points.csv", "tiepoints:tie_point_report": out / "tie_points.html",
                "blockadjustment:corrected_optical": out / "optical_adjusted.vrt",
                "blockadjustment:corrected_rpc": out / "optical_adjusted_RPC.TXT",
                "blockadjustment:adjustment_report": out / "block_adjustment.html",
@@ -203,12 +204,54 @@ def main(argv=None) -> int:
               f"{lin:.2e} px; at the truth heights they miss the truth optical points by {miss[0]:+.2f}, "
               f"{miss[1]:+.2f} px (columns, rows)")
 
+    sicd_chain(scene, out, config, timings, truth, outputs, dsm_lo, dsm_hi)
+
     print("\nSummary")
     for name, seconds in timings:
         print(f"   {name:<28s} {seconds:6.1f} s")
     print(f"   {'total':<28s} {time.perf_counter() - t0:6.1f} s")
     print(f"Outputs are in {out}")
     return 0
+
+
+def sicd_chain(scene: Path, out: Path, config: Path, timings: list, truth: dict, json_outputs: dict, dsm_lo: float,
+               dsm_hi: float) -> None:
+    """The same scene from its SICD (sar_sicd.xml + sar_sicd.tif: RGZERO, rows along range): the model over the
+    LiDAR area, its SAR RPC against the truth points, and its cloud against the truth beside the JSON run's."""
+    import numpy as np
+    from osgeo import gdal
+
+    sicd_out = out / "sicd"
+    sicd_out.mkdir(exist_ok=True)
+    tie = sicd_out / "tiepoints_sicd.csv"  # the simulator's tie points in the SICD's pixel grid (transposed)
+    with open(scene / "tiepoints.csv", newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    with open(tie, "w", newline="") as fh:
+        writer = csv.DictWriter(fh, fieldnames=list(rows[0]))
+        writer.writeheader()
+        writer.writerows({**r, "ref_col": r["ref_row"], "ref_row": r["ref_col"]} for r in rows)
+    outputs = {key: sicd_out / path.name for key, path in json_outputs.items()}
+    model_step(timings, config, {
+        "SAR_METADATA": scene / "sar_sicd.xml", "SAR_RASTER": scene / "sar_sicd.tif",
+        "OPTICAL_RASTER": scene / "optical.tif", "TIE_POINTS": tie, "HEIGHT_MIN": dsm_lo - 4,
+        "HEIGHT_MAX": dsm_hi + 4, "DEM": scene / "dem.tif", "REFERENCE_CLOUD": scene / "reference.las",
+        "WINDOW": "700,330,200,200",  # SICD pixels (rows along range): the LiDAR area, SAR columns 330..530
+        **outputs})
+    tps = truth["tie_points"]
+    lon, lat, h = (np.array([p[k] for p in tps]) for k in ("lon", "lat", "h"))
+    misses = {}
+    for name, vrt, swap in (("JSON", json_outputs["sarrpc:sar_with_rpc"], False),
+                            ("SICD", outputs["sarrpc:sar_with_rpc"], True)):
+        transformer = gdal.Transformer(gdal.Open(str(vrt)), None, ["METHOD=RPC"])  # GDAL's RPC: ground -> pixel
+        pts, _ = transformer.TransformPoints(1, np.column_stack([lon, lat, h]).tolist())
+        c, r = np.array(pts)[:, 0], np.array(pts)[:, 1]
+        tc, tr = np.array([p["sar_col"] for p in tps]), np.array([p["sar_row"] for p in tps])
+        if swap:
+            tc, tr = tr, tc
+        misses[name] = float(np.max(np.hypot(c - tc, r - tr)))
+    print(f"   SICD (RGZERO, rows along range): SAR RPC against the {len(tps)} truth points max "
+          f"{misses['SICD']:.1e} px (JSON {misses['JSON']:.1e} px); over the LiDAR window "
+          f"{point_cloud_accuracy(outputs['sgm:point_cloud'], scene / 'truth_dsm.tif')}")
 
 
 def rpc_check_from_report(report: Path) -> dict[str, str]:
