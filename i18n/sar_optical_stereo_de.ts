@@ -1500,246 +1500,246 @@ Ausgaben: ein HTML-Bericht (OUTPUT_REPORT) mit den beiden Tabellen des Artikels 
 <context>
     <name>SarRpcAlgorithm</name>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="64"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="65"/>
         <source>SAR RPC from product metadata</source>
         <translation>SAR-RPC aus Produktmetadaten</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="101"/>
-        <source>SAR product metadata (SAFE folder or manifest.safe, annotation XML, TerraSAR-X XML, generic JSON)</source>
-        <translation>SAR-Produktmetadaten (SAFE-Ordner oder manifest.safe, Annotations-XML, TerraSAR-X-XML, generisches JSON)</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="101"/>
-        <source>SAR metadata (manifest.safe *.xml *.XML *.json);;All files (*)</source>
-        <translation>SAR-Metadaten (manifest.safe *.xml *.XML *.json);;Alle Dateien (*)</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="106"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="109"/>
         <source>Polarisation (Sentinel-1, e.g. VV)</source>
         <translation>Polarisation (Sentinel-1, z. B. VV)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="110"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="113"/>
         <source>Lowest height (m, ellipsoidal)</source>
         <translation>Niedrigste Höhe (m, ellipsoidisch)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="113"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="116"/>
         <source>Highest height (m, ellipsoidal)</source>
         <translation>Größte Höhe (m, ellipsoidisch)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="118"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="121"/>
         <source>Vertical datum of the DEM</source>
         <translation>Höhenbezug des DGM</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="119"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="122"/>
         <source>Margin around the DEM&apos;s heights (m)</source>
         <translation>Zuschlag zu den Höhen des DGM (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="122"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="125"/>
         <source>Image window col_off,row_off,width,height (px; empty: whole image)</source>
         <translation>Bildausschnitt col_off,row_off,width,height (px; leer: ganzes Bild)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="125"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="128"/>
         <source>Fit grid size (points per image axis)</source>
         <translation>Größe des Anpassungsgitters (Punkte je Bildachse)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="128"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="131"/>
         <source>Height layers of the fit grid</source>
         <translation>Höhenschichten des Anpassungsgitters</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="134"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="137"/>
         <source>RPC file (GDAL _RPC.TXT)</source>
         <translation>RPC-Datei (GDAL _RPC.TXT)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="134"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="137"/>
         <source>RPC text (*.txt *.TXT)</source>
         <translation>RPC-Text (*.txt *.TXT)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="136"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="139"/>
         <source>SAR image with the RPC (VRT)</source>
         <translation>SAR-Bild mit RPC (VRT)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="138"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="141"/>
         <source>Fit report</source>
         <translation>Bericht der Anpassung</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="138"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="141"/>
         <source>HTML files (*.html)</source>
         <translation>HTML-Dateien (*.html)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="184"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="187"/>
         <source>Give the SAR product metadata (SAR_METADATA).</source>
         <translation>Geben Sie die SAR-Produktmetadaten an (SAR_METADATA).</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="187"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="190"/>
         <source>Rigorous model: {}</source>
         <translation>Strenges Modell: {}</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="179"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="182"/>
         <source>heights given as HEIGHT_MIN/HEIGHT_MAX (ellipsoidal)</source>
         <translation>Höhen aus HEIGHT_MIN/HEIGHT_MAX (ellipsoidisch)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="168"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="171"/>
         <source>The DEM covers only {:.0f} % of the image footprint.</source>
         <translation>Das DGM deckt nur {:.0f} % der Bildfläche ab.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="177"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="180"/>
         <source>Give the height range: HEIGHT_MIN and HEIGHT_MAX (m, ellipsoidal), or a DEM.</source>
         <translation>Geben Sie den Höhenbereich an: HEIGHT_MIN und HEIGHT_MAX (m, ellipsoidisch) oder ein DGM.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="201"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="204"/>
         <source>Height range {lo:.1f} .. {hi:.1f} m ({note})</source>
         <translation>Höhenbereich {lo:.1f} .. {hi:.1f} m ({note})</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="229"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="232"/>
         <source>OUTPUT_RASTER needs SAR_RASTER; no raster was written.</source>
         <translation>OUTPUT_RASTER braucht SAR_RASTER; es wurde kein Raster geschrieben.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="240"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="245"/>
         <source>SAR RPC fit</source>
         <translation>SAR-RPC-Anpassung</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="257"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="262"/>
         <source>Check grid: RMS row {r:.3g} px, RMS column {c:.3g} px, max {m:.3g} px</source>
         <translation>Kontrollgitter: RMS Zeile {r:.3g} px, RMS Spalte {c:.3g} px, Maximum {m:.3g} px</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="142"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="145"/>
         <source>Check grid: RMS of row residuals (px)</source>
         <translation>Kontrollgitter: RMS der Zeilenresiduen (px)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="143"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="146"/>
         <source>Check grid: RMS of column residuals (px)</source>
         <translation>Kontrollgitter: RMS der Spaltenresiduen (px)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="144"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="147"/>
         <source>Check grid: largest residual (px)</source>
         <translation>Kontrollgitter: größtes Residuum (px)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="145"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="148"/>
         <source>Fit grid: RMS of row residuals (px)</source>
         <translation>Anpassungsgitter: RMS der Zeilenresiduen (px)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="146"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="149"/>
         <source>Fit grid: RMS of column residuals (px)</source>
         <translation>Anpassungsgitter: RMS der Spaltenresiduen (px)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="147"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="150"/>
         <source>Fit grid: largest residual (px)</source>
         <translation>Anpassungsgitter: größtes Residuum (px)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="148"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="151"/>
         <source>Check grid: RMS of row residuals (m)</source>
         <translation>Kontrollgitter: RMS der Zeilenresiduen (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="149"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="152"/>
         <source>Check grid: RMS of column residuals (m)</source>
         <translation>Kontrollgitter: RMS der Spaltenresiduen (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="150"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="153"/>
         <source>Lowest height fitted (m)</source>
         <translation>Niedrigste angepasste Höhe (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="151"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="154"/>
         <source>Highest height fitted (m)</source>
         <translation>Größte angepasste Höhe (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="108"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="111"/>
         <source>SAR image (for the output VRT)</source>
         <translation>SAR-Bild (für das Ausgabe-VRT)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="116"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="119"/>
         <source>DEM setting the height range</source>
         <translation>DGM, das den Höhenbereich festlegt</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="131"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="134"/>
         <source>Largest check-grid residual accepted (px)</source>
         <translation>Größtes zulässiges Residuum des Kontrollgitters (px)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="170"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="173"/>
         <source>from the DEM {dem} ({datum}, converted to ellipsoidal) ± {m:g} m under the image; the DEM covers {pct:.0f} % of the footprint</source>
         <translation>aus dem DGM {dem} ({datum}, in ellipsoidische Höhen umgerechnet) ± {m:g} m unter dem Bild; das DGM deckt {pct:.0f} % der Bildfläche ab</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="195"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="198"/>
         <source>The SAR image {name} is {w} x {h} pixels but the metadata describes {mw} x {mh}: they do not belong together.</source>
         <translation>Das SAR-Bild {name} hat {w} x {h} Pixel, die Metadaten beschreiben aber {mw} x {mh}: Sie gehören nicht zusammen.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="67"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="155"/>
+        <source>Column of the product where the outputs&apos; pixel grid starts (px)</source>
+        <translation>Spalte des Produkts, an der das Pixelgitter der Ausgaben beginnt (px)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="156"/>
+        <source>Row of the product where the outputs&apos; pixel grid starts (px)</source>
+        <translation>Zeile des Produkts, an der das Pixelgitter der Ausgaben beginnt (px)</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="216"/>
+        <source>the product&apos;s</source>
+        <translation>das des Produkts</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="220"/>
+        <source>the window&apos;s: its pixel (0, 0) is the product&apos;s pixel ({c}, {r}); {w} x {h} px</source>
+        <translation>das des Bildausschnitts: Sein Pixel (0, 0) ist das Pixel ({c}, {r}) des Produkts; {w} x {h} px</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="222"/>
+        <source>Pixel grid of the RPC and the VRT: {}</source>
+        <translation>Pixelgitter des RPC und des VRT: {}</translation>
+    </message>
+    <message>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="68"/>
         <source>Builds the rigorous range-Doppler model of a SAR image from its product metadata (orbit state vectors, azimuth times, range sampling) and fits a terrain-independent 3rd-order RPC to it: a grid of virtual control points (Fit grid size x Fit grid size image points at Height layers heights over the height range) is localised through the rigorous model, and the 78 RPC coefficients are estimated by least squares with Tikhonov regularisation (weight chosen by generalised cross-validation). The RPC is checked on a separate grid offset by half a cell, never used in the fit; the report gives RMS, STD and maximum of the row and column residuals in pixels and metres. An RPC whose check grid misses the rigorous model by more than Largest check-grid residual (MAX_CHECK_ERROR_PX, default 0.1 px) is not written: the error says why and which Image window fits.
 
-SAR product metadata (SAR_METADATA): Sentinel-1 SAFE (folder, manifest.safe or annotation XML; stripmap SLC and GRD), TerraSAR-X/TanDEM-X/PAZ level-1b XML, or the plugin&apos;s generic SAR JSON (written by the scene simulator).
+SAR product metadata (SAR_METADATA): Sentinel-1 SAFE (folder, manifest.safe or annotation XML; stripmap SLC and GRD), TerraSAR-X/TanDEM-X/PAZ level-1b XML, a SICD (versions 1.1-1.5: the NITF as Umbra, Capella and ICEYE deliver it, or the SICD XML beside its image; SICD Volume 3&apos;s projection), or the plugin&apos;s generic SAR JSON (written by the scene simulator). A SICD image&apos;s rows are range and its columns azimuth, as the file stores them; the RPC and the VRT keep that pixel grid.
 
 Heights are ellipsoidal metres: give Lowest height and Highest height (HEIGHT_MIN, HEIGHT_MAX), or a DEM whose heights under the image, plus Margin around the DEM&apos;s heights (DEM_MARGIN), set the range. Vertical datum of the DEM (DEM_DATUM): auto (what the file declares; a DEM that declares nothing is taken as EGM96, as SRTM), ellipsoid, egm96, egm2008 (the Copernicus DEM).
 
 Image window (WINDOW, col_off,row_off,width,height in pixels of the product; a fractional window is widened to whole pixels) fits part of the scene only, e.g. one polynomial set of an IW GRD. The window then becomes the image: every output is in the window&apos;s own pixel grid, whose pixel (0, 0) is the product&apos;s pixel (col_off, row_off). The RPC file has its LINE_OFF and SAMP_OFF moved by the window&apos;s offsets, and SAR image with the RPC (OUTPUT_RASTER) is a VRT of the window only (width x height pixels), its metadata recording the window (SARSTEREO_WINDOW) and the source raster (SARSTEREO_WINDOW_SOURCE); the block adjustment, epipolar curves, the point cloud and the plugin&apos;s tools take it as the image, and pixel coordinates read in it (tie points, residuals) are the window&apos;s. Results WINDOW_COL_OFF and WINDOW_ROW_OFF give the offsets (0 without a window). With the SAR image (SAR_RASTER: the measurement raster of the product, whose size must match the metadata), SAR image with the RPC (OUTPUT_RASTER) is a VRT of the image (or its window) carrying the RPC, which GDAL, gdalwarp -rpc and QGIS use directly (GCPs of the raster, such as a Sentinel-1 geolocation grid, are left out of the VRT so that the RPC is what GDAL and QGIS use).</source>
         <translation>Baut das strenge Range-Doppler-Modell eines SAR-Bildes aus seinen Produktmetadaten (Bahn-Zustandsvektoren, Azimutzeiten, Entfernungsabtastung) und passt ihm einen geländeunabhängigen RPC 3. Ordnung an: Ein Gitter virtueller Passpunkte (Größe des Anpassungsgitters x Größe des Anpassungsgitters Bildpunkte in Höhenschichten des Anpassungsgitters Höhen über den Höhenbereich) wird mit dem strengen Modell lokalisiert, und die 78 RPC-Koeffizienten werden nach kleinsten Quadraten mit Tikhonov-Regularisierung geschätzt (Gewicht nach verallgemeinerter Kreuzvalidierung). Der RPC wird an einem eigenen, um eine halbe Zelle versetzten Gitter geprüft, das nie in die Anpassung eingeht; der Bericht gibt RMS, STD und Maximum der Zeilen- und Spaltenresiduen in Pixeln und Metern. Ein RPC, dessen Kontrollgitter das strenge Modell um mehr als Größtes zulässiges Residuum des Kontrollgitters (MAX_CHECK_ERROR_PX, Vorgabe 0,1 px) verfehlt, wird nicht geschrieben: Die Fehlermeldung sagt, warum, und welcher Bildausschnitt passt.
 
-SAR-Produktmetadaten (SAR_METADATA): Sentinel-1 SAFE (Ordner, manifest.safe oder Annotations-XML; Stripmap-SLC und GRD), TerraSAR-X/TanDEM-X/PAZ Level-1b-XML oder das generische SAR-JSON des Plugins (vom Szenensimulator geschrieben).
+SAR-Produktmetadaten (SAR_METADATA): Sentinel-1 SAFE (Ordner, manifest.safe oder Annotations-XML; Stripmap-SLC und GRD), TerraSAR-X/TanDEM-X/PAZ Level-1b-XML, ein SICD (Versionen 1.1-1.5: das NITF, wie Umbra, Capella und ICEYE es liefern, oder das SICD-XML neben seinem Bild; die Projektion aus SICD Volume 3) oder das generische SAR-JSON des Plugins (vom Szenensimulator geschrieben). Die Zeilen eines SICD-Bildes sind Entfernung, seine Spalten Azimut, wie die Datei sie speichert; RPC und VRT behalten dieses Pixelraster.
 
 Höhen sind ellipsoidische Meter: Geben Sie Niedrigste Höhe und Größte Höhe an (HEIGHT_MIN, HEIGHT_MAX), oder ein DGM, dessen Höhen unter dem Bild zuzüglich Zuschlag zu den Höhen des DGM (DEM_MARGIN) den Bereich festlegen. Höhenbezug des DGM (DEM_DATUM): auto (was die Datei angibt; ein DGM ohne Angabe gilt als EGM96, wie SRTM), ellipsoid, egm96, egm2008 (das Copernicus-DGM).
 
 Bildausschnitt (WINDOW, col_off,row_off,width,height in Pixeln des Produkts; ein Ausschnitt mit gebrochenen Werten wird auf ganze Pixel erweitert) passt nur einen Teil der Szene an, z. B. einen Polynomsatz eines IW-GRD. Der Ausschnitt wird dann zum Bild: Jede Ausgabe liegt im eigenen Pixelgitter des Ausschnitts, dessen Pixel (0, 0) das Pixel (col_off, row_off) des Produkts ist. In der RPC-Datei sind LINE_OFF und SAMP_OFF um die Versätze des Ausschnitts verschoben, und SAR-Bild mit RPC (OUTPUT_RASTER) ist ein VRT nur des Ausschnitts (width x height Pixel), dessen Metadaten den Ausschnitt (SARSTEREO_WINDOW) und das Quellraster (SARSTEREO_WINDOW_SOURCE) festhalten; Blockausgleichung, Epipolarkurven, Punktwolke und die Werkzeuge des Plugins verwenden es als Bild, und darin gelesene Pixelkoordinaten (Verknüpfungspunkte, Residuen) beziehen sich auf den Ausschnitt. Die Ergebnisse WINDOW_COL_OFF und WINDOW_ROW_OFF geben die Versätze an (0 ohne Ausschnitt). Mit dem SAR-Bild (SAR_RASTER: das Messraster des Produkts, dessen Größe zu den Metadaten passen muss) ist SAR-Bild mit RPC (OUTPUT_RASTER) ein VRT des Bildes (oder seines Ausschnitts) mit dem RPC, das GDAL, gdalwarp -rpc und QGIS direkt verwenden (GCPs des Rasters, etwa ein Sentinel-1-Geolokalisierungsgitter, werden nicht in das VRT übernommen, damit GDAL und QGIS den RPC verwenden).</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="152"/>
-        <source>Column of the product where the outputs&apos; pixel grid starts (px)</source>
-        <translation>Spalte des Produkts, an der das Pixelgitter der Ausgaben beginnt (px)</translation>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="104"/>
+        <source>SAR product metadata (SAFE folder or manifest.safe, annotation XML, TerraSAR-X XML, SICD NITF or XML, generic JSON)</source>
+        <translation>SAR-Produktmetadaten (SAFE-Ordner oder manifest.safe, Annotations-XML, TerraSAR-X-XML, SICD-NITF oder -XML, generisches JSON)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="153"/>
-        <source>Row of the product where the outputs&apos; pixel grid starts (px)</source>
-        <translation>Zeile des Produkts, an der das Pixelgitter der Ausgaben beginnt (px)</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="213"/>
-        <source>the product&apos;s</source>
-        <translation>das des Produkts</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="217"/>
-        <source>the window&apos;s: its pixel (0, 0) is the product&apos;s pixel ({c}, {r}); {w} x {h} px</source>
-        <translation>das des Bildausschnitts: Sein Pixel (0, 0) ist das Pixel ({c}, {r}) des Produkts; {w} x {h} px</translation>
-    </message>
-    <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="219"/>
-        <source>Pixel grid of the RPC and the VRT: {}</source>
-        <translation>Pixelgitter des RPC und des VRT: {}</translation>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="104"/>
+        <source>SAR metadata (manifest.safe *.xml *.XML *.json *.nitf *.ntf *.NTF);;All files (*)</source>
+        <translation>SAR-Metadaten (manifest.safe *.xml *.XML *.json *.nitf *.ntf *.NTF);;Alle Dateien (*)</translation>
     </message>
 </context>
 <context>
