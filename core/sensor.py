@@ -1,8 +1,9 @@
 """One interface for every sensor model, and what the algorithms ask of two of them.
 
-Three models implement :class:`SensorModel`: the RPC (:class:`core.rpc.model.Rpc`),
-the rigorous range-Doppler SAR model (:class:`core.sar.geometry.SarGeometry`) and
-the simulator's pushbroom camera (:class:`core.simulation.pushbroom.PushbroomCamera`).
+Four models implement :class:`SensorModel`: the RPC (:class:`core.rpc.model.Rpc`),
+the rigorous range-Doppler SAR model (:class:`core.sar.geometry.SarGeometry`), SICD Volume 3's
+projection (:class:`core.sar.sicd_model.SicdModel`) and the simulator's pushbroom camera
+(:class:`core.simulation.pushbroom.PushbroomCamera`).
 Epipolar curves, the block adjustment and matching take any of them, so tests can
 swap an RPC for the rigorous model it was fitted to.
 
@@ -123,7 +124,8 @@ def check_on_failure(on_failure: str) -> str:
 def model_name(model) -> str:
     """A short label of a model for messages ("the RPC of img_01.tif", "the SAR model of ...")."""
     source = getattr(model, "source", "") or getattr(model, "name", "")
-    kind = {"Rpc": "RPC", "SarGeometry": "SAR model", "PushbroomCamera": "pushbroom model"}.get(
+    kind = {"Rpc": "RPC", "SarGeometry": "SAR model", "SicdModel": "SICD model",
+            "PushbroomCamera": "pushbroom model"}.get(
         type(model).__name__, type(model).__name__)
     return f"the {kind} ({source})" if source else f"the {kind}"
 

@@ -362,8 +362,9 @@ def is_sar_image(path: str, model=None) -> bool:
     takes for SAR (an RPC fitted by ``sarstereo:sarrpc``, complex pixels, SAR metadata or file names)."""
     if model is not None:
         from ..sar.geometry import SarGeometry
+        from ..sar.sicd_model import SicdModel
 
-        return isinstance(model, SarGeometry)
+        return isinstance(model, (SarGeometry, SicdModel))
     from ..io.stretch import sar_evidence
 
     try:

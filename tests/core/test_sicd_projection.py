@@ -211,3 +211,12 @@ def test_a_nitf_without_sicd_is_refused(tmp_path):
     gdal.GetDriverByName("NITF").Create(str(path), 8, 8, 1, gdal.GDT_Byte).FlushCache()
     with pytest.raises(MetadataError, match="carries no SICD XML"):
         read_sar_metadata(path)
+
+
+def test_a_sicd_model_is_a_sensor_model_of_a_sar_image(shared_data):
+    from sar_optical_stereo.core.matching.tiles import is_sar_image
+    from sar_optical_stereo.core.sensor import SensorModel, model_name
+
+    model = read_sicd(_path(shared_data, "1.3.0"))
+    assert isinstance(model, SensorModel) and is_sar_image("any.tif", model)
+    assert model_name(model) == "the SICD model (example-sicd-1.3.0.xml)"
