@@ -10,8 +10,8 @@ The mapping (exact, not fitted, except the ARP polynomial):
   ``R_CA = R_CA_SCP + xrow`` is the geometry's range of a sample;
 * ``TimeCAPoly`` and ``TimeCOAPoly`` the line times (linear in ``ycol``): the COA is the closest approach, so
   every pixel's contour is the zero-Doppler one (``Rdot = 0``);
-* ``Position/ARPPoly`` a degree-7 least-squares polynomial of the orbit over the collection and a margin
-  (its deviation from the orbit's interpolation is computed and returned, micrometres for a simulated orbit).
+* ``Position/ARPPoly`` a degree-7 least-squares polynomial of the orbit's positions and velocities over the
+  collection and a margin (its deviations from the orbit's interpolation are computed and returned).
 
 Times are seconds from ``Timeline/CollectStart``, which is the first line's time.
 """
@@ -63,7 +63,8 @@ def sicd_xml_from_geometry(geometry, scp_height: float = 0.0, collector: str = "
         geometry: a slant-range, zero-Doppler geometry without a bistatic residual.
         scp_height: ellipsoidal height (m) of the scene centre point, localised at the image's centre pixel.
     Returns:
-        (the XML text, a dict with ``arp_fit_max_m``: the ARP polynomial's largest deviation from the orbit).
+        (the XML text, a dict with ``arp_fit_max_m`` and ``arp_velocity_fit_max_m_s``: the ARP polynomial's
+        largest deviations from the orbit's positions and velocities).
     Raises:
         InputError: a ground-range, Doppler-centroid or bistatic-residual geometry (not written as RGZERO here).
     """
@@ -75,13 +76,19 @@ def sicd_xml_from_geometry(geometry, scp_height: float = 0.0, collector: str = "
     t0 = g.first_line_seconds  # orbit seconds of the first line = SICD time 0
     duration = (n_lines - 1) * li
     # the ARP polynomial, fitted to the orbit over the collection (plus 5 % each side) in SICD time
+    # positions and velocities both: the zero-Doppler condition uses the velocity, so a polynomial that matched
+    # the positions alone would shift every line's time by its velocity error (7e-7 m/s: 7 ns)
     ts = np.linspace(-0.05 * duration - li, 1.05 * duration + li, 201)
-    pos, _, _ = g.orbit.interpolate(t0 + ts)
+    pos, vel, _ = g.orbit.interpolate(t0 + ts)
     scale = max(abs(ts[0]), abs(ts[-1]))
+    k = np.arange(ARP_DEGREE + 1)
     vander = np.vander(ts / scale, ARP_DEGREE + 1, increasing=True)
-    coef_scaled, *_ = np.linalg.lstsq(vander, pos, rcond=None)
-    arp = coef_scaled / (scale ** np.arange(ARP_DEGREE + 1))[:, None]  # (degree + 1, 3), coefficients of t^k
+    dvander = np.zeros_like(vander)
+    dvander[:, 1:] = vander[:, :-1] * k[1:]  # d/d(t/scale); times 1/scale: velocity; weighted by scale: metres
+    coef_scaled, *_ = np.linalg.lstsq(np.vstack([vander, dvander]), np.vstack([pos, vel * scale]), rcond=None)
+    arp = coef_scaled / (scale ** k)[:, None]  # (degree + 1, 3), coefficients of t^k
     arp_fit = float(np.max(np.linalg.norm(vander @ coef_scaled - pos, axis=1)))
+    arp_vel_fit = float(np.max(np.linalg.norm(dvander @ coef_scaled / scale - vel, axis=1)))
 
     # the SCP: the centre sample and line, localised at scp_height
     scp_row, scp_col = n_samples // 2, n_lines // 2   # SICD (row = sample, col = line) indices
@@ -184,7 +191,7 @@ def sicd_xml_from_geometry(geometry, scp_height: float = 0.0, collector: str = "
         + f"{i}</INCA>\n  </RMA>\n",
         "</SICD>\n",
     ]
-    return "".join(xml), {"arp_fit_max_m": arp_fit}
+    return "".join(xml), {"arp_fit_max_m": arp_fit, "arp_velocity_fit_max_m_s": arp_vel_fit}
 
 
 def write_sicd(geometry, amplitude: np.ndarray, xml_path, raster_path, scp_height: float = 0.0) -> dict:

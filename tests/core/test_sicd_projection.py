@@ -111,19 +111,19 @@ def test_simulated_rgzero_sicd_projects_as_sarkit_and_as_its_geometry(sarkit, si
     path, geometry, figures = simulated_sicd
     model = read_sicd(path)
     assert model.meta.grid_type == "RGZERO" and model.meta.inca
-    # the simulated image is 1.005 m per azimuth line; the SICD's ARP polynomial follows the orbit to 1e-8 m
-    assert figures["arp_fit_max_m"] < 1e-6
+    # the SICD's ARP polynomial follows the orbit's Hermite interpolation: measured 9e-9 m, 5.9e-8 m/s
+    assert figures["arp_fit_max_m"] < 3e-8 and figures["arp_velocity_fit_max_m_s"] < 2e-7
     rigorous_px, ground_m, rpc_px, _ = _compare_with_sarkit(sarkit, path)
     assert rigorous_px <= ROUND_OFF_PX and ground_m <= ROUND_OFF_M and rpc_px <= RPC_GOAL_PX
     # the SICD is the geometry transposed: SICD GDAL (col, row) = the geometry's (row, col). Its only approximation
-    # is the ARP polynomial's velocity against the orbit's interpolated one (7e-7 m/s shifts the zero-Doppler time
-    # by 7 ns = 5e-5 lines, measured 5.3e-5 px); 2e-4 px
+    # is the ARP polynomial against the orbit's interpolation: its velocity error (5.9e-8 m/s) shifts the
+    # zero-Doppler time by 0.5 ns = 3.4e-6 lines (measured 3.4e-6 px along azimuth, 7.7e-9 px in range); 1e-5 px
     w, h = geometry.image_size
     rng = np.random.default_rng(3)
     col, row, hh = rng.uniform(0, w, 200), rng.uniform(0, h, 200), rng.uniform(400, 700, 200)
     lon, lat = geometry.localise(col, row, hh)
     sc, sr = model.project(lon, lat, hh)
-    assert np.max(np.abs(sc - row)) < 2e-4 and np.max(np.abs(sr - col)) < 2e-4
+    assert np.max(np.abs(sc - row)) < 1e-5 and np.max(np.abs(sr - col)) < 1e-5
 
 
 def test_localise_refuses_and_nan(shared_data):

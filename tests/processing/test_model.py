@@ -245,9 +245,9 @@ def test_the_model_on_the_simulators_sicd_equals_the_model_on_its_json(sarstereo
                                                                        errors_against_truth, tmp_path):
     """The simulator's SAR image as a SICD (sar_sicd.xml + sar_sicd.tif: RGZERO, rows are range) through the
     whole model gives what the generic JSON gives: the SICD RPC meets the truth points to 0.01 px, and the bias
-    and the cloud agree within the noise of matching a transposed image (measured on the small scene, seed 42: truth
-    points 1e-9 px (JSON) and 2.5e-5 px (SICD: its ARP polynomial), bias 1.3e-6 px apart, 22,766 against 22,641
-    points, median error 0.889 m against 0.879 m)."""
+    and the cloud agree (measured on the small scene, seed 42: truth points 1.1e-9 px (JSON) and 9.9e-7 px (SICD:
+    its ARP polynomial), bias 8e-9 px apart, the same 22,766 points with the same median error 0.889 m: the
+    matching runs on the optical image's pixels, so the transposed SAR image changes nothing but round-off)."""
     from osgeo import gdal
 
     from sar_optical_stereo.core.rpc.model import Rpc
@@ -280,9 +280,10 @@ def test_the_model_on_the_simulators_sicd_equals_the_model_on_its_json(sarstereo
     for kind in runs:
         assert runs[kind]["truth_px"] <= 0.01, kind  # the issue's goal
     a, b = runs["json"], runs["sicd"]
-    # the same tie points measure the same bias (px; the SICD's RPC differs from the JSON's by 2.5e-5 px)
-    assert b["ba"]["BIAS_COL_PX"] == pytest.approx(a["ba"]["BIAS_COL_PX"], abs=0.01)
-    assert b["ba"]["BIAS_ROW_PX"] == pytest.approx(a["ba"]["BIAS_ROW_PX"], abs=0.01)
-    # the cloud: matching a transposed reference visits the pixels in another order, the rest is the same
-    assert b["err"].size == pytest.approx(a["err"].size, rel=0.05)
-    assert np.median(b["err"]) == pytest.approx(np.median(a["err"]), abs=0.1)  # m
+    # the same tie points measure the same bias (px; the SICD's RPC differs from the JSON's by 1e-6 px)
+    assert b["ba"]["BIAS_COL_PX"] == pytest.approx(a["ba"]["BIAS_COL_PX"], abs=1e-4)
+    assert b["ba"]["BIAS_ROW_PX"] == pytest.approx(a["ba"]["BIAS_ROW_PX"], abs=1e-4)
+    # the cloud: a height whose matching cost ties could fall either way with a 1e-6 px different RPC; 1 % of
+    # the points and 0.02 m of the median leave room for such ties (measured: none)
+    assert b["err"].size == pytest.approx(a["err"].size, rel=0.01)
+    assert np.median(b["err"]) == pytest.approx(np.median(a["err"]), abs=0.02)  # m
