@@ -109,6 +109,7 @@ def test_other_grid_types_project_as_sarkit_does(shared_data, sarkit, tmp_path, 
 
 def test_simulated_rgzero_sicd_projects_as_sarkit_and_as_its_geometry(sarkit, simulated_sicd):
     path, geometry, figures = simulated_sicd
+    assert "np.float64" not in path.read_text(encoding="utf-8")  # plain numbers whatever numpy's scalar repr
     model = read_sicd(path)
     assert model.meta.grid_type == "RGZERO" and model.meta.inca
     # the SICD's ARP polynomial follows the orbit's Hermite interpolation: measured 9e-9 m, 5.9e-8 m/s
