@@ -35,9 +35,9 @@ __all__ = ["ARP_DEGREE", "sicd_xml_from_geometry", "write_sicd"]
 ARP_DEGREE = 7
 
 
+# Numbers are written as repr(float(...)), the shortest text that reads back exactly: numpy 2's repr of its own
+# scalars is "np.float64(...)", so every number from an array goes through float() first.
 def _coefs1(name: str, coefs, indent: str) -> str:
-    # numbers as repr(float(...)): the shortest text that reads back exactly (numpy 2's repr of its own scalars is
-    # "np.float64(...)")
     rows = "".join(f'{indent}  <Coef exponent1="{k}">{float(c)!r}</Coef>\n' for k, c in enumerate(coefs))
     return f'{indent}<{name} order1="{len(coefs) - 1}">\n{rows}{indent}</{name}>\n'
 
@@ -71,6 +71,7 @@ def sicd_xml_from_geometry(geometry, scp_height: float = 0.0, collector: str = "
         InputError: a ground-range, Doppler-centroid or bistatic-residual geometry (not written as RGZERO here).
     """
     g = geometry
+    scp_height = float(scp_height)
     if g.kind != "slant" or not g.is_zero_doppler or g.bistatic_reference_time is not None:
         raise InputError("Only a zero-Doppler slant-range geometry is written as a SICD (RGZERO).")
     n_lines, n_samples = g.n_lines, g.n_samples
@@ -149,46 +150,46 @@ def sicd_xml_from_geometry(geometry, scp_height: float = 0.0, collector: str = "
         f"  <GeoData>\n{i}<EarthModel>WGS_84</EarthModel>\n{i}<SCP>\n" + _xyz("ECF", scp, i + "  ")
         + f"{i}  <LLH><Lat>{float(lat)!r}</Lat><Lon>{float(lon)!r}</Lon><HAE>{float(scp_height)!r}</HAE></LLH>\n"
         f"{i}</SCP>\n{i}<ImageCorners>\n"
-        + "".join(f'{i}  <ICP index="{k}"><Lat>{float(la)!r}</Lat><Lon>{float(lo)!r}</Lon></ICP>\n'
+        + "".join(f'{i}  <ICP index="{k}"><Lat>{la!r}</Lat><Lon>{lo!r}</Lon></ICP>\n'
                   for k, (la, lo) in zip(("1:FRFC", "2:FRLC", "3:LRLC", "4:LRFC"), corners))
         + f"{i}</ImageCorners>\n  </GeoData>\n",
         f"  <Grid>\n{i}<ImagePlane>SLANT</ImagePlane>\n{i}<Type>RGZERO</Type>\n"
         + _coefs2("TimeCOAPoly", time_coa, i)
         + f"{i}<Row>\n" + _xyz("UVectECF", u_row, i + "  ")
-        + f"{i}  <SS>{float(row_ss)!r}</SS>\n{i}  <ImpRespWid>{float(1.2 * row_ss)!r}</ImpRespWid>\n{i}  <Sgn>-1</Sgn>\n"
-        f"{i}  <ImpRespBW>{float(0.886 / (1.2 * row_ss))!r}</ImpRespBW>\n{i}  <KCtr>{float(k_row)!r}</KCtr>\n"
-        f"{i}  <DeltaK1>{float(-0.5 / row_ss)!r}</DeltaK1>\n{i}  <DeltaK2>{float(0.5 / row_ss)!r}</DeltaK2>\n{i}</Row>\n"
+        + f"{i}  <SS>{row_ss!r}</SS>\n{i}  <ImpRespWid>{1.2 * row_ss!r}</ImpRespWid>\n{i}  <Sgn>-1</Sgn>\n"
+        f"{i}  <ImpRespBW>{0.886 / (1.2 * row_ss)!r}</ImpRespBW>\n{i}  <KCtr>{k_row!r}</KCtr>\n"
+        f"{i}  <DeltaK1>{-0.5 / row_ss!r}</DeltaK1>\n{i}  <DeltaK2>{0.5 / row_ss!r}</DeltaK2>\n{i}</Row>\n"
         f"{i}<Col>\n" + _xyz("UVectECF", u_col, i + "  ")
-        + f"{i}  <SS>{float(col_ss)!r}</SS>\n{i}  <ImpRespWid>{float(1.2 * col_ss)!r}</ImpRespWid>\n{i}  <Sgn>-1</Sgn>\n"
-        f"{i}  <ImpRespBW>{float(0.886 / (1.2 * col_ss))!r}</ImpRespBW>\n{i}  <KCtr>0.0</KCtr>\n"
-        f"{i}  <DeltaK1>{float(-0.5 / col_ss)!r}</DeltaK1>\n{i}  <DeltaK2>{float(0.5 / col_ss)!r}</DeltaK2>\n{i}</Col>\n"
+        + f"{i}  <SS>{col_ss!r}</SS>\n{i}  <ImpRespWid>{1.2 * col_ss!r}</ImpRespWid>\n{i}  <Sgn>-1</Sgn>\n"
+        f"{i}  <ImpRespBW>{0.886 / (1.2 * col_ss)!r}</ImpRespBW>\n{i}  <KCtr>0.0</KCtr>\n"
+        f"{i}  <DeltaK1>{-0.5 / col_ss!r}</DeltaK1>\n{i}  <DeltaK2>{0.5 / col_ss!r}</DeltaK2>\n{i}</Col>\n"
         "  </Grid>\n",
         f"  <Timeline>\n{i}<CollectStart>{collect_start}</CollectStart>\n"
-        f"{i}<CollectDuration>{float(duration)!r}</CollectDuration>\n  </Timeline>\n",
+        f"{i}<CollectDuration>{duration!r}</CollectDuration>\n  </Timeline>\n",
         f"  <Position>\n{i}<ARPPoly>\n" + _coefs1("X", arp[:, 0], i + "  ") + _coefs1("Y", arp[:, 1], i + "  ")
         + _coefs1("Z", arp[:, 2], i + "  ") + f"{i}</ARPPoly>\n  </Position>\n",
-        f"  <RadarCollection>\n{i}<TxFrequency><Min>{float(0.97 * freq)!r}</Min><Max>{float(1.03 * freq)!r}</Max></TxFrequency>\n"
+        f"  <RadarCollection>\n{i}<TxFrequency><Min>{0.97 * freq!r}</Min><Max>{1.03 * freq!r}</Max></TxFrequency>\n"
         f"{i}<TxPolarization>V</TxPolarization>\n"
         f'{i}<RcvChannels size="1"><ChanParameters index="1"><TxRcvPolarization>V:V</TxRcvPolarization>'
         "</ChanParameters></RcvChannels>\n  </RadarCollection>\n",
         f"  <ImageFormation>\n{i}<RcvChanProc><NumChanProc>1</NumChanProc><ChanIndex>1</ChanIndex></RcvChanProc>\n"
         f"{i}<TxRcvPolarizationProc>V:V</TxRcvPolarizationProc>\n"
-        f"{i}<TStartProc>0.0</TStartProc>\n{i}<TEndProc>{float(duration)!r}</TEndProc>\n"
-        f"{i}<TxFrequencyProc><MinProc>{float(0.97 * freq)!r}</MinProc><MaxProc>{float(1.03 * freq)!r}</MaxProc></TxFrequencyProc>\n"
+        f"{i}<TStartProc>0.0</TStartProc>\n{i}<TEndProc>{duration!r}</TEndProc>\n"
+        f"{i}<TxFrequencyProc><MinProc>{0.97 * freq!r}</MinProc><MaxProc>{1.03 * freq!r}</MaxProc></TxFrequencyProc>\n"
         f"{i}<ImageFormAlgo>RMA</ImageFormAlgo>\n{i}<STBeamComp>NO</STBeamComp>\n"
         f"{i}<ImageBeamComp>NO</ImageBeamComp>\n{i}<AzAutofocus>NO</AzAutofocus>\n"
         f"{i}<RgAutofocus>NO</RgAutofocus>\n  </ImageFormation>\n",
-        f"  <SCPCOA>\n{i}<SCPTime>{float(t_scp)!r}</SCPTime>\n" + _xyz("ARPPos", arp_scp, i) + _xyz("ARPVel", varp_scp, i)
+        f"  <SCPCOA>\n{i}<SCPTime>{t_scp!r}</SCPTime>\n" + _xyz("ARPPos", arp_scp, i) + _xyz("ARPVel", varp_scp, i)
         + _xyz("ARPAcc", aarp_scp, i)
         + f"{i}<SideOfTrack>{look}</SideOfTrack>\n"
         f"{i}<SlantRange>{float(np.linalg.norm(arp_scp - scp))!r}</SlantRange>\n"
-        f"{i}<GroundRange>{float(ground_range)!r}</GroundRange>\n{i}<DopplerConeAng>{float(dca)!r}</DopplerConeAng>\n"
-        f"{i}<GrazeAng>{float(graze)!r}</GrazeAng>\n{i}<IncidenceAng>{float(90.0 - graze)!r}</IncidenceAng>\n"
-        f"{i}<TwistAng>{float(twist)!r}</TwistAng>\n{i}<SlopeAng>{float(slope)!r}</SlopeAng>\n{i}<AzimAng>{float(azim)!r}</AzimAng>\n"
-        f"{i}<LayoverAng>{float(layover)!r}</LayoverAng>\n  </SCPCOA>\n",
+        f"{i}<GroundRange>{ground_range!r}</GroundRange>\n{i}<DopplerConeAng>{dca!r}</DopplerConeAng>\n"
+        f"{i}<GrazeAng>{graze!r}</GrazeAng>\n{i}<IncidenceAng>{90.0 - graze!r}</IncidenceAng>\n"
+        f"{i}<TwistAng>{twist!r}</TwistAng>\n{i}<SlopeAng>{slope!r}</SlopeAng>\n{i}<AzimAng>{azim!r}</AzimAng>\n"
+        f"{i}<LayoverAng>{layover!r}</LayoverAng>\n  </SCPCOA>\n",
         f"  <RMA>\n{i}<RMAlgoType>OMEGA_K</RMAlgoType>\n{i}<ImageType>INCA</ImageType>\n{i}<INCA>\n"
         + _coefs1("TimeCAPoly", [t_scp, rate], i + "  ")
-        + f"{i}  <R_CA_SCP>{float(r_scp)!r}</R_CA_SCP>\n{i}  <FreqZero>{float(freq)!r}</FreqZero>\n"
+        + f"{i}  <R_CA_SCP>{r_scp!r}</R_CA_SCP>\n{i}  <FreqZero>{freq!r}</FreqZero>\n"
         + _coefs2("DRateSFPoly", np.array([[1.0]]), i + "  ")
         + f"{i}</INCA>\n  </RMA>\n",
         "</SICD>\n",
@@ -207,7 +208,7 @@ def write_sicd(geometry, amplitude: np.ndarray, xml_path, raster_path, scp_heigh
     if amplitude.shape != (geometry.n_lines, geometry.n_samples):
         raise InputError(f"The image is {amplitude.shape[1]} x {amplitude.shape[0]} pixels but the geometry "
                          f"describes {geometry.n_samples} x {geometry.n_lines}.")
-    text, figures = sicd_xml_from_geometry(geometry, scp_height)
+    text, figures = sicd_xml_from_geometry(geometry, float(scp_height))
     xml_path, raster_path = Path(os.fspath(xml_path)), Path(os.fspath(raster_path))
     write_geotiff(raster_path, np.ascontiguousarray(amplitude.T).astype(np.complex64), nodata=None,
                   metadata={"SARSTEREO_CONTENT": "simulated SAR, complex (zero phase), SICD order: rows are range "
