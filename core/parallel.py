@@ -182,6 +182,13 @@ def _connect(distributed, scheduler, timeout: float):
     try:
         client = distributed.Client(target, timeout=timeout, set_as_default=False)
     except Exception as err:  # OSError (unreachable, timed out), ValueError (no port), TypeError
+        # the half-made Client is garbage now; left to the collector, its __del__ closes it whenever a later
+        # allocation triggers a collection -- possibly inside distributed's LoopRunner while it holds its lock,
+        # which close() takes too: the next Client or cluster made in this process then hangs (seen in the test
+        # suite). Collected here, it closes while no lock is held.
+        import gc
+
+        gc.collect()
         raise ClusterError(
             f"Cannot reach the Dask scheduler at {_describe(scheduler)}: {err}.",
             "Check the address (tcp://<host>:<port>, default port 8786) and that the scheduler runs. "

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import gc
 import logging
 import os
 import sys
@@ -34,9 +35,16 @@ def local_cluster():
         start = time.perf_counter()
         # no dashboard; the scheduler's HTTP server (health, metrics) on a free port: pytest-xdist workers each
         # start a cluster, and the second would find 8787 taken
-        cluster = distributed.LocalCluster(n_workers=2, processes=True, threads_per_worker=1,
-                                           dashboard_address=None, scheduler_kwargs={"dashboard_address": ":0"},
-                                           silence_logs=logging.ERROR, env=worker_environment(threads=1))
+        # no garbage collection while the cluster starts: a stray Client's __del__ run inside distributed's
+        # LoopRunner start (which holds the lock its close() takes) hangs the session (seen once in CI)
+        gc.collect()
+        gc.disable()
+        try:
+            cluster = distributed.LocalCluster(n_workers=2, processes=True, threads_per_worker=1,
+                                               dashboard_address=None, scheduler_kwargs={"dashboard_address": ":0"},
+                                               silence_logs=logging.ERROR, env=worker_environment(threads=1))
+        finally:
+            gc.enable()
         cluster.sarstereo_startup_s = time.perf_counter() - start
         try:
             yield cluster
