@@ -10,7 +10,7 @@ from ..io.xmlsafe import parse_xml
 from .generic import FORMAT_ID, is_generic_json, read_generic_json
 from .geometry import SarGeometry
 from .sentinel1 import is_sentinel1, read_sentinel1
-from .sicd import NITF_SUFFIXES, is_sicd_nitf, is_sicd_xml
+from .sicd import NITF_SUFFIXES, is_nitf, is_sicd_nitf, is_sicd_xml
 from .sicd_model import SicdModel, read_sicd
 from .terrasarx import find_terrasarx_xml, read_terrasarx
 
@@ -29,14 +29,6 @@ def _unknown(path: Path, what: str) -> MetadataError:
     known = "; ".join(KNOWN_FORMATS)
     return MetadataError(f"{path}: {what}, so it is not SAR metadata this plugin knows. Known formats: {known}.",
                          "Give the product's metadata file or folder.")
-
-
-def _nitf_magic(path: Path) -> bool:
-    try:
-        with open(path, "rb") as fh:
-            return fh.read(4) in (b"NITF", b"NSIF")
-    except OSError:
-        return False
 
 
 def read_sar_metadata(path, polarisation: str | None = None) -> SarGeometry | SicdModel:
@@ -78,7 +70,7 @@ def read_sar_metadata(path, polarisation: str | None = None) -> SarGeometry | Si
         if root.tag == "SICD":
             return read_sicd(path)  # an incomplete or unsupported SICD is refused naming the element
         raise _unknown(path, f"the XML root element is {root.tag!r}")
-    if name.endswith(NITF_SUFFIXES) or _nitf_magic(path):
+    if name.endswith(NITF_SUFFIXES) or is_nitf(path):
         return read_sicd(path)
     raise _unknown(path, "the file is neither XML, JSON nor manifest.safe")
 

@@ -28,7 +28,8 @@ from ..errors import MetadataError
 from ..io.xmlsafe import parse_xml_bytes
 
 __all__ = ["GRID_TYPES", "NITF_SUFFIXES", "Poly1D", "Poly2D", "SicdMetadata", "XyzPoly", "gdal_from_sicd",
-           "is_sicd_nitf", "is_sicd_xml", "read_sicd_file", "read_sicd_xml", "sicd_from_gdal", "sicd_xml_of_nitf"]
+           "is_nitf", "is_sicd_nitf", "is_sicd_xml", "read_sicd_file", "read_sicd_xml", "sicd_from_gdal",
+           "sicd_xml_of_nitf"]
 
 #: the file name endings of NITF files
 NITF_SUFFIXES = (".nitf", ".ntf", ".nsf")
@@ -262,6 +263,8 @@ def sicd_xml_of_nitf(path) -> str | None:
 
     from osgeo import gdal
 
+    from ..rpc._common import _QuietGdal
+
     with _QuietGdal():
         ds = gdal.OpenEx(str(path), gdal.OF_RASTER, allowed_drivers=["NITF"])
     if ds is None:
@@ -289,30 +292,21 @@ def sicd_xml_of_nitf(path) -> str | None:
     return None
 
 
-class _QuietGdal:
-    def __enter__(self):
-        from osgeo import gdal
-
-        gdal.PushErrorHandler("CPLQuietErrorHandler")
-
-    def __exit__(self, *exc):
-        from osgeo import gdal
-
-        gdal.PopErrorHandler()
+def is_nitf(path) -> bool:
+    """True for a file that starts as a NITF (or NSIF) does."""
+    try:
+        with open(path, "rb") as fh:
+            return fh.read(4) in (b"NITF", b"NSIF")
+    except OSError:
+        return False
 
 
 def is_sicd_nitf(path) -> bool:
     """True for a NITF file (by its first bytes) that carries a SICD XML."""
-    p = Path(path)
-    try:
-        with open(p, "rb") as fh:
-            head = fh.read(9)
-    except OSError:
-        return False
-    if head[:4] not in (b"NITF", b"NSIF"):
+    if not is_nitf(path):
         return False
     try:
-        return sicd_xml_of_nitf(p) is not None
+        return sicd_xml_of_nitf(path) is not None
     except MetadataError:
         return False
 
@@ -322,9 +316,7 @@ def read_sicd_file(path) -> SicdMetadata:
     p = Path(path)
     if not p.is_file():
         raise MetadataError(f"The SICD file {p} does not exist.", "Check the path.")
-    with open(p, "rb") as fh:
-        head = fh.read(9)
-    if head[:4] in (b"NITF", b"NSIF"):
+    if is_nitf(p):
         text = sicd_xml_of_nitf(p)
         if text is None:
             raise MetadataError(f"The NITF {p} carries no SICD XML (no XML_DATA_CONTENT data extension segment in "

@@ -38,7 +38,7 @@ import numpy as np
 from ..geodesy import SPEED_OF_LIGHT, WGS84_A, WGS84_E2, ecef_to_geodetic, enu_basis, geodetic_to_ecef
 from ..io.display import SICD_ORDER
 from ..sensor import EARTH_HEIGHTS, Failure, check_on_failure, screen_pixels, settle_failures
-from .sicd import SicdMetadata, read_sicd_file
+from .sicd import SicdMetadata, gdal_from_sicd, read_sicd_file, sicd_from_gdal
 
 __all__ = ["SicdModel", "grid_to_r_rdot", "read_sicd"]
 
@@ -69,6 +69,14 @@ class _Sensor:
         t_rc = self.t + np.linalg.norm(rc0 - grp, axis=-1) / SPEED_OF_LIGHT
         self.pos = [b["tx_poly"](t_tx), b["rcv_poly"](t_rc)]
         self.vel = [b["tx_poly"].deriv()(t_tx), b["rcv_poly"].deriv()(t_rc)]
+
+    def take(self, idx) -> _Sensor:
+        """The sensor of a subset of the points (Newton iterations shrink their active set)."""
+        out = _Sensor.__new__(_Sensor)
+        out.t = self.t[idx]
+        out.pos = [p[idx] for p in self.pos]
+        out.vel = [v[idx] for v in self.vel]
+        return out
 
     def r_rdot(self, point, jacobian: bool = False):
         """(R, Rdot) of scene points (ECF, (..., 3)) averaged over the APCs; with ``jacobian`` also their
@@ -152,18 +160,10 @@ class SicdModel:
         m = meta
         self.info = {"format": f"SICD {m.version}", "mission": m.collector, "mode": m.mode,
                      "grid": m.grid_type, "image_formation": m.image_form_algo, "collect_type": m.collect_type}
-        # the slant plane normal at the SCP's COA (the direction scene points move along into the image plane)
-        scp_sensor = _Sensor(m, np.array(m.scp_time))
-        if m.is_bistatic:
-            bp = sum((p - m.scp_ecf) / np.linalg.norm(p - m.scp_ecf) for p in scp_sensor.pos) / 2.0
-            bpdot = 0.0
-            for p, v in zip(scp_sensor.pos, scp_sensor.vel):
-                r = np.linalg.norm(p - m.scp_ecf)
-                u = (p - m.scp_ecf) / r
-                bpdot = bpdot + (v - (v @ u) * u) / r
-            spn = m.look * np.cross(bp, bpdot / 2.0)
-        else:
-            spn = m.look * np.cross(scp_sensor.pos[0] - m.scp_ecf, scp_sensor.vel[0])
+        # the slant plane normal at the SCP's COA (the direction scene points move along into the image plane):
+        # look x (pointing vector x its time derivative), i.e. -dR/dP x -dRdot/dP, averaged over the APCs
+        _, _, dr, drdot = _Sensor(m, np.array(m.scp_time)).r_rdot(m.scp_ecf, jacobian=True)
+        spn = m.look * np.cross(dr, drdot)
         self._u_spn = spn / np.linalg.norm(spn)
         ipn = np.cross(m.row_uvect, m.col_uvect)
         self._u_ipn = ipn / np.linalg.norm(ipn)
@@ -200,18 +200,17 @@ class SicdModel:
 
     # --- image <-> grid ---------------------------------------------------------------------------------------
     def grid_from_pixel(self, col, row):
-        """GDAL (col, row) -> grid coordinates (xrow, ycol), m from the SCP."""
+        """GDAL (col, row) -> grid coordinates (xrow, ycol), m from the SCP (:func:`core.sar.sicd.sicd_from_gdal`
+        gives the stored image's SICD indices; ``FirstRow``/``FirstCol`` place them in the full image)."""
         m = self.meta
-        row_s = np.asarray(row, np.float64) - 0.5 + m.first_row
-        col_s = np.asarray(col, np.float64) - 0.5 + m.first_col
-        return (row_s - m.scp_row) * m.row_ss, (col_s - m.scp_col) * m.col_ss
+        row_s, col_s = sicd_from_gdal(col, row)
+        return (row_s + m.first_row - m.scp_row) * m.row_ss, (col_s + m.first_col - m.scp_col) * m.col_ss
 
     def pixel_from_grid(self, xrow, ycol):
         """Grid coordinates (m from the SCP) -> GDAL (col, row)."""
         m = self.meta
-        col = np.asarray(ycol, np.float64) / m.col_ss + m.scp_col - m.first_col + 0.5
-        row = np.asarray(xrow, np.float64) / m.row_ss + m.scp_row - m.first_row + 0.5
-        return col, row
+        return gdal_from_sicd(np.asarray(xrow, np.float64) / m.row_ss + m.scp_row - m.first_row,
+                              np.asarray(ycol, np.float64) / m.col_ss + m.scp_col - m.first_col)
 
     # --- image to scene ----------------------------------------------------------------------------------------
     def _start(self, xrow, ycol, h):
@@ -235,19 +234,19 @@ class SicdModel:
         if idx.size == 0:
             return lon, lat, ok
         lo, la = self._start(xrow[idx], ycol[idx], h[idx])
-        hh = h[idx]
-        sub = _Subset(sensor, idx)
+        hh, r_todo, rdot_todo = h[idx], r[idx], rdot[idx]
+        sub = sensor.take(idx)
         active = np.ones(idx.size, bool)
         for _ in range(_MAX_ITER):
             a = np.flatnonzero(active)
             if a.size == 0:
                 break
             p = np.stack(geodetic_to_ecef(lo[a], la[a], hh[a]), axis=-1)
-            pr, prd, dr, drd = sub.sensor(a).r_rdot(p, jacobian=True)
+            pr, prd, dr, drd = sub.take(a).r_rdot(p, jacobian=True)
             east, north, _ = enu_basis(lo[a], la[a])
             j = np.stack([np.stack([_dot(dr, east), _dot(dr, north)], -1),
                           np.stack([_dot(drd, east), _dot(drd, north)], -1)], -2)
-            f = np.stack([r[idx][a] - pr, rdot[idx][a] - prd], -1)
+            f = np.stack([r_todo[a] - pr, rdot_todo[a] - prd], -1)
             with np.errstate(all="ignore"):
                 step = np.linalg.solve(j, f[..., None])[..., 0]
             rm, rn = _radii(la[a], hh[a])
@@ -263,8 +262,7 @@ class SicdModel:
             # the side of track: a left-looking ARP (look +1) sees the point left of its velocity, where
             # (V x (P - ARP)) . ARP > 0; the contour's mirror point on the other side is refused
             p = np.stack(geodetic_to_ecef(np.where(converged, lo, 0.0), np.where(converged, la, 0.0), hh), -1)
-            s = sub.sensor(np.arange(idx.size))
-            converged &= self.meta.look * _dot(np.cross(s.vel[0], p - s.pos[0]), s.pos[0]) > 0
+            converged &= self.meta.look * _dot(np.cross(sub.vel[0], p - sub.pos[0]), sub.pos[0]) > 0
         lon[idx[converged]] = lo[converged]
         lat[idx[converged]] = la[converged]
         ok[idx[converged]] = True
@@ -328,30 +326,6 @@ class SicdModel:
         x[active] = np.nan  # not converged
         col, row = self.pixel_from_grid(x, np.where(np.isfinite(x), y, np.nan))
         return col.reshape(shape), row.reshape(shape)
-
-    # --- helpers ------------------------------------------------------------------------------------------------
-    def footprint(self, h=0.0):
-        w, hgt = self.image_size
-        return self.localise(np.array([0.0, w, w, 0.0]), np.array([0.0, 0.0, hgt, hgt]), h)
-
-    def centre(self, h=0.0) -> tuple[float, float]:
-        w, hgt = self.image_size
-        lon, lat = self.localise(0.5 * w, 0.5 * hgt, h)
-        return float(lon), float(lat)
-
-
-class _Subset:
-    """The COA sensor of a subset of points, indexable again (Newton iterations shrink their active set)."""
-
-    def __init__(self, sensor: _Sensor, idx):
-        self.pos = [p[idx] for p in sensor.pos]
-        self.vel = [v[idx] for v in sensor.vel]
-
-    def sensor(self, a) -> _Sensor:
-        s = _Sensor.__new__(_Sensor)
-        s.pos = [p[a] for p in self.pos]
-        s.vel = [v[a] for v in self.vel]
-        return s
 
 
 def read_sicd(path) -> SicdModel:

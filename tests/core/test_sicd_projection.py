@@ -148,6 +148,8 @@ def test_pixel_grid_conventions(shared_data):
     x, y = model.grid_from_pixel(m.scp_col + 0.5, m.scp_row + 0.5)
     assert x == 0.0 and y == 0.0
     x, y = model.grid_from_pixel(m.scp_col + 1.5, m.scp_row + 0.5)  # one GDAL column = one SICD column
+    # whole and half numbers below 2^52 add and subtract exactly, so the index difference is exactly 1 and y is
+    # col_ss times 1: equal bit for bit on any processor (rel 1e-12 only tolerates a rewritten formula)
     assert x == 0.0 and y == pytest.approx(m.col_ss, rel=1e-12)
     # the SCP pixel lands on the SCP (its ECF is the file's), at its height
     lon, lat = model.localise(m.scp_col + 0.5, m.scp_row + 0.5, m.scp_llh[2])
