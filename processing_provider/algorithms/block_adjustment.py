@@ -27,6 +27,7 @@ from ..layers import raster_parameter_source
 from ..qgis_compat import NUMBER_DOUBLE, SOURCE_VECTOR, SOURCE_VECTOR_POINT, WKB_NO_GEOMETRY, new_field
 from .base import SarStereoAlgorithm
 from .params import (
+    DATUMS,
     VrtDestination,
     advanced,
     enum_parameter,
@@ -36,7 +37,6 @@ from .params import (
     tie_point_table,
 )
 
-DATUMS = ["auto", "ellipsoid", "egm96", "egm2008"]
 #: fields of OUTPUT_RESIDUALS, in order
 RESIDUAL_FIELDS = (("id", QVariant.Type.String), ("enabled", QVariant.Type.Bool), ("used", QVariant.Type.Bool),
                    ("rejected", QVariant.Type.Bool), ("ref_col", QVariant.Type.Double),

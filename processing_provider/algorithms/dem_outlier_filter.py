@@ -17,8 +17,8 @@ from ...core.io.outputs import OutputSet, refuse_overwrite
 from ...core.progress import check_cancelled
 from ..qgis_compat import NUMBER_DOUBLE
 from .base import SarStereoAlgorithm
-from .params import advanced, enum_parameter, enum_value, open_dem
-from .point_cloud_accuracy import DATUMS, cloud_parameter, cloud_source, crs_override, load_cloud
+from .params import DATUMS, advanced, enum_parameter, enum_value, open_dem
+from .point_cloud_accuracy import cloud_parameter, cloud_source, crs_override, load_cloud
 
 #: the formats OUTPUT may have (the first is the default)
 OUTPUT_EXTENSIONS = (".las", ".laz", ".ply", ".csv", ".xyz", ".txt", ".gpkg")

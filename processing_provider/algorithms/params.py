@@ -10,7 +10,13 @@ from qgis.core import (
 )
 from qgis.PyQt.QtCore import QT_TRANSLATE_NOOP, QCoreApplication
 
+from ...core.vertical import VERTICAL_DATUMS
 from ..qgis_compat import FLAG_ADVANCED, FLAG_OPTIONAL
+
+#: the vertical datums a DEM, cloud or reference parameter offers ("auto": what the file declares), in this order
+DATUMS = ["auto", *VERTICAL_DATUMS]
+#: the vertical datums an output's heights can be given in
+OUTPUT_DATUMS = list(VERTICAL_DATUMS)
 
 _CTX = "SarStereoParameters"
 _MSG = {

@@ -20,9 +20,8 @@ from ...core.io.outputs import OutputSet, refuse_overwrite
 from ...core.progress import SubProgress, check_cancelled
 from ..qgis_compat import FILE_BEHAVIOUR_FILE
 from .base import SarStereoAlgorithm
-from .params import advanced, enum_parameter, enum_value, open_dem, optional_number
+from .params import DATUMS, advanced, enum_parameter, enum_value, open_dem, optional_number
 
-DATUMS = ["auto", "ellipsoid", "egm96", "egm2008"]
 #: the formats the cloud readers take (core.accuracy.cloud)
 CLOUD_EXTENSIONS = ("las", "laz", "ply", "csv", "xyz", "txt", "gpkg")
 STATS = ("MEAN_X", "MEAN_Y", "MEAN_Z", "STD_X", "STD_Y", "STD_Z", "RMSE_X", "RMSE_Y", "RMSE_Z", "Q25", "Q50", "Q75",

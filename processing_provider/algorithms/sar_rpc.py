@@ -33,9 +33,7 @@ from ...core.sar import read_sar_metadata
 from ..layers import raster_parameter_source
 from ..qgis_compat import FILE_BEHAVIOUR_FILE, NUMBER_DOUBLE, NUMBER_INTEGER
 from .base import SarStereoAlgorithm
-from .params import VrtDestination, advanced, enum_parameter, enum_value, optional_number
-
-DATUMS = ["auto", "ellipsoid", "egm96", "egm2008"]
+from .params import DATUMS, VrtDestination, advanced, enum_parameter, enum_value, optional_number
 
 
 class SarRpcAlgorithm(SarStereoAlgorithm):

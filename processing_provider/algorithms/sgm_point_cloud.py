@@ -39,17 +39,15 @@ from ...core.vertical import DATUM_NAMES, VERTICAL_CRS, geoid_transformer
 from ..layers import raster_parameter_source
 from ..qgis_compat import SOURCE_VECTOR_POINT, WKT_PREFERRED
 from .base import SarStereoAlgorithm
-from .params import advanced, enum_parameter, enum_value, optional_number, window_and_box
+from .params import DATUMS, OUTPUT_DATUMS, advanced, enum_parameter, enum_value, optional_number, window_and_box
 
 #: the matching costs ("auto": MI with a hierarchy for a pair with a SAR image, Census else; README)
 COSTS = ["census", "mi", "weighted", "auto"]
 PATHS = ["16", "8"]
 SUBPIXEL = ["parabola", "equiangular", "none"]
-DATUMS = ["auto", "ellipsoid", "egm96", "egm2008"]
 #: whose pixels are matched (core.matching.tiles.GRID_IMAGES)
 MATCH_GRIDS = ["auto", "reference", "target"]
 #: the vertical datums the outputs may be written in
-OUTPUT_DATUMS = ["ellipsoid", "egm96", "egm2008"]
 
 
 _KEEP: list = []

@@ -30,6 +30,7 @@ from ..layers import points_as_pixels, raster_parameter_source
 from ..qgis_compat import NUMBER_DOUBLE, SOURCE_VECTOR, SOURCE_VECTOR_POINT, WKB_NO_GEOMETRY, new_field
 from .base import SarStereoAlgorithm
 from .params import (
+    DATUMS,
     advanced,
     enum_parameter,
     enum_value,
@@ -39,7 +40,6 @@ from .params import (
     window_and_box,
 )
 
-DATUMS = ["auto", "ellipsoid", "egm96", "egm2008"]
 #: fields of OUTPUT, in order (the first nine are the table sarstereo:blockadjustment reads)
 OUTPUT_FIELDS = (("id", QVariant.Type.String), ("ref_col", QVariant.Type.Double), ("ref_row", QVariant.Type.Double),
                  ("tgt_col", QVariant.Type.Double), ("tgt_row", QVariant.Type.Double), ("h", QVariant.Type.Double),
