@@ -223,17 +223,10 @@ def sicd_chain(scene: Path, out: Path, config: Path, timings: list, truth: dict,
 
     sicd_out = out / "sicd"
     sicd_out.mkdir(exist_ok=True)
-    tie = sicd_out / "tiepoints_sicd.csv"  # the simulator's tie points in the SICD's pixel grid (transposed)
-    with open(scene / "tiepoints.csv", newline="") as fh:
-        rows = list(csv.DictReader(fh))
-    with open(tie, "w", newline="") as fh:
-        writer = csv.DictWriter(fh, fieldnames=list(rows[0]))
-        writer.writeheader()
-        writer.writerows({**r, "ref_col": r["ref_row"], "ref_row": r["ref_col"]} for r in rows)
     outputs = {key: sicd_out / path.name for key, path in json_outputs.items()}
     model_step(timings, config, {
         "SAR_METADATA": scene / "sar_sicd.xml", "SAR_RASTER": scene / "sar_sicd.tif",
-        "OPTICAL_RASTER": scene / "optical.tif", "TIE_POINTS": tie, "HEIGHT_MIN": dsm_lo - 4,
+        "OPTICAL_RASTER": scene / "optical.tif", "TIE_POINTS": scene / "tiepoints_sicd.csv", "HEIGHT_MIN": dsm_lo - 4,
         "HEIGHT_MAX": dsm_hi + 4, "DEM": scene / "dem.tif", "REFERENCE_CLOUD": scene / "reference.las",
         "WINDOW": "700,330,200,200",  # SICD pixels (rows along range): the LiDAR area, SAR columns 330..530
         **outputs})

@@ -3,7 +3,7 @@
 :func:`simulate` renders a scene in memory (:class:`Simulation`);
 :func:`write_simulation` writes the sample-scene folder the issue specifies:
 ``sar.tif``, ``sar.json``, ``sar_sicd.xml`` and ``sar_sicd.tif`` (the same as a RGZERO SICD, transposed:
-its rows are range), ``sar_rpc.vrt`` (``sar.tif`` with its RPC fitted to the
+its rows are range; its tie points ``tiepoints_sicd.csv``), ``sar_rpc.vrt`` (``sar.tif`` with its RPC fitted to the
 rigorous SAR model, as ``sarstereo:sarrpc`` writes it), ``optical.tif`` (biased RPC), ``optical_true.vrt``,
 ``truth_dsm.tif``, ``visibility.tif`` (which sensor sees each DSM cell), ``dem.tif``, ``reference.las``,
 ``tiepoints.csv``, ``truth.json``, ``report.html`` and quicklook PNGs.  All pixel coordinates are
@@ -577,6 +577,7 @@ def write_simulation(sim: Simulation, folder, progress: Progress | None = None) 
                   classification=lid["classification"])
         progress(0.6)
         _write_tiepoints_csv(sim, out("tiepoints.csv"))
+        _write_tiepoints_csv(sim, out("tiepoints_sicd.csv"), sicd=True)
         truth = truth_document(sim)
         out("truth.json").write_text(json.dumps(truth, indent=1), encoding="utf-8")
         sim_report.write_quicklooks(sim, work, paths, folder)
@@ -588,10 +589,12 @@ def write_simulation(sim: Simulation, folder, progress: Progress | None = None) 
     return paths
 
 
-def _write_tiepoints_csv(sim: Simulation, path: Path) -> None:
+def _write_tiepoints_csv(sim: Simulation, path: Path, sicd: bool = False) -> None:
+    """The measured tie points; ``sicd``: their SAR pixels in sar_sicd.tif's grid (sar.tif's transposed)."""
     lines = ["id,ref_col,ref_row,tgt_col,tgt_row,h,lon,lat"]
     for p in sim.tie_points:
-        lines.append(f"{p['id']},{p['sar_col']:.4f},{p['sar_row']:.4f},{p['measured_opt_col']:.4f},"
+        ref_col, ref_row = (p["sar_row"], p["sar_col"]) if sicd else (p["sar_col"], p["sar_row"])
+        lines.append(f"{p['id']},{ref_col:.4f},{ref_row:.4f},{p['measured_opt_col']:.4f},"
                      f"{p['measured_opt_row']:.4f},{p['h']:.3f},{p['lon']:.9f},{p['lat']:.9f}")
     path.write_text("\n".join(lines) + "\n", encoding="utf-8")
 
@@ -611,6 +614,7 @@ def truth_document(sim: Simulation) -> dict:
                  "meaning": "delivered optical RPC projection minus true projection, pixels"},
         "sar": {"metadata": "sar.json", "image_size": list(sim.sar.image_size), "look_side": sim.sar.look_side,
                 "sicd": {"metadata": "sar_sicd.xml", "raster": "sar_sicd.tif", "grid": "RGZERO",
+                         "tie_points": "tiepoints_sicd.csv",
                          "pixels": "sar.tif transposed: SICD rows are range samples, columns azimuth lines, so "
                                    "GDAL (col, row) of sar_sicd.tif is (row, col) of sar.tif"},
                 "pass": sim.params.sar_pass, "pixel_m": sim.params.sar_pixel_m, "looks": sim.params.sar_looks,

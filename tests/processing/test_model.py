@@ -228,18 +228,6 @@ def test_the_model_without_tie_points_finds_them(sarstereo_provider, default_sce
     assert children["blockadjustment"]["BIAS_ACROSS_PX"] == pytest.approx(given["BIAS_ACROSS_PX"], abs=0.3)
 
 
-def _transposed_tie_points(scene, path):
-    """The scene's tie points in the SICD's pixel grid: its columns are sar.tif's rows and its rows its columns."""
-    with open(scene / "tiepoints.csv", newline="") as fh:
-        rows = list(csv.DictReader(fh))
-    with open(path, "w", newline="") as fh:
-        out = csv.DictWriter(fh, fieldnames=list(rows[0]))
-        out.writeheader()
-        for r in rows:
-            out.writerow({**r, "ref_col": r["ref_row"], "ref_row": r["ref_col"]})
-    return path
-
-
 @pytest.mark.slow
 def test_the_model_on_the_simulators_sicd_equals_the_model_on_its_json(sarstereo_provider, small_scene_folder,
                                                                        errors_against_truth, tmp_path):
@@ -257,8 +245,7 @@ def test_the_model_on_the_simulators_sicd_equals_the_model_on_its_json(sarstereo
     truth = json.loads((scene / "truth.json").read_text())
     runs = {}
     for kind, meta, raster, tie in (("json", "sar.json", "sar.tif", scene / "tiepoints.csv"),
-                                    ("sicd", "sar_sicd.xml", "sar_sicd.tif",
-                                     _transposed_tie_points(scene, tmp_path / "tiepoints_sicd.csv"))):
+                                    ("sicd", "sar_sicd.xml", "sar_sicd.tif", scene / "tiepoints_sicd.csv")):
         out = tmp_path / kind
         out.mkdir()
         results = processing.run(MODEL_ID, {**_inputs(scene, HEIGHT_MIN=lo, HEIGHT_MAX=hi, DEM=str(scene / "dem.tif"),
