@@ -58,6 +58,7 @@ __all__ = [
     "in_image",
     "localise_on_dem",
     "model_name",
+    "on_earth",
     "require_overlap",
     "screen_pixels",
     "settle_failures",
@@ -113,6 +114,14 @@ class Failure(IntEnum):
     OUTSIDE_HEIGHTS = 3
     OUTSIDE_GROUND = 4
     NO_CONVERGENCE = 5
+
+
+def on_earth(lon, lat, h) -> np.ndarray:
+    """The ground validity of a rigorous model: finite lon, lat and an Earth height (:data:`EARTH_HEIGHTS`);
+    where a ground point lies in the image is for ``project`` and :func:`in_image` to say."""
+    lon, lat, h = np.broadcast_arrays(*(np.asarray(v, np.float64) for v in (lon, lat, h)))
+    with np.errstate(invalid="ignore"):
+        return np.isfinite(lon) & np.isfinite(lat) & (h >= EARTH_HEIGHTS[0]) & (h <= EARTH_HEIGHTS[1])
 
 
 def check_on_failure(on_failure: str) -> str:

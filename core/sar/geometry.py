@@ -41,7 +41,7 @@ import numpy as np
 
 from ..errors import ConvergenceError, InputError, ValidityError
 from ..geodesy import SPEED_OF_LIGHT, WGS84_E2, ecef_to_geodetic, enu_basis, geodetic_to_ecef
-from ..sensor import EARTH_HEIGHTS, Failure, check_on_failure, screen_pixels, settle_failures
+from ..sensor import EARTH_HEIGHTS, Failure, check_on_failure, on_earth, screen_pixels, settle_failures
 from .orbit import Orbit, format_utc, parse_utc
 
 __all__ = ["DopplerCentroid", "GroundRangeConversion", "SarGeometry"]
@@ -629,12 +629,8 @@ class SarGeometry:
         return EARTH_HEIGHTS
 
     def ground_valid(self, lon, lat, h) -> np.ndarray:
-        """True where the height is an Earth height; where a ground point lies in the image is for
-        ``project`` and ``core.sensor.in_image`` to say."""
-        lon, lat, h = np.broadcast_arrays(*(np.asarray(v, np.float64) for v in (lon, lat, h)))
-        lo, hi = EARTH_HEIGHTS
-        with np.errstate(invalid="ignore"):
-            return np.isfinite(lon) & np.isfinite(lat) & (h >= lo) & (h <= hi)
+        """True where the height is an Earth height (:func:`core.sensor.on_earth`)."""
+        return on_earth(lon, lat, h)
 
     # --- helpers -----------------------------------------------------------------------
     def footprint(self, h=0.0):

@@ -37,7 +37,7 @@ import numpy as np
 
 from ..geodesy import SPEED_OF_LIGHT, WGS84_A, WGS84_E2, ecef_to_geodetic, enu_basis, geodetic_to_ecef
 from ..io.display import SICD_ORDER
-from ..sensor import EARTH_HEIGHTS, Failure, check_on_failure, screen_pixels, settle_failures
+from ..sensor import EARTH_HEIGHTS, Failure, check_on_failure, on_earth, screen_pixels, settle_failures
 from .sicd import SicdMetadata, gdal_from_sicd, read_sicd_file, sicd_from_gdal
 
 __all__ = ["SicdModel", "grid_to_r_rdot", "read_sicd"]
@@ -56,24 +56,21 @@ class _Sensor:
     """The sensor at the COA times of image points: positions and velocities, and R/Rdot of scene points."""
 
     def __init__(self, meta: SicdMetadata, t):
-        self.t = np.asarray(t, np.float64)
+        t = np.asarray(t, np.float64)
         if not meta.is_bistatic:
-            self.pos = [meta.arp_poly(self.t)]
-            self.vel = [meta.arp_poly.deriv()(self.t)]
+            self.pos = [meta.arp_poly(t)]
+            self.vel = [meta.arp_poly.deriv()(t)]
             return
         b = meta.bistatic
-        grp = b["grp_poly"](self.t)
-        tx0 = b["tx_poly"](self.t)
-        rc0 = b["rcv_poly"](self.t)
-        t_tx = self.t - np.linalg.norm(tx0 - grp, axis=-1) / SPEED_OF_LIGHT
-        t_rc = self.t + np.linalg.norm(rc0 - grp, axis=-1) / SPEED_OF_LIGHT
+        grp = b["grp_poly"](t)
+        t_tx = t - np.linalg.norm(b["tx_poly"](t) - grp, axis=-1) / SPEED_OF_LIGHT
+        t_rc = t + np.linalg.norm(b["rcv_poly"](t) - grp, axis=-1) / SPEED_OF_LIGHT
         self.pos = [b["tx_poly"](t_tx), b["rcv_poly"](t_rc)]
         self.vel = [b["tx_poly"].deriv()(t_tx), b["rcv_poly"].deriv()(t_rc)]
 
     def take(self, idx) -> _Sensor:
         """The sensor of a subset of the points (Newton iterations shrink their active set)."""
         out = _Sensor.__new__(_Sensor)
-        out.t = self.t[idx]
         out.pos = [p[idx] for p in self.pos]
         out.vel = [v[idx] for v in self.vel]
         return out
@@ -180,10 +177,7 @@ class SicdModel:
         return EARTH_HEIGHTS
 
     def ground_valid(self, lon, lat, h) -> np.ndarray:
-        lon, lat, h = np.broadcast_arrays(*(np.asarray(v, np.float64) for v in (lon, lat, h)))
-        lo, hi = EARTH_HEIGHTS
-        with np.errstate(invalid="ignore"):
-            return np.isfinite(lon) & np.isfinite(lat) & (h >= lo) & (h <= hi)
+        return on_earth(lon, lat, h)
 
     def describe(self) -> str:
         m = self.meta

@@ -28,7 +28,7 @@ import numpy as np
 
 from ..errors import ConvergenceError
 from ..geodesy import ecef_to_geodetic, geodetic_to_ecef
-from ..sensor import EARTH_HEIGHTS, Failure, check_on_failure, screen_pixels, settle_failures
+from ..sensor import EARTH_HEIGHTS, Failure, check_on_failure, on_earth, screen_pixels, settle_failures
 
 __all__ = ["PushbroomCamera", "rotation_rpy"]
 
@@ -164,9 +164,7 @@ class PushbroomCamera:
         return EARTH_HEIGHTS
 
     def ground_valid(self, lon, lat, h) -> np.ndarray:
-        lon, lat, h = np.broadcast_arrays(*(np.asarray(v, np.float64) for v in (lon, lat, h)))
-        with np.errstate(invalid="ignore"):
-            return np.isfinite(lon) & np.isfinite(lat) & (h >= EARTH_HEIGHTS[0]) & (h <= EARTH_HEIGHTS[1])
+        return on_earth(lon, lat, h)
 
     def localise_on_dem(self, col, row, dem, tol_m: float = 1e-3, max_iter: int = 60, on_failure: str = "raise"):
         """Intersect the lines of sight of (col, row) with a DEM; returns lon, lat, h
