@@ -1142,252 +1142,252 @@ Epipolarkurven (OUTPUT) enthält eine Linie je Punkt in den Anzeigekoordinaten d
 <context>
     <name>PointCloudAccuracyAlgorithm</name>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="107"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="106"/>
         <source>Point cloud accuracy (against a reference cloud)</source>
         <translation>Genauigkeit einer Punktwolke (gegenüber einer Referenzpunktwolke)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="155"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="154"/>
         <source>Point cloud to assess</source>
         <translation>Zu bewertende Punktwolke</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="155"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="154"/>
         <source>The reconstructed cloud: LAS/LAZ, PLY, CSV or XYZ (x, y, z; m) or a GeoPackage point layer.</source>
         <translation>Die rekonstruierte Punktwolke: LAS/LAZ, PLY, CSV oder XYZ (x, y, z; m) oder ein GeoPackage-Punktlayer.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="158"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="157"/>
         <source>Reference point cloud (e.g. LiDAR)</source>
         <translation>Referenzpunktwolke (z. B. LiDAR)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="158"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="157"/>
         <source>The reference, e.g. airborne LiDAR (LAS/LAZ, PLY, CSV, XYZ or GeoPackage); its CRS is the CRS of the comparison.</source>
         <translation>Die Referenz, z. B. luftgestütztes LiDAR (LAS/LAZ, PLY, CSV, XYZ oder GeoPackage); ihr KBS ist das KBS des Vergleichs.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="162"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="161"/>
         <source>Reference points per plane (k)</source>
         <translation>Referenzpunkte je Ebene (k)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="162"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="161"/>
         <source>How many nearest reference points the plane of each point is fitted to (at least 3; the paper used 6).</source>
         <translation>An wie viele nächste Referenzpunkte die Ebene jedes Punktes angepasst wird (mindestens 3; der Artikel verwendete 6).</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="167"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="166"/>
         <source>Largest neighbour distance (m)</source>
         <translation>Größter Nachbarabstand (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="180"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="179"/>
         <source>DEM for the outlier filter (e.g. SRTM)</source>
         <translation>DGM für den Ausreißerfilter (z. B. SRTM)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="180"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="179"/>
         <source>A DEM: points farther than the DEM threshold from it (in height) are removed for the second set of statistics.</source>
         <translation>Ein DGM: Punkte, die (in der Höhe) weiter als die DGM-Schwelle davon entfernt sind, werden für die zweite Statistik entfernt.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="184"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="183"/>
         <source>Vertical datum of the DEM</source>
         <translation>Höhenbezug des DGM</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="184"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="183"/>
         <source>auto: as the DEM declares (EGM96 where it declares none); ellipsoid, egm96 or egm2008: the DEM&apos;s heights are of that datum.</source>
         <translation>auto: wie im DGM angegeben (EGM96, wenn es keinen angibt); ellipsoid, egm96 oder egm2008: Die Höhen des DGM beziehen sich auf diesen Höhenbezug.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="188"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="187"/>
         <source>DEM threshold (m)</source>
         <translation>DGM-Schwelle (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="188"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="187"/>
         <source>Points whose height differs from the DEM (ellipsoidal) by more than this (m) are outliers (the paper: 5 m from SRTM).</source>
         <translation>Punkte, deren Höhe um mehr als diesen Wert (m) vom DGM (ellipsoidisch) abweicht, sind Ausreißer (im Artikel: 5 m gegenüber SRTM).</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="192"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="191"/>
         <source>CRS of clouds that have none</source>
         <translation>KBS von Punktwolken ohne KBS</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="192"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="191"/>
         <source>The CRS of a cloud whose file declares none (CSV, XYZ, PLY); a projected CRS in metres.</source>
         <translation>Das KBS einer Punktwolke, deren Datei keines angibt (CSV, XYZ, PLY); ein projiziertes KBS in Metern.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="195"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="194"/>
         <source>Accuracy report</source>
         <translation>Genauigkeitsbericht</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="195"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="194"/>
         <source>HTML files (*.html)</source>
         <translation>HTML-Dateien (*.html)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="195"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="194"/>
         <source>HTML report with the paper&apos;s tables, histograms and a map of the distances.</source>
         <translation>HTML-Bericht mit den Tabellen des Artikels, Histogrammen und einer Karte der Abstände.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="199"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="198"/>
         <source>Accuracy statistics (CSV)</source>
         <translation>Genauigkeitsstatistik (CSV)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="199"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="198"/>
         <source>CSV files (*.csv)</source>
         <translation>CSV-Dateien (*.csv)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="199"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="198"/>
         <source>One row per set (all, dem_filtered), the columns named as the results (m; counts).</source>
         <translation>Eine Zeile je Menge (all, dem_filtered), die Spalten benannt wie die Ergebnisse (m; Anzahlen).</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="203"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="202"/>
         <source>Points with their distance</source>
         <translation>Punkte mit ihrem Abstand</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="203"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="202"/>
         <source>GeoPackage (*.gpkg);;CSV files (*.csv);;LAS files (*.las)</source>
         <translation>GeoPackage (*.gpkg);;CSV-Dateien (*.csv);;LAS-Dateien (*.las)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="203"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="202"/>
         <source>Every point of the cloud (in the reference&apos;s CRS) with distance, dx, dy, dz (m) and reason; GeoPackage PointZ, CSV or LAS by the extension.</source>
         <translation>Jeder Punkt der Punktwolke (im KBS der Referenz) mit distance, dx, dy, dz (m) und reason; GeoPackage PointZ, CSV oder LAS je nach Endung.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="210"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="209"/>
         <source>Mean of the X components (m)</source>
         <translation>Mittelwert der X-Komponenten (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="210"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="209"/>
         <source>Mean of the Y components (m)</source>
         <translation>Mittelwert der Y-Komponenten (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="211"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="210"/>
         <source>Mean of the Z components (m)</source>
         <translation>Mittelwert der Z-Komponenten (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="211"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="210"/>
         <source>STD of the X components (m)</source>
         <translation>Standardabweichung der X-Komponenten (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="212"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="211"/>
         <source>STD of the Y components (m)</source>
         <translation>Standardabweichung der Y-Komponenten (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="212"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="211"/>
         <source>STD of the Z components (m)</source>
         <translation>Standardabweichung der Z-Komponenten (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="213"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="212"/>
         <source>RMSE of the X components (m)</source>
         <translation>RMSE der X-Komponenten (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="213"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="212"/>
         <source>RMSE of the Y components (m)</source>
         <translation>RMSE der Y-Komponenten (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="214"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="213"/>
         <source>RMSE of the Z components (m)</source>
         <translation>RMSE der Z-Komponenten (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="215"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="214"/>
         <source>25 % quantile of the absolute distance (m)</source>
         <translation>25-%-Quantil des absoluten Abstands (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="216"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="215"/>
         <source>Median of the absolute distance (m)</source>
         <translation>Median des absoluten Abstands (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="217"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="216"/>
         <source>75 % quantile of the absolute distance (m)</source>
         <translation>75-%-Quantil des absoluten Abstands (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="218"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="217"/>
         <source>Mean of the absolute distance (m)</source>
         <translation>Mittelwert des absoluten Abstands (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="219"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="218"/>
         <source>Points evaluated</source>
         <translation>Bewertete Punkte</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="219"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="218"/>
         <source>Points excluded</source>
         <translation>Ausgeschlossene Punkte</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="224"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="223"/>
         <source>{what}, after the DEM filter</source>
         <translation>{what}, nach dem DGM-Filter</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="226"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="225"/>
         <source>Points removed by the DEM filter</source>
         <translation>Vom DGM-Filter entfernte Punkte</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="235"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="234"/>
         <source>Give both the point cloud and the reference point cloud.</source>
         <translation>Geben Sie sowohl die Punktwolke als auch die Referenzpunktwolke an.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="241"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="240"/>
         <source>OUTPUT_POINTS {path}: give a .gpkg, .csv or .las file.</source>
         <translation>OUTPUT_POINTS {path}: Geben Sie eine .gpkg-, .csv- oder .las-Datei an.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="272"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="271"/>
         <source>Point cloud accuracy</source>
         <translation>Genauigkeit der Punktwolke</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="294"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="293"/>
         <source>all points</source>
         <translation>alle Punkte</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="296"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="295"/>
         <source>after the DEM filter ({n} removed, |z - DEM| &gt; {t:g} m)</source>
         <translation>nach dem DGM-Filter ({n} entfernt, |z - DGM| &gt; {t:g} m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="301"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="300"/>
         <source>{which}: {n} points evaluated, {x} excluded; mean X, Y, Z {mx:+.3f}, {my:+.3f}, {mz:+.3f} m; STD {sx:.3f}, {sy:.3f}, {sz:.3f} m; RMSE {rx:.3f}, {ry:.3f}, {rz:.3f} m; absolute distance: quantiles 25/50/75 % {q25:.3f}, {q50:.3f}, {q75:.3f} m, mean {md:.3f} m.</source>
         <translation>{which}: {n} Punkte bewertet, {x} ausgeschlossen; Mittelwert X, Y, Z {mx:+.3f}, {my:+.3f}, {mz:+.3f} m; Standardabweichung {sx:.3f}, {sy:.3f}, {sz:.3f} m; RMSE {rx:.3f}, {ry:.3f}, {rz:.3f} m; absoluter Abstand: Quantile 25/50/75 % {q25:.3f}, {q50:.3f}, {q75:.3f} m, Mittelwert {md:.3f} m.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="167"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="166"/>
         <source>Points whose k nearest reference points are not all within this 3-D distance (m) are excluded (also points far above or below the reference); empty: no limit.</source>
         <translation>Punkte, deren k nächste Referenzpunkte nicht alle innerhalb dieses 3-D-Abstands (m) liegen, werden ausgeschlossen (auch Punkte weit über oder unter der Referenz); leer: keine Grenze.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="110"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="109"/>
         <source>Step 5 of the paper: the accuracy of a reconstructed Point cloud (POINT_CLOUD, e.g. the LAS of sarstereo:sgmpointcloud) against a Reference point cloud (REFERENCE, e.g. airborne LiDAR such as the simulator&apos;s reference.las). Both are files: LAS/LAZ, PLY, CSV or XYZ/TXT (x, y, z columns) or a GeoPackage point layer (file.gpkg|layername=... picks a layer). For every point a plane is fitted to its K nearest reference points (K_NEIGHBOURS, at least 3, default 6 as in the paper); its perpendicular distance to that plane (m) is the error, split into X, Y and Z components. Points whose nearest reference points lie farther than the Largest neighbour distance (MAX_NEIGHBOUR_DISTANCE, m; empty = no limit; a 3-D distance, so it also drops points far above or below the reference, the worst errors) or whose neighbours are degenerate (collinear, coincident) are excluded and counted. Points outside the reference&apos;s area (no reference point within 5 times the reference&apos;s typical point spacing in plan view) are left out and counted. The cloud is taken into the reference&apos;s CRS; a cloud without a CRS (CSV, XYZ, PLY) takes the CRS given (CRS); projected CRSs in metres suit best.
 
 Vertical datums: heights are compared in the reference&apos;s datum. The Vertical datum of the cloud (CLOUD_VERTICAL_DATUM) and of the reference (REFERENCE_VERTICAL_DATUM) are auto, ellipsoid, egm96 or egm2008: auto takes what the file&apos;s CRS declares (a compound CRS such as EPSG:32632+5773 for EGM96 heights, a 3-D CRS for ellipsoidal heights), else WGS84 ellipsoidal heights (what sarstereo:sgmpointcloud writes), as the log says; a datum chosen overrides the file&apos;s (logged). Where the two differ the cloud&apos;s heights are converted through PROJ&apos;s geoid grid (egm2008 needs us_nga_egm08_25.tif in PROJ&apos;s data folder).
@@ -1404,42 +1404,42 @@ Ausreißerentfernung mit einem DGM wie im Artikel (SRTM, 5 m): Mit einem DGM (DE
 Ausgaben: ein HTML-Bericht (OUTPUT_REPORT) mit den beiden Tabellen des Artikels (Mittelwert, Standardabweichung und RMSE der X-, Y-, Z-Komponenten; 25-/50-/75-%-Quantile und Mittelwert des absoluten Abstands) neben den Werten des Artikels für München und Berlin, den Ausschlüssen, Histogrammen der Abstände vor und nach dem DGM-Filter und einer Karte der Punkte nach Abstand (die näher als 1 m in Grün); die Statistiken als CSV-Tabelle (OUTPUT_TABLE, eine Zeile je Menge: all, dem_filtered); optional die Punkte mit ihrem Abstand (OUTPUT_POINTS: GeoPackage PointZ, CSV oder LAS je nach Endung; Felder distance, dx, dy, dz, reason: 0 verwendet, 1 zu wenige Referenzpunkte in Reichweite, 2 entartete Nachbarschaft, 3 nicht endlich, 4 vom DGM-Filter entfernt, 5 außerhalb des Gebiets der Referenz). Ergebnisse: MEAN_X, MEAN_Y, MEAN_Z, STD_X, STD_Y, STD_Z, RMSE_X, RMSE_Y, RMSE_Z (m), Q25, Q50, Q75, MEAN_DIST (m, des absoluten Abstands), N_EVALUATED, N_EXCLUDED für alle Punkte; dieselben mit _FILTERED nach dem DGM-Filter (NaN ohne DGM) sowie N_REMOVED (vom DGM-Filter entfernte Punkte).</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="172"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="171"/>
         <source>Vertical datum of the point cloud</source>
         <translation>Höhenbezug der Punktwolke</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="172"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="171"/>
         <source>auto: as the file&apos;s CRS declares (compound or 3-D), else ellipsoidal heights; ellipsoid, egm96 or egm2008: the cloud&apos;s heights are of that datum.</source>
         <translation>auto: wie im KBS der Datei angegeben (zusammengesetzt oder 3-D), sonst ellipsoidische Höhen; ellipsoid, egm96 oder egm2008: Die Höhen der Punktwolke beziehen sich auf diesen Höhenbezug.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="176"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="175"/>
         <source>Vertical datum of the reference</source>
         <translation>Höhenbezug der Referenz</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="176"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="175"/>
         <source>auto: as the file&apos;s CRS declares (compound or 3-D), else ellipsoidal heights; ellipsoid, egm96 or egm2008: the reference&apos;s heights are of that datum (LiDAR often comes in geoid heights).</source>
         <translation>auto: wie im KBS der Datei angegeben (zusammengesetzt oder 3-D), sonst ellipsoidische Höhen; ellipsoid, egm96 oder egm2008: Die Höhen der Referenz beziehen sich auf diesen Höhenbezug (LiDAR liegt oft in Geoidhöhen vor).</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="246"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="245"/>
         <source>Point cloud</source>
         <translation>Punktwolke</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="250"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="249"/>
         <source>Reference</source>
         <translation>Referenz</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="313"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="312"/>
         <source>{datum} (both clouds)</source>
         <translation>{datum} (beide Punktwolken)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="314"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="313"/>
         <source>{datum} (the reference&apos;s); the point cloud&apos;s {other} converted</source>
         <translation>{datum} (Höhenbezug der Referenz); {other} der Punktwolke umgerechnet</translation>
     </message>
@@ -1500,222 +1500,222 @@ Ausgaben: ein HTML-Bericht (OUTPUT_REPORT) mit den beiden Tabellen des Artikels 
 <context>
     <name>SarRpcAlgorithm</name>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="65"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="63"/>
         <source>SAR RPC from product metadata</source>
         <translation>SAR-RPC aus Produktmetadaten</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="109"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="107"/>
         <source>Polarisation (Sentinel-1, e.g. VV)</source>
         <translation>Polarisation (Sentinel-1, z. B. VV)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="113"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="111"/>
         <source>Lowest height (m, ellipsoidal)</source>
         <translation>Niedrigste Höhe (m, ellipsoidisch)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="116"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="114"/>
         <source>Highest height (m, ellipsoidal)</source>
         <translation>Größte Höhe (m, ellipsoidisch)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="121"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="119"/>
         <source>Vertical datum of the DEM</source>
         <translation>Höhenbezug des DGM</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="122"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="120"/>
         <source>Margin around the DEM&apos;s heights (m)</source>
         <translation>Zuschlag zu den Höhen des DGM (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="125"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="123"/>
         <source>Image window col_off,row_off,width,height (px; empty: whole image)</source>
         <translation>Bildausschnitt col_off,row_off,width,height (px; leer: ganzes Bild)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="128"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="126"/>
         <source>Fit grid size (points per image axis)</source>
         <translation>Größe des Anpassungsgitters (Punkte je Bildachse)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="131"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="129"/>
         <source>Height layers of the fit grid</source>
         <translation>Höhenschichten des Anpassungsgitters</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="137"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="135"/>
         <source>RPC file (GDAL _RPC.TXT)</source>
         <translation>RPC-Datei (GDAL _RPC.TXT)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="137"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="135"/>
         <source>RPC text (*.txt *.TXT)</source>
         <translation>RPC-Text (*.txt *.TXT)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="139"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="137"/>
         <source>SAR image with the RPC (VRT)</source>
         <translation>SAR-Bild mit RPC (VRT)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="141"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="139"/>
         <source>Fit report</source>
         <translation>Bericht der Anpassung</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="141"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="139"/>
         <source>HTML files (*.html)</source>
         <translation>HTML-Dateien (*.html)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="187"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="185"/>
         <source>Give the SAR product metadata (SAR_METADATA).</source>
         <translation>Geben Sie die SAR-Produktmetadaten an (SAR_METADATA).</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="190"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="188"/>
         <source>Rigorous model: {}</source>
         <translation>Strenges Modell: {}</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="182"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="180"/>
         <source>heights given as HEIGHT_MIN/HEIGHT_MAX (ellipsoidal)</source>
         <translation>Höhen aus HEIGHT_MIN/HEIGHT_MAX (ellipsoidisch)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="171"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="169"/>
         <source>The DEM covers only {:.0f} % of the image footprint.</source>
         <translation>Das DGM deckt nur {:.0f} % der Bildfläche ab.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="180"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="178"/>
         <source>Give the height range: HEIGHT_MIN and HEIGHT_MAX (m, ellipsoidal), or a DEM.</source>
         <translation>Geben Sie den Höhenbereich an: HEIGHT_MIN und HEIGHT_MAX (m, ellipsoidisch) oder ein DGM.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="204"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="202"/>
         <source>Height range {lo:.1f} .. {hi:.1f} m ({note})</source>
         <translation>Höhenbereich {lo:.1f} .. {hi:.1f} m ({note})</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="232"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="230"/>
         <source>OUTPUT_RASTER needs SAR_RASTER; no raster was written.</source>
         <translation>OUTPUT_RASTER braucht SAR_RASTER; es wurde kein Raster geschrieben.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="245"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="243"/>
         <source>SAR RPC fit</source>
         <translation>SAR-RPC-Anpassung</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="262"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="260"/>
         <source>Check grid: RMS row {r:.3g} px, RMS column {c:.3g} px, max {m:.3g} px</source>
         <translation>Kontrollgitter: RMS Zeile {r:.3g} px, RMS Spalte {c:.3g} px, Maximum {m:.3g} px</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="145"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="143"/>
         <source>Check grid: RMS of row residuals (px)</source>
         <translation>Kontrollgitter: RMS der Zeilenresiduen (px)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="146"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="144"/>
         <source>Check grid: RMS of column residuals (px)</source>
         <translation>Kontrollgitter: RMS der Spaltenresiduen (px)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="147"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="145"/>
         <source>Check grid: largest residual (px)</source>
         <translation>Kontrollgitter: größtes Residuum (px)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="148"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="146"/>
         <source>Fit grid: RMS of row residuals (px)</source>
         <translation>Anpassungsgitter: RMS der Zeilenresiduen (px)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="149"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="147"/>
         <source>Fit grid: RMS of column residuals (px)</source>
         <translation>Anpassungsgitter: RMS der Spaltenresiduen (px)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="150"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="148"/>
         <source>Fit grid: largest residual (px)</source>
         <translation>Anpassungsgitter: größtes Residuum (px)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="151"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="149"/>
         <source>Check grid: RMS of row residuals (m)</source>
         <translation>Kontrollgitter: RMS der Zeilenresiduen (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="152"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="150"/>
         <source>Check grid: RMS of column residuals (m)</source>
         <translation>Kontrollgitter: RMS der Spaltenresiduen (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="153"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="151"/>
         <source>Lowest height fitted (m)</source>
         <translation>Niedrigste angepasste Höhe (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="154"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="152"/>
         <source>Highest height fitted (m)</source>
         <translation>Größte angepasste Höhe (m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="111"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="109"/>
         <source>SAR image (for the output VRT)</source>
         <translation>SAR-Bild (für das Ausgabe-VRT)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="119"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="117"/>
         <source>DEM setting the height range</source>
         <translation>DGM, das den Höhenbereich festlegt</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="134"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="132"/>
         <source>Largest check-grid residual accepted (px)</source>
         <translation>Größtes zulässiges Residuum des Kontrollgitters (px)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="173"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="171"/>
         <source>from the DEM {dem} ({datum}, converted to ellipsoidal) ± {m:g} m under the image; the DEM covers {pct:.0f} % of the footprint</source>
         <translation>aus dem DGM {dem} ({datum}, in ellipsoidische Höhen umgerechnet) ± {m:g} m unter dem Bild; das DGM deckt {pct:.0f} % der Bildfläche ab</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="198"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="196"/>
         <source>The SAR image {name} is {w} x {h} pixels but the metadata describes {mw} x {mh}: they do not belong together.</source>
         <translation>Das SAR-Bild {name} hat {w} x {h} Pixel, die Metadaten beschreiben aber {mw} x {mh}: Sie gehören nicht zusammen.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="155"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="153"/>
         <source>Column of the product where the outputs&apos; pixel grid starts (px)</source>
         <translation>Spalte des Produkts, an der das Pixelgitter der Ausgaben beginnt (px)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="156"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="154"/>
         <source>Row of the product where the outputs&apos; pixel grid starts (px)</source>
         <translation>Zeile des Produkts, an der das Pixelgitter der Ausgaben beginnt (px)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="216"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="214"/>
         <source>the product&apos;s</source>
         <translation>das des Produkts</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="220"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="218"/>
         <source>the window&apos;s: its pixel (0, 0) is the product&apos;s pixel ({c}, {r}); {w} x {h} px</source>
         <translation>das des Bildausschnitts: Sein Pixel (0, 0) ist das Pixel ({c}, {r}) des Produkts; {w} x {h} px</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="222"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="220"/>
         <source>Pixel grid of the RPC and the VRT: {}</source>
         <translation>Pixelgitter des RPC und des VRT: {}</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="68"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="66"/>
         <source>Builds the rigorous range-Doppler model of a SAR image from its product metadata (orbit state vectors, azimuth times, range sampling) and fits a terrain-independent 3rd-order RPC to it: a grid of virtual control points (Fit grid size x Fit grid size image points at Height layers heights over the height range) is localised through the rigorous model, and the 78 RPC coefficients are estimated by least squares with Tikhonov regularisation (weight chosen by generalised cross-validation). The RPC is checked on a separate grid offset by half a cell, never used in the fit; the report gives RMS, STD and maximum of the row and column residuals in pixels and metres. An RPC whose check grid misses the rigorous model by more than Largest check-grid residual (MAX_CHECK_ERROR_PX, default 0.1 px) is not written: the error says why and which Image window fits.
 
 SAR product metadata (SAR_METADATA): Sentinel-1 SAFE (folder, manifest.safe or annotation XML; stripmap SLC and GRD), TerraSAR-X/TanDEM-X/PAZ level-1b XML, a SICD (versions 1.1-1.5: the NITF as Umbra, Capella and ICEYE deliver it, or the SICD XML beside its image; SICD Volume 3&apos;s projection), or the plugin&apos;s generic SAR JSON (written by the scene simulator). A SICD image&apos;s rows are range and its columns azimuth, as the file stores them; the RPC and the VRT keep that pixel grid.
@@ -1732,12 +1732,12 @@ Höhen sind ellipsoidische Meter: Geben Sie Niedrigste Höhe und Größte Höhe 
 Bildausschnitt (WINDOW, col_off,row_off,width,height in Pixeln des Produkts; ein Ausschnitt mit gebrochenen Werten wird auf ganze Pixel erweitert) passt nur einen Teil der Szene an, z. B. einen Polynomsatz eines IW-GRD. Der Ausschnitt wird dann zum Bild: Jede Ausgabe liegt im eigenen Pixelgitter des Ausschnitts, dessen Pixel (0, 0) das Pixel (col_off, row_off) des Produkts ist. In der RPC-Datei sind LINE_OFF und SAMP_OFF um die Versätze des Ausschnitts verschoben, und SAR-Bild mit RPC (OUTPUT_RASTER) ist ein VRT nur des Ausschnitts (width x height Pixel), dessen Metadaten den Ausschnitt (SARSTEREO_WINDOW) und das Quellraster (SARSTEREO_WINDOW_SOURCE) festhalten; Blockausgleichung, Epipolarkurven, Punktwolke und die Werkzeuge des Plugins verwenden es als Bild, und darin gelesene Pixelkoordinaten (Verknüpfungspunkte, Residuen) beziehen sich auf den Ausschnitt. Die Ergebnisse WINDOW_COL_OFF und WINDOW_ROW_OFF geben die Versätze an (0 ohne Ausschnitt). Mit dem SAR-Bild (SAR_RASTER: das Messraster des Produkts, dessen Größe zu den Metadaten passen muss) ist SAR-Bild mit RPC (OUTPUT_RASTER) ein VRT des Bildes (oder seines Ausschnitts) mit dem RPC, das GDAL, gdalwarp -rpc und QGIS direkt verwenden (GCPs des Rasters, etwa ein Sentinel-1-Geolokalisierungsgitter, werden nicht in das VRT übernommen, damit GDAL und QGIS den RPC verwenden).</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="104"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="102"/>
         <source>SAR product metadata (SAFE folder or manifest.safe, annotation XML, TerraSAR-X XML, SICD NITF or XML, generic JSON)</source>
         <translation>SAR-Produktmetadaten (SAFE-Ordner oder manifest.safe, Annotations-XML, TerraSAR-X-XML, SICD-NITF oder -XML, generisches JSON)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sar_rpc.py" line="104"/>
+        <location filename="../processing_provider/algorithms/sar_rpc.py" line="102"/>
         <source>SAR metadata (manifest.safe *.xml *.XML *.json *.nitf *.ntf *.NTF);;All files (*)</source>
         <translation>SAR-Metadaten (manifest.safe *.xml *.XML *.json *.nitf *.ntf *.NTF);;Alle Dateien (*)</translation>
     </message>
@@ -1831,42 +1831,42 @@ Bildausschnitt (WINDOW, col_off,row_off,width,height in Pixeln des Produkts; ein
 <context>
     <name>SarStereoParameters</name>
     <message>
-        <location filename="../processing_provider/algorithms/params.py" line="17"/>
+        <location filename="../processing_provider/algorithms/params.py" line="23"/>
         <source>The {what} could not be read.</source>
         <translation>Die Eingabe „{what}“ konnte nicht gelesen werden.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/params.py" line="18"/>
+        <location filename="../processing_provider/algorithms/params.py" line="24"/>
         <source>The {what} lacks the field(s) {missing}; it has {have}. Name the columns {need}.</source>
         <translation>In „{what}“ fehlen die Felder {missing}; vorhanden sind {have}. Benennen Sie die Spalten {need}.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/params.py" line="20"/>
+        <location filename="../processing_provider/algorithms/params.py" line="26"/>
         <source>Row {row} of the {what}: {field} = {value!r} is not a number.</source>
         <translation>Zeile {row} von „{what}“: {field} = {value!r} ist keine Zahl.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/params.py" line="21"/>
+        <location filename="../processing_provider/algorithms/params.py" line="27"/>
         <source>The {what} is empty.</source>
         <translation>„{what}“ ist leer.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/params.py" line="22"/>
+        <location filename="../processing_provider/algorithms/params.py" line="28"/>
         <source>Row {row} of the {what} has no value in field {field}.</source>
         <translation>Zeile {row} von „{what}“ hat keinen Wert im Feld {field}.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/params.py" line="23"/>
+        <location filename="../processing_provider/algorithms/params.py" line="29"/>
         <source>Row {row} of the {what}: {field} = {value!r} is neither yes/no, true/false nor 1/0.</source>
         <translation>Zeile {row} von „{what}“: {field} = {value!r} ist weder yes/no noch true/false noch 1/0.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/params.py" line="25"/>
+        <location filename="../processing_provider/algorithms/params.py" line="31"/>
         <source>The area of interest (AOI) is empty.</source>
         <translation>Das Interessengebiet (AOI) ist leer.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/params.py" line="26"/>
+        <location filename="../processing_provider/algorithms/params.py" line="32"/>
         <source>WINDOW = {w!r} is not col_off,row_off,width,height (four numbers in reference pixels).</source>
         <translation>WINDOW = {w!r} ist nicht col_off,row_off,Breite,Höhe (vier Zahlen in Referenzpixeln).</translation>
     </message>
@@ -1874,7 +1874,7 @@ Bildausschnitt (WINDOW, col_off,row_off,width,height in Pixeln des Produkts; ein
 <context>
     <name>SarStereoPointClouds</name>
     <message>
-        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="35"/>
+        <location filename="../processing_provider/algorithms/point_cloud_accuracy.py" line="34"/>
         <source>Point clouds ({patterns});;All files (*.*)</source>
         <translation>Punktwolken ({patterns});;Alle Dateien (*.*)</translation>
     </message>
@@ -1905,282 +1905,282 @@ Bildausschnitt (WINDOW, col_off,row_off,width,height in Pixeln des Produkts; ein
 <context>
     <name>SgmPointCloudAlgorithm</name>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="132"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="130"/>
         <source>SGM point cloud (dense matching along epipolar curves)</source>
         <translation>SGM-Punktwolke (dichte Bildzuordnung entlang der Epipolarkurven)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="205"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="203"/>
         <source>Reference image (with RPC)</source>
         <translation>Referenzbild (mit RPC)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="207"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="205"/>
         <source>Target image (with RPC)</source>
         <translation>Zielbild (mit RPC)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="208"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="206"/>
         <source>Lowest height (m, ellipsoidal)</source>
         <translation>Niedrigste Höhe (m, ellipsoidisch)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="210"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="208"/>
         <source>Highest height (m, ellipsoidal)</source>
         <translation>Größte Höhe (m, ellipsoidisch)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="212"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="210"/>
         <source>DEM (instead of the heights)</source>
         <translation>DGM (statt der Höhen)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="214"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="212"/>
         <source>Vertical datum of the DEM</source>
         <translation>Höhenbezug des DGM</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="215"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="213"/>
         <source>DEM margin (+- m)</source>
         <translation>Zuschlag zum DGM (+- m)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="217"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="215"/>
         <source>Window (col_off,row_off,width,height in reference pixels)</source>
         <translation>Bildausschnitt (col_off,row_off,width,height in Referenzpixeln)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="219"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="217"/>
         <source>Area of interest</source>
         <translation>Untersuchungsgebiet</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="220"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="218"/>
         <source>Grid spacing (m; 0 = the reference&apos;s pixels)</source>
         <translation>Gitterweite (m; 0 = die Pixel des Referenzbildes)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="224"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="222"/>
         <source>Matching cost</source>
         <translation>Zuordnungskosten</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="225"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="223"/>
         <source>Weight of MI in the weighted cost (0..1)</source>
         <translation>Gewicht von MI in den gewichteten Kosten (0..1)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="229"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="227"/>
         <source>Aggregation paths</source>
         <translation>Aggregationspfade</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="232"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="230"/>
         <source>Small penalty P1 (cost units 0..63; empty = default)</source>
         <translation>Kleiner Strafterm P1 (Kosteneinheiten 0..63; leer = Vorgabe)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="239"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="237"/>
         <source>Left-right check</source>
         <translation>Links-Rechts-Prüfung</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="241"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="239"/>
         <source>Left-right threshold (height steps)</source>
         <translation>Schwelle der Links-Rechts-Prüfung (Höhenschritte)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="243"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="241"/>
         <source>Sub-pixel refinement</source>
         <translation>Subpixel-Verfeinerung</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="244"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="242"/>
         <source>Minimum region size (px; 0 = keep all)</source>
         <translation>Mindestgröße der Regionen (px; 0 = alle behalten)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="246"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="244"/>
         <source>Output CRS (empty = UTM zone)</source>
         <translation>Ausgabe-KBS (leer = UTM-Zone)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="250"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="248"/>
         <source>DSM resolution (CRS units; empty = grid spacing)</source>
         <translation>DOM-Auflösung (KBS-Einheiten; leer = Gitterweite)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="252"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="250"/>
         <source>Fill DSM holes up to (cells; 0 = none)</source>
         <translation>DOM-Lücken füllen bis (Zellen; 0 = keine)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="254"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="252"/>
         <source>Memory limit per tile (MB)</source>
         <translation>Speichergrenze je Kachel (MB)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="256"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="254"/>
         <source>Dask scheduler address (empty = run in QGIS)</source>
         <translation>Adresse des Dask-Schedulers (leer = in QGIS ausführen)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="258"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="256"/>
         <source>Point cloud (LAS)</source>
         <translation>Punktwolke (LAS)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="262"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="260"/>
         <source>DSM</source>
         <translation>DOM</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="264"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="262"/>
         <source>Height map in reference geometry</source>
         <translation>Höhenkarte in Referenzgeometrie</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="266"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="264"/>
         <source>Points (GeoPackage PointZ)</source>
         <translation>Punkte (GeoPackage PointZ)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="269"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="267"/>
         <source>Number of points</source>
         <translation>Anzahl der Punkte</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="270"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="268"/>
         <source>Fraction of reference pixels with a height</source>
         <translation>Anteil der Referenzpixel mit Höhe</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="282"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="280"/>
         <source>Give either a DEM (with DEM_MARGIN) or HEIGHT_MIN and HEIGHT_MAX, not both.</source>
         <translation>Geben Sie entweder ein DGM (mit DEM_MARGIN) oder HEIGHT_MIN und HEIGHT_MAX an, nicht beides.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="289"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="287"/>
         <source>No height range: give HEIGHT_MIN and HEIGHT_MAX (m, ellipsoidal), or a DEM with DEM_MARGIN.</source>
         <translation>Kein Höhenbereich: Geben Sie HEIGHT_MIN und HEIGHT_MAX (m, ellipsoidisch) oder ein DGM mit DEM_MARGIN an.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="324"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="322"/>
         <source>OUTPUT_CRS {crs} is geographic; the point cloud needs a projected CRS in metres (leave it empty for the scene&apos;s UTM zone).</source>
         <translation>OUTPUT_CRS {crs} ist geografisch; die Punktwolke braucht ein projiziertes KBS in Metern (leer lassen für die UTM-Zone der Szene).</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="334"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="332"/>
         <source>Give both the reference and the target image.</source>
         <translation>Geben Sie das Referenz- und das Zielbild an.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="354"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="352"/>
         <source>{name} = {path}: give a {kind} file name.</source>
         <translation>{name} = {path}: Geben Sie einen Dateinamen mit der Endung {kind} an.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="357"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="355"/>
         <source>No output asked for: give OUTPUT_LAS, OUTPUT_DSM, OUTPUT_HEIGHT or OUTPUT_POINTS.</source>
         <translation>Keine Ausgabe angefordert: Geben Sie OUTPUT_LAS, OUTPUT_DSM, OUTPUT_HEIGHT oder OUTPUT_POINTS an.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="434"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="432"/>
         <source>This QGIS has no PDAL provider, so the LAS cannot be shown as a point cloud layer; the points are also written as a GeoPackage layer ({path}) and added to the map.</source>
         <translation>Dieses QGIS hat keinen PDAL-Provider, daher lässt sich die LAS-Datei nicht als Punktwolkenlayer anzeigen; die Punkte werden zusätzlich als GeoPackage-Layer ({path}) geschrieben und der Karte hinzugefügt.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="374"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="372"/>
         <source>Grid {w} x {h} (step {s:g} reference px) from ({c0:g}, {r0:g}); {n} heights {lo:.1f}..{hi:.1f} m every {dh:.3f} m; {t} tile(s) of at most {ts} px + {ov} px overlap, about {mb:.0f} MB each.</source>
         <translation>Gitter {w} x {h} (Schritt {s:g} Referenzpixel) ab ({c0:g}, {r0:g}); {n} Höhen {lo:.1f}..{hi:.1f} m alle {dh:.3f} m; {t} Kachel(n) von höchstens {ts} px + {ov} px Überlappung, je etwa {mb:.0f} MB.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="430"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="428"/>
         <source>DSM: {res:g} m cells, {f:.1f} % of them with points.</source>
         <translation>DOM: Zellen von {res:g} m, {f:.1f} % davon mit Punkten.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="227"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="225"/>
         <source>Census window (px: 3, 5 or 7)</source>
         <translation>Census-Fenster (px: 3, 5 oder 7)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="297"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="295"/>
         <source>CENSUS_WINDOW = {n}: the Census window is 3, 5 or 7 px (odd, and its n x n - 1 comparisons must fit 64 bits).</source>
         <translation>CENSUS_WINDOW = {n}: Das Census-Fenster ist 3, 5 oder 7 px groß (ungerade, und seine n x n - 1 Vergleiche müssen in 64 Bit passen).</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="258"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="256"/>
         <source>LAS files (*.las);;LAZ files (*.laz)</source>
         <translation>LAS-Dateien (*.las);;LAZ-Dateien (*.laz)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="234"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="232"/>
         <source>Large penalty P2 (cost units 0..192; empty = default)</source>
         <translation>Großer Strafterm P2 (Kosteneinheiten 0..192; leer = Vorgabe)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="236"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="234"/>
         <source>P2 adaptation to the reference&apos;s gradient (0 = constant P2; empty = 0.3)</source>
         <translation>Anpassung von P2 an den Gradienten des Referenzbildes (0 = konstantes P2; leer = 0,3)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="248"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="246"/>
         <source>Output vertical datum (heights)</source>
         <translation>Höhenbezug der Ausgabe (Höhen)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="272"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="270"/>
         <source>Fraction of the heights at the ends of their range (outer 5 % each)</source>
         <translation>Anteil der Höhen an den Enden ihres Bereichs (je die äußeren 5 %)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="381"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="379"/>
         <source>Left-right check: LR_THRESHOLD {t:g} height step(s) = {m:.3f} m, the same everywhere in the window.</source>
         <translation>Links-Rechts-Prüfung: LR_THRESHOLD {t:g} Höhenschritt(e) = {m:.3f} m, überall im Bildausschnitt gleich.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="410"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="408"/>
         <source>{n} points ({v:.1f} % of the reference pixels with data) in {crs}; heights {z1:.1f}..{z99:.1f} m (1..99 %, {datum}); matching {tm:.1f} s, in all {tt:.1f} s; geometry interpolation within {e:.4f} px.</source>
         <translation>{n} Punkte ({v:.1f} % der Referenzpixel mit Daten) in {crs}; Höhen {z1:.1f}..{z99:.1f} m (1..99 %, {datum}); Zuordnung {tm:.1f} s, insgesamt {tt:.1f} s; Geometrie-Interpolation auf {e:.4f} px genau.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="418"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="416"/>
         <source>the DEM +- DEM_MARGIN</source>
         <translation>das DGM +- DEM_MARGIN</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="418"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="416"/>
         <source>HEIGHT_MIN..HEIGHT_MAX = {lo:g}..{hi:g} m</source>
         <translation>den Bereich HEIGHT_MIN..HEIGHT_MAX = {lo:g}..{hi:g} m</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="420"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="418"/>
         <source>The heights suggest that the range misses the terrain: {share:.1f} % of them lie in the outer 5 % of their pixel&apos;s height range at either end (an even spread would put {even:.1f} % there; with the terrain inside the range it is far less), and {valid:.1f} % of the pixels kept a height. These heights are probably wrong. Check {span}: widen it around the terrain (inside both RPCs&apos; validity), or give a DEM in the right vertical datum.</source>
         <translation>Die Höhen deuten darauf hin, dass der Bereich das Gelände verfehlt: {share:.1f} % von ihnen liegen in den äußeren 5 % des Höhenbereichs ihres Pixels an einem der beiden Enden (eine gleichmäßige Verteilung brächte {even:.1f} % dorthin; liegt das Gelände im Bereich, sind es weit weniger), und {valid:.1f} % der Pixel haben eine Höhe behalten. Diese Höhen sind wahrscheinlich falsch. Prüfen Sie {span}: Erweitern Sie den Bereich um das Gelände herum (innerhalb des Gültigkeitsbereichs beider RPCs) oder geben Sie ein DGM im richtigen Höhenbezug an.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="474"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="472"/>
         <source>points</source>
         <translation>Punkte</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="449"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="447"/>
         <source>Heights of the point cloud, DSM and points: WGS84 ellipsoidal heights (the LAS CRS is 3-D, its third axis the ellipsoidal height).</source>
         <translation>Höhen von Punktwolke, DOM und Punkten: ellipsoidische Höhen über WGS84 (das LAS-KBS ist dreidimensional, seine dritte Achse ist die ellipsoidische Höhe).</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="451"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="449"/>
         <source>Heights of the point cloud, DSM and points: {name}, converted from the ellipsoidal heights through PROJ&apos;s geoid grid (their CRS is compound with {vertical}); the height map stays ellipsoidal.</source>
         <translation>Höhen von Punktwolke, DOM und Punkten: {name}, aus den ellipsoidischen Höhen über das Geoidgitter von PROJ umgerechnet (ihr KBS ist mit {vertical} zusammengesetzt); die Höhenkarte bleibt ellipsoidisch.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="471"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="469"/>
         <source>point cloud</source>
         <translation>Punktwolke</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="135"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="133"/>
         <source>Dense matching of a Reference image (REFERENCE_RASTER) against a Target image (TARGET_RASTER), both with RPCs (usually the SAR RPC VRT of sarstereo:sarrpc as the reference and the corrected optical VRT of sarstereo:blockadjustment as the target), without normal images: each reference pixel is matched over height hypotheses along its epipolar curve (the target position of every pixel and height comes from the RPC chain, interpolated to &lt;= 0.02 px), one target pixel apart, by semi-global matching; the winning hypothesis is the pixel&apos;s height.
 
 Heights: Lowest and Highest height (HEIGHT_MIN, HEIGHT_MAX; m, WGS84 ellipsoidal) for every pixel, or a DEM (DEM, its Vertical datum DEM_DATUM: auto, ellipsoid, egm96 or egm2008) +- DEM margin (DEM_MARGIN, m, default 20 as in the paper) per pixel. Both must lie inside both RPCs&apos; height validity. Where: the whole reference image, a Window (WINDOW: col_off,row_off,width,height in reference pixels) or an Area of interest (AOI, an extent in any CRS, mapped into the reference through its RPC). Grid spacing (GRID_SPACING, m; 0 = the reference&apos;s own pixels) matches on a coarser grid (the paper used 1 m); heights and points stay exact in the original geometry.
@@ -2201,32 +2201,32 @@ Ausführung: Kacheln mit Überlappung, jede nach Schätzung höchstens so groß 
 Ausgaben: Punktwolke (OUTPUT_LAS, LAS 1.4 oder LAZ, wenn der Name auf .laz endet, im Ausgabe-KBS, OUTPUT_CRS, Vorgabe die UTM-Zone der Szene; z in m im Höhenbezug der Ausgabe, OUTPUT_VERTICAL_DATUM: ellipsoid (Vorgabe, ellipsoidische Höhen über WGS84; das LAS-KBS ist dreidimensional mit einer ellipsoidischen Höhenachse), egm96 oder egm2008 (Geoidhöhen über das Gitter von PROJ; das LAS-KBS ist zusammengesetzt mit EGM96 height EPSG:5773 oder EGM2008 height EPSG:3855, egm2008 braucht us_nga_egm08_25.tif im Datenordner von PROJ); Intensität aus dem Referenzbild; Zusatzdimensionen cost und target_intensity), DOM (OUTPUT_DSM, GeoTIFF im selben Höhenbezug, den seine Metadaten und bei Geoidhöhen sein KBS angeben, Median der Höhen je Zelle der DOM-Auflösung DSM_RESOLUTION in KBS-Einheiten, Vorgabe die Bodenweite des Zuordnungsgitters; NoData, wo kein Punkt hineinfällt; DSM_FILL_HOLES füllt Lücken von höchstens so vielen Zellen, Vorgabe 0), Höhenkarte (OUTPUT_HEIGHT, float32-GeoTIFF in der Geometrie des Referenzbildes mit dessen RPC, NoData, wo keine Höhe vorliegt; stets ellipsoidische Höhen, wie die RPCs sie verwenden) und optional Punkte (OUTPUT_POINTS, GeoPackage PointZ, z im Höhenbezug der Ausgabe). Das DOM wird der Karte hinzugefügt; die LAS-Datei öffnet sich als Punktwolkenlayer, wenn QGIS einen PDAL-Provider hat, sonst wird der GeoPackage-Layer hinzugefügt. Ergebnisse: N_POINTS, VALID_FRACTION (Anteil an den Referenzpixeln, die Daten haben), RANGE_END_FRACTION (Anteil der Höhen in den äußeren 5 % des Bereichs ihres Pixels an einem der beiden Enden: Übersteigt er das 1,25-Fache der 10 % einer gleichmäßigen Verteilung oder verteilen sich die Höhen so gleichmäßig wie Rauschen, während weniger als die Hälfte der Pixel eine Höhe behalten hat, verfehlt der Bereich wahrscheinlich das Gelände, und eine Warnung weist darauf hin).</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="186"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="184"/>
         <source>The outputs are written tile by tile as the tiles come: memory follows the tile, not the scene, and the LAS, under its temporary name (with .partial- in it) until the run ends, opens at any time as the cloud of the tiles done so far.</source>
         <translation>Die Ausgaben werden Kachel für Kachel geschrieben, sobald die Kacheln fertig sind: der Speicherbedarf richtet sich nach der Kachel, nicht nach der Szene, und das LAS lässt sich unter seinem vorläufigen Namen (mit .partial- darin) bis zum Ende des Laufs jederzeit als Punktwolke der bisher fertigen Kacheln öffnen.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="222"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="220"/>
         <source>Matched grid (whose pixels are matched)</source>
         <translation>Zuordnungsraster (wessen Pixel zugeordnet werden)</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="195"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="193"/>
         <source>Matched grid (MATCH_GRID): whose pixels are matched: auto (default: the optical image of a SAR-optical pair, else the reference), reference or target (the roles swap; WINDOW and AOI still choose the ground, the height map and VALID_FRACTION follow the matched image). On the sample scene, with mutual information, the optical image&apos;s pixels gave 2.65 x the points within 1 m of the truth at a lower median error (0.97 against 1.08 m).</source>
         <translation>Zuordnungsraster (MATCH_GRID): wessen Pixel zugeordnet werden: auto (Standard: das optische Bild eines SAR-optischen Paars, sonst die Referenz), reference oder target (die Rollen werden getauscht; WINDOW und AOI wählen weiterhin das Gelände, die Höhenkarte und VALID_FRACTION folgen dem zugeordneten Bild). In der Beispielszene ergaben die Pixel des optischen Bildes mit Transinformation 2,65-mal so viele Punkte innerhalb 1 m der Wahrheit bei kleinerem Median des Fehlers (0,97 gegenüber 1,08 m).</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="385"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="383"/>
         <source>The pair holds a SAR image. Census compares SAR speckle with optical texture poorly: on the sample scene it gave a median height error of 13 m, mutual information (COST=mi LEVELS=3 P1=30 P2=192) 0.97 m. Consider those settings for SAR-optical pairs.</source>
         <translation>Das Paar enthält ein SAR-Bild. Census vergleicht SAR-Speckle schlecht mit optischer Textur: in der Beispielszene ergab es einen Median des Höhenfehlers von 13 m, Transinformation (COST=mi LEVELS=3 P1=30 P2=192) 0,97 m. Diese Einstellungen empfehlen sich für SAR-optische Paare.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="190"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="188"/>
         <source>Cost auto (the default): for a pair with a SAR image mi with LEVELS 3, P1 30 and P2 192 (where those are left empty), for other pairs census with LEVELS 1; the log says what it chose. On the sample scene (the optical image&apos;s pixels) that gave a median height error of 0.97 m, 51 % of the points within 1 m of the truth.</source>
         <translation>Kosten auto (Standard): für ein Paar mit einem SAR-Bild mi mit LEVELS 3, P1 30 und P2 192 (wo diese leer bleiben), für andere Paare census mit LEVELS 1; das Protokoll nennt die Wahl. In der Beispielszene (auf den Pixeln des optischen Bildes) ergab das einen Median des Höhenfehlers von 0,97 m, 51 % der Punkte innerhalb 1 m der Wahrheit.</translation>
     </message>
     <message>
-        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="230"/>
+        <location filename="../processing_provider/algorithms/sgm_point_cloud.py" line="228"/>
         <source>Hierarchy levels (1 = none; empty = as COST=auto chooses, else 1)</source>
         <translation>Hierarchiestufen (1 = keine; leer = wie COST=auto wählt, sonst 1)</translation>
     </message>
